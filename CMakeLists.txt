@@ -1,0 +1,47 @@
+# InfoFusion: information-theoretic fusion of two co-registered volumes, as a
+# ParaView 5.11 plugin. The mathematics lives in a VTK-free core (Filters/Core);
+# the VTK filters wrap it; ParaView XML registers them.
+cmake_minimum_required(VERSION 3.16)
+# C as well as CXX: ParaView's config runs FindMPI and FindHDF5, which need it.
+project(InfoFusion VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if (NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif ()
+
+include(GNUInstallDirs)
+include(CTest)
+
+find_package(ParaView 5.11 REQUIRED)
+find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIOMeta
+  ITKIONRRD ITKIOGDCM ITKImageIntensity)
+find_package(Threads REQUIRED)
+
+set(BUILD_SHARED_LIBS ON)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
+
+# The VTK-free core: plain C++17 over raw arrays.
+add_subdirectory(Filters/Core)
+
+paraview_plugin_scan(
+  PLUGIN_FILES      "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"
+  PROVIDES_PLUGINS  infofusion_plugins
+  ENABLE_BY_DEFAULT ON
+  HIDE_PLUGINS_FROM_CACHE ON)
+
+paraview_plugin_build(
+  PLUGINS ${infofusion_plugins}
+  AUTOLOAD ${infofusion_plugins}
+  PLUGINS_FILE_NAME "InfoFusion.plugins.xml"
+  LIBRARY_SUBDIRECTORY "paraview-5.11/plugins"
+  DISABLE_XML_DOCUMENTATION ON)
+
+if (BUILD_TESTING)
+  add_subdirectory(Testing)
+endif ()

@@ -1,0 +1,19 @@
+# Thin VTK wrappers over the core. ITK stays in .cxx files.
+set(classes
+  vtkMedicalImageReader
+  vtkMultimodalHeadPhantom
+  vtkIntensityQuantization
+  vtkInformationMeasures
+  vtkInformationFusion)
+
+set(private_classes
+  vtkFusionInputs)
+
+vtk_module_add_module(InfoFusion::Filters
+  CLASSES ${classes}
+  PRIVATE_CLASSES ${private_classes})
+
+vtk_module_link(InfoFusion::Filters
+  PRIVATE InfoFusion::Core ${ITK_LIBRARIES})
+vtk_module_include(InfoFusion::Filters
+  PRIVATE ${ITK_INCLUDE_DIRS})

@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// \file BlockHistogram.h
+/// SPEC section 4: the triple histogram P3 of 3-voxel blocks along every grid axis,
+/// read in both directions, and its pair marginals P12, P13 (P23(v,w) = P12(w,v) by the
+/// symmetry P3(u,v,w) = P3(w,v,u)). Counts, not probabilities: every ratio the maps need
+/// is a ratio of counts over the same total.
+///
+/// The triple table is sparse (memory in proportion to the distinct triples, never N^3),
+/// keyed on the canonical orientation (min(u,w), v, max(u,w)).
+#include "GridShape.h"
+#include "Quantization.h"
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace infofusion
+{
+
+class BlockHistogram
+{
+public:
+  BlockHistogram();
+  ~BlockHistogram();
+  BlockHistogram(BlockHistogram&&) noexcept;
+  BlockHistogram& operator=(BlockHistogram&&) noexcept;
+
+  /// Counts every block lying fully in the valid region of `model` on `shape`.
+  /// Throws std::invalid_argument if the model's size does not match the shape.
+  void build(const QuantizedModel& model, const GridShape& shape);
+
+  int binCount() const;
+  /// Sum of P3 over all triples: twice the number of blocks (both directions).
+  uint64_t total() const;
+  uint64_t tripleCount(int u, int v, int w) const;
+  /// P12(u,v) = sum_w P3(u,v,w)
+  uint64_t pairCount12(int u, int v) const;
+  /// P23(v,w) = sum_u P3(u,v,w)
+  uint64_t pairCount23(int v, int w) const;
+  /// P13(u,w) = sum_v P3(u,v,w), the pair at distance 2.
+  uint64_t pairCount13(int u, int w) const;
+  /// Stored (canonical) triples and the bytes all tables hold.
+  uint64_t distinctTriples() const;
+  uint64_t memoryBytes() const;
+
+  /// Implementation detail, exposed for HigherOrderMeasures.
+  struct Tables;
+  const Tables& tables() const;
+
+private:
+  std::unique_ptr<Tables> tables_;
+};
+
+} // namespace infofusion

@@ -1,0 +1,19 @@
+# VTK-free mathematics (SPEC sections 1-6, 9). No VTK or ITK include may appear here;
+# Testing/CheckCoreIsVtkFree.cmake enforces it.
+add_library(InfoFusionCore STATIC
+  ParallelFor.cxx
+  GridGeometry.cxx
+  TrilinearResampler.cxx
+  Quantization.cxx
+  JointHistogram.cxx
+  ChannelMeasures.cxx
+  BlockHistogram.cxx
+  HigherOrderMeasures.cxx
+  Normalization.cxx
+  FusionRules.cxx
+  HeadPhantom.cxx)
+add_library(InfoFusion::Core ALIAS InfoFusionCore)
+target_include_directories(InfoFusionCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(InfoFusionCore PUBLIC Threads::Threads)
+target_compile_options(InfoFusionCore PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// \file FusionRules.h
+/// SPEC section 6: the 16 strategies that pick, at each voxel, which model shows.
+#include "Quantization.h"
+
+#include <cstdint>
+#include <string>
+
+namespace infofusion
+{
+
+enum class FusionStrategy
+{
+  MCE, NMCE, MMI, NMMI, MER, NMER, MEE, NMEE,
+  CEMTT, CELTT, MIMTT, MILTT, ERMTT, ERLTT, EEMTT, EELTT
+};
+constexpr int kStrategyCount = 16;
+
+enum class Measure { ConditionalEntropy, MutualInformation, EntropyRate, ErasureEntropy };
+enum class Model : uint8_t { A = 0, B = 1 };
+
+/// "MCE" ... "EELTT", exactly the SPEC names. Throws std::invalid_argument otherwise.
+FusionStrategy parseStrategy(const std::string& name);
+const char* strategyName(FusionStrategy strategy);
+FusionStrategy strategyFromIndex(int index); // 0..15 in the order above
+Measure measureOf(FusionStrategy strategy);
+bool isNormalized(FusionStrategy strategy); // NM* use M^ with collapse
+bool isAsymmetric(FusionStrategy strategy); // *MTT / *LTT use R, O and T
+
+struct FusionParameters
+{
+  FusionStrategy strategy = FusionStrategy::MCE;
+  Model reference = Model::A;
+  double threshold = 0.0; // bits, on the raw measure
+};
+
+/// Writes Source (0 = A, 1 = B) per voxel. measureA/measureB are the maps the strategy
+/// compares: normalized and collapsed for NM*, raw otherwise. Where a measure is NaN the
+/// other model is taken; where the chosen model is not valid and the other is, the
+/// other; where neither is valid, A.
+void decideSource(const FusionParameters& parameters, const float* measureA,
+  const float* measureB, const QuantizedModel& a, const QuantizedModel& b, uint8_t* source);
+
+/// Fused = the chosen model's intensity normalized over its own valid range to [0,1]
+/// (0 for a constant model), NaN where the chosen model is not valid. FusedRedGreen is
+/// A in red, B in green (3 bytes per voxel). Either output may be null.
+template <typename TA, typename TB>
+void composeFused(const TA* valuesA, const TB* valuesB, const QuantizedModel& a,
+  const QuantizedModel& b, const uint8_t* source, int64_t count, float* fused,
+  uint8_t* redGreen);
+
+} // namespace infofusion

@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// \file Quantization.h
+/// SPEC section 2: each model is quantized on its own into N bins over the range of
+/// its valid voxels. Every measure works on these bins.
+#include <cstdint>
+#include <vector>
+
+namespace infofusion
+{
+
+/// Bin value of a voxel that is not valid (non-finite, or outside the overlap).
+constexpr uint16_t kInvalidBin = 0xFFFF;
+constexpr int kMinBins = 2;
+constexpr int kMaxBins = 4096;
+
+struct QuantizedModel
+{
+  /// One bin per voxel, kInvalidBin where the voxel is not valid.
+  std::vector<uint16_t> bins;
+  int binCount = 0;
+  /// Min and max over the valid voxels (the range the bins cover).
+  double lo = 0.0;
+  double hi = 0.0;
+  int64_t validCount = 0;
+
+  bool isValid(int64_t voxel) const { return bins[voxel] != kInvalidBin; }
+  bool isConstant() const { return lo == hi; }
+};
+
+/// Throws std::invalid_argument unless kMinBins <= bins <= kMaxBins.
+void checkBinCount(int bins);
+
+/// bin(v) = min(N-1, floor((v - lo) / (hi - lo) * N)); a constant model is all bin 0.
+/// `overlap` may be null (every voxel overlaps); otherwise 0 marks a voxel outside.
+/// Throws std::invalid_argument for a bad bin count or when no voxel is valid.
+/// Reuses out.bins' storage when the size does not change.
+template <typename T>
+void quantize(const T* values, const uint8_t* overlap, int64_t count, int bins, QuantizedModel& out);
+
+/// Min and max over the finite, overlapping values; returns false when there is none.
+template <typename T>
+bool validRange(const T* values, const uint8_t* overlap, int64_t count, double& lo, double& hi);
+
+} // namespace infofusion

@@ -1,0 +1,27 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// \file TrilinearResampler.h
+/// SPEC section 1: B is resampled onto A's grid with trilinear interpolation when the
+/// grids differ. A voxel of A whose physical point falls outside B does not overlap.
+#include "GridGeometry.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace infofusion
+{
+
+struct ResampleResult
+{
+  std::vector<float> values;   // on the target grid; NaN where not overlapping
+  std::vector<uint8_t> overlap; // 1 where the target point lies inside the source grid
+  int64_t overlapCount = 0;
+};
+
+/// Throws std::invalid_argument for empty grids or a singular direction matrix.
+/// A non-finite source sample taking part in an interpolation gives NaN.
+template <typename T>
+void resampleTrilinear(const T* source, const GridGeometry& sourceGrid,
+  const GridGeometry& targetGrid, ResampleResult& out);
+
+} // namespace infofusion

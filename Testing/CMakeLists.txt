@@ -1,0 +1,17 @@
+# ctest runs everything: GoogleTest over the core, the VTK filters from C++, and
+# pvpython scripts that load the built plugin.
+set(INFOFUSION_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+  "Folder with the real volumes (stroke_*.nii.gz, spm_*.nii.gz); see ../shared/data/README.md")
+get_filename_component(INFOFUSION_DATA_DIR "${INFOFUSION_DATA_DIR}" ABSOLUTE)
+if (NOT EXISTS "${INFOFUSION_DATA_DIR}/stroke_T1.nii.gz")
+  message(WARNING "INFOFUSION_DATA_DIR=${INFOFUSION_DATA_DIR} has no stroke_T1.nii.gz: "
+    "the real-data tests will fail.")
+endif ()
+
+# The core must stay VTK- and ITK-free (the design card; TTK's CI does the same).
+add_test(NAME Core.IsVtkAndItkFree
+  COMMAND "${CMAKE_COMMAND}" -DCORE_DIR=${PROJECT_SOURCE_DIR}/Filters/Core
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckCoreIsVtkFree.cmake")
+
+add_subdirectory(Cxx)
+add_subdirectory(Python)

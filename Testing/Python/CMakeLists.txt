@@ -1,0 +1,31 @@
+# pvpython tests: each script loads the built plugin and checks real outputs.
+find_program(PVPYTHON_EXECUTABLE NAMES pvpython pvpython-5.11 REQUIRED)
+find_program(XVFB_RUN_EXECUTABLE NAMES xvfb-run)
+
+set(INFOFUSION_PLUGIN_FILE
+  "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-5.11/plugins/InfoFusion/InfoFusion.so")
+
+# infofusion_add_pvpython_test(<name> <script> [RENDERING] [ARGS ...])
+# RENDERING runs it under xvfb-run (rendering is X11 only here).
+function (infofusion_add_pvpython_test name script)
+  cmake_parse_arguments(arg "RENDERING" "TIMEOUT" "ARGS" ${ARGN})
+  set(command "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+    "${CMAKE_CURRENT_SOURCE_DIR}/${script}"
+    --plugin "${INFOFUSION_PLUGIN_FILE}" --data "${INFOFUSION_DATA_DIR}"
+    --output "${CMAKE_CURRENT_BINARY_DIR}/${name}" ${arg_ARGS})
+  if (arg_RENDERING)
+    set(command "${XVFB_RUN_EXECUTABLE}" -a ${command})
+  endif ()
+  add_test(NAME "Python.${name}" COMMAND ${command})
+  if (NOT arg_TIMEOUT)
+    set(arg_TIMEOUT 600)
+  endif ()
+  set_tests_properties("Python.${name}" PROPERTIES TIMEOUT ${arg_TIMEOUT}
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR};INFOFUSION_NUM_THREADS=2")
+endfunction ()
+
+foreach (part IN ITEMS FilterTests ReaderTests PhantomTests)
+  if (EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake")
+    include("${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake")
+  endif ()
+endforeach ()
