@@ -16,7 +16,8 @@ endif ()
 include(GNUInstallDirs)
 include(CTest)
 
-find_package(ParaView 5.11 REQUIRED)
+# Naming components keeps the configure from pulling in every VTK module (and its -dev packages).
+find_package(ParaView 5.11 REQUIRED COMPONENTS RemotingCore RemotingServerManager RemotingViews VTKExtensionsCore)
 find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIOMeta
   ITKIONRRD ITKIOGDCM ITKImageIntensity)
 find_package(Threads REQUIRED)

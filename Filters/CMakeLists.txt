@@ -1,13 +1,18 @@
 # Thin VTK wrappers over the core. ITK stays in .cxx files.
-set(classes
-  vtkMedicalImageReader
-  vtkMultimodalHeadPhantom
-  vtkIntensityQuantization
-  vtkInformationMeasures
-  vtkInformationFusion)
-
-set(private_classes
-  vtkFusionInputs)
+set(classes)
+# TEMPORARY while the classes are being written in parallel: take those that exist.
+foreach (c IN ITEMS vtkMedicalImageReader vtkMultimodalHeadPhantom vtkIntensityQuantization
+    vtkInformationMeasures vtkInformationFusion vtkInfoFusionPresets)
+  if (EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${c}.h")
+    list(APPEND classes ${c})
+  endif ()
+endforeach ()
+set(private_classes)
+foreach (c IN ITEMS vtkFusionInputs)
+  if (EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${c}.h")
+    list(APPEND private_classes ${c})
+  endif ()
+endforeach ()
 
 vtk_module_add_module(InfoFusion::Filters
   CLASSES ${classes}

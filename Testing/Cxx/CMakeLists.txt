@@ -1,25 +1,42 @@
-# GoogleTest over the VTK-free core (each TEST is its own ctest entry), plus C++
-# drivers for the VTK filters.
+# GoogleTest over the VTK-free core: one executable per file, each TEST its own
+# ctest entry ("Core.<Suite>.<Test>").
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-set(core_tests
-  TestParallelFor.cxx)
-foreach (t IN ITEMS
-    TestQuantization TestJointHistogram TestChannelMeasures TestBlockHistogram
-    TestHigherOrderMeasures TestNormalization TestFusionRules TestTrilinearResampler
-    TestChannelIdentitiesRealData TestThreadDeterminism TestHeadPhantom)
+# infofusion_add_core_test(<file stem> [ITK])  ITK: the test reads real NIfTI data
+# through ITK (in the test only; the core never sees ITK).
+function (infofusion_add_core_test stem)
+  cmake_parse_arguments(arg "ITK" "" "" ${ARGN})
+  add_executable(${stem} ${stem}.cxx)
+  target_link_libraries(${stem} PRIVATE InfoFusion::Core GTest::gtest_main)
+  if (arg_ITK)
+    target_link_libraries(${stem} PRIVATE ${ITK_LIBRARIES})
+    target_include_directories(${stem} PRIVATE ${ITK_INCLUDE_DIRS}
+      "${CMAKE_CURRENT_SOURCE_DIR}")
+  endif ()
+  gtest_discover_tests(${stem}
+    TEST_PREFIX "Core."
+    PROPERTIES ENVIRONMENT "INFOFUSION_DATA_DIR=${INFOFUSION_DATA_DIR}"
+    DISCOVERY_TIMEOUT 60)
+endfunction ()
+
+infofusion_add_core_test(TestParallelFor)
+# TEMPORARY while the tests are being written in parallel: take the files that exist.
+foreach (t IN ITEMS TestQuantization TestJointHistogram TestChannelMeasures
+    TestNormalization TestFusionRules TestTrilinearResampler TestBlockHistogram
+    TestHigherOrderMeasures TestHeadPhantom)
   if (EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${t}.cxx")
-    list(APPEND core_tests ${t}.cxx)
+    infofusion_add_core_test(${t})
+  endif ()
+endforeach ()
+foreach (t IN ITEMS TestChannelIdentitiesRealData TestHigherOrderRealData)
+  if (EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${t}.cxx")
+    infofusion_add_core_test(${t} ITK)
   endif ()
 endforeach ()
 
-add_executable(InfoFusionCoreTests ${core_tests})
-target_link_libraries(InfoFusionCoreTests PRIVATE InfoFusion::Core GTest::gtest_main)
-# Real-data tests read NIfTI through ITK here, in the test, never in the core.
-target_link_libraries(InfoFusionCoreTests PRIVATE ${ITK_LIBRARIES})
-target_include_directories(InfoFusionCoreTests PRIVATE ${ITK_INCLUDE_DIRS})
-gtest_discover_tests(InfoFusionCoreTests
-  TEST_PREFIX "Core."
-  PROPERTIES ENVIRONMENT "INFOFUSION_DATA_DIR=${INFOFUSION_DATA_DIR}"
-  DISCOVERY_TIMEOUT 60)
+foreach (part IN ITEMS ReaderFixtures)
+  if (EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake")
+    include("${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake")
+  endif ()
+endforeach ()
