@@ -8,7 +8,7 @@ foreach (c IN ITEMS vtkMedicalImageReader vtkMultimodalHeadPhantom vtkIntensityQ
   endif ()
 endforeach ()
 set(private_classes)
-foreach (c IN ITEMS vtkFusionInputs)
+foreach (c IN ITEMS vtkFusionInputs vtkFusionMeasureCache vtkFusionOutput)
   if (EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${c}.h")
     list(APPEND private_classes ${c})
   endif ()

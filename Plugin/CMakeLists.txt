@@ -13,7 +13,13 @@ endforeach ()
 paraview_add_plugin(InfoFusion
   VERSION "${PROJECT_VERSION}"
   REQUIRED_ON_SERVER
-  MODULES InfoFusion::Filters
-  MODULE_FILES "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/vtk.module"
+  MODULES InfoFusion::Filters InfoFusion::Presets
+  MODULE_FILES
+    "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/vtk.module"
+    "${CMAKE_CURRENT_SOURCE_DIR}/Presets/vtk.module"
   SERVER_MANAGER_XML ${infofusion_xml}
   XML_DOCUMENTATION OFF)
+
+# The preset ships as a file too, for ImportPresets in other sessions.
+install(FILES "${CMAKE_CURRENT_SOURCE_DIR}/Presets/InfoFusionBlueToRed.json"
+  DESTINATION "${CMAKE_INSTALL_DATADIR}/InfoFusion")

@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class   vtkFusionInputs
+ * @brief   the two models of a fusion, validated and on A's grid
+ *
+ * Shared by vtkInformationMeasures and vtkInformationFusion (SPEC section 1):
+ * picks each input's scalar array, refuses what the measures cannot use, and
+ * resamples B onto A's grid (trilinear, through the core) when the grids differ.
+ * Not wrapped: a plain helper for the filters' RequestData.
+ */
+#ifndef vtkFusionInputs_h
+#define vtkFusionInputs_h
+
+#include "GridGeometry.h"
+#include "TrilinearResampler.h"
+
+#include "vtkSmartPointer.h"
+
+#include <string>
+#include <vector>
+
+class vtkDataArray;
+class vtkImageData;
+class vtkInformationVector;
+
+class vtkFusionInputs
+{
+public:
+  vtkImageData* ImageA = nullptr;
+  vtkImageData* ImageB = nullptr;
+  vtkDataArray* ArrayA = nullptr;
+  /// B's values on A's grid: B's own array when the grids agree, else a float copy.
+  vtkSmartPointer<vtkDataArray> ArrayBOnGridA;
+  /// 1 where A's voxel lies inside B; empty when every voxel overlaps.
+  std::vector<uint8_t> Overlap;
+  bool Resampled = false;
+  int64_t OverlapCount = 0;
+  infofusion::GridGeometry GridA;
+  infofusion::GridGeometry GridB;
+
+  /// Fetches both inputs (port 0 = A, port 1 = B) and their arrays, by name when a
+  /// name is given, else the active point scalars, else the first point array, and
+  /// checks them. Cheap: no voxel is touched. Returns false and fills `error` with a
+  /// message for the user on bad input.
+  bool Gather(vtkInformationVector** inputVector, const char* arrayNameA,
+    const char* arrayNameB, std::string& error);
+
+  /// The named point array (or the default choice above); nullptr if there is none.
+  static vtkDataArray* PickArray(vtkImageData* image, const char* name);
+
+  /// Puts B on A's grid (after Gather): B's own array when the grids agree, else a
+  /// trilinear float copy and the overlap mask. False with a message when nothing
+  /// overlaps.
+  bool ResampleB(std::string& error);
+
+  /// Array name for B on the output: B's own name, or "<name>_B" when A has it too.
+  std::string OutputNameB() const;
+  /// B on A's grid under OutputNameB() (a shallow copy when it had to be renamed).
+  vtkSmartPointer<vtkDataArray> OutputArrayB() const;
+
+  /// The overlap mask pointer for the core (nullptr when everything overlaps).
+  const uint8_t* OverlapMask() const { return Overlap.empty() ? nullptr : Overlap.data(); }
+
+  /// Reads an image's placement into the core's geometry (extent start folded into
+  /// the origin).
+  static infofusion::GridGeometry GeometryOf(vtkImageData* image);
+  /// Checks that an array is one-component and non-empty; false with a message.
+  static bool CheckScalarArray(vtkDataArray* array, vtkImageData* image, const char* which,
+    std::string& error);
+};
+
+#endif

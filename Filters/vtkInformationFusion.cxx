@@ -1,0 +1,327 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkInformationFusion.h"
+
+#include "FusionRules.h"
+#include "Normalization.h"
+#include "vtkFusionInputs.h"
+#include "vtkFusionMeasureCache.h"
+#include "vtkFusionOutput.h"
+
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkUnsignedCharArray.h"
+
+#include <cmath>
+#include <exception>
+#include <string>
+
+vtkStandardNewMacro(vtkInformationFusion);
+
+namespace
+{
+template <typename TA, typename TB>
+void ComposeTyped(const TA* a, const TB* b, const vtkFusionMeasureCache& cache,
+  const uint8_t* source, int64_t n, float* fused, uint8_t* redGreen)
+{
+  infofusion::composeFused(a, b, cache.ModelA, cache.ModelB, source, n, fused, redGreen);
+}
+
+template <typename TA>
+bool ComposeWithB(const TA* a, vtkDataArray* b, const vtkFusionMeasureCache& cache,
+  const uint8_t* source, int64_t n, float* fused, uint8_t* redGreen)
+{
+  switch (b->GetDataType())
+  {
+    vtkTemplateMacro(ComposeTyped(
+      a, static_cast<const VTK_TT*>(b->GetVoidPointer(0)), cache, source, n, fused, redGreen));
+    default:
+      return false;
+  }
+  return true;
+}
+
+template <typename ArrayT>
+ArrayT* Reuse(vtkSmartPointer<ArrayT>& array, const char* name, int components, vtkIdType n)
+{
+  if (!array || array->GetNumberOfTuples() != n || array->GetNumberOfComponents() != components)
+  {
+    array = vtkSmartPointer<ArrayT>::New();
+    array->SetNumberOfComponents(components);
+    array->SetNumberOfTuples(n);
+  }
+  array->SetName(name);
+  array->Modified();
+  return array;
+}
+} // namespace
+
+vtkInformationFusion::vtkInformationFusion()
+  : Cache(new vtkFusionMeasureCache)
+{
+  this->SetNumberOfInputPorts(2);
+  this->SetNumberOfOutputPorts(1);
+}
+
+vtkInformationFusion::~vtkInformationFusion()
+{
+  this->SetArrayNameA(nullptr);
+  this->SetArrayNameB(nullptr);
+}
+
+void vtkInformationFusion::SetStrategyName(const char* name)
+{
+  try
+  {
+    this->SetStrategy(static_cast<int>(infofusion::parseStrategy(name ? name : "")));
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< e.what());
+  }
+}
+
+const char* vtkInformationFusion::GetStrategyName() const
+{
+  if (this->Strategy < 0 || this->Strategy >= infofusion::kStrategyCount)
+  {
+    return "unknown";
+  }
+  return infofusion::strategyName(infofusion::strategyFromIndex(this->Strategy));
+}
+
+int vtkInformationFusion::GetQuantizationRuns() const
+{
+  return this->Cache->QuantizationRuns;
+}
+int vtkInformationFusion::GetChannelMeasureRuns() const
+{
+  return this->Cache->ChannelRuns;
+}
+int vtkInformationFusion::GetHigherOrderRuns() const
+{
+  return this->Cache->HigherOrderRuns;
+}
+
+int vtkInformationFusion::FillInputPortInformation(int port, vtkInformation* info)
+{
+  vtkFusionOutput::FillTwoImageInputs(port, info);
+  return 1;
+}
+
+int vtkInformationFusion::RequestInformation(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  return vtkFusionOutput::CopyInformationFromA(inputVector, outputVector);
+}
+
+int vtkInformationFusion::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+{
+  return vtkFusionOutput::RequestWholeInputs(inputVector);
+}
+
+bool vtkInformationFusion::CheckParameters()
+{
+  if (this->Strategy < 0 || this->Strategy >= infofusion::kStrategyCount)
+  {
+    vtkErrorMacro(<< "Strategy " << this->Strategy << " is not one of the 16 strategies (0 to 15: "
+                  << "MCE NMCE MMI NMMI MER NMER MEE NMEE CEMTT CELTT MIMTT MILTT ERMTT ERLTT "
+                     "EEMTT EELTT).");
+    return false;
+  }
+  if (this->ReferenceModel != 0 && this->ReferenceModel != 1)
+  {
+    vtkErrorMacro(<< "ReferenceModel must be 0 (A) or 1 (B), not " << this->ReferenceModel << ".");
+    return false;
+  }
+  const double collapses[4] = { this->CollapseMinA, this->CollapseMaxA, this->CollapseMinB,
+    this->CollapseMaxB };
+  const char* names[4] = { "CollapseMinA", "CollapseMaxA", "CollapseMinB", "CollapseMaxB" };
+  for (int i = 0; i < 4; ++i)
+  {
+    if (!(collapses[i] >= 0.0 && collapses[i] <= 100.0))
+    {
+      vtkErrorMacro(<< names[i] << " = " << collapses[i] << " is outside [0, 100] percent.");
+      return false;
+    }
+  }
+  if (!std::isfinite(this->Threshold))
+  {
+    vtkErrorMacro(<< "Threshold must be a finite number of bits.");
+    return false;
+  }
+  return true;
+}
+
+int vtkInformationFusion::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkImageData* output = vtkImageData::GetData(outputVector, 0);
+  if (!this->CheckParameters())
+  {
+    return 0;
+  }
+  vtkFusionOutput::ThreadScope threads(this->NumberOfThreads);
+  const infofusion::FusionStrategy strategy = infofusion::strategyFromIndex(this->Strategy);
+  const infofusion::Measure measure = infofusion::measureOf(strategy);
+  const bool higherOrder = measure == infofusion::Measure::EntropyRate ||
+    measure == infofusion::Measure::ErasureEntropy;
+
+  std::string error;
+  vtkFusionInputs inputs;
+  if (!inputs.Gather(inputVector, this->ArrayNameA, this->ArrayNameB, error))
+  {
+    vtkErrorMacro(<< error);
+    return 0;
+  }
+  auto progress = [this](double p) { this->UpdateProgress(p); };
+  const int runsBefore =
+    this->Cache->QuantizationRuns + this->Cache->ChannelRuns + this->Cache->HigherOrderRuns;
+  vtkFusionMeasureCache& cache = *this->Cache;
+  if (!cache.Prepare(inputs, this->Bins, progress, error) ||
+    (!higherOrder && !cache.EnsureChannelMeasures(progress, error)) ||
+    (higherOrder && !cache.EnsureHigherOrderMeasures(progress, error)))
+  {
+    vtkErrorMacro(<< error);
+    return 0;
+  }
+  if (cache.ModelA.isConstant() || cache.ModelB.isConstant())
+  {
+    vtkWarningMacro(<< "Input " << (cache.ModelA.isConstant() ? "A" : "B")
+                    << " is constant over its valid voxels: every voxel is in bin 0 and its "
+                       "measures carry no information.");
+  }
+
+  vtkFloatArray* rawA = nullptr;
+  vtkFloatArray* rawB = nullptr;
+  const char* measureName = "CE";
+  switch (measure)
+  {
+    case infofusion::Measure::ConditionalEntropy:
+      rawA = cache.ConditionalEntropyA;
+      rawB = cache.ConditionalEntropyB;
+      measureName = "CE";
+      break;
+    case infofusion::Measure::MutualInformation:
+      rawA = cache.MutualInformationA;
+      rawB = cache.MutualInformationB;
+      measureName = "MI";
+      break;
+    case infofusion::Measure::EntropyRate:
+      rawA = cache.EntropyRateA;
+      rawB = cache.EntropyRateB;
+      measureName = "ER";
+      break;
+    case infofusion::Measure::ErasureEntropy:
+      rawA = cache.ErasureEntropyA;
+      rawB = cache.ErasureEntropyB;
+      measureName = "EE";
+      break;
+  }
+
+  const vtkIdType n = static_cast<vtkIdType>(cache.ModelA.bins.size());
+  const std::string nameA = std::string(measureName) + "_A_Normalized";
+  const std::string nameB = std::string(measureName) + "_B_Normalized";
+  float* normalizedA = Reuse(this->NormalizedA, nameA.c_str(), 1, n)->GetPointer(0);
+  float* normalizedB = Reuse(this->NormalizedB, nameB.c_str(), 1, n)->GetPointer(0);
+  float* fused = Reuse(this->Fused, "Fused", 1, n)->GetPointer(0);
+  uint8_t* source = Reuse(this->Source, "Source", 1, n)->GetPointer(0);
+  uint8_t* redGreen = Reuse(this->FusedRedGreen, "FusedRedGreen", 3, n)->GetPointer(0);
+  try
+  {
+    infofusion::normalizeAndCollapse(
+      rawA->GetPointer(0), n, this->CollapseMinA, this->CollapseMaxA, normalizedA);
+    infofusion::normalizeAndCollapse(
+      rawB->GetPointer(0), n, this->CollapseMinB, this->CollapseMaxB, normalizedB);
+    this->UpdateProgress(0.9);
+    infofusion::FusionParameters parameters;
+    parameters.strategy = strategy;
+    parameters.reference = this->ReferenceModel == 1 ? infofusion::Model::B : infofusion::Model::A;
+    parameters.threshold = this->Threshold;
+    const bool normalized = infofusion::isNormalized(strategy);
+    infofusion::decideSource(parameters, normalized ? normalizedA : rawA->GetPointer(0),
+      normalized ? normalizedB : rawB->GetPointer(0), cache.ModelA, cache.ModelB, source);
+    vtkDataArray* a = inputs.ArrayA;
+    vtkDataArray* b = inputs.ArrayBOnGridA;
+    bool typed = false;
+    switch (a->GetDataType())
+    {
+      vtkTemplateMacro(typed = ComposeWithB(static_cast<const VTK_TT*>(a->GetVoidPointer(0)), b,
+                         cache, source, n, fused, redGreen));
+    }
+    if (!typed)
+    {
+      vtkErrorMacro(<< "The inputs' array types are not numeric.");
+      return 0;
+    }
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< "Fusion failed: " << e.what());
+    return 0;
+  }
+
+  output->CopyStructure(inputs.ImageA);
+  vtkPointData* pd = output->GetPointData();
+  pd->Initialize();
+  pd->AddArray(this->Fused);
+  pd->SetActiveScalars("Fused");
+  pd->AddArray(this->Source);
+  pd->AddArray(this->FusedRedGreen);
+  pd->AddArray(inputs.ArrayA);
+  pd->AddArray(inputs.OutputArrayB());
+  pd->AddArray(rawA);
+  pd->AddArray(rawB);
+  pd->AddArray(this->NormalizedA);
+  pd->AddArray(this->NormalizedB);
+
+  vtkFieldData* fd = output->GetFieldData();
+  fd->Initialize();
+  if (higherOrder)
+  {
+    vtkFusionOutput::SetFieldValue(fd, "EntropyRate_A", cache.HigherOrderA.entropyRate);
+    vtkFusionOutput::SetFieldValue(fd, "EntropyRate_B", cache.HigherOrderB.entropyRate);
+    vtkFusionOutput::SetFieldValue(fd, "ErasureEntropy_A", cache.HigherOrderA.erasureEntropy);
+    vtkFusionOutput::SetFieldValue(fd, "ErasureEntropy_B", cache.HigherOrderB.erasureEntropy);
+  }
+  else
+  {
+    const auto& c = cache.Channel;
+    vtkFusionOutput::SetFieldValue(fd, "H_A", c.entropyA);
+    vtkFusionOutput::SetFieldValue(fd, "H_B", c.entropyB);
+    vtkFusionOutput::SetFieldValue(fd, "H_AB", c.jointEntropy);
+    vtkFusionOutput::SetFieldValue(fd, "H_B_given_A", c.conditionalEntropyBgivenA);
+    vtkFusionOutput::SetFieldValue(fd, "H_A_given_B", c.conditionalEntropyAgivenB);
+    vtkFusionOutput::SetFieldValue(fd, "MI_AB", c.mutualInformation);
+  }
+  vtkFusionOutput::SetFieldString(fd, "Strategy", this->GetStrategyName());
+  vtkFusionOutput::SetFieldValue(fd, "Bins", this->Bins);
+  vtkFusionOutput::SetFieldString(fd, "ArrayA", inputs.ArrayA->GetName() ? inputs.ArrayA->GetName() : "");
+  vtkFusionOutput::SetFieldString(fd, "ArrayB", inputs.OutputNameB().c_str());
+  vtkFusionOutput::SetFieldValue(fd, "ResampledB", inputs.Resampled ? 1.0 : 0.0);
+  vtkFusionOutput::SetFieldValue(fd, "OverlapFraction",
+    static_cast<double>(inputs.OverlapCount) / static_cast<double>(n));
+  vtkFusionOutput::SetFieldValue(fd, "MeasureCacheHit", (cache.QuantizationRuns + cache.ChannelRuns + cache.HigherOrderRuns == runsBefore) ? 1.0 : 0.0);
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+void vtkInformationFusion::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Strategy: " << this->GetStrategyName() << "\n";
+  os << indent << "Bins: " << this->Bins << "\n";
+  os << indent << "ReferenceModel: " << (this->ReferenceModel == 1 ? "B" : "A") << "\n";
+  os << indent << "Threshold: " << this->Threshold << "\n";
+  os << indent << "CollapseMinA: " << this->CollapseMinA << " CollapseMaxA: " << this->CollapseMaxA
+     << "\n";
+  os << indent << "CollapseMinB: " << this->CollapseMinB << " CollapseMaxB: " << this->CollapseMaxB
+     << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+}

@@ -1,0 +1,148 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class   vtkInformationFusion
+ * @brief   voxel-by-voxel fusion of two co-registered volumes by an information measure
+ *
+ * Input port 0 is model A, port 1 model B (B is resampled onto A's grid when the
+ * grids differ). At each voxel one of the 16 strategies of SPEC section 6 picks the
+ * model that shows. Output point arrays on A's grid:
+ * - Fused (float): the chosen model's intensity normalized to [0,1] over its range;
+ * - Source (uint8): 0 where A was chosen, 1 where B was;
+ * - FusedRedGreen (3 x uint8): A in a red scale, B in a green scale;
+ * - A and B under their own names;
+ * - the raw measure maps the strategy used (e.g. CE_A, CE_B) and their normalized,
+ *   collapsed versions (CE_A_Normalized, CE_B_Normalized) for colour-coded display.
+ *
+ * The quantized models and the measure maps are cached: changing only Strategy,
+ * ReferenceModel, Threshold or a collapse re-runs the decision, not the measures.
+ */
+#ifndef vtkInformationFusion_h
+#define vtkInformationFusion_h
+
+#include "InfoFusionFiltersModule.h"
+#include "vtkImageAlgorithm.h"
+#include "vtkSmartPointer.h"
+
+#include <memory>
+
+class vtkFloatArray;
+class vtkFusionMeasureCache;
+class vtkUnsignedCharArray;
+
+class INFOFUSIONFILTERS_EXPORT vtkInformationFusion : public vtkImageAlgorithm
+{
+public:
+  static vtkInformationFusion* New();
+  vtkTypeMacro(vtkInformationFusion, vtkImageAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// The strategies, in the order of SPEC section 6.
+  enum Strategies
+  {
+    MCE, NMCE, MMI, NMMI, MER, NMER, MEE, NMEE,
+    CEMTT, CELTT, MIMTT, MILTT, ERMTT, ERLTT, EEMTT, EELTT
+  };
+
+  ///@{
+  /// The fusion strategy (default NMCE). Out-of-range values are refused at execution.
+  vtkSetMacro(Strategy, int);
+  vtkGetMacro(Strategy, int);
+  /// By name ("MCE" ... "EELTT"); an unknown name is an error and leaves it unchanged.
+  void SetStrategyName(const char* name);
+  const char* GetStrategyName() const;
+  ///@}
+
+  ///@{
+  /// Intensity bins per model, 2 to 4096 (default 256); refused, not clamped.
+  vtkSetMacro(Bins, int);
+  vtkGetMacro(Bins, int);
+  ///@}
+
+  ///@{
+  /// The reference model R of the asymmetric strategies: 0 = A (default), 1 = B.
+  vtkSetMacro(ReferenceModel, int);
+  vtkGetMacro(ReferenceModel, int);
+  ///@}
+
+  ///@{
+  /// Threshold T in bits on the raw measure, for the asymmetric strategies.
+  vtkSetMacro(Threshold, double);
+  vtkGetMacro(Threshold, double);
+  ///@}
+
+  ///@{
+  /// Percent of voxels collapsed to 0 (Min) and to 1 (Max) in each model's
+  /// normalized map (SPEC section 5), 0 to 100.
+  vtkSetMacro(CollapseMinA, double);
+  vtkGetMacro(CollapseMinA, double);
+  vtkSetMacro(CollapseMaxA, double);
+  vtkGetMacro(CollapseMaxA, double);
+  vtkSetMacro(CollapseMinB, double);
+  vtkGetMacro(CollapseMinB, double);
+  vtkSetMacro(CollapseMaxB, double);
+  vtkGetMacro(CollapseMaxB, double);
+  ///@}
+
+  ///@{
+  /// Threads; 0 (default) uses INFOFUSION_NUM_THREADS or all cores. Results are
+  /// identical for any value.
+  vtkSetClampMacro(NumberOfThreads, int, 0, 1024);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
+  ///@{
+  /// How many times the expensive stages actually ran (the cache at work).
+  int GetQuantizationRuns() const;
+  int GetChannelMeasureRuns() const;
+  int GetHigherOrderRuns() const;
+  ///@}
+
+  ///@{
+  /// The point array of each input to use; empty (default) takes the active scalars.
+  vtkSetStringMacro(ArrayNameA);
+  vtkGetStringMacro(ArrayNameA);
+  vtkSetStringMacro(ArrayNameB);
+  vtkGetStringMacro(ArrayNameB);
+  ///@}
+
+  void SetInputAConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(0, output); }
+  void SetInputBConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
+
+protected:
+  vtkInformationFusion();
+  ~vtkInformationFusion() override;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  int Strategy = NMCE;
+  int Bins = 256;
+  int ReferenceModel = 0;
+  double Threshold = 0.0;
+  double CollapseMinA = 0.0;
+  double CollapseMaxA = 0.0;
+  double CollapseMinB = 0.0;
+  double CollapseMaxB = 0.0;
+  int NumberOfThreads = 0;
+  char* ArrayNameA = nullptr;
+  char* ArrayNameB = nullptr;
+
+private:
+  vtkInformationFusion(const vtkInformationFusion&) = delete;
+  void operator=(const vtkInformationFusion&) = delete;
+
+  bool CheckParameters();
+
+  std::unique_ptr<vtkFusionMeasureCache> Cache;
+  // Output arrays kept across executions: refilling touched memory is far cheaper
+  // than faulting in fresh pages.
+  vtkSmartPointer<vtkFloatArray> Fused;
+  vtkSmartPointer<vtkUnsignedCharArray> Source;
+  vtkSmartPointer<vtkUnsignedCharArray> FusedRedGreen;
+  vtkSmartPointer<vtkFloatArray> NormalizedA;
+  vtkSmartPointer<vtkFloatArray> NormalizedB;
+};
+
+#endif

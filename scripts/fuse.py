@@ -1,0 +1,144 @@
+"""InfoFusion's main job, in pvpython.
+
+    pvpython scripts/fuse.py --plugin build/lib/paraview-5.11/plugins/InfoFusion/InfoFusion.so \
+        --output out/ [--a CT.nii.gz --b MR.nii.gz] [--strategy NMCE] [--bins 256]
+
+Without --a/--b it fuses the built-in multimodal head phantom's CT (A) and MR-T1 (B).
+Writes fused.vti (every output array) and PNG pictures of the middle axial slice:
+A, B, the fused slice in red/green, and both normalized measure maps in the
+"InfoFusion Blue to Red" preset.
+"""
+import argparse
+import os
+import sys
+
+import numpy as np
+from paraview import simple, servermanager
+from vtkmodules.util import numpy_support
+from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.vtkIOImage import vtkPNGWriter
+
+
+def parse_args():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--plugin", required=True, help="path of the built InfoFusion.so")
+    parser.add_argument("--output", required=True, help="folder for fused.vti and the PNGs")
+    parser.add_argument("--a", help="model A (e.g. a CT): .nii, .nii.gz, .mha, .mhd, .nrrd or a DICOM folder")
+    parser.add_argument("--b", help="model B (e.g. an MR), resampled onto A's grid if needed")
+    parser.add_argument("--strategy", default=None, help="one of the 16 strategies (default: the filter's)")
+    parser.add_argument("--bins", type=int, default=256)
+    parser.add_argument("--dimensions", type=int, nargs=3, default=None,
+                        help="phantom size when no --a/--b is given")
+    return parser.parse_args()
+
+
+def slice_of(image, name, k=None):
+    """The middle axial slice (z) of a point array, as a 2D numpy array (y, x, comps)."""
+    dims = image.GetDimensions()
+    values = numpy_support.vtk_to_numpy(image.GetPointData().GetArray(name))
+    comps = image.GetPointData().GetArray(name).GetNumberOfComponents()
+    volume = values.reshape(dims[2], dims[1], dims[0], comps)
+    return volume[dims[2] // 2 if k is None else k]
+
+
+def grey(slice2d):
+    finite = np.isfinite(slice2d)
+    lo, hi = (np.min(slice2d[finite]), np.max(slice2d[finite])) if finite.any() else (0.0, 1.0)
+    scaled = np.zeros(slice2d.shape, dtype=np.float64)
+    if hi > lo:
+        scaled[finite] = (slice2d[finite] - lo) / (hi - lo)
+    rgb = np.repeat((scaled * 255).round().astype(np.uint8), 3, axis=-1)
+    return rgb
+
+
+def with_preset(slice2d, preset):
+    """Maps [0,1] values through ParaView's colour map with the named preset."""
+    lut = simple.GetColorTransferFunction("InfoFusionMapPreview")
+    if not lut.ApplyPreset(preset, True):
+        raise RuntimeError(f"preset {preset!r} is not registered (is the plugin loaded?)")
+    lut.RescaleTransferFunction(0.0, 1.0)
+    ctf = lut.GetClientSideObject()
+    flat = slice2d.reshape(-1)
+    rgb = np.zeros((flat.size, 3), dtype=np.uint8)
+    colour = [0.0, 0.0, 0.0]
+    for i, v in enumerate(flat):
+        if np.isfinite(v):
+            ctf.GetColor(float(v), colour)
+        else:
+            colour = list(lut.NanColor)
+        rgb[i] = np.round(np.array(colour) * 255)
+    return rgb.reshape(slice2d.shape[:-1] + (3,))
+
+
+def write_png(rgb, path, zoom=3):
+    rgb = np.repeat(np.repeat(rgb, zoom, axis=0), zoom, axis=1)
+    h, w = rgb.shape[:2]
+    image = vtkImageData()
+    image.SetDimensions(w, h, 1)
+    array = numpy_support.numpy_to_vtk(np.ascontiguousarray(rgb.reshape(-1, 3)), deep=True)
+    array.SetName("rgb")
+    image.GetPointData().SetScalars(array)
+    writer = vtkPNGWriter()
+    writer.SetFileName(path)
+    writer.SetInputData(image)
+    writer.Write()
+    return path
+
+
+def main():
+    args = parse_args()
+    os.makedirs(args.output, exist_ok=True)
+    simple.LoadPlugin(args.plugin, ns=globals())
+
+    if bool(args.a) != bool(args.b):
+        sys.exit("give both --a and --b, or neither (the phantom)")
+    if args.a:
+        source_a = simple.OpenDataFile(args.a)
+        source_b = simple.OpenDataFile(args.b)
+        if source_a is None or source_b is None:
+            sys.exit(f"cannot open {args.a if source_a is None else args.b}")
+        input_a, input_b = source_a, source_b
+    else:
+        phantom = MultimodalHeadPhantom()  # noqa: F821  (defined by LoadPlugin)
+        if args.dimensions:
+            phantom.Dimensions = args.dimensions
+        input_a, input_b = simple.OutputPort(phantom, 0), simple.OutputPort(phantom, 1)
+
+    fusion = InformationFusion(InputA=input_a, InputB=input_b)  # noqa: F821
+    fusion.Bins = args.bins
+    if args.strategy:
+        fusion.Strategy = args.strategy
+    fusion.UpdatePipeline()
+    fused = servermanager.Fetch(fusion)
+    if fused is None or fused.GetNumberOfPoints() == 0:
+        sys.exit("the fusion produced no output (see the errors above)")
+    strategy = fused.GetFieldData().GetAbstractArray("Strategy").GetValue(0)
+
+    vti = os.path.join(args.output, "fused.vti")
+    simple.SaveData(vti, proxy=fusion)
+
+    pd = fused.GetPointData()
+    names = [pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays())]
+    normalized = [n for n in names if n.endswith("_Normalized")]
+    field = fused.GetFieldData()
+    name_a = field.GetAbstractArray("ArrayA").GetValue(0)
+    name_b = field.GetAbstractArray("ArrayB").GetValue(0)
+    written = [
+        write_png(grey(slice_of(fused, name_a)), os.path.join(args.output, "slice_A.png")),
+        write_png(grey(slice_of(fused, name_b)), os.path.join(args.output, "slice_B.png")),
+        write_png(slice_of(fused, "FusedRedGreen"), os.path.join(args.output, "fused_redgreen.png")),
+    ]
+    for n in normalized:
+        written.append(write_png(with_preset(slice_of(fused, n), "InfoFusion Blue to Red"),
+                                 os.path.join(args.output, f"map_{n}.png")))
+    source = numpy_support.vtk_to_numpy(pd.GetArray("Source"))
+    print(f"[infofusion] strategy {strategy}, {fused.GetNumberOfPoints()} voxels, "
+          f"{100.0 * np.mean(source == 0):.1f}% from A ({name_a}), "
+          f"{100.0 * np.mean(source == 1):.1f}% from B ({name_b})")
+    print(f"[infofusion] wrote {vti}")
+    for path in written:
+        print(f"[infofusion] wrote {path}")
+
+
+if __name__ == "__main__":
+    main()

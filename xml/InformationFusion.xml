@@ -1,0 +1,163 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="filters">
+    <SourceProxy name="InformationFusion" class="vtkInformationFusion" label="Information Fusion">
+      <Documentation
+        long_help="Fuses two co-registered volumes voxel by voxel: an information measure decides which model shows at each voxel."
+        short_help="Information-theoretic fusion of two volumes.">
+        At each voxel one of 16 strategies picks model A or model B, from the conditional
+        entropy (CE) or mutual information (MI) of the registration channel, or from the
+        entropy rate (ER) or erasure entropy (EE) of each model's 3-voxel blocks. Output
+        point arrays on A's grid: Fused (the chosen model's intensity normalized to [0,1]),
+        Source (0 = A, 1 = B), FusedRedGreen (A red, B green), both models, the raw measure
+        maps the strategy used and their normalized, collapsed versions
+        (e.g. CE_A_Normalized) for colour-coded display with the "InfoFusion Blue to Red"
+        preset. The measures are cached: changing only Strategy, Reference Model, Threshold
+        or a collapse re-runs the decision, not the measures.
+      </Documentation>
+      <InputProperty name="InputA" port_index="0" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData"/>
+        </DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="point" number_of_components="1"/>
+        <Documentation>Model A (for example the CT): a volume with a scalar point array.
+          Its grid is the output grid.</Documentation>
+      </InputProperty>
+      <InputProperty name="InputB" port_index="1" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData"/>
+        </DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="point" number_of_components="1"/>
+        <Documentation>Model B (for example the MR): a volume with a scalar point array.
+          When its grid differs from A's (dimensions, spacing, origin or direction) it is
+          resampled onto A's grid trilinearly, and the output's field data says so
+          (ResampledB = 1, OverlapFraction).</Documentation>
+      </InputProperty>
+      <StringVectorProperty name="ArrayA" label="Array A" command="SetArrayNameA"
+        number_of_elements="1" animateable="0" panel_visibility="default">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+          <RequiredProperties>
+            <Property name="InputA" function="Input"/>
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>The point array of A to use (one component). Defaults to A's
+          active scalars.</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="ArrayB" label="Array B" command="SetArrayNameB"
+        number_of_elements="1" animateable="0" panel_visibility="default">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+          <RequiredProperties>
+            <Property name="InputB" function="Input"/>
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>The point array of B to use (one component). Defaults to B's
+          active scalars.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="Strategy" command="SetStrategy" number_of_elements="1" default_values="1">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="MCE"/>
+          <Entry value="1" text="NMCE"/>
+          <Entry value="2" text="MMI"/>
+          <Entry value="3" text="NMMI"/>
+          <Entry value="4" text="MER"/>
+          <Entry value="5" text="NMER"/>
+          <Entry value="6" text="MEE"/>
+          <Entry value="7" text="NMEE"/>
+          <Entry value="8" text="CEMTT"/>
+          <Entry value="9" text="CELTT"/>
+          <Entry value="10" text="MIMTT"/>
+          <Entry value="11" text="MILTT"/>
+          <Entry value="12" text="ERMTT"/>
+          <Entry value="13" text="ERLTT"/>
+          <Entry value="14" text="EEMTT"/>
+          <Entry value="15" text="EELTT"/>
+        </EnumerationDomain>
+        <Documentation>The fusion strategy. Symmetric: MCE (A where CE_A &lt;= CE_B), NMCE
+          (the same on normalized, collapsed maps), MMI (A where MI_A &gt;= MI_B), NMMI, MER
+          (A where ER_A &gt; ER_B), NMER, MEE (A where EE_A &gt; EE_B), NMEE. Asymmetric, with
+          reference model R and threshold T: CEMTT/CELTT (R where CE_R &gt; T / &lt; T), MIMTT/MILTT,
+          ERMTT/ERLTT, EEMTT/EELTT; elsewhere the other model.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Bins" command="SetBins" number_of_elements="1" default_values="256">
+        <IntRangeDomain name="range" min="2" max="4096"/>
+        <Documentation>Intensity bins per model (2 to 4096; default 256). Each model is
+          quantized on its own over the range of its valid voxels (SPEC section 2); every
+          measure is computed on the bins. A value outside the range is refused with an
+          error.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="ReferenceModel" label="Reference Model" command="SetReferenceModel"
+        number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="A"/>
+          <Entry value="1" text="B"/>
+        </EnumerationDomain>
+        <Documentation>The reference model R of the asymmetric strategies (*MTT, *LTT):
+          R is shown where its measure passes the threshold, the other model elsewhere.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="Threshold" command="SetThreshold" number_of_elements="1" default_values="1.0">
+        <DoubleRangeDomain name="range" min="0" max="64"/>
+        <Documentation>The threshold T of the asymmetric strategies, in bits, on the raw
+          (not normalized) measure of the reference model.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="CollapseMinA" label="Collapse Min A" command="SetCollapseMinA"
+        number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="100"/>
+        <Documentation>Percent of A's voxels, lowest measure first, whose normalized measure
+          is replaced by 0 (ties collapse together). Acts on the NM* strategies and the
+          colour-coded map.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="CollapseMaxA" label="Collapse Max A" command="SetCollapseMaxA"
+        number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="100"/>
+        <Documentation>Percent of A's voxels, highest measure first, whose normalized
+          measure is replaced by 1. Applied after Collapse Min A, so it wins where they
+          overlap.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="CollapseMinB" label="Collapse Min B" command="SetCollapseMinB"
+        number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="100"/>
+        <Documentation>Percent of B's voxels, lowest measure first, whose normalized measure
+          is replaced by 0.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="CollapseMaxB" label="Collapse Max B" command="SetCollapseMaxB"
+        number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="100"/>
+        <Documentation>Percent of B's voxels, highest measure first, whose normalized
+          measure is replaced by 1.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="NumberOfThreads" command="SetNumberOfThreads"
+        number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="1024"/>
+        <Documentation>Threads used by the computation. 0 uses the environment variable
+          INFOFUSION_NUM_THREADS if set, else every core. The results are identical for any
+          value.</Documentation>
+      </IntVectorProperty>
+      <PropertyGroup label="Inputs">
+        <Property name="ArrayA"/>
+        <Property name="ArrayB"/>
+      </PropertyGroup>
+      <PropertyGroup label="Fusion">
+        <Property name="Strategy"/>
+        <Property name="Bins"/>
+        <Property name="ReferenceModel"/>
+        <Property name="Threshold"/>
+      </PropertyGroup>
+      <PropertyGroup label="Collapse (normalized maps)">
+        <Property name="CollapseMinA"/>
+        <Property name="CollapseMaxA"/>
+        <Property name="CollapseMinB"/>
+        <Property name="CollapseMaxB"/>
+      </PropertyGroup>
+      <Hints>
+        <ShowInMenu category="InfoFusion"/>
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>
