@@ -73,3 +73,52 @@ class Checker:
     def close(self):
         print(f"{self.checks} checks, {len(self.failures)} failed")
         sys.exit(1 if self.failures else 0)
+
+
+class MessageCapture:
+    """Collects VTK error and warning messages (vtkErrorMacro/vtkWarningMacro) emitted
+    while it is active, instead of printing them."""
+
+    def __enter__(self):
+        from vtkmodules.vtkCommonCore import vtkOutputWindow, vtkStringOutputWindow
+
+        self._previous = vtkOutputWindow.GetInstance()
+        self._window = vtkStringOutputWindow()
+        vtkOutputWindow.SetInstance(self._window)
+        return self
+
+    def __exit__(self, *exc):
+        from vtkmodules.vtkCommonCore import vtkOutputWindow
+
+        self.text = self._window.GetOutput()
+        vtkOutputWindow.SetInstance(self._previous)
+        return False
+
+    @property
+    def output(self):
+        return self._window.GetOutput() if not hasattr(self, "text") else self.text
+
+
+def image_source(values, dims, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), name="values",
+                 components=1, direction=None):
+    """A pipeline source producing a vtkImageData with the given point array (numpy)."""
+    from paraview import servermanager
+    from vtkmodules.util import numpy_support
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+
+    image = vtkImageData()
+    image.SetDimensions(*dims)
+    image.SetSpacing(*spacing)
+    image.SetOrigin(*origin)
+    if direction is not None:
+        image.SetDirectionMatrix(*np.asarray(direction, dtype=float).reshape(9))
+    if values is not None:
+        flat = np.ascontiguousarray(np.asarray(values).reshape(-1, components) if components > 1
+                                    else np.asarray(values).reshape(-1))
+        array = numpy_support.numpy_to_vtk(flat, deep=True)
+        array.SetName(name)
+        image.GetPointData().SetScalars(array)
+    producer = servermanager.sources.PVTrivialProducer()
+    producer.GetClientSideObject().SetOutput(image)
+    producer.UpdatePipeline()
+    return producer

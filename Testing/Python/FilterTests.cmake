@@ -1,0 +1,9 @@
+# pvpython tests of the fusion filters (issue 2).
+infofusion_add_pvpython_test(StrategiesStroke test_strategies_stroke.py)
+infofusion_add_pvpython_test(NumpyCrossCheck test_numpy_crosscheck.py)
+infofusion_add_pvpython_test(FusionCache test_fusion_cache.py)
+infofusion_add_pvpython_test(BadInputs test_bad_inputs.py)
+infofusion_add_pvpython_test(GridsAndResampling test_grids.py)
+infofusion_add_pvpython_test(ColourPreset test_preset.py)
+infofusion_add_pvpython_test(PhantomQualityTable test_quality_table.py)
+infofusion_add_pvpython_test(MainJob test_main_job.py)

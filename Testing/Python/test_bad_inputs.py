@@ -1,0 +1,90 @@
+"""Bad inputs give a clear error message and no crash (issue 2's list)."""
+import gzip
+import os
+
+import numpy as np
+
+from infofusion_testing import (Checker, MessageCapture, fetch_image, image_source, load_plugin,
+                                parse_args)
+
+args = parse_args()
+simple = load_plugin(args, globals())
+check = Checker()
+
+rng = np.random.default_rng(1)
+dims = (12, 10, 8)
+good_a = image_source(rng.normal(size=dims[::-1]).astype(np.float32), dims, name="a")
+good_b = image_source(rng.normal(size=dims[::-1]).astype(np.float32), dims, name="b")
+
+
+def expect_error(make, expected, label, kind="ERROR"):
+    """Builds a pipeline with make(), updates it, and checks the captured messages."""
+    with MessageCapture() as capture:
+        try:
+            proxy = make()
+            proxy.UpdatePipeline()
+            output = fetch_image(proxy)
+            points = output.GetNumberOfPoints() if output is not None else 0
+        except Exception as error:  # pvpython raises for domain violations
+            capture.python_error = str(error)
+            points = 0
+    text = capture.output + getattr(capture, "python_error", "")
+    found = expected.lower() in text.lower()
+    check.check(found, f"{label}: message contains {expected!r}; got: {text.strip()[:400]!r}")
+    if kind == "ERROR":
+        check.check(points == 0, f"{label}: no output produced")
+    print(f"{label}: {text.strip().splitlines()[-1] if text.strip() else '(no message)'}")
+    return points
+
+
+for filter_name in ("InformationFusion", "InformationMeasures"):
+    make = globals()[filter_name]
+    expect_error(lambda: make(InputA=good_a), "has 0 connections", f"{filter_name}, input B missing")
+    expect_error(lambda: make(InputA=good_a, InputB=good_b, Bins=1), "between 2 and 4096",
+                 f"{filter_name}, Bins = 1")
+    expect_error(lambda: make(InputA=good_a, InputB=good_b, Bins=5000), "between 2 and 4096",
+                 f"{filter_name}, Bins = 5000")
+    vector = image_source(rng.normal(size=(np.prod(dims), 3)), dims, name="vec", components=3)
+    expect_error(lambda: make(InputA=vector, InputB=good_b), "components", f"{filter_name}, 3-component A")
+    empty = image_source(None, (0, 0, 0))
+    expect_error(lambda: make(InputA=good_a, InputB=empty), "empty image", f"{filter_name}, empty B")
+    nan = image_source(np.full(dims[::-1], np.nan, dtype=np.float32), dims, name="nan")
+    expect_error(lambda: make(InputA=nan, InputB=good_b), "no valid voxel", f"{filter_name}, all-NaN A")
+    far = image_source(rng.normal(size=dims[::-1]).astype(np.float32), dims, origin=(1000, 0, 0), name="far")
+    expect_error(lambda: make(InputA=good_a, InputB=far), "do not overlap", f"{filter_name}, non-overlapping grids")
+    constant = image_source(np.full(dims[::-1], 3.0, dtype=np.float32), dims, name="constant")
+    points = expect_error(lambda: make(InputA=constant, InputB=good_b), "constant",
+                          f"{filter_name}, constant A (a warning; the output is still defined)", kind="WARNING")
+    check.check(points == np.prod(dims), f"{filter_name}, constant A: the output is produced")
+
+# An unknown strategy: the enumeration domain refuses it in pvpython ...
+expect_error(lambda: InformationFusion(InputA=good_a, InputB=good_b, Strategy="MAXENT"),  # noqa: F821
+             "MAXENT", "unknown strategy string")
+# ... and the VTK class refuses it too, for C++/VTK-Python users.
+fusion_object = InformationFusion(InputA=good_a, InputB=good_b).GetClientSideObject()  # noqa: F821
+with MessageCapture() as capture:
+    fusion_object.SetStrategyName("MAXENT")
+check.check("unknown" in capture.output.lower() and "MAXENT" in capture.output,
+            f"SetStrategyName('MAXENT') reports an error: {capture.output.strip()[:200]!r}")
+check.check(fusion_object.GetStrategyName() == "NMCE", "SetStrategyName('MAXENT') leaves the strategy unchanged")
+
+# Files: missing, and a .nii.gz cut after 5000 bytes.
+missing = os.path.join(args.output, "does_not_exist.nii.gz")
+
+
+def open_missing():
+    reader = simple.OpenDataFile(missing)
+    if reader is None:
+        raise RuntimeError(f"OpenDataFile could not open {missing}")
+    return reader
+
+
+expect_error(open_missing, "does_not_exist", "missing file")
+truncated = os.path.join(args.output, "truncated.nii.gz")
+with open(os.path.join(args.data, "stroke_T1.nii.gz"), "rb") as f:
+    head = f.read(5000)
+with open(truncated, "wb") as f:
+    f.write(head)
+expect_error(lambda: simple.OpenDataFile(truncated), "truncated", "truncated .nii.gz")
+
+check.close()

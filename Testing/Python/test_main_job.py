@@ -1,0 +1,46 @@
+"""The README's main job (scripts/fuse.py) on a small phantom writes the fused .vti
+and the five PNG pictures, and the .vti holds the fusion's arrays."""
+import os
+import shutil
+import subprocess
+
+from vtkmodules.vtkIOXML import vtkXMLImageDataReader
+from vtkmodules.vtkIOImage import vtkPNGReader
+
+from infofusion_testing import Checker, parse_args
+
+args = parse_args()
+check = Checker()
+root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+command = [shutil.which("pvpython"), os.path.join(root, "scripts", "fuse.py"), "--plugin", args.plugin,
+           "--output", args.output, "--dimensions", "64", "64", "48"]
+result = subprocess.run(command, capture_output=True, text=True, timeout=600)
+print(result.stdout)
+print(result.stderr)
+check.check(result.returncode == 0, f"fuse.py exits 0 (got {result.returncode})")
+
+vti = os.path.join(args.output, "fused.vti")
+check.check(os.path.exists(vti), "fused.vti written")
+if os.path.exists(vti):
+    reader = vtkXMLImageDataReader()
+    reader.SetFileName(vti)
+    reader.Update()
+    image = reader.GetOutput()
+    check.check(image.GetDimensions() == (64, 64, 48), f"fused.vti has the phantom's grid {image.GetDimensions()}")
+    for name in ("Fused", "Source", "FusedRedGreen", "CT", "MR_T1"):
+        check.check(image.GetPointData().GetArray(name) is not None, f"fused.vti has {name}")
+
+pngs = [f for f in os.listdir(args.output) if f.endswith(".png")]
+for name in ("slice_A.png", "slice_B.png", "fused_redgreen.png"):
+    check.check(name in pngs, f"{name} written")
+maps = [f for f in pngs if f.startswith("map_")]
+check.check(len(maps) == 2, f"two measure-map pictures written: {maps}")
+for name in pngs:
+    png = vtkPNGReader()
+    png.SetFileName(os.path.join(args.output, name))
+    png.Update()
+    dims = png.GetOutput().GetDimensions()
+    scalars = png.GetOutput().GetPointData().GetScalars()
+    lo, hi = scalars.GetRange(0)
+    check.check(dims[0] >= 64 and dims[1] >= 64 and hi > lo, f"{name}: {dims[:2]} pixels, not blank")
+check.close()

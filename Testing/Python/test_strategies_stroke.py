@@ -1,0 +1,78 @@
+"""All 16 strategies on the stroke pair (T1 = A, FLAIR = B) through pvpython.
+
+For each strategy: Source must equal the rule recomputed in numpy from the filter's
+own measure maps (raw maps for M*/asymmetric, the *_Normalized maps for NM*), the
+normalized maps must equal an independent numpy normalization with collapse, and
+Fused must be the chosen model's intensity normalized over its range.
+"""
+import os
+
+import numpy as np
+
+import infofusion_rules as rules
+from infofusion_testing import Checker, fetch_image, field_value, load_plugin, parse_args, point_array
+
+args = parse_args()
+simple = load_plugin(args, globals())
+check = Checker()
+
+t1 = simple.OpenDataFile(os.path.join(args.data, "stroke_T1.nii.gz"))
+flair = simple.OpenDataFile(os.path.join(args.data, "stroke_FLAIR.nii.gz"))
+fusion = InformationFusion(InputA=t1, InputB=flair, Bins=256)  # noqa: F821
+
+collapse = {"CollapseMinA": 10.0, "CollapseMaxA": 5.0, "CollapseMinB": 2.0, "CollapseMaxB": 20.0}
+for strategy in rules.STRATEGIES:
+    measure = rules.measure_of(strategy)
+    fusion.Strategy = strategy
+    normalized = strategy.startswith("NM")
+    for key, value in collapse.items():
+        setattr(fusion, key, value if normalized else 0.0)
+    reference = "B" if strategy.endswith("LTT") else "A"
+    fusion.ReferenceModel = reference
+    if strategy[2:4] in ("MT", "LT"):
+        # T = the reference map's mean: both branches must then occur.
+        fusion.Threshold = 0.0
+        raw = point_array(fetch_image(fusion), f"{measure}_{reference}")
+        fusion.Threshold = float(np.nanmean(raw))
+    out = fetch_image(fusion)
+    check.check(out.GetFieldData().GetAbstractArray("Strategy").GetValue(0) == strategy,
+                f"{strategy}: field data names the strategy")
+    source = point_array(out, "Source")
+    a = point_array(out, "stroke_T1").astype(np.float64)
+    b = point_array(out, "stroke_FLAIR").astype(np.float64)
+    ma_raw = point_array(out, f"{measure}_A").astype(np.float64)
+    mb_raw = point_array(out, f"{measure}_B").astype(np.float64)
+    ma_norm = point_array(out, f"{measure}_A_Normalized").astype(np.float64)
+    mb_norm = point_array(out, f"{measure}_B_Normalized").astype(np.float64)
+
+    cmin_a, cmax_a = fusion.CollapseMinA, fusion.CollapseMaxA
+    cmin_b, cmax_b = fusion.CollapseMinB, fusion.CollapseMaxB
+    expect_na = rules.normalize_collapse(ma_raw, cmin_a, cmax_a)
+    expect_nb = rules.normalize_collapse(mb_raw, cmin_b, cmax_b)
+    for name, got, want in (("A", ma_norm, expect_na), ("B", mb_norm, expect_nb)):
+        same_nan = np.array_equal(np.isnan(got), np.isnan(want))
+        err = np.nanmax(np.abs(got - want)) if same_nan else np.inf
+        check.check(same_nan and err < 1e-6, f"{strategy}: {measure}_{name}_Normalized matches numpy (max err {err})")
+
+    ma = ma_norm if normalized else ma_raw
+    mb = mb_norm if normalized else mb_raw
+    valid = np.ones(a.shape, dtype=bool)
+    want_source = rules.decide(strategy, ma, mb, valid, valid, reference, fusion.Threshold)
+    mismatches = int(np.count_nonzero(want_source != source))
+    check.check(mismatches == 0, f"{strategy}: Source matches the rule ({mismatches} voxels differ)")
+    fraction_b = float(np.mean(source))
+    check.check(0.0 < fraction_b < 1.0, f"{strategy}: both models are chosen somewhere (B fraction {fraction_b:.3f})")
+
+    norm_a = (a - a.min()) / (a.max() - a.min())
+    norm_b = (b - b.min()) / (b.max() - b.min())
+    want_fused = np.where(source == 0, norm_a, norm_b)
+    fused = point_array(out, "Fused").astype(np.float64)
+    err = np.max(np.abs(fused - want_fused))
+    check.check(err < 1e-6, f"{strategy}: Fused is the chosen model normalized (max err {err:.2e})")
+    rg = point_array(out, "FusedRedGreen")
+    check.check(np.all(rg[source == 0, 1] == 0) and np.all(rg[source == 1, 0] == 0),
+                f"{strategy}: FusedRedGreen is red where A, green where B")
+    print(f"{strategy:6s} B fraction {fraction_b:.3f}  T={fusion.Threshold:.3f}  cache hit "
+          f"{int(field_value(out, 'MeasureCacheHit'))}")
+
+check.close()
