@@ -40,3 +40,9 @@ foreach (part IN ITEMS ReaderFixtures)
     include("${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake")
   endif ()
 endforeach ()
+
+# The VTK filters, driven from C++ (cache counters and refusals).
+add_executable(TestFusionFilters TestFusionFilters.cxx)
+target_link_libraries(TestFusionFilters PRIVATE InfoFusion::Filters VTK::CommonCore
+  VTK::CommonDataModel VTK::CommonExecutionModel GTest::gtest_main)
+gtest_discover_tests(TestFusionFilters TEST_PREFIX "Filters." DISCOVERY_TIMEOUT 60)

@@ -33,16 +33,17 @@ def expect_error(make, expected, label, kind="ERROR"):
     check.check(found, f"{label}: message contains {expected!r}; got: {text.strip()[:400]!r}")
     if kind == "ERROR":
         check.check(points == 0, f"{label}: no output produced")
-    print(f"{label}: {text.strip().splitlines()[-1] if text.strip() else '(no message)'}")
+    lines = [line for line in text.splitlines() if expected.lower() in line.lower()]
+    print(f"{label}: {lines[0].strip() if lines else '(no message)'}")
     return points
 
 
 for filter_name in ("InformationFusion", "InformationMeasures"):
     make = globals()[filter_name]
     expect_error(lambda: make(InputA=good_a), "has 0 connections", f"{filter_name}, input B missing")
-    expect_error(lambda: make(InputA=good_a, InputB=good_b, Bins=1), "between 2 and 4096",
+    expect_error(lambda: make(InputA=good_a, InputB=good_b, Bins=1), "from 2 to 4096",
                  f"{filter_name}, Bins = 1")
-    expect_error(lambda: make(InputA=good_a, InputB=good_b, Bins=5000), "between 2 and 4096",
+    expect_error(lambda: make(InputA=good_a, InputB=good_b, Bins=5000), "from 2 to 4096",
                  f"{filter_name}, Bins = 5000")
     vector = image_source(rng.normal(size=(np.prod(dims), 3)), dims, name="vec", components=3)
     expect_error(lambda: make(InputA=vector, InputB=good_b), "components", f"{filter_name}, 3-component A")
@@ -60,13 +61,7 @@ for filter_name in ("InformationFusion", "InformationMeasures"):
 # An unknown strategy: the enumeration domain refuses it in pvpython ...
 expect_error(lambda: InformationFusion(InputA=good_a, InputB=good_b, Strategy="MAXENT"),  # noqa: F821
              "MAXENT", "unknown strategy string")
-# ... and the VTK class refuses it too, for C++/VTK-Python users.
-fusion_object = InformationFusion(InputA=good_a, InputB=good_b).GetClientSideObject()  # noqa: F821
-with MessageCapture() as capture:
-    fusion_object.SetStrategyName("MAXENT")
-check.check("unknown" in capture.output.lower() and "MAXENT" in capture.output,
-            f"SetStrategyName('MAXENT') reports an error: {capture.output.strip()[:200]!r}")
-check.check(fusion_object.GetStrategyName() == "NMCE", "SetStrategyName('MAXENT') leaves the strategy unchanged")
+# (SetStrategyName on the VTK class is covered by the C++ test TestFusionFilters.)
 
 # Files: missing, and a .nii.gz cut after 5000 bytes.
 missing = os.path.join(args.output, "does_not_exist.nii.gz")
@@ -80,7 +75,7 @@ def open_missing():
 
 
 expect_error(open_missing, "does_not_exist", "missing file")
-truncated = os.path.join(args.output, "truncated.nii.gz")
+truncated = os.path.join(args.output, "cut5000.nii.gz")  # the name must not contain the expected word
 with open(os.path.join(args.data, "stroke_T1.nii.gz"), "rb") as f:
     head = f.read(5000)
 with open(truncated, "wb") as f:

@@ -21,5 +21,6 @@ for value, want, label in ((0.0, (0, 0, 1), "blue at the minimum"), (0.5, (0, 1,
                            (0.75, (1, 1, 0), "yellow at three quarters")):
     rgb = [0.0, 0.0, 0.0]
     ctf.GetColor(value, rgb)
-    check.check(max(abs(x - y) for x, y in zip(rgb, want)) < 1e-6, f"{label}: {rgb}")
+    # ParaView discretizes colour maps into 256 entries: allow a step or two.
+    check.check(max(abs(x - y) for x, y in zip(rgb, want)) < 0.02, f"{label}: {rgb}")
 check.close()

@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The VTK filters from C++: the measure cache, and refusals of bad parameters.
+#include "vtkInformationFusion.h"
+#include "vtkInformationMeasures.h"
+
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkNew.h"
+#include "vtkOutputWindow.h"
+#include "vtkPointData.h"
+#include "vtkStringOutputWindow.h"
+#include "vtkTrivialProducer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+namespace
+{
+vtkSmartPointer<vtkImageData> MakeVolume(int n, double phase, const char* name)
+{
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(n, n, n);
+  vtkNew<vtkFloatArray> values;
+  values->SetName(name);
+  values->SetNumberOfValues(static_cast<vtkIdType>(n) * n * n);
+  for (vtkIdType i = 0; i < values->GetNumberOfValues(); ++i)
+  {
+    const double x = i % n, y = (i / n) % n, z = i / (n * n);
+    values->SetValue(i, static_cast<float>(std::sin(0.3 * x + phase) + 0.2 * y * std::cos(0.1 * z)));
+  }
+  image->GetPointData()->SetScalars(values);
+  return image;
+}
+
+/// Captures vtkErrorMacro text for the lifetime of the object.
+struct Messages
+{
+  vtkNew<vtkStringOutputWindow> window;
+  vtkOutputWindow* previous;
+  Messages()
+    : previous(vtkOutputWindow::GetInstance())
+  {
+    previous->Register(nullptr);
+    vtkOutputWindow::SetInstance(window);
+  }
+  ~Messages()
+  {
+    vtkOutputWindow::SetInstance(previous);
+    previous->UnRegister(nullptr);
+  }
+  std::string text() { return window->GetOutput(); }
+};
+} // namespace
+
+TEST(FusionFilter, CacheIsUsedAndInvalidated)
+{
+  vtkNew<vtkTrivialProducer> a, b;
+  a->SetOutput(MakeVolume(16, 0.0, "a"));
+  b->SetOutput(MakeVolume(16, 1.0, "b"));
+  vtkNew<vtkInformationFusion> fusion;
+  fusion->SetInputAConnection(a->GetOutputPort());
+  fusion->SetInputBConnection(b->GetOutputPort());
+  fusion->SetStrategyName("NMCE");
+  fusion->Update();
+  EXPECT_EQ(fusion->GetQuantizationRuns(), 1);
+  EXPECT_EQ(fusion->GetChannelMeasureRuns(), 1);
+
+  // Decision-only changes: nothing expensive re-runs.
+  fusion->SetStrategyName("MMI");
+  fusion->Update();
+  fusion->SetCollapseMinA(10);
+  fusion->SetThreshold(0.5);
+  fusion->SetReferenceModel(1);
+  fusion->SetStrategyName("CELTT");
+  fusion->Update();
+  EXPECT_EQ(fusion->GetQuantizationRuns(), 1);
+  EXPECT_EQ(fusion->GetChannelMeasureRuns(), 1);
+  EXPECT_EQ(fusion->GetHigherOrderRuns(), 0);
+
+  // A higher-order strategy computes ER/EE once; the next one reuses them.
+  fusion->SetStrategyName("NMER");
+  fusion->Update();
+  fusion->SetStrategyName("EEMTT");
+  fusion->Update();
+  EXPECT_EQ(fusion->GetHigherOrderRuns(), 1);
+
+  // Bins and inputs invalidate.
+  fusion->SetBins(64);
+  fusion->Update();
+  EXPECT_EQ(fusion->GetQuantizationRuns(), 2);
+  EXPECT_EQ(fusion->GetHigherOrderRuns(), 2);
+  b->SetOutput(MakeVolume(16, 2.0, "b"));
+  fusion->Update();
+  EXPECT_EQ(fusion->GetQuantizationRuns(), 3);
+  EXPECT_EQ(fusion->GetHigherOrderRuns(), 3);
+}
+
+TEST(FusionFilter, RefusesUnknownStrategyNameAndKeepsTheOldOne)
+{
+  vtkNew<vtkInformationFusion> fusion;
+  fusion->SetStrategyName("NMER");
+  Messages messages;
+  fusion->SetStrategyName("MAXENT");
+  EXPECT_STREQ(fusion->GetStrategyName(), "NMER");
+  EXPECT_NE(messages.text().find("MAXENT"), std::string::npos) << messages.text();
+}
+
+TEST(FusionFilter, RefusesBadParametersAtExecution)
+{
+  vtkNew<vtkTrivialProducer> a, b;
+  a->SetOutput(MakeVolume(8, 0.0, "a"));
+  b->SetOutput(MakeVolume(8, 1.0, "b"));
+  struct Case
+  {
+    const char* expected;
+    void (*apply)(vtkInformationFusion*);
+  };
+  const Case cases[] = {
+    { "from 2 to 4096", [](vtkInformationFusion* f) { f->SetBins(4097); } },
+    { "from 2 to 4096", [](vtkInformationFusion* f) { f->SetBins(1); } },
+    { "Strategy 16", [](vtkInformationFusion* f) { f->SetStrategy(16); } },
+    { "ReferenceModel", [](vtkInformationFusion* f) { f->SetReferenceModel(2); } },
+    { "CollapseMaxB", [](vtkInformationFusion* f) { f->SetCollapseMaxB(101); } },
+    { "CollapseMinA", [](vtkInformationFusion* f) { f->SetCollapseMinA(-1); } },
+    { "Threshold", [](vtkInformationFusion* f) { f->SetThreshold(std::nan("")); } },
+  };
+  for (const Case& c : cases)
+  {
+    vtkNew<vtkInformationFusion> fusion;
+    fusion->SetInputAConnection(a->GetOutputPort());
+    fusion->SetInputBConnection(b->GetOutputPort());
+    c.apply(fusion);
+    Messages messages;
+    fusion->Update();
+    EXPECT_NE(messages.text().find(c.expected), std::string::npos) << messages.text();
+    EXPECT_EQ(fusion->GetOutput()->GetNumberOfPoints(), 0) << c.expected;
+  }
+}
+
+TEST(MeasuresFilter, NamedArrayMustExist)
+{
+  vtkNew<vtkTrivialProducer> a, b;
+  a->SetOutput(MakeVolume(8, 0.0, "a"));
+  b->SetOutput(MakeVolume(8, 1.0, "b"));
+  vtkNew<vtkInformationMeasures> measures;
+  measures->SetInputAConnection(a->GetOutputPort());
+  measures->SetInputBConnection(b->GetOutputPort());
+  measures->SetArrayNameB("nope");
+  Messages messages;
+  measures->Update();
+  EXPECT_NE(messages.text().find("no point array named 'nope'"), std::string::npos)
+    << messages.text();
+}
