@@ -1,0 +1,486 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "HeadPhantom.h"
+
+#include "ParallelFor.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace infofusion
+{
+namespace
+{
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Pure-tissue intensities. Each value is the middle of the range cited beside it.
+//
+// CT, Hounsfield units. Air -1000 and water 0 define the scale. Ranges as in the usual
+// radiology tables (e.g. Radiopaedia, "Hounsfield unit"): fat -150 to -50, CSF 0 to 15,
+// white matter 20 to 30, grey matter 35 to 45, skin and muscle 40 to 60, skull cortical
+// bone 700 to 1500 (cancellous bone lower, dense cortex up to +3000).
+// The lesion is an ischaemic infarct about a day old, hypodense to the grey matter it
+// lies in by a few HU (34/40 = 0.85): between the hyperacute 0.94-0.96 ratio to the
+// healthy side (Mokin et al., Stroke 2017;48:1574) and the ~19 HU of infarcts at one to
+// two days (BMC Med Imaging 2024, "Feasibility of CT attenuation values in
+// distinguishing acute ischemic stroke, old cerebral infarction and leukoaraiosis").
+//
+// MR, T1-weighted signal relative to fat. Shorter T1, brighter: at 3 T white matter
+// ~830 ms and grey matter ~1330 ms (Wansapura et al., JMRI 1999;9:531), fat a few hundred
+// ms, CSF over 4000 ms; hence the usual fat 1.0 > WM ~0.8 > GM ~0.6 > CSF ~0.2.
+// The scalp is bright from its subcutaneous fat (Gach et al. 2008 give it a fat-like
+// T1). Cortical bone (T2* well under 1 ms) and air give no signal: 0 to 0.05.
+// The infarct is imaged without contrast agent: oedema lengthens its T1, so it is
+// hypointense to grey matter and brighter than CSF.
+struct TissueEntry
+{
+  const char* name;
+  double ct;
+  double mr;
+};
+constexpr std::array<TissueEntry, kHeadTissueCount> kTissues = { {
+  { "Background", -1000.0, 0.0 }, // air
+  { "Scalp", 50.0, 0.9 },         // skin, muscle 40..60 HU; fat-bright in T1
+  { "Fat", -100.0, 1.0 },         // -150..-50 HU; the T1 reference
+  { "Bone", 1100.0, 0.025 },      // 700..1500 HU; 0..0.05
+  { "Sinus", -1000.0, 0.0 },      // air
+  { "Ventricles", 7.5, 0.2 },     // CSF 0..15 HU
+  { "GreyMatter", 40.0, 0.6 },    // 35..45 HU
+  { "WhiteMatter", 25.0, 0.8 },   // 20..30 HU
+  { "Lesion", 34.0, 0.4 },        // GM minus a few HU; T1-hypointense
+} };
+
+// An ellipsoid in normalized coordinates, rotated by `angle` degrees about z, painted
+// with `tissue` where it holds a point (and, if clip >= 0, where ellipsoid `clip` does).
+struct Ellipsoid
+{
+  double cx, cy, cz;
+  double ax, ay, az;
+  double angle;
+  HeadTissue tissue;
+  int clip;
+};
+
+// Painter's order: a later ellipsoid overwrites the earlier ones where it holds a point.
+//
+// Rows 0-12 are the 3D Shepp-Logan phantom for MRI of Gach, Tanase & Boada,
+// "2D & 3D Shepp-Logan phantom standards for MRI", ICSEng 2008, with their tissue for
+// each: the Kak & Slaney 3D ellipsoids (Principles of Computerized Tomographic Imaging,
+// 1988, p. 102; Gach's values where the two differ) plus an outer scalp. Their CSF layer (0.6624 x
+// 0.874 x 0.88), 0.01 thick (under a voxel on any usual grid), is left out, so the skull reaches
+// the grey matter. Their "tumours" are our lesion.
+//
+// Rows 13-18 are ours: the published phantom has no paranasal sinuses and no fat, so an
+// anterior skull base holds the two orbits (fat; both clipped to the skull's outer surface),
+// two frontal sinuses and a sphenoid sinus (air).
+constexpr int kSkullRow = 1;
+constexpr std::array<Ellipsoid, 19> kEllipsoids = { {
+  { 0, 0, 0, 0.72, 0.95, 0.93, 0, HeadTissue::Scalp, -1 },
+  { 0, 0, 0, 0.69, 0.92, 0.90, 0, HeadTissue::Bone, -1 },
+  { 0, -0.0184, 0, 0.6524, 0.864, 0.87, 0, HeadTissue::GreyMatter, -1 },
+  { -0.22, 0, -0.25, 0.41, 0.16, 0.21, -72, HeadTissue::Ventricles, -1 },
+  { 0.22, 0, -0.25, 0.31, 0.11, 0.22, 72, HeadTissue::Ventricles, -1 },
+  { 0, 0.35, -0.25, 0.21, 0.25, 0.35, 0, HeadTissue::WhiteMatter, -1 },
+  { 0, 0.1, -0.25, 0.046, 0.046, 0.046, 0, HeadTissue::Lesion, -1 },
+  { -0.08, -0.605, -0.25, 0.046, 0.023, 0.02, 0, HeadTissue::Lesion, -1 },
+  { 0.06, -0.605, -0.25, 0.046, 0.023, 0.02, -90, HeadTissue::Lesion, -1 },
+  { 0, -0.1, -0.25, 0.046, 0.046, 0.046, 0, HeadTissue::Lesion, -1 },
+  { 0, -0.605, -0.25, 0.023, 0.023, 0.023, 0, HeadTissue::Lesion, -1 },
+  { 0.06, -0.105, 0.0625, 0.056, 0.04, 0.1, -90, HeadTissue::Lesion, -1 },
+  { 0, 0.1, 0.625, 0.056, 0.056, 0.1, 0, HeadTissue::Ventricles, -1 },
+  { 0, 0.55, -0.58, 0.40, 0.30, 0.20, 0, HeadTissue::Bone, kSkullRow },
+  { -0.22, 0.5, -0.66, 0.10, 0.11, 0.10, 0, HeadTissue::Fat, kSkullRow },
+  { 0.22, 0.5, -0.66, 0.10, 0.11, 0.10, 0, HeadTissue::Fat, kSkullRow },
+  { -0.07, 0.62, -0.5, 0.07, 0.05, 0.07, 0, HeadTissue::Sinus, -1 },
+  { 0.07, 0.62, -0.5, 0.07, 0.05, 0.07, 0, HeadTissue::Sinus, -1 },
+  { 0, 0.42, -0.68, 0.10, 0.08, 0.06, 0, HeadTissue::Sinus, -1 },
+} };
+
+// The ellipsoids ready for testing: the rotation folded in, and a bounding box.
+struct PreparedEllipsoid
+{
+  double cx, cy, cz;
+  double cosA, sinA;
+  double invAx2, invAy2, invAz2;
+  double minAxis;
+  double lo[3], hi[3];
+  HeadTissue tissue;
+  int clip;
+};
+
+std::vector<PreparedEllipsoid> prepareEllipsoids()
+{
+  std::vector<PreparedEllipsoid> out;
+  for (const Ellipsoid& e : kEllipsoids)
+  {
+    PreparedEllipsoid p;
+    p.cx = e.cx;
+    p.cy = e.cy;
+    p.cz = e.cz;
+    const double radians = e.angle * kPi / 180.0;
+    p.cosA = std::cos(radians);
+    p.sinA = std::sin(radians);
+    p.invAx2 = 1.0 / (e.ax * e.ax);
+    p.invAy2 = 1.0 / (e.ay * e.ay);
+    p.invAz2 = 1.0 / (e.az * e.az);
+    p.minAxis = std::min({ e.ax, e.ay, e.az });
+    // Half-widths of the rotated ellipse's bounding box in x and y.
+    const double hx = std::sqrt(std::pow(e.ax * p.cosA, 2) + std::pow(e.ay * p.sinA, 2));
+    const double hy = std::sqrt(std::pow(e.ax * p.sinA, 2) + std::pow(e.ay * p.cosA, 2));
+    p.lo[0] = e.cx - hx;
+    p.hi[0] = e.cx + hx;
+    p.lo[1] = e.cy - hy;
+    p.hi[1] = e.cy + hy;
+    p.lo[2] = e.cz - e.az;
+    p.hi[2] = e.cz + e.az;
+    p.tissue = e.tissue;
+    p.clip = e.clip;
+    out.push_back(p);
+  }
+  return out;
+}
+
+const std::vector<PreparedEllipsoid>& ellipsoids()
+{
+  static const std::vector<PreparedEllipsoid> prepared = prepareEllipsoids();
+  return prepared;
+}
+
+// Squared scaled radius: <= 1 inside. The semi-axis ax lies along angle, ay across it.
+inline double scaledRadius2(const PreparedEllipsoid& e, double x, double y, double z)
+{
+  const double dx = x - e.cx;
+  const double dy = y - e.cy;
+  const double dz = z - e.cz;
+  const double u = dx * e.cosA + dy * e.sinA;
+  const double v = -dx * e.sinA + dy * e.cosA;
+  return u * u * e.invAx2 + v * v * e.invAy2 + dz * dz * e.invAz2;
+}
+
+inline bool holds(const PreparedEllipsoid& e, double x, double y, double z)
+{
+  if (x < e.lo[0] || x > e.hi[0] || y < e.lo[1] || y > e.hi[1] || z < e.lo[2] || z > e.hi[2])
+  {
+    return false;
+  }
+  return scaledRadius2(e, x, y, z) <= 1.0;
+}
+
+HeadTissue tissueAt(const std::vector<PreparedEllipsoid>& list, double x, double y, double z)
+{
+  for (auto it = list.rbegin(); it != list.rend(); ++it)
+  {
+    if (holds(*it, x, y, z) && (it->clip < 0 || holds(list[it->clip], x, y, z)))
+    {
+      return it->tissue;
+    }
+  }
+  return HeadTissue::Background;
+}
+
+// True when no ellipsoid surface crosses the box centre +- half (normalized units):
+// the scaled radius is Lipschitz with constant 1 / minAxis, so a centre further than
+// |half| / minAxis from the surface (in scaled radius) leaves the whole box on one side.
+bool boxIsUniform(const std::vector<PreparedEllipsoid>& list,
+  double x,
+  double y,
+  double z,
+  const double half[3])
+{
+  const double reach = std::sqrt(half[0] * half[0] + half[1] * half[1] + half[2] * half[2]);
+  for (const PreparedEllipsoid& e : list)
+  {
+    if (x + half[0] < e.lo[0] || x - half[0] > e.hi[0] || y + half[1] < e.lo[1] ||
+      y - half[1] > e.hi[1] || z + half[2] < e.lo[2] || z - half[2] > e.hi[2])
+    {
+      continue;
+    }
+    const double r = std::sqrt(scaledRadius2(e, x, y, z));
+    if (std::abs(r - 1.0) <= reach / e.minAxis)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+uint64_t splitmix64(uint64_t z)
+{
+  z += 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+// Counter streams: three normal deviates per voxel.
+constexpr uint64_t kCTStream = 0;
+constexpr uint64_t kMRRealStream = 1;
+constexpr uint64_t kMRImaginaryStream = 2;
+
+void checkRange(const char* name, double value, double lo, double hi)
+{
+  if (!(value >= lo && value <= hi))
+  {
+    throw std::invalid_argument(std::string(name) + " must be between " + std::to_string(lo) +
+      " and " + std::to_string(hi) + ", not " + std::to_string(value));
+  }
+}
+
+} // namespace
+
+const char* headTissueName(HeadTissue tissue)
+{
+  const auto index = static_cast<size_t>(tissue);
+  return index < kTissues.size() ? kTissues[index].name : "Unknown";
+}
+
+const char* qualityTissueName(QualityTissue tissue)
+{
+  switch (tissue)
+  {
+    case QualityTissue::Parenchyma:
+      return "parenchyma";
+    case QualityTissue::Ventricles:
+      return "ventricles";
+    case QualityTissue::SoftTissue:
+      return "soft tissue";
+    case QualityTissue::Lesion:
+      return "lesion";
+    case QualityTissue::Bone:
+      return "bone";
+    case QualityTissue::Sinuses:
+      return "sinuses";
+  }
+  return "unknown";
+}
+
+bool qualityTissueOf(HeadTissue tissue, QualityTissue& out)
+{
+  switch (tissue)
+  {
+    case HeadTissue::GreyMatter:
+    case HeadTissue::WhiteMatter:
+      out = QualityTissue::Parenchyma;
+      return true;
+    case HeadTissue::Ventricles:
+      out = QualityTissue::Ventricles;
+      return true;
+    case HeadTissue::Scalp:
+    case HeadTissue::Fat:
+      out = QualityTissue::SoftTissue;
+      return true;
+    case HeadTissue::Lesion:
+      out = QualityTissue::Lesion;
+      return true;
+    case HeadTissue::Bone:
+      out = QualityTissue::Bone;
+      return true;
+    case HeadTissue::Sinus:
+      out = QualityTissue::Sinuses;
+      return true;
+    case HeadTissue::Background:
+      break;
+  }
+  return false;
+}
+
+Modality expectedModality(QualityTissue tissue)
+{
+  return tissue == QualityTissue::Bone || tissue == QualityTissue::Sinuses ? Modality::CT
+                                                                           : Modality::MR;
+}
+
+Modality expectedModality(HeadTissue tissue)
+{
+  QualityTissue quality;
+  return qualityTissueOf(tissue, quality) ? expectedModality(quality) : Modality::None;
+}
+
+TissueIntensity headTissueIntensity(HeadTissue tissue)
+{
+  const auto index = static_cast<size_t>(tissue);
+  if (index >= kTissues.size())
+  {
+    throw std::invalid_argument("unknown head tissue " + std::to_string(index));
+  }
+  return { kTissues[index].ct, kTissues[index].mr };
+}
+
+HeadTissue headTissueAt(double x, double y, double z)
+{
+  return tissueAt(ellipsoids(), x, y, z);
+}
+
+double hashedNormal(uint64_t seed, uint64_t counter)
+{
+  // Box-Muller on two 53-bit uniforms, u1 in (0, 1] so the log is finite.
+  const uint64_t key = splitmix64(seed ^ 0x6A09E667F3BCC909ull);
+  const uint64_t h1 = splitmix64(key ^ splitmix64(2 * counter));
+  const uint64_t h2 = splitmix64(key ^ splitmix64(2 * counter + 1));
+  const double u1 = (static_cast<double>(h1 >> 11) + 1.0) * 0x1.0p-53;
+  const double u2 = static_cast<double>(h2 >> 11) * 0x1.0p-53;
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
+}
+
+void checkHeadPhantomParameters(const HeadPhantomParameters& p)
+{
+  const int64_t dims[3] = { p.nx, p.ny, p.nz };
+  const char* names[3] = { "nx", "ny", "nz" };
+  for (int a = 0; a < 3; ++a)
+  {
+    if (dims[a] < 3 || dims[a] > kMaxHeadPhantomAxis)
+    {
+      throw std::invalid_argument(std::string("head phantom dimension ") + names[a] +
+        " must be between 3 and " + std::to_string(kMaxHeadPhantomAxis) + ", not " +
+        std::to_string(dims[a]));
+    }
+  }
+  if (p.nx * p.ny * p.nz > kMaxHeadPhantomVoxels)
+  {
+    throw std::invalid_argument("head phantom of " + std::to_string(p.nx * p.ny * p.nz) +
+      " voxels is over the limit of " + std::to_string(kMaxHeadPhantomVoxels));
+  }
+  checkRange("CT noise (HU)", p.ctNoise, 0.0, 500.0);
+  checkRange("MR noise", p.mrNoise, 0.0, 1.0);
+  checkRange("supersamples", p.supersamples, 1, 8);
+}
+
+void makeHeadPhantom(const HeadPhantomParameters& p,
+  const HeadPhantomBuffers& out,
+  const std::function<void(double)>& progress)
+{
+  checkHeadPhantomParameters(p);
+  const std::vector<PreparedEllipsoid>& list = ellipsoids();
+  const int samples = p.partialVolume ? p.supersamples : 1;
+  // Normalized units per voxel along each axis.
+  const double step[3] = { 2.0 / double(p.nx - 1), 2.0 / double(p.ny - 1), 2.0 / double(p.nz - 1) };
+  // Supersample offsets in voxels, symmetric about the centre.
+  std::vector<double> offsets(samples);
+  for (int s = 0; s < samples; ++s)
+  {
+    offsets[s] = (s + 0.5) / samples - 0.5;
+  }
+  const double half[3] = {
+    offsets.back() * step[0], offsets.back() * step[1], offsets.back() * step[2]
+  };
+
+  auto voxel = [&](int64_t index)
+  {
+    const int64_t i = index % p.nx;
+    const int64_t j = (index / p.nx) % p.ny;
+    const int64_t k = index / (p.nx * p.ny);
+    const double x = -1.0 + i * step[0];
+    const double y = -1.0 + j * step[1];
+    const double z = -1.0 + k * step[2];
+    const HeadTissue centre = tissueAt(list, x, y, z);
+    HeadTissue chosen = centre;
+    double fraction = 1.0;
+    double cleanCT = kTissues[static_cast<size_t>(centre)].ct;
+    double cleanMR = kTissues[static_cast<size_t>(centre)].mr;
+    if (samples > 1 && !boxIsUniform(list, x, y, z, half))
+    {
+      std::array<int, kHeadTissueCount> counts{};
+      for (double oz : offsets)
+      {
+        for (double oy : offsets)
+        {
+          for (double ox : offsets)
+          {
+            const HeadTissue t =
+              tissueAt(list, x + ox * step[0], y + oy * step[1], z + oz * step[2]);
+            ++counts[static_cast<size_t>(t)];
+          }
+        }
+      }
+      int best = counts[static_cast<size_t>(centre)];
+      double sumCT = 0.0;
+      double sumMR = 0.0;
+      for (int t = 0; t < kHeadTissueCount; ++t)
+      {
+        sumCT += counts[t] * kTissues[t].ct;
+        sumMR += counts[t] * kTissues[t].mr;
+        if (counts[t] > best)
+        {
+          best = counts[t];
+          chosen = static_cast<HeadTissue>(t);
+        }
+      }
+      const double total = double(samples) * samples * samples;
+      cleanCT = sumCT / total;
+      cleanMR = sumMR / total;
+      fraction = best / total;
+    }
+    if (out.label)
+    {
+      out.label[index] = static_cast<uint8_t>(chosen);
+    }
+    if (out.labelFraction)
+    {
+      out.labelFraction[index] = static_cast<float>(fraction);
+    }
+    const uint64_t counter = static_cast<uint64_t>(index) * 3;
+    if (out.ct)
+    {
+      double value = cleanCT;
+      if (p.ctNoise > 0.0)
+      {
+        value += p.ctNoise * hashedNormal(p.seed, counter + kCTStream);
+      }
+      out.ct[index] = static_cast<float>(std::min(kMaxHounsfield, std::max(kMinHounsfield, value)));
+    }
+    if (out.mr)
+    {
+      double value = cleanMR;
+      if (p.mrNoise > 0.0)
+      {
+        // A magnitude image: the noise is Gaussian on the real and imaginary channels,
+        // so the image is Rician (Gudbjartsson & Patz, Magn Reson Med 1995;34:910).
+        const double re = cleanMR + p.mrNoise * hashedNormal(p.seed, counter + kMRRealStream);
+        const double im = p.mrNoise * hashedNormal(p.seed, counter + kMRImaginaryStream);
+        value = std::sqrt(re * re + im * im);
+      }
+      out.mr[index] = static_cast<float>(value);
+    }
+  };
+
+  // Slabs of slices, so progress is reported from the calling thread between them.
+  const int64_t slice = p.nx * p.ny;
+  const int64_t slabSlices = std::max<int64_t>(1, p.nz / 16);
+  for (int64_t k0 = 0; k0 < p.nz; k0 += slabSlices)
+  {
+    const int64_t k1 = std::min(p.nz, k0 + slabSlices);
+    parallelFor(k0 * slice,
+      k1 * slice,
+      [&](int64_t begin, int64_t end, int)
+      {
+        for (int64_t v = begin; v < end; ++v)
+        {
+          voxel(v);
+        }
+      });
+    if (progress)
+    {
+      progress(double(k1) / double(p.nz));
+    }
+  }
+}
+
+HeadPhantom makeHeadPhantom(const HeadPhantomParameters& parameters)
+{
+  checkHeadPhantomParameters(parameters);
+  HeadPhantom out;
+  out.shape = GridShape{ parameters.nx, parameters.ny, parameters.nz };
+  const auto n = static_cast<size_t>(out.shape.voxelCount());
+  out.label.resize(n);
+  out.ct.resize(n);
+  out.mr.resize(n);
+  out.labelFraction.resize(n);
+  makeHeadPhantom(parameters,
+    HeadPhantomBuffers{ out.label.data(), out.ct.data(), out.mr.data(), out.labelFraction.data() });
+  return out;
+}
+
+} // namespace infofusion
