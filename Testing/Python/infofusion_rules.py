@@ -9,9 +9,15 @@ STRATEGIES = ["MCE", "NMCE", "MMI", "NMMI", "MER", "NMER", "MEE", "NMEE",
               "CEMTT", "CELTT", "MIMTT", "MILTT", "ERMTT", "ERLTT", "EEMTT", "EELTT"]
 
 
+def is_asymmetric(strategy):
+    return strategy.endswith("MTT") or strategy.endswith("LTT")
+
+
 def measure_of(strategy):
-    s = strategy[2:] if strategy.startswith("NM") else strategy[1:] if strategy[0] == "M" else strategy
-    return s[:2]
+    """CE, MI, ER or EE: MCE/NMCE name it after the M or NM, CEMTT/CELTT first."""
+    if is_asymmetric(strategy):
+        return strategy[:2]
+    return strategy[2:] if strategy.startswith("NM") else strategy[1:]
 
 
 def quantize(values, bins, valid=None):
@@ -170,7 +176,7 @@ def decide(strategy, ma, mb, valid_a, valid_b, reference="A", threshold=0.0):
             choose_r = passes
             choose_a = choose_r if reference == "A" else ~choose_r
     na, nb = np.isnan(ma), np.isnan(mb)
-    if strategy[0] == "M" or strategy.startswith("NM"):
+    if not is_asymmetric(strategy):
         choose_a = np.where(na & ~nb, False, np.where(nb & ~na, True, choose_a))
     else:
         # asymmetric: a NaN reference measure fails the test, so the other model shows

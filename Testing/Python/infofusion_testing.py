@@ -35,7 +35,7 @@ def fetch_image(proxy, port=0):
     from paraview import servermanager
 
     proxy.UpdatePipeline()
-    data = servermanager.Fetch(proxy, port) if port else servermanager.Fetch(proxy)
+    data = servermanager.Fetch(proxy, idx=port)
     return data
 
 

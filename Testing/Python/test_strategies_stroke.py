@@ -29,7 +29,7 @@ for strategy in rules.STRATEGIES:
         setattr(fusion, key, value if normalized else 0.0)
     reference = "B" if strategy.endswith("LTT") else "A"
     fusion.ReferenceModel = reference
-    if strategy[2:4] in ("MT", "LT"):
+    if rules.is_asymmetric(strategy):
         # T = the reference map's mean: both branches must then occur.
         fusion.Threshold = 0.0
         raw = point_array(fetch_image(fusion), f"{measure}_{reference}")
