@@ -1,0 +1,544 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "BlockHistogram.h"
+
+#include "BlockHistogramTables.h"
+#include "ParallelFor.h"
+
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace infofusion
+{
+namespace
+{
+using detail::Box;
+using detail::TripleTable;
+
+__extension__ typedef __int128 Int128;
+
+/// Fixed point with 64 fractional bits: integer sums are exact, so the globals do not
+/// depend on the order in which the table entries are visited (layout, thread count).
+Int128 toFixed(double x)
+{
+  uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  const int exponent = static_cast<int>((bits >> 52) & 0x7FF);
+  if (exponent == 0)
+  {
+    return 0; // zero or subnormal: below the resolution
+  }
+  // x = mantissa * 2^(exponent - 1075); the fixed-point value is x * 2^64, truncated.
+  const uint64_t mantissa = (bits & ((uint64_t(1) << 52) - 1)) | (uint64_t(1) << 52);
+  const int shift = exponent - 1075 + 64;
+  Int128 v = 0;
+  if (shift >= 0)
+  {
+    v = static_cast<Int128>(mantissa) << std::min(shift, 74);
+  }
+  else if (shift > -64)
+  {
+    v = static_cast<Int128>(mantissa >> -shift);
+  }
+  return (bits >> 63) ? -v : v;
+}
+
+double fromFixed(Int128 x)
+{
+  return std::ldexp(static_cast<double>(x), -64);
+}
+
+std::string shapeText(const GridShape& s)
+{
+  return std::to_string(s.nx) + "x" + std::to_string(s.ny) + "x" + std::to_string(s.nz);
+}
+
+/// Counts blocks into a partitioned table: one hash operation per run of equal keys,
+/// issued kDepth runs after its slot was prefetched so that the cache misses of a big
+/// table overlap.
+class RunCounter
+{
+public:
+  explicit RunCounter(std::vector<TripleTable>& parts)
+    : parts_(parts)
+    , partitions_(static_cast<uint32_t>(parts.size()))
+  {
+  }
+  ~RunCounter() { drain(); }
+  RunCounter(const RunCounter&) = delete;
+  RunCounter& operator=(const RunCounter&) = delete;
+
+  /// The blocks (p0[i], p1[i], p2[i]) for i < n.
+  void row(const uint16_t* p0, const uint16_t* p1, const uint16_t* p2, int64_t n)
+  {
+    for (int64_t i = 0; i < n; ++i)
+    {
+      const uint32_t a = p0[i], b = p1[i], c = p2[i];
+      if (detail::anyInvalid(a, b, c))
+      {
+        continue;
+      }
+      const uint64_t key = detail::canonicalKey(a, b, c);
+      if (key == last_ && run_ > 0)
+      {
+        ++run_;
+      }
+      else
+      {
+        if (run_ > 0)
+        {
+          push(last_, run_);
+        }
+        last_ = key;
+        run_ = 1;
+      }
+    }
+  }
+
+  void drain()
+  {
+    if (run_ > 0)
+    {
+      push(last_, run_);
+      run_ = 0;
+    }
+    for (int i = 0; i < filled_; ++i)
+    {
+      const Pending& p = ring_[(head_ + kDepth - filled_ + i) % kDepth];
+      parts_[p.part].add(p.key, p.hash, p.count);
+    }
+    filled_ = 0;
+    head_ = 0;
+  }
+
+private:
+  static constexpr int kDepth = 16;
+  struct Pending
+  {
+    uint64_t key, hash, count;
+    uint32_t part;
+  };
+
+  void push(uint64_t key, uint64_t count)
+  {
+    const uint64_t h = detail::mixHash(key);
+    const uint32_t part = detail::partitionOf(h, partitions_);
+    detail::prefetchWrite(parts_[part].slotAddress(h));
+    Pending& slot = ring_[head_];
+    if (filled_ == kDepth)
+    {
+      parts_[slot.part].add(slot.key, slot.hash, slot.count);
+    }
+    else
+    {
+      ++filled_;
+    }
+    slot = Pending{ key, h, count, part };
+    head_ = (head_ + 1) % kDepth;
+  }
+
+  std::vector<TripleTable>& parts_;
+  uint32_t partitions_;
+  uint64_t last_ = 0;
+  uint64_t run_ = 0;
+  Pending ring_[kDepth];
+  int head_ = 0;
+  int filled_ = 0;
+};
+
+/// Every block whose first voxel (lowest index) lies in the box, along x, y and z.
+void countBox(const uint16_t* bins,
+  const GridShape& shape,
+  const Box& box,
+  std::vector<TripleTable>& parts)
+{
+  const int64_t nx = shape.nx, ny = shape.ny, nz = shape.nz;
+  const int64_t plane = nx * ny;
+  RunCounter alongX(parts), alongY(parts), alongZ(parts);
+  for (int64_t z = box.z0; z < box.z1; ++z)
+  {
+    for (int64_t y = box.y0; y < box.y1; ++y)
+    {
+      const uint16_t* row = bins + shape.index(0, y, z);
+      if (nx >= 3)
+      {
+        alongX.row(row, row + 1, row + 2, nx - 2);
+      }
+      if (y + 2 < ny)
+      {
+        alongY.row(row, row + nx, row + 2 * nx, nx);
+      }
+      if (z + 2 < nz)
+      {
+        alongZ.row(row, row + plane, row + 2 * plane, nx);
+      }
+    }
+  }
+}
+
+void checkInputs(const QuantizedModel& model, const GridShape& shape)
+{
+  if (shape.nx < 0 || shape.ny < 0 || shape.nz < 0)
+  {
+    throw std::invalid_argument("BlockHistogram::build: negative dimensions " + shapeText(shape));
+  }
+  if (static_cast<int64_t>(model.bins.size()) != shape.voxelCount())
+  {
+    throw std::invalid_argument("BlockHistogram::build: the model has " +
+      std::to_string(model.bins.size()) + " voxels but the grid " + shapeText(shape) + " has " +
+      std::to_string(shape.voxelCount()));
+  }
+  if (model.binCount < kMinBins || model.binCount > kMaxBins)
+  {
+    throw std::invalid_argument("BlockHistogram::build: the bin count " +
+      std::to_string(model.binCount) + " is outside [" + std::to_string(kMinBins) + ", " +
+      std::to_string(kMaxBins) + "]");
+  }
+  const uint16_t* bins = model.bins.data();
+  const uint32_t n = static_cast<uint32_t>(model.binCount);
+  std::atomic<bool> bad{ false };
+  parallelFor(
+    0,
+    static_cast<int64_t>(model.bins.size()),
+    [&](int64_t b, int64_t e, int)
+    {
+      bool local = false;
+      for (int64_t i = b; i < e; ++i)
+      {
+        local |= (bins[i] >= n) & (bins[i] != kInvalidBin);
+      }
+      if (local)
+      {
+        bad = true;
+      }
+    },
+    1 << 20);
+  if (bad)
+  {
+    throw std::invalid_argument("BlockHistogram::build: the model has a bin outside [0, " +
+      std::to_string(n) + ") that is not kInvalidBin");
+  }
+}
+
+/// Calls body(slot, lo, v, hi, count) for every stored triple of a partition.
+template <typename Body>
+void forEachTriple(const TripleTable& part, Body&& body)
+{
+  const size_t capacity = part.capacity();
+  for (size_t i = 0; i < capacity; ++i)
+  {
+    if (part.occupied(i))
+    {
+      uint32_t lo, v, hi;
+      detail::unpackTriple(part.keyAt(i), lo, v, hi);
+      body(i, lo, v, hi, part.countAt(i));
+    }
+  }
+}
+
+} // namespace
+
+BlockHistogram::BlockHistogram() = default;
+BlockHistogram::~BlockHistogram() = default;
+BlockHistogram::BlockHistogram(BlockHistogram&&) noexcept = default;
+BlockHistogram& BlockHistogram::operator=(BlockHistogram&&) noexcept = default;
+
+void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape)
+{
+  checkInputs(model, shape);
+  tables_.reset();
+  auto t = std::make_unique<Tables>();
+  t->bins = model.binCount;
+  t->shape = shape;
+  t->validCount = model.validCount;
+  const uint16_t* bins = model.bins.data();
+  const int n = model.binCount;
+
+  // 1. Each thread counts the blocks starting in its box into its own partitioned table.
+  const std::vector<Box> boxes = detail::splitBoxes(shape, threadCount());
+  const uint32_t partitions = static_cast<uint32_t>(boxes.size());
+  t->partitions = partitions;
+  std::vector<std::vector<TripleTable>> local(boxes.size());
+  parallelFor(
+    0,
+    static_cast<int64_t>(boxes.size()),
+    [&](int64_t b, int64_t e, int)
+    {
+      for (int64_t c = b; c < e; ++c)
+      {
+        local[c].reserve(partitions);
+        for (uint32_t p = 0; p < partitions; ++p)
+        {
+          local[c].emplace_back(8);
+        }
+        countBox(bins, shape, boxes[c], local[c]);
+      }
+    },
+    1);
+
+  // 2. Partition p of the result merges partition p of every thread's table.
+  t->parts.resize(partitions);
+  parallelFor(
+    0,
+    partitions,
+    [&](int64_t b, int64_t e, int)
+    {
+      for (int64_t p = b; p < e; ++p)
+      {
+        size_t biggest = 0;
+        for (size_t c = 1; c < local.size(); ++c)
+        {
+          if (local[c][p].size() > local[biggest][p].size())
+          {
+            biggest = c;
+          }
+        }
+        TripleTable merged = std::move(local[biggest][p]);
+        for (size_t c = 0; c < local.size(); ++c)
+        {
+          if (c != biggest)
+          {
+            const TripleTable& from = local[c][p];
+            for (size_t i = 0; i < from.capacity(); ++i)
+            {
+              if (from.occupied(i))
+              {
+                const uint64_t key = from.keyAt(i);
+                merged.add(key, detail::mixHash(key), from.countAt(i));
+              }
+            }
+            local[c][p].clear();
+          }
+        }
+        t->parts[p] = std::move(merged);
+      }
+    },
+    1);
+  local.clear();
+
+  uint64_t total = 0, distinct = 0;
+  for (const TripleTable& part : t->parts)
+  {
+    distinct += part.size();
+    forEachTriple(part, [&](size_t, uint32_t, uint32_t, uint32_t, uint64_t c) { total += 2 * c; });
+  }
+  t->total = total;
+  t->distinct = distinct;
+
+  // 3. Pair marginals. Canonical (l, v, h) with count c stands for P3(l, v, h) and
+  // P3(h, v, l) (one triple holding 2c when l == h), so it adds c to P12(l, v), P12(h, v),
+  // P13(l, h) and P13(h, l).
+  t->densePairs = n <= Tables::kDensePairBins;
+  if (t->densePairs)
+  {
+    const size_t nn = size_t(n) * n;
+    std::vector<detail::BigBuffer<uint64_t>> p12(partitions), p13(partitions);
+    parallelFor(
+      0,
+      partitions,
+      [&](int64_t b, int64_t e, int)
+      {
+        for (int64_t p = b; p < e; ++p)
+        {
+          p12[p] = detail::BigBuffer<uint64_t>(nn, true);
+          p13[p] = detail::BigBuffer<uint64_t>(nn, true);
+          uint64_t* a12 = p12[p].data();
+          uint64_t* a13 = p13[p].data();
+          forEachTriple(t->parts[p],
+            [&](size_t, uint32_t lo, uint32_t v, uint32_t hi, uint64_t c)
+            {
+              a12[size_t(lo) * n + v] += c;
+              a12[size_t(hi) * n + v] += c;
+              a13[size_t(lo) * n + hi] += c;
+              a13[size_t(hi) * n + lo] += c;
+            });
+        }
+      },
+      1);
+    if (partitions > 1)
+    {
+      parallelFor(
+        0,
+        static_cast<int64_t>(nn),
+        [&](int64_t b, int64_t e, int)
+        {
+          for (uint32_t p = 1; p < partitions; ++p)
+          {
+            for (int64_t i = b; i < e; ++i)
+            {
+              p12[0][i] += p12[p][i];
+              p13[0][i] += p13[p][i];
+            }
+          }
+        },
+        1 << 16);
+    }
+    t->p12Dense = std::move(p12[0]);
+    t->p13Dense = std::move(p13[0]);
+  }
+  else
+  {
+    for (uint32_t p = 0; p < partitions; ++p)
+    {
+      forEachTriple(t->parts[p],
+        [&](size_t, uint32_t lo, uint32_t v, uint32_t hi, uint64_t c)
+        {
+          uint64_t k = detail::packPair(lo, v);
+          t->p12Sparse.add(k, detail::mixHash(k), c);
+          k = detail::packPair(hi, v);
+          t->p12Sparse.add(k, detail::mixHash(k), c);
+          k = detail::packPair(lo, hi);
+          t->p13Sparse.add(k, detail::mixHash(k), lo == hi ? 2 * c : c);
+        });
+    }
+  }
+
+  // 4. Per-triple log terms (see BlockHistogramTables.h for the evaluation order) and the
+  // globals, summed in fixed point.
+  std::vector<Int128> sumRate(partitions, 0), sumErasure(partitions, 0);
+  t->terms.resize(partitions);
+  const Tables& tc = *t;
+  parallelFor(
+    0,
+    partitions,
+    [&](int64_t b, int64_t e, int)
+    {
+      for (int64_t p = b; p < e; ++p)
+      {
+        const TripleTable& part = tc.parts[p];
+        detail::BigBuffer<detail::TripleTerms> terms(part.capacity(), false);
+        Int128 rate = 0, erasure = 0;
+        constexpr size_t kAhead = 32;
+        const size_t capacity = part.capacity();
+        for (size_t i = 0; i < capacity; ++i)
+        {
+          if (i + kAhead < capacity && part.occupied(i + kAhead))
+          {
+            tc.prefetchPairs(part.keyAt(i + kAhead));
+          }
+          if (!part.occupied(i))
+          {
+            continue;
+          }
+          uint32_t lo, v, hi;
+          detail::unpackTriple(part.keyAt(i), lo, v, hi);
+          const uint64_t count = part.countAt(i);
+          const double p3 = static_cast<double>(lo == hi ? 2 * count : count);
+          const double p12lo = static_cast<double>(tc.p12(lo, v));
+          const double p12hi = static_cast<double>(tc.p12(hi, v));
+          const double p13 = static_cast<double>(tc.p13(lo, hi));
+          detail::TripleTerms& entry = terms[i];
+          entry.erLo = std::log2(p3 / p12lo);
+          entry.erHi = std::log2(p3 / p12hi);
+          entry.ee = std::log2((p3 * p3 * p3) / ((p12lo * p12hi) * p13));
+          // The readings (l,v,h) and (h,v,l) hold P3 = count each (or one reading of
+          // 2 count when l == h, where erLo == erHi).
+          const double c = static_cast<double>(count);
+          rate += toFixed(c * (entry.erLo + entry.erHi));
+          erasure += toFixed(2.0 * c * entry.ee);
+        }
+        t->terms[p] = std::move(terms);
+        sumRate[p] = rate;
+        sumErasure[p] = erasure;
+      }
+    },
+    1);
+  Int128 rate = 0, erasure = 0;
+  for (uint32_t p = 0; p < partitions; ++p)
+  {
+    rate += sumRate[p];
+    erasure += sumErasure[p];
+  }
+  if (total > 0)
+  {
+    t->entropyRate = 0.0 - fromFixed(rate) / static_cast<double>(total);
+    t->erasureEntropy = 0.0 - fromFixed(erasure) / static_cast<double>(total);
+  }
+  tables_ = std::move(t);
+}
+
+int BlockHistogram::binCount() const
+{
+  return tables_ ? tables_->bins : 0;
+}
+
+uint64_t BlockHistogram::total() const
+{
+  return tables_ ? tables_->total : 0;
+}
+
+uint64_t BlockHistogram::tripleCount(int u, int v, int w) const
+{
+  const int n = binCount();
+  if (u < 0 || v < 0 || w < 0 || u >= n || v >= n || w >= n)
+  {
+    return 0;
+  }
+  const uint64_t c = tables_->canonicalCount(detail::canonicalKey(
+    static_cast<uint32_t>(u), static_cast<uint32_t>(v), static_cast<uint32_t>(w)));
+  return u == w ? 2 * c : c;
+}
+
+uint64_t BlockHistogram::pairCount12(int u, int v) const
+{
+  const int n = binCount();
+  if (u < 0 || v < 0 || u >= n || v >= n)
+  {
+    return 0;
+  }
+  return tables_->p12(static_cast<uint32_t>(u), static_cast<uint32_t>(v));
+}
+
+uint64_t BlockHistogram::pairCount23(int v, int w) const
+{
+  return pairCount12(w, v);
+}
+
+uint64_t BlockHistogram::pairCount13(int u, int w) const
+{
+  const int n = binCount();
+  if (u < 0 || w < 0 || u >= n || w >= n)
+  {
+    return 0;
+  }
+  return tables_->p13(static_cast<uint32_t>(u), static_cast<uint32_t>(w));
+}
+
+uint64_t BlockHistogram::distinctTriples() const
+{
+  return tables_ ? tables_->distinct : 0;
+}
+
+uint64_t BlockHistogram::memoryBytes() const
+{
+  if (!tables_)
+  {
+    return 0;
+  }
+  const Tables& t = *tables_;
+  uint64_t bytes = sizeof(Tables);
+  for (const TripleTable& p : t.parts)
+  {
+    bytes += p.memoryBytes();
+  }
+  for (const auto& terms : t.terms)
+  {
+    bytes += terms.bytes();
+  }
+  bytes += t.p12Dense.bytes() + t.p13Dense.bytes();
+  bytes += t.p12Sparse.memoryBytes() + t.p13Sparse.memoryBytes();
+  return bytes;
+}
+
+const BlockHistogram::Tables& BlockHistogram::tables() const
+{
+  if (!tables_)
+  {
+    throw std::logic_error("BlockHistogram: build() has not been called");
+  }
+  return *tables_;
+}
+
+} // namespace infofusion

@@ -1,0 +1,466 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// \file BlockHistogramTables.h
+/// Internal to BlockHistogram.cxx and HigherOrderMeasures.cxx: the sparse tables behind
+/// BlockHistogram and the split of a volume into per-thread boxes. Not part of the API.
+///
+/// Layout. A block is stored once, under its canonical key (min(u,w), v, max(u,w)) packed
+/// as 12 + 12 + 12 bits. The triple table is an open-addressing hash table (linear probing)
+/// of 8-byte slots, key in the low 36 bits and count in the high 28 (a count that would not
+/// fit moves to a small overflow map), cut into `partitions` independent sub-tables by the
+/// key's hash so that threads can build and merge them without locks. Beside every slot,
+/// TripleTerms holds the block's log terms, computed once per distinct triple: the map pass
+/// then needs one lookup per block and no logarithm.
+///
+/// Memory: 8 bytes per slot while counting, 32 per slot once the terms exist, at a load
+/// factor between 0.35 and 0.7: about 45 to 90 bytes per distinct triple, never N^3.
+///
+/// Evaluation order (the results are defined by it, bit for bit). With counts as doubles,
+/// for the canonical triple (l, v, h) and P3 = P3(l, v, h):
+///   erLo = log2(P3 / P12(l, v))       the ER term of the block read as (l, v, h)
+///   erHi = log2(P3 / P12(h, v))       the ER term of the block read as (h, v, l)
+///   ee   = log2((P3 * P3 * P3) / ((P12(l, v) * P12(h, v)) * P13(l, h)))
+/// (P12(h, v) = P23(v, h); the product is symmetric in l and h, so ee is the same for both
+/// readings.)
+#include "BlockHistogram.h"
+#include "GridShape.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdlib>
+#include <new>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace infofusion
+{
+namespace detail
+{
+
+constexpr int kBinBits = 12;
+constexpr uint64_t kBinMask = (uint64_t(1) << kBinBits) - 1;
+
+inline uint64_t packTriple(uint64_t lo, uint64_t v, uint64_t hi)
+{
+  return (lo << (2 * kBinBits)) | (v << kBinBits) | hi;
+}
+
+/// The canonical key of the block read as (a, b, c) or (c, b, a).
+inline uint64_t canonicalKey(uint32_t a, uint32_t b, uint32_t c)
+{
+  return a <= c ? packTriple(a, b, c) : packTriple(c, b, a);
+}
+
+inline void unpackTriple(uint64_t key, uint32_t& lo, uint32_t& v, uint32_t& hi)
+{
+  lo = static_cast<uint32_t>(key >> (2 * kBinBits));
+  v = static_cast<uint32_t>((key >> kBinBits) & kBinMask);
+  hi = static_cast<uint32_t>(key & kBinMask);
+}
+
+inline uint64_t packPair(uint64_t u, uint64_t v)
+{
+  return (u << kBinBits) | v;
+}
+
+/// Valid bins are below 4096 and kInvalidBin is 0xFFFF, so one test covers the three
+/// voxels (once build() has checked that no bin lies in [N, 0xFFFF)).
+inline bool anyInvalid(uint32_t a, uint32_t b, uint32_t c)
+{
+  return ((a | b | c) & ~uint32_t(kBinMask)) != 0;
+}
+
+/// MurmurHash3's 64-bit finalizer: the high bits pick the slot, the low 32 the partition.
+inline uint64_t mixHash(uint64_t k)
+{
+  k ^= k >> 33;
+  k *= 0xff51afd7ed558ccdULL;
+  k ^= k >> 33;
+  k *= 0xc4ceb9fe1a85ec53ULL;
+  k ^= k >> 33;
+  return k;
+}
+
+inline uint32_t partitionOf(uint64_t hash, uint32_t partitions)
+{
+  return static_cast<uint32_t>(
+    (static_cast<uint64_t>(static_cast<uint32_t>(hash)) * partitions) >> 32);
+}
+
+inline void prefetchRead(const void* p)
+{
+#if defined(__GNUC__) || defined(__clang__)
+  __builtin_prefetch(p, 0, 3);
+#else
+  (void)p;
+#endif
+}
+
+inline void prefetchWrite(const void* p)
+{
+#if defined(__GNUC__) || defined(__clang__)
+  __builtin_prefetch(p, 1, 3);
+#else
+  (void)p;
+#endif
+}
+
+/// Storage for the big tables, of trivial types. Zeroed storage comes from calloc, which
+/// gets fresh (already zero) pages from the system without writing them; big buffers ask
+/// for transparent huge pages, since first-touch page faults and TLB misses on random
+/// access otherwise cost as much as the counting itself.
+template <typename T>
+class BigBuffer
+{
+public:
+  BigBuffer() = default;
+  BigBuffer(size_t n, bool zeroed)
+    : size_(n)
+  {
+    const size_t bytes = std::max<size_t>(n * sizeof(T), 1);
+    data_ = static_cast<T*>(zeroed ? std::calloc(bytes, 1) : std::malloc(bytes));
+    if (!data_)
+    {
+      throw std::bad_alloc();
+    }
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    constexpr uintptr_t kHuge = uintptr_t(2) << 20;
+    if (bytes >= 2 * kHuge)
+    {
+      const uintptr_t begin = (reinterpret_cast<uintptr_t>(data_) + kHuge - 1) & ~(kHuge - 1);
+      const uintptr_t end = (reinterpret_cast<uintptr_t>(data_) + bytes) & ~(kHuge - 1);
+      if (end > begin)
+      {
+        madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+      }
+    }
+#endif
+  }
+  ~BigBuffer()
+  {
+    std::free(data_);
+  }
+  BigBuffer(const BigBuffer&) = delete;
+  BigBuffer& operator=(const BigBuffer&) = delete;
+  BigBuffer(BigBuffer&& o) noexcept
+    : data_(std::exchange(o.data_, nullptr))
+    , size_(std::exchange(o.size_, 0))
+  {
+  }
+  BigBuffer& operator=(BigBuffer&& o) noexcept
+  {
+    if (this != &o)
+    {
+      std::free(data_);
+      data_ = std::exchange(o.data_, nullptr);
+      size_ = std::exchange(o.size_, 0);
+    }
+    return *this;
+  }
+
+  T* data()
+  {
+    return data_;
+  }
+  const T* data() const
+  {
+    return data_;
+  }
+  T& operator[](size_t i)
+  {
+    return data_[i];
+  }
+  const T& operator[](size_t i) const
+  {
+    return data_[i];
+  }
+  size_t size() const
+  {
+    return size_;
+  }
+  uint64_t bytes() const
+  {
+    return size_ * sizeof(T);
+  }
+
+private:
+  T* data_ = nullptr;
+  size_t size_ = 0;
+};
+
+/// Open addressing with linear probing over 8-byte slots: key in the low KeyBits bits,
+/// count in the others (0 marks an empty slot: every stored key has a count of at least 1).
+/// A count that does not fit saturates its field and lives in `overflow_` instead.
+template <int KeyBits>
+class PackedCountTable
+{
+public:
+  static constexpr uint64_t kKeyMask = (uint64_t(1) << KeyBits) - 1;
+  static constexpr uint64_t kSaturated = (uint64_t(1) << (64 - KeyBits)) - 1;
+
+  explicit PackedCountTable(int log2Capacity = 4) { reset(log2Capacity); }
+
+  /// Adds `count` (>= 1) to the key's count, inserting it first.
+  void add(uint64_t key, uint64_t hash, uint64_t count)
+  {
+    uint64_t i = hash >> shift_;
+    for (;;)
+    {
+      const uint64_t w = slots_[i];
+      if (w == 0)
+      {
+        if (count < kSaturated)
+        {
+          slots_[i] = (count << KeyBits) | key;
+        }
+        else
+        {
+          slots_[i] = (kSaturated << KeyBits) | key;
+          overflow_[key] = count;
+        }
+        if (++size_ > growAt_)
+        {
+          grow();
+        }
+        return;
+      }
+      if ((w & kKeyMask) == key)
+      {
+        const uint64_t c = w >> KeyBits;
+        if (c != kSaturated && count < kSaturated - c)
+        {
+          slots_[i] = w + (count << KeyBits);
+        }
+        else
+        {
+          if (c != kSaturated)
+          {
+            slots_[i] = (kSaturated << KeyBits) | key;
+            overflow_[key] = c;
+          }
+          overflow_[key] += count;
+        }
+        return;
+      }
+      i = (i + 1) & mask_;
+    }
+  }
+
+  /// Index of the key's slot, or -1.
+  int64_t findIndex(uint64_t key, uint64_t hash) const
+  {
+    uint64_t i = hash >> shift_;
+    for (;;)
+    {
+      const uint64_t w = slots_[i];
+      if (w == 0)
+      {
+        return -1;
+      }
+      if ((w & kKeyMask) == key)
+      {
+        return static_cast<int64_t>(i);
+      }
+      i = (i + 1) & mask_;
+    }
+  }
+
+  uint64_t count(uint64_t key, uint64_t hash) const
+  {
+    const int64_t i = findIndex(key, hash);
+    return i < 0 ? 0 : countAt(static_cast<size_t>(i));
+  }
+
+  bool occupied(size_t i) const { return slots_[i] != 0; }
+  uint64_t keyAt(size_t i) const { return slots_[i] & kKeyMask; }
+  uint64_t countAt(size_t i) const
+  {
+    const uint64_t w = slots_[i];
+    const uint64_t c = w >> KeyBits;
+    return c != kSaturated ? c : overflow_.at(w & kKeyMask);
+  }
+
+  uint64_t homeIndex(uint64_t hash) const { return hash >> shift_; }
+  const uint64_t* slotAddress(uint64_t hash) const { return slots_.data() + (hash >> shift_); }
+  uint64_t size() const { return size_; }
+  uint64_t capacity() const { return slots_.size(); }
+  uint64_t memoryBytes() const { return slots_.bytes() + overflow_.size() * 4 * sizeof(uint64_t); }
+
+  void clear()
+  {
+    slots_ = BigBuffer<uint64_t>();
+    overflow_.clear();
+    size_ = 0;
+    growAt_ = 0;
+  }
+
+private:
+  void reset(int log2Capacity)
+  {
+    log2Capacity = std::max(log2Capacity, 4);
+    slots_ = BigBuffer<uint64_t>(size_t(1) << log2Capacity, true);
+    shift_ = 64 - log2Capacity;
+    mask_ = (uint64_t(1) << log2Capacity) - 1;
+    size_ = 0;
+    growAt_ = (slots_.size() / 10) * 7; // load factor 0.7
+  }
+
+  void grow()
+  {
+    BigBuffer<uint64_t> old = std::move(slots_);
+    const uint64_t size = size_;
+    reset(64 - shift_ + 1);
+    for (size_t j = 0; j < old.size(); ++j)
+    {
+      const uint64_t w = old[j];
+      if (w != 0)
+      {
+        uint64_t i = mixHash(w & kKeyMask) >> shift_;
+        while (slots_[i] != 0)
+        {
+          i = (i + 1) & mask_;
+        }
+        slots_[i] = w;
+      }
+    }
+    size_ = size;
+  }
+
+  BigBuffer<uint64_t> slots_;
+  int shift_ = 64;
+  uint64_t mask_ = 0;
+  uint64_t size_ = 0;
+  uint64_t growAt_ = 0;
+  std::unordered_map<uint64_t, uint64_t> overflow_;
+};
+
+/// Triples: 36-bit keys, 28-bit counts. Pairs: 24-bit keys, 40-bit counts.
+using TripleTable = PackedCountTable<3 * kBinBits>;
+using PairTable = PackedCountTable<2 * kBinBits>;
+
+/// The precomputed log terms of one canonical triple (l, v, h).
+struct TripleTerms
+{
+  double erLo;
+  double erHi;
+  double ee;
+};
+
+/// A box of rows [y0, y1) x [z0, z1), full length in x: one thread's share.
+struct Box
+{
+  int64_t y0, y1, z0, z1;
+};
+
+/// Splits along the longer of y and z into at most `threads` boxes, none thinner than 2
+/// rows or planes, and none for volumes too small to be worth a thread.
+inline std::vector<Box> splitBoxes(const GridShape& shape, int threads)
+{
+  const int64_t voxels = shape.voxelCount();
+  int64_t chunks = std::min<int64_t>(std::max(threads, 1), std::max<int64_t>(1, voxels / 32768));
+  const bool alongZ = shape.nz >= shape.ny;
+  const int64_t extent = alongZ ? shape.nz : shape.ny;
+  chunks = std::max<int64_t>(1, std::min<int64_t>(chunks, extent / 2));
+  std::vector<Box> boxes;
+  for (int64_t c = 0; c < chunks; ++c)
+  {
+    const int64_t b = extent * c / chunks;
+    const int64_t e = extent * (c + 1) / chunks;
+    boxes.push_back(alongZ ? Box{ 0, shape.ny, b, e } : Box{ b, e, 0, shape.nz });
+  }
+  return boxes;
+}
+
+} // namespace detail
+
+struct BlockHistogram::Tables
+{
+  int bins = 0;
+  GridShape shape;
+  int64_t validCount = 0;
+  /// Sum of P3 over all (ordered) triples: twice the blocks.
+  uint64_t total = 0;
+  uint64_t distinct = 0;
+
+  /// Partition p of the triple table. A slot's count is the number of (one-direction)
+  /// blocks read as (l, v, h) or (h, v, l): P3(l, v, h) = count, or 2 count when l == h.
+  /// terms[p][i] belongs to parts[p]'s slot i (unset where the slot is empty).
+  uint32_t partitions = 1;
+  std::vector<detail::TripleTable> parts;
+  std::vector<detail::BigBuffer<detail::TripleTerms>> terms;
+
+  /// Pairs: dense N x N (index u * N + v) when N <= kDensePairBins, else sparse (packPair).
+  /// Dense P13 holds both orders; sparse P13 holds (min, max). P23(v, w) = P12(w, v).
+  static constexpr int kDensePairBins = 1024;
+  bool densePairs = true;
+  detail::BigBuffer<uint64_t> p12Dense, p13Dense;
+  detail::PairTable p12Sparse, p13Sparse;
+
+  double entropyRate = 0.0;
+  double erasureEntropy = 0.0;
+
+  uint32_t partitionOf(uint64_t hash) const { return detail::partitionOf(hash, partitions); }
+
+  /// Prefetches what a lookup of this hash most likely touches: its home slot and terms.
+  void prefetch(uint64_t hash) const
+  {
+    const uint32_t p = partitionOf(hash);
+    const detail::TripleTable& t = parts[p];
+    detail::prefetchRead(t.slotAddress(hash));
+    detail::prefetchRead(terms[p].data() + t.homeIndex(hash));
+  }
+
+  const detail::TripleTerms* find(uint64_t key) const
+  {
+    const uint64_t h = detail::mixHash(key);
+    const uint32_t p = partitionOf(h);
+    const int64_t i = parts[p].findIndex(key, h);
+    return i >= 0 ? terms[p].data() + i : nullptr;
+  }
+
+  /// The number of (one-direction) blocks with this canonical key.
+  uint64_t canonicalCount(uint64_t key) const
+  {
+    const uint64_t h = detail::mixHash(key);
+    return parts[partitionOf(h)].count(key, h);
+  }
+
+  void prefetchPairs(uint64_t key) const
+  {
+    if (densePairs)
+    {
+      uint32_t lo, v, hi;
+      detail::unpackTriple(key, lo, v, hi);
+      detail::prefetchRead(p12Dense.data() + size_t(lo) * bins + v);
+      detail::prefetchRead(p12Dense.data() + size_t(hi) * bins + v);
+      detail::prefetchRead(p13Dense.data() + size_t(lo) * bins + hi);
+    }
+  }
+
+  uint64_t p12(uint32_t u, uint32_t v) const
+  {
+    if (densePairs)
+    {
+      return p12Dense[size_t(u) * bins + v];
+    }
+    const uint64_t key = detail::packPair(u, v);
+    return p12Sparse.count(key, detail::mixHash(key));
+  }
+
+  uint64_t p13(uint32_t u, uint32_t w) const
+  {
+    if (densePairs)
+    {
+      return p13Dense[size_t(u) * bins + w];
+    }
+    const uint64_t key = detail::packPair(std::min(u, w), std::max(u, w));
+    return p13Sparse.count(key, detail::mixHash(key));
+  }
+};
+
+} // namespace infofusion
