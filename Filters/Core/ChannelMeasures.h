@@ -38,4 +38,10 @@ void computeChannelMeasures(const JointHistogram& joint, ChannelMeasures& out);
 void mapPerBinToVoxels(const QuantizedModel& model, const QuantizedModel& other,
   const std::vector<double>& perBin, float* out);
 
+/// The four maps in one pass over the bins (the same values as four calls of
+/// mapPerBinToVoxels, about half the time): CE_A, CE_B, MI_A, MI_B, NaN where the voxel
+/// is not valid in both models. Any output may be null.
+void mapChannelMeasuresToVoxels(const QuantizedModel& a, const QuantizedModel& b,
+  const ChannelMeasures& measures, float* ceA, float* ceB, float* miA, float* miB);
+
 } // namespace infofusion

@@ -39,12 +39,22 @@ struct FusionParameters
 /// compares: normalized and collapsed for NM*, raw otherwise. Where a measure is NaN the
 /// other model is taken; where the chosen model is not valid and the other is, the
 /// other; where neither is valid, A.
+/// In detail: validity (from the bins) decides first; with both valid, a symmetric rule
+/// takes the model whose measure is not NaN, and A when both are NaN; an asymmetric rule
+/// reads only M_R (measureO may be null) and takes O when M_R is NaN. Ties as in SPEC 6:
+/// MCE/NMCE and MMI/NMMI give A, MER/NMER/MEE/NMEE give B, *MTT/*LTT give O.
+/// Throws std::invalid_argument for models of different sizes, a missing map, or a
+/// NaN threshold. The voxel count is the models' size.
 void decideSource(const FusionParameters& parameters, const float* measureA,
   const float* measureB, const QuantizedModel& a, const QuantizedModel& b, uint8_t* source);
 
 /// Fused = the chosen model's intensity normalized over its own valid range to [0,1]
 /// (0 for a constant model), NaN where the chosen model is not valid. FusedRedGreen is
 /// A in red, B in green (3 bytes per voxel). Either output may be null.
+/// Red/green levels are round-half-up(255 * Fused): (R, G, B) = (level, 0, 0) where
+/// Source = A, (0, level, 0) where Source = B, black where the chosen model is not
+/// valid. valuesB is B on A's grid (the resampled values when the grids differ).
+/// Throws std::invalid_argument when count differs from the models' size.
 template <typename TA, typename TB>
 void composeFused(const TA* valuesA, const TB* valuesB, const QuantizedModel& a,
   const QuantizedModel& b, const uint8_t* source, int64_t count, float* fused,

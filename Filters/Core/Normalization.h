@@ -20,9 +20,15 @@ struct NormalizationSummary
   int64_t finiteCount = 0;
 };
 
-/// `out` may alias `map`. NaN stays NaN. Percentages outside [0, 100] throw
-/// std::invalid_argument. The quantile of q percent over n finite voxels is the
-/// k-th smallest value with k = ceil(q/100 * n) (k = 0: no collapse).
+/// `out` may alias `map`. NaN stays NaN (and +-inf, not being finite, becomes NaN).
+/// Percentages outside [0, 100] (or NaN) throw std::invalid_argument. The quantile of
+/// q percent over n finite voxels is the k-th smallest value with k = ceil(q/100 * n)
+/// (q*n/100 within 1e-12 relative of an integer counts as that integer, so 10% of 1000
+/// is k = 100). A percentage of 0 means no collapse on that side (so 0/0 leaves M^
+/// untouched, even for a constant map); CollapseMin > 0 gives k >= 1. CollapseMax = 100
+/// gives q = 0, whose k is taken as 1 (the smallest value): every voxel becomes 1.
+/// No finite voxel: every output is NaN and the summary is all zeros. Bit-identical
+/// for any thread count (the cuts come from an exact two-pass radix selection).
 NormalizationSummary normalizeAndCollapse(const float* map, int64_t count,
   double collapseMinPercent, double collapseMaxPercent, float* out);
 

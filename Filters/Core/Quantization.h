@@ -32,6 +32,10 @@ struct QuantizedModel
 void checkBinCount(int bins);
 
 /// bin(v) = min(N-1, floor((v - lo) / (hi - lo) * N)); a constant model is all bin 0.
+/// The formula is evaluated in double exactly as written (so it matches a numpy oracle
+/// bit for bit; e.g. lo = 0, hi = 49, N = 49, v = 1 gives bin 0, as 1.0/49*49 < 1);
+/// when hi - lo overflows to inf, both differences are taken on halved values. Fast
+/// paths (a per-value table for integers, a corrected estimate for floats) reproduce it.
 /// `overlap` may be null (every voxel overlaps); otherwise 0 marks a voxel outside.
 /// Throws std::invalid_argument for a bad bin count or when no voxel is valid.
 /// Reuses out.bins' storage when the size does not change.

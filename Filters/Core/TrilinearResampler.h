@@ -20,6 +20,13 @@ struct ResampleResult
 
 /// Throws std::invalid_argument for empty grids or a singular direction matrix.
 /// A non-finite source sample taking part in an interpolation gives NaN.
+/// Each target voxel's point origin + direction * (index .* spacing) is taken into the
+/// source's continuous index; it overlaps when every index lies in [0, dim-1] to within
+/// 1e-6 voxels (a dimension of size 1 needs an index of ~0). Only neighbours with a
+/// non-zero weight take part (the upper one is clamped away at the last index), and a
+/// continuous index within 1e-9 of an integer is snapped to it, so identical grids
+/// reproduce the source exactly. Zero or non-finite spacing/origin also throws.
+/// Bit-identical for any thread count; reuses out's storage.
 template <typename T>
 void resampleTrilinear(const T* source, const GridGeometry& sourceGrid,
   const GridGeometry& targetGrid, ResampleResult& out);

@@ -1,0 +1,260 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "ChannelMeasures.h"
+
+#include "ParallelFor.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace infofusion
+{
+namespace
+{
+
+constexpr int64_t kMapChunk = 1 << 15;
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// perBin as floats, with one extra NaN entry that invalid voxels are sent to.
+std::vector<float> floatTable(const std::vector<double>& perBin, int bins)
+{
+  std::vector<float> table(static_cast<size_t>(bins) + 1);
+  for (int i = 0; i < bins; ++i)
+  {
+    table[i] = static_cast<float>(perBin[i]);
+  }
+  table[bins] = std::numeric_limits<float>::quiet_NaN();
+  return table;
+}
+
+void checkMapArguments(const QuantizedModel& model,
+  const QuantizedModel& other,
+  const std::vector<double>& perBin)
+{
+  if (model.bins.size() != other.bins.size())
+  {
+    throw std::invalid_argument("InfoFusion: mapping a per-bin table needs two models with the "
+                                "same number of voxels (" +
+      std::to_string(model.bins.size()) + " and " + std::to_string(other.bins.size()) + ").");
+  }
+  checkBinCount(model.binCount);
+  if (perBin.size() < static_cast<size_t>(model.binCount))
+  {
+    throw std::invalid_argument("InfoFusion: the per-bin table has " +
+      std::to_string(perBin.size()) + " entries for a model with " +
+      std::to_string(model.binCount) + " bins.");
+  }
+}
+
+} // namespace
+
+void computeChannelMeasures(const JointHistogram& joint, ChannelMeasures& out)
+{
+  const int na = joint.binsA;
+  const int nb = joint.binsB;
+  if (na <= 0 || nb <= 0 ||
+    joint.counts.size() != static_cast<size_t>(na) * static_cast<size_t>(nb))
+  {
+    throw std::invalid_argument("InfoFusion: the joint histogram is malformed (" +
+      std::to_string(joint.counts.size()) + " cells for " + std::to_string(na) + " x " +
+      std::to_string(nb) + " bins).");
+  }
+  if (joint.total == 0)
+  {
+    throw std::invalid_argument("InfoFusion: no voxel is valid in both models (the joint "
+                                "histogram is empty); the channel measures are undefined.");
+  }
+
+  // Marginal counts.
+  std::vector<uint64_t> rowCount(na, 0), colCount(nb, 0);
+  for (int i = 0; i < na; ++i)
+  {
+    const uint64_t* row = joint.counts.data() + static_cast<size_t>(i) * nb;
+    uint64_t s = 0;
+    for (int j = 0; j < nb; ++j)
+    {
+      s += row[j];
+      colCount[j] += row[j];
+    }
+    rowCount[i] = s;
+  }
+  const double total = static_cast<double>(joint.total);
+  const double logTotal = std::log2(total);
+  std::vector<double> logRow(na, 0.0), logCol(nb, 0.0);
+  for (int i = 0; i < na; ++i)
+  {
+    logRow[i] = rowCount[i] ? std::log2(static_cast<double>(rowCount[i])) : 0.0;
+  }
+  for (int j = 0; j < nb; ++j)
+  {
+    logCol[j] = colCount[j] ? std::log2(static_cast<double>(colCount[j])) : 0.0;
+  }
+
+  out.probabilityA.resize(na);
+  out.probabilityB.resize(nb);
+  out.conditionalEntropyPerBinA.assign(na, 0.0);
+  out.mutualInformationPerBinA.assign(na, 0.0);
+  out.conditionalEntropyPerBinB.assign(nb, 0.0);
+  out.mutualInformationPerBinB.assign(nb, 0.0);
+  double* ceB = out.conditionalEntropyPerBinB.data();
+  double* miB = out.mutualInformationPerBinB.data();
+
+  // One pass over the table in a fixed order (row-major), one log per non-empty cell:
+  //   CE_A(i) = sum_j n_ij (log n_i - log n_ij) / n_i
+  //   MI_A(i) = sum_j n_ij (log n_ij + log T - log n_i - log n_j) / n_i
+  // and the same down the columns for B.
+  double jointSum = 0.0; // sum n_ij (log T - log n_ij)
+  for (int i = 0; i < na; ++i)
+  {
+    if (!rowCount[i])
+    {
+      continue;
+    }
+    const uint64_t* row = joint.counts.data() + static_cast<size_t>(i) * nb;
+    const double li = logRow[i];
+    double ceSum = 0.0;
+    double miSum = 0.0;
+    for (int j = 0; j < nb; ++j)
+    {
+      const uint64_t n = row[j];
+      if (!n)
+      {
+        continue;
+      }
+      const double dn = static_cast<double>(n);
+      const double lij = std::log2(dn);
+      const double pointwise = dn * (lij + logTotal - li - logCol[j]);
+      ceSum += dn * (li - lij);
+      miSum += pointwise;
+      ceB[j] += dn * (logCol[j] - lij);
+      miB[j] += pointwise;
+      jointSum += dn * (logTotal - lij);
+    }
+    const double ni = static_cast<double>(rowCount[i]);
+    out.conditionalEntropyPerBinA[i] = ceSum / ni;
+    out.mutualInformationPerBinA[i] = miSum / ni;
+  }
+
+  double entropyA = 0.0;
+  for (int i = 0; i < na; ++i)
+  {
+    const double ni = static_cast<double>(rowCount[i]);
+    out.probabilityA[i] = ni / total;
+    if (rowCount[i])
+    {
+      entropyA += ni * (logTotal - logRow[i]);
+    }
+    else
+    {
+      out.conditionalEntropyPerBinA[i] = kNaN;
+      out.mutualInformationPerBinA[i] = kNaN;
+    }
+  }
+  double entropyB = 0.0;
+  for (int j = 0; j < nb; ++j)
+  {
+    const double nj = static_cast<double>(colCount[j]);
+    out.probabilityB[j] = nj / total;
+    if (colCount[j])
+    {
+      entropyB += nj * (logTotal - logCol[j]);
+      ceB[j] /= nj;
+      miB[j] /= nj;
+    }
+    else
+    {
+      ceB[j] = kNaN;
+      miB[j] = kNaN;
+    }
+  }
+
+  out.entropyA = entropyA / total;
+  out.entropyB = entropyB / total;
+  out.jointEntropy = jointSum / total;
+  out.conditionalEntropyBgivenA = out.jointEntropy - out.entropyA;
+  out.conditionalEntropyAgivenB = out.jointEntropy - out.entropyB;
+  out.mutualInformation = out.entropyA + out.entropyB - out.jointEntropy;
+}
+
+void mapPerBinToVoxels(const QuantizedModel& model,
+  const QuantizedModel& other,
+  const std::vector<double>& perBin,
+  float* out)
+{
+  checkMapArguments(model, other, perBin);
+  const int bins = model.binCount;
+  const std::vector<float> table = floatTable(perBin, bins);
+  const float* lut = table.data();
+  const uint16_t* own = model.bins.data();
+  const uint16_t* partner = other.bins.data();
+  const uint16_t invalidSlot = static_cast<uint16_t>(bins);
+  parallelFor(
+    0,
+    static_cast<int64_t>(model.bins.size()),
+    [&](int64_t begin, int64_t end, int)
+    {
+      for (int64_t v = begin; v < end; ++v)
+      {
+        const uint16_t b = own[v];
+        const bool valid = (b != kInvalidBin) & (partner[v] != kInvalidBin);
+        out[v] = lut[valid ? b : invalidSlot];
+      }
+    },
+    kMapChunk);
+}
+
+void mapChannelMeasuresToVoxels(const QuantizedModel& a,
+  const QuantizedModel& b,
+  const ChannelMeasures& measures,
+  float* ceA,
+  float* ceB,
+  float* miA,
+  float* miB)
+{
+  checkMapArguments(a, b, measures.conditionalEntropyPerBinA);
+  checkMapArguments(a, b, measures.mutualInformationPerBinA);
+  checkMapArguments(b, a, measures.conditionalEntropyPerBinB);
+  checkMapArguments(b, a, measures.mutualInformationPerBinB);
+  const int na = a.binCount;
+  const int nb = b.binCount;
+  const std::vector<float> tCeA = floatTable(measures.conditionalEntropyPerBinA, na);
+  const std::vector<float> tMiA = floatTable(measures.mutualInformationPerBinA, na);
+  const std::vector<float> tCeB = floatTable(measures.conditionalEntropyPerBinB, nb);
+  const std::vector<float> tMiB = floatTable(measures.mutualInformationPerBinB, nb);
+  const uint16_t* binsA = a.bins.data();
+  const uint16_t* binsB = b.bins.data();
+  parallelFor(
+    0,
+    static_cast<int64_t>(a.bins.size()),
+    [&](int64_t begin, int64_t end, int)
+    {
+      for (int64_t v = begin; v < end; ++v)
+      {
+        const uint16_t ba = binsA[v];
+        const uint16_t bb = binsB[v];
+        const bool valid = (ba != kInvalidBin) & (bb != kInvalidBin);
+        const uint16_t ia = valid ? ba : static_cast<uint16_t>(na);
+        const uint16_t ib = valid ? bb : static_cast<uint16_t>(nb);
+        if (ceA)
+        {
+          ceA[v] = tCeA[ia];
+        }
+        if (miA)
+        {
+          miA[v] = tMiA[ia];
+        }
+        if (ceB)
+        {
+          ceB[v] = tCeB[ib];
+        }
+        if (miB)
+        {
+          miB[v] = tMiB[ib];
+        }
+      }
+    },
+    kMapChunk);
+}
+
+} // namespace infofusion

@@ -1,0 +1,520 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "Quantization.h"
+
+#include "ParallelFor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+namespace infofusion
+{
+namespace
+{
+
+constexpr int64_t kRangeChunk = 1 << 16;
+constexpr int64_t kBinChunk = 1 << 15;
+
+template <typename T>
+inline bool isFiniteValue(T v)
+{
+  if constexpr (std::is_floating_point<T>::value)
+  {
+    return std::isfinite(v);
+  }
+  else
+  {
+    (void)v;
+    return true;
+  }
+}
+
+/// Min and max in the value's own type, over the finite, overlapping values.
+template <typename T>
+bool nativeRange(const T* values, const uint8_t* overlap, int64_t count, T& lo, T& hi)
+{
+  const int chunks = parallelChunkCount(count, kRangeChunk);
+  std::vector<T> los(chunks), his(chunks);
+  std::vector<char> found(chunks, 0);
+  parallelFor(
+    0,
+    count,
+    [&](int64_t begin, int64_t end, int c)
+    {
+      T mn = std::numeric_limits<T>::max();
+      T mx = std::numeric_limits<T>::lowest();
+      bool any = false;
+      if (!overlap && !std::is_floating_point<T>::value)
+      {
+        // Plain min/max: the compiler vectorizes this.
+        for (int64_t i = begin; i < end; ++i)
+        {
+          const T v = values[i];
+          mn = v < mn ? v : mn;
+          mx = v > mx ? v : mx;
+        }
+        any = end > begin;
+      }
+      else if (!overlap)
+      {
+        // Floating point without a mask: branch-free, in independent lanes so that it
+        // vectorizes. |v| <= max is false for NaN and +-inf.
+        constexpr int kLanes = 16;
+        const T inf = std::numeric_limits<T>::infinity();
+        const T top = std::numeric_limits<T>::max();
+        T lmn[kLanes], lmx[kLanes];
+        for (int l = 0; l < kLanes; ++l)
+        {
+          lmn[l] = inf;
+          lmx[l] = -inf;
+        }
+        int64_t i = begin;
+        for (; i + kLanes <= end; i += kLanes)
+        {
+          for (int l = 0; l < kLanes; ++l)
+          {
+            const T v = values[i + l];
+            const bool ok = std::fabs(v) <= top;
+            const T forMin = ok ? v : inf;
+            const T forMax = ok ? v : -inf;
+            lmn[l] = forMin < lmn[l] ? forMin : lmn[l];
+            lmx[l] = forMax > lmx[l] ? forMax : lmx[l];
+          }
+        }
+        for (; i < end; ++i)
+        {
+          const T v = values[i];
+          const bool ok = std::fabs(v) <= top;
+          lmn[0] = ok && v < lmn[0] ? v : lmn[0];
+          lmx[0] = ok && v > lmx[0] ? v : lmx[0];
+        }
+        T fmn = inf, fmx = -inf;
+        for (int l = 0; l < kLanes; ++l)
+        {
+          fmn = lmn[l] < fmn ? lmn[l] : fmn;
+          fmx = lmx[l] > fmx ? lmx[l] : fmx;
+        }
+        any = fmn <= fmx; // some finite value was seen
+        mn = fmn;
+        mx = fmx;
+      }
+      else
+      {
+        for (int64_t i = begin; i < end; ++i)
+        {
+          const T v = values[i];
+          if (!overlap[i] || !isFiniteValue(v))
+          {
+            continue;
+          }
+          mn = v < mn ? v : mn;
+          mx = v > mx ? v : mx;
+          any = true;
+        }
+      }
+      los[c] = mn;
+      his[c] = mx;
+      found[c] = any ? 1 : 0;
+    },
+    kRangeChunk);
+  bool any = false;
+  for (int c = 0; c < chunks; ++c)
+  {
+    if (!found[c])
+    {
+      continue;
+    }
+    if (!any)
+    {
+      lo = los[c];
+      hi = his[c];
+      any = true;
+    }
+    else
+    {
+      lo = std::min(lo, los[c]);
+      hi = std::max(hi, his[c]);
+    }
+  }
+  return any;
+}
+
+/// The SPEC formula bin(v) = min(N-1, floor((v - lo) / (hi - lo) * N)), evaluated in
+/// double exactly as written. When hi - lo overflows to inf, both differences are
+/// taken on halved values, which is exact for such magnitudes and keeps the quotient.
+struct BinFormula
+{
+  double lo = 0.0;
+  double hi = 0.0;
+  int bins = 2;
+  bool halved = false;
+
+  BinFormula(double l, double h, int n)
+    : lo(l)
+    , hi(h)
+    , bins(n)
+    , halved(!std::isfinite(h - l))
+  {
+  }
+
+  int operator()(double v) const
+  {
+    const double t =
+      halved ? (v * 0.5 - lo * 0.5) / (hi * 0.5 - lo * 0.5) * bins : (v - lo) / (hi - lo) * bins;
+    if (!(t > 0.0))
+    {
+      return 0;
+    }
+    const double f = std::floor(t);
+    return f >= bins - 1 ? bins - 1 : static_cast<int>(f);
+  }
+};
+
+/// Order-preserving map of doubles (not NaN) onto unsigned integers.
+inline uint64_t orderedKey(double d)
+{
+  uint64_t u;
+  std::memcpy(&u, &d, sizeof u);
+  return (u >> 63) ? ~u : (u | (uint64_t(1) << 63));
+}
+
+inline double fromOrderedKey(uint64_t k)
+{
+  const uint64_t u = (k >> 63) ? (k & ~(uint64_t(1) << 63)) : ~k;
+  double d;
+  std::memcpy(&d, &u, sizeof d);
+  return d;
+}
+
+/// thresholds[k] = the smallest double x in [lo, hi] with formula(x) >= k, for
+/// k = 1..N-1; thresholds[0] = -inf and thresholds[N] = +inf. The formula is monotone
+/// in x, so formula(x) = max{k : thresholds[k] <= x}: a cheap estimate corrected
+/// against these reproduces the formula bit for bit.
+std::vector<double> binThresholds(const BinFormula& formula)
+{
+  const int n = formula.bins;
+  std::vector<double> thr(static_cast<size_t>(n) + 1);
+  thr[0] = -std::numeric_limits<double>::infinity();
+  thr[n] = std::numeric_limits<double>::infinity();
+  const uint64_t keyLo = orderedKey(formula.lo);
+  const uint64_t keyHi = orderedKey(formula.hi);
+  uint64_t previous = keyLo;
+  for (int k = 1; k < n; ++k)
+  {
+    // Estimate, then gallop to a bracket [bad, good] with f(bad) < k <= f(good).
+    const double estimate = formula.halved
+      ? 2.0 * (formula.lo * 0.5 + (formula.hi * 0.5 - formula.lo * 0.5) * (double(k) / n))
+      : formula.lo + (formula.hi - formula.lo) * (double(k) / n);
+    uint64_t guess = orderedKey(std::min(std::max(estimate, formula.lo), formula.hi));
+    guess = std::max(guess, previous);
+    uint64_t good, bad;
+    if (formula(fromOrderedKey(guess)) >= k)
+    {
+      good = guess;
+      uint64_t step = 1;
+      for (;;)
+      {
+        const uint64_t candidate = (good - keyLo > step) ? good - step : keyLo;
+        if (candidate == keyLo || formula(fromOrderedKey(candidate)) < k)
+        {
+          bad = candidate;
+          break;
+        }
+        good = candidate;
+        step *= 2;
+      }
+      if (bad == keyLo && formula(fromOrderedKey(bad)) >= k)
+      {
+        good = bad; // cannot happen for k >= 1 (f(lo) = 0), kept for safety
+      }
+    }
+    else
+    {
+      bad = guess;
+      uint64_t step = 1;
+      for (;;)
+      {
+        const uint64_t candidate = (keyHi - bad > step) ? bad + step : keyHi;
+        if (candidate == keyHi || formula(fromOrderedKey(candidate)) >= k)
+        {
+          good = candidate;
+          break;
+        }
+        bad = candidate;
+        step *= 2;
+      }
+    }
+    if (formula(fromOrderedKey(good)) < k)
+    {
+      good = keyHi; // f(hi) = N-1 >= k always
+    }
+    if (good == keyLo)
+    {
+      thr[k] = fromOrderedKey(good);
+      previous = good;
+      continue;
+    }
+    while (good - bad > 1)
+    {
+      const uint64_t mid = bad + (good - bad) / 2;
+      if (formula(fromOrderedKey(mid)) >= k)
+      {
+        good = mid;
+      }
+      else
+      {
+        bad = mid;
+      }
+    }
+    thr[k] = fromOrderedKey(good);
+    previous = good;
+  }
+  return thr;
+}
+
+/// Per-chunk valid counts, summed in chunk order (integers: any split gives the same).
+struct ValidCounts
+{
+  std::vector<int64_t> partial;
+  explicit ValidCounts(int64_t count)
+    : partial(parallelChunkCount(count, kBinChunk), 0)
+  {
+  }
+  int64_t total() const
+  {
+    int64_t t = 0;
+    for (int64_t n : partial)
+    {
+      t += n;
+    }
+    return t;
+  }
+};
+
+template <typename T>
+int64_t binPassLookup(const T* values,
+  const uint8_t* overlap,
+  int64_t count,
+  T lo,
+  const std::vector<uint16_t>& lut,
+  uint16_t* out)
+{
+  using U = typename std::make_unsigned<
+    typename std::conditional<std::is_same<T, char>::value, signed char, T>::type>::type;
+  const uint16_t* table = lut.data();
+  if (!overlap)
+  {
+    parallelFor(
+      0,
+      count,
+      [&](int64_t begin, int64_t end, int)
+      {
+        for (int64_t i = begin; i < end; ++i)
+        {
+          out[i] = table[static_cast<U>(static_cast<U>(values[i]) - static_cast<U>(lo))];
+        }
+      },
+      kBinChunk);
+    return count; // integers are always finite
+  }
+  ValidCounts valid(count);
+  parallelFor(
+    0,
+    count,
+    [&](int64_t begin, int64_t end, int c)
+    {
+      int64_t n = 0;
+      for (int64_t i = begin; i < end; ++i)
+      {
+        const uint16_t b = table[static_cast<U>(static_cast<U>(values[i]) - static_cast<U>(lo))];
+        const bool inside = overlap[i] != 0;
+        out[i] = inside ? b : kInvalidBin;
+        n += inside;
+      }
+      valid.partial[c] = n;
+    },
+    kBinChunk);
+  return valid.total();
+}
+
+template <typename T>
+int64_t binPassThresholds(const T* values,
+  const uint8_t* overlap,
+  int64_t count,
+  const BinFormula& formula,
+  uint16_t* out)
+{
+  const std::vector<double> thrVector = binThresholds(formula);
+  const double* thr = thrVector.data();
+  const double lo = formula.halved ? formula.lo * 0.5 : formula.lo;
+  const double factor = formula.halved ? 0.5 : 1.0;
+  const double scale = formula.halved ? formula.bins / (formula.hi * 0.5 - formula.lo * 0.5)
+                                      : formula.bins / (formula.hi - formula.lo);
+  ValidCounts valid(count);
+  const double top = formula.bins - 1;
+  parallelFor(
+    0,
+    count,
+    [&, thr, lo, factor, scale, top](int64_t begin, int64_t end, int c)
+    {
+      const T* in = values;
+      const uint8_t* mask = overlap;
+      uint16_t* dst = out;
+      int64_t n = 0;
+      for (int64_t i = begin; i < end; ++i)
+      {
+        const T raw = in[i];
+        if ((mask && !mask[i]) || !isFiniteValue(raw))
+        {
+          dst[i] = kInvalidBin;
+          continue;
+        }
+        ++n;
+        const double v = static_cast<double>(raw);
+        double t = (v * factor - lo) * scale;
+        t = t < 0.0 ? 0.0 : (t > top ? top : t);
+        // The estimate differs from the formula by a few ulps of t (<< 1 bin), so one
+        // step each way, branch-free, reproduces it exactly (thr[0] = -inf, thr[N] = inf).
+        int b = static_cast<int>(t);
+        const double frac = t - static_cast<double>(b);
+        if (frac < 1e-9 || frac > 1.0 - 1e-9)
+        {
+          b -= v < thr[b];
+          b += v >= thr[b + 1];
+        }
+        dst[i] = static_cast<uint16_t>(b);
+      }
+      valid.partial[c] = n;
+    },
+    kBinChunk);
+  return valid.total();
+}
+
+template <typename T>
+int64_t binPassConstant(const T* values, const uint8_t* overlap, int64_t count, uint16_t* out)
+{
+  ValidCounts valid(count);
+  parallelFor(
+    0,
+    count,
+    [&](int64_t begin, int64_t end, int c)
+    {
+      int64_t n = 0;
+      for (int64_t i = begin; i < end; ++i)
+      {
+        const bool ok = (!overlap || overlap[i]) && isFiniteValue(values[i]);
+        out[i] = ok ? 0 : kInvalidBin;
+        n += ok;
+      }
+      valid.partial[c] = n;
+    },
+    kBinChunk);
+  return valid.total();
+}
+
+} // namespace
+
+void checkBinCount(int bins)
+{
+  if (bins < kMinBins || bins > kMaxBins)
+  {
+    throw std::invalid_argument("InfoFusion: the number of bins must be from " +
+      std::to_string(kMinBins) + " to " + std::to_string(kMaxBins) + ", got " +
+      std::to_string(bins) + ".");
+  }
+}
+
+template <typename T>
+bool validRange(const T* values, const uint8_t* overlap, int64_t count, double& lo, double& hi)
+{
+  if (count <= 0 || !values)
+  {
+    return false;
+  }
+  T nlo{}, nhi{};
+  if (!nativeRange(values, overlap, count, nlo, nhi))
+  {
+    return false;
+  }
+  lo = static_cast<double>(nlo);
+  hi = static_cast<double>(nhi);
+  return true;
+}
+
+template <typename T>
+void quantize(const T* values, const uint8_t* overlap, int64_t count, int bins, QuantizedModel& out)
+{
+  checkBinCount(bins);
+  if (count < 0 || (count > 0 && !values))
+  {
+    throw std::invalid_argument("InfoFusion: quantize needs a non-negative voxel count and "
+                                "a value array.");
+  }
+  T nlo{}, nhi{};
+  if (count == 0 || !nativeRange(values, overlap, count, nlo, nhi))
+  {
+    throw std::invalid_argument("InfoFusion: the model has no valid voxel (every value is "
+                                "NaN or infinite, or outside the overlap); nothing to quantize.");
+  }
+  out.binCount = bins;
+  out.lo = static_cast<double>(nlo);
+  out.hi = static_cast<double>(nhi);
+  out.bins.resize(static_cast<size_t>(count)); // keeps the storage when the size is unchanged
+  uint16_t* dst = out.bins.data();
+
+  if (out.lo == out.hi)
+  {
+    out.validCount = binPassConstant(values, overlap, count, dst);
+  }
+  else
+  {
+    const BinFormula formula(out.lo, out.hi, bins);
+    bool lookup = false;
+    if constexpr (std::is_integral<T>::value)
+    {
+      using U = typename std::make_unsigned<
+        typename std::conditional<std::is_same<T, char>::value, signed char, T>::type>::type;
+      const uint64_t span = static_cast<U>(static_cast<U>(nhi) - static_cast<U>(nlo));
+      if (span < (uint64_t(1) << 16) || (span < (uint64_t(1) << 22) && span < uint64_t(count) / 4))
+      {
+        // Few distinct values: evaluate the formula once per value.
+        std::vector<uint16_t> lut(static_cast<size_t>(span) + 1);
+        for (uint64_t d = 0; d <= span; ++d)
+        {
+          const T v = static_cast<T>(static_cast<U>(static_cast<U>(nlo) + static_cast<U>(d)));
+          lut[d] = static_cast<uint16_t>(formula(static_cast<double>(v)));
+        }
+        out.validCount = binPassLookup(values, overlap, count, nlo, lut, dst);
+        lookup = true;
+      }
+    }
+    if (!lookup)
+    {
+      out.validCount = binPassThresholds(values, overlap, count, formula, dst);
+    }
+  }
+}
+
+#define INFOFUSION_INSTANTIATE_QUANTIZE(T)                                                         \
+  template void quantize<T>(const T*, const uint8_t*, int64_t, int, QuantizedModel&);              \
+  template bool validRange<T>(const T*, const uint8_t*, int64_t, double&, double&);
+INFOFUSION_INSTANTIATE_QUANTIZE(char)
+INFOFUSION_INSTANTIATE_QUANTIZE(signed char)
+INFOFUSION_INSTANTIATE_QUANTIZE(unsigned char)
+INFOFUSION_INSTANTIATE_QUANTIZE(short)
+INFOFUSION_INSTANTIATE_QUANTIZE(unsigned short)
+INFOFUSION_INSTANTIATE_QUANTIZE(int)
+INFOFUSION_INSTANTIATE_QUANTIZE(unsigned int)
+INFOFUSION_INSTANTIATE_QUANTIZE(long)
+INFOFUSION_INSTANTIATE_QUANTIZE(unsigned long)
+INFOFUSION_INSTANTIATE_QUANTIZE(long long)
+INFOFUSION_INSTANTIATE_QUANTIZE(unsigned long long)
+INFOFUSION_INSTANTIATE_QUANTIZE(float)
+INFOFUSION_INSTANTIATE_QUANTIZE(double)
+#undef INFOFUSION_INSTANTIATE_QUANTIZE
+
+} // namespace infofusion

@@ -1,0 +1,277 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// SPEC section 5: M^ = (M - min)/(max - min), then collapse by voxel quantiles.
+#include "Normalization.h"
+#include "ParallelFor.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+using namespace infofusion;
+
+namespace
+{
+const float kNaNf = std::numeric_limits<float>::quiet_NaN();
+const float kInff = std::numeric_limits<float>::infinity();
+
+std::vector<float> run(const std::vector<float>& m,
+  double lowPercent,
+  double highPercent,
+  NormalizationSummary* summary = nullptr)
+{
+  std::vector<float> out(m.size(), -7.0f);
+  const NormalizationSummary s = normalizeAndCollapse(
+    m.data(), static_cast<int64_t>(m.size()), lowPercent, highPercent, out.data());
+  if (summary)
+  {
+    *summary = s;
+  }
+  return out;
+}
+
+void expectMap(const std::vector<float>& got, const std::vector<double>& expected)
+{
+  ASSERT_EQ(got.size(), expected.size());
+  for (size_t i = 0; i < got.size(); ++i)
+  {
+    if (std::isnan(expected[i]))
+    {
+      EXPECT_TRUE(std::isnan(got[i])) << "voxel " << i << " got " << got[i];
+    }
+    else
+    {
+      EXPECT_FLOAT_EQ(got[i], static_cast<float>(expected[i])) << "voxel " << i;
+    }
+  }
+}
+} // namespace
+
+TEST(Normalization, MinMaxWithoutCollapse)
+{
+  // min 2, max 10: (M - 2) / 8. NaN stays NaN.
+  NormalizationSummary s;
+  const std::vector<float> out = run({ 2, 4, 6, kNaNf, 10, 3 }, 0, 0, &s);
+  expectMap(out, { 0.0, 2.0 / 8, 4.0 / 8, NAN, 1.0, 1.0 / 8 });
+  EXPECT_EQ(s.minimum, 2.0);
+  EXPECT_EQ(s.maximum, 10.0);
+  EXPECT_EQ(s.finiteCount, 5);
+}
+
+TEST(Normalization, InfinityIsNotAValidVoxel)
+{
+  NormalizationSummary s;
+  const std::vector<float> out = run({ kInff, 1, 3, -kInff, 2 }, 0, 0, &s);
+  expectMap(out, { NAN, 0.0, 1.0, NAN, 0.5 });
+  EXPECT_EQ(s.finiteCount, 3);
+  EXPECT_EQ(s.maximum, 3.0);
+}
+
+TEST(Normalization, ConstantMapIsZeroAndZeroZeroCollapseLeavesIt)
+{
+  expectMap(run({ 3, 3, 3 }, 0, 0), { 0, 0, 0 });
+  // Any max collapse reaches the (only) value: every voxel at or above it becomes 1.
+  expectMap(run({ 3, 3, 3 }, 0, 10), { 1, 1, 1 });
+  expectMap(run({ 3, 3, 3 }, 50, 0), { 0, 0, 0 });
+}
+
+TEST(Normalization, CollapseMinAndMaxHandCase)
+{
+  // 1..10, n = 10. CollapseMin 20%: k = ceil(0.2 * 10) = 2, cut = 2nd smallest = 2;
+  // M <= 2 -> 0. CollapseMax 20%: the 80% quantile, k = 8, cut = 8; M >= 8 -> 1.
+  // The rest keep (M - 1) / 9.
+  NormalizationSummary s;
+  const std::vector<float> out = run({ 5, 1, 2, 3, 4, 6, 7, 8, 9, 10 }, 20, 20, &s);
+  expectMap(out, { 4.0 / 9, 0, 0, 2.0 / 9, 3.0 / 9, 5.0 / 9, 6.0 / 9, 1, 1, 1 });
+  EXPECT_EQ(s.lowCut, 2.0);
+  EXPECT_EQ(s.highCut, 8.0);
+  EXPECT_EQ(s.minimum, 1.0);
+  EXPECT_EQ(s.maximum, 10.0);
+  // Min only: 30% -> k = 3, cut 3.
+  expectMap(run({ 1, 2, 3, 4, 5, 6, 7, 8, 9, 10 }, 30, 0),
+    { 0, 0, 0, 3.0 / 9, 4.0 / 9, 5.0 / 9, 6.0 / 9, 7.0 / 9, 8.0 / 9, 1 });
+  // Max only: 10% -> 90% quantile, k = 9, cut 9.
+  expectMap(run({ 1, 2, 3, 4, 5, 6, 7, 8, 9, 10 }, 0, 10),
+    { 0, 1.0 / 9, 2.0 / 9, 3.0 / 9, 4.0 / 9, 5.0 / 9, 6.0 / 9, 7.0 / 9, 1, 1 });
+}
+
+TEST(Normalization, TiesCollapseTogether)
+{
+  // Sorted 1 2 2 2 5. CollapseMin 40%: k = 2, cut = 2 -> all three 2s become 0.
+  expectMap(run({ 2, 1, 5, 2, 2 }, 40, 0), { 0, 0, 1, 0, 0 });
+  // CollapseMin 20%: k = 1, cut = 1 -> only the 1 (already 0); the 2s keep 1/4.
+  expectMap(run({ 2, 1, 5, 2, 2 }, 20, 0), { 0.25, 0, 1, 0.25, 0.25 });
+  // Sorted 1 3 3 4 5. CollapseMax 40%: the 60% quantile, k = 3, cut = 3 -> 3 3 4 5 -> 1.
+  expectMap(run({ 3, 1, 3, 4, 5 }, 0, 40), { 1, 0, 1, 1, 1 });
+}
+
+TEST(Normalization, ZeroAndHundredPercent)
+{
+  const std::vector<float> m = { 4, 1, 3, 2, kNaNf };
+  expectMap(run(m, 0, 0), { 1, 0, 2.0 / 3, 1.0 / 3, NAN });
+  // CollapseMin 100%: k = n, the cut is the maximum: everything finite becomes 0.
+  expectMap(run(m, 100, 0), { 0, 0, 0, 0, NAN });
+  // CollapseMax 100%: everything finite becomes 1.
+  expectMap(run(m, 0, 100), { 1, 1, 1, 1, NAN });
+  // Both: the max collapse is applied last and wins.
+  expectMap(run(m, 100, 100), { 1, 1, 1, 1, NAN });
+}
+
+TEST(Normalization, OverlappingCollapsesMaxWins)
+{
+  // 1..5: CollapseMin 60% -> k = 3, cut 3: {1, 2, 3} -> 0. CollapseMax 60% -> the 40%
+  // quantile, k = 2, cut 2: {2, 3, 4, 5} -> 1. Overlap {2, 3}: 1.
+  expectMap(run({ 1, 2, 3, 4, 5 }, 60, 60), { 0, 1, 1, 1, 1 });
+}
+
+TEST(Normalization, QuantileRankIsGuardedAgainstFloatingError)
+{
+  // 10% of 1000 is exactly k = 100 (0.1 * 1000 in floating point must not become 101).
+  std::vector<float> m(1000);
+  std::iota(m.begin(), m.end(), 1.0f);
+  std::shuffle(m.begin(), m.end(), std::mt19937(5));
+  NormalizationSummary s;
+  std::vector<float> out = run(m, 10, 10, &s);
+  EXPECT_EQ(s.lowCut, 100.0);
+  EXPECT_EQ(s.highCut, 900.0); // 90% quantile: k = 900
+  int zeros = 0, ones = 0;
+  for (float v : out)
+  {
+    zeros += v == 0.0f;
+    ones += v == 1.0f;
+  }
+  EXPECT_EQ(zeros, 100);
+  EXPECT_EQ(ones, 101); // 900 ... 1000
+  // 7% of 100: 0.07 * 100 = 7.000000000000001 in doubles; k must be 7.
+  std::vector<float> h(100);
+  std::iota(h.begin(), h.end(), 1.0f);
+  run(h, 7, 0, &s);
+  EXPECT_EQ(s.lowCut, 7.0);
+  // 29% of 100 and 57% of 100 (0.29 * 100 = 28.999999999999996).
+  run(h, 29, 57, &s);
+  EXPECT_EQ(s.lowCut, 29.0);
+  EXPECT_EQ(s.highCut, 43.0);
+  // 0.07% of 10000 is k = 7 and 0.28% is 28, though 0.07 * 10000 / 100 evaluates to
+  // 7.000000000000001 and 0.28 * 10000 / 100 to 28.000000000000004.
+  std::vector<float> t(10000);
+  std::iota(t.begin(), t.end(), 1.0f);
+  run(t, 0.07, 0, &s);
+  EXPECT_EQ(s.lowCut, 7.0);
+  run(t, 0.28, 0, &s);
+  EXPECT_EQ(s.lowCut, 28.0);
+  // A genuine fraction still rounds up: 10.5% of 100 -> k = 11.
+  run(h, 10.5, 0, &s);
+  EXPECT_EQ(s.lowCut, 11.0);
+}
+
+TEST(Normalization, NegativeValuesAndSignedZeros)
+{
+  // Sorted -3 -1 -0 +0 2. CollapseMin 60%: k = 3 -> cut is -0 (= 0): four voxels -> 0.
+  NormalizationSummary s;
+  const std::vector<float> out = run({ 2, -0.0f, -3, 0.0f, -1 }, 60, 0, &s);
+  EXPECT_EQ(s.lowCut, 0.0);
+  expectMap(out, { 1, 0, 0, 0, 0 });
+}
+
+TEST(Normalization, InPlaceAndBadPercentages)
+{
+  std::vector<float> m = { 0, 5, 10 };
+  normalizeAndCollapse(m.data(), 3, 0, 0, m.data());
+  expectMap(m, { 0, 0.5, 1 });
+  std::vector<float> out(3);
+  EXPECT_THROW(normalizeAndCollapse(m.data(), 3, -1, 0, out.data()), std::invalid_argument);
+  EXPECT_THROW(normalizeAndCollapse(m.data(), 3, 0, 100.5, out.data()), std::invalid_argument);
+  EXPECT_THROW(normalizeAndCollapse(m.data(), 3, NAN, 0, out.data()), std::invalid_argument);
+}
+
+TEST(Normalization, AllNaNGivesNaN)
+{
+  NormalizationSummary s;
+  const std::vector<float> out = run({ kNaNf, kInff, kNaNf }, 10, 10, &s);
+  expectMap(out, { NAN, NAN, NAN });
+  EXPECT_EQ(s.finiteCount, 0);
+}
+
+TEST(Normalization, CutsMatchNthElementAndAreThreadIndependent)
+{
+  std::mt19937 rng(99);
+  std::normal_distribution<float> normal(0.0f, 3.0f);
+  std::vector<float> m(500001);
+  for (auto& v : m)
+  {
+    v = std::round(normal(rng) * 16.0f) / 16.0f; // many ties
+  }
+  m[3] = kNaNf;
+  m[10] = -kInff;
+  std::vector<float> finite;
+  for (float v : m)
+  {
+    if (std::isfinite(v))
+    {
+      finite.push_back(v);
+    }
+  }
+  const int64_t n = static_cast<int64_t>(finite.size());
+  for (double low : { 0.0, 0.01, 12.5, 33.3, 99.0 })
+  {
+    for (double high : { 0.0, 5.0, 47.25 })
+    {
+      setThreadCount(1);
+      NormalizationSummary s1;
+      const std::vector<float> one = run(m, low, high, &s1);
+      if (low > 0)
+      {
+        const int64_t k = static_cast<int64_t>(std::ceil(low / 100.0 * n - 1e-9));
+        std::vector<float> copy = finite;
+        std::nth_element(copy.begin(), copy.begin() + (k - 1), copy.end());
+        EXPECT_EQ(s1.lowCut, copy[k - 1]) << low;
+      }
+      if (high > 0)
+      {
+        const int64_t k = static_cast<int64_t>(std::ceil((100.0 - high) / 100.0 * n - 1e-9));
+        std::vector<float> copy = finite;
+        std::nth_element(copy.begin(), copy.begin() + (k - 1), copy.end());
+        EXPECT_EQ(s1.highCut, copy[k - 1]) << high;
+      }
+      // Every voxel follows the rule against the cuts.
+      const double mn = *std::min_element(finite.begin(), finite.end());
+      const double mx = *std::max_element(finite.begin(), finite.end());
+      int wrong = 0;
+      for (size_t i = 0; i < m.size(); ++i)
+      {
+        if (!std::isfinite(m[i]))
+        {
+          wrong += !std::isnan(one[i]);
+          continue;
+        }
+        float e = static_cast<float>((m[i] - mn) / (mx - mn));
+        if (low > 0 && m[i] <= s1.lowCut)
+        {
+          e = 0.0f;
+        }
+        if (high > 0 && m[i] >= s1.highCut)
+        {
+          e = 1.0f;
+        }
+        wrong += std::fabs(one[i] - e) > 1e-6f;
+      }
+      EXPECT_EQ(wrong, 0) << low << " " << high;
+      for (int threads : { 2, 3 })
+      {
+        setThreadCount(threads);
+        NormalizationSummary s2;
+        const std::vector<float> many = run(m, low, high, &s2);
+        EXPECT_EQ(std::memcmp(one.data(), many.data(), one.size() * sizeof(float)), 0);
+        EXPECT_EQ(s1.lowCut, s2.lowCut);
+        EXPECT_EQ(s1.highCut, s2.highCut);
+      }
+    }
+  }
+  setThreadCount(0);
+}
