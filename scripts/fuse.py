@@ -115,7 +115,9 @@ def main():
     strategy = fused.GetFieldData().GetAbstractArray("Strategy").GetValue(0)
 
     vti = os.path.join(args.output, "fused.vti")
-    simple.SaveData(vti, proxy=fusion)
+    # Inline (base64) binary, not appended raw: Debian 12's expat (2.5.0+deb12u5, with
+    # reparse deferral backported) makes ParaView 5.11 unable to read appended raw .vti back.
+    simple.SaveData(vti, proxy=fusion, DataMode="Binary", CompressorType="ZLib")
 
     pd = fused.GetPointData()
     names = [pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays())]

@@ -140,8 +140,17 @@ def higher_order_maps(q, dims, bins):
     return er.reshape(-1), ee.reshape(-1)
 
 
+def quantile_rank(q, n):
+    """k = ceil(q/100 * n), with floating error snapped away (10% of 1000 is 100)."""
+    x = q * n / 100.0
+    r = round(x)
+    k = r if abs(x - r) <= 1e-12 * max(1.0, abs(x)) else int(np.ceil(x))
+    return int(min(max(k, 0), n))
+
+
 def normalize_collapse(m, cmin, cmax):
-    """SPEC 5, with the quantile of q% as the ceil(q/100 * n)-th smallest value."""
+    """SPEC 5. The q% quantile is the k-th smallest value, k = ceil(q/100 * n); values at or
+    below the CollapseMin quantile become 0, at or above the (100 - CollapseMax) quantile 1."""
     out = np.full(m.shape, np.nan)
     ok = np.isfinite(m)
     v = m[ok].astype(np.float64)
@@ -150,13 +159,12 @@ def normalize_collapse(m, cmin, cmax):
     s = np.sort(v)
     n = v.size
     if cmin > 0:
-        k = int(np.ceil(round(cmin / 100.0 * n, 9)))
+        k = quantile_rank(cmin, n)
         if k > 0:
             norm[v <= s[k - 1]] = 0.0
     if cmax > 0:
-        k = int(np.ceil(round(cmax / 100.0 * n, 9)))
-        if k > 0:
-            norm[v >= s[n - k]] = 1.0
+        k = max(1, quantile_rank(100.0 - cmax, n))
+        norm[v >= s[k - 1]] = 1.0
     out[ok] = norm
     return out
 
@@ -182,8 +190,9 @@ def decide(strategy, ma, mb, valid_a, valid_b, reference="A", threshold=0.0):
         # asymmetric: a NaN reference measure fails the test, so the other model shows
         nr = na if reference == "A" else nb
         choose_a = np.where(nr, reference != "A", choose_a)
-    both_nan = na & nb
-    choose_a = np.where(both_nan, valid_a | ~valid_b, choose_a)
+    if not is_asymmetric(strategy):
+        # neither measure describes the voxel: A, unless only B is valid
+        choose_a = np.where(na & nb, valid_a | ~valid_b, choose_a)
     # a chosen model that is not valid gives way to a valid other one
     choose_a = np.where(choose_a & ~valid_a & valid_b, False, choose_a)
     choose_a = np.where(~choose_a & ~valid_b & valid_a, True, choose_a)

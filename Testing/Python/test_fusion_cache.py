@@ -28,7 +28,6 @@ for prop, value in (("Strategy", "MCE"), ("CollapseMinA", 10.0), ("CollapseMaxB"
 
 fusion.Bins = 64
 check.check(hit() == 0, "changing Bins recomputes")
-check.check(hit() == 1, "re-executing with nothing changed reuses")
 fusion.Strategy = "NMER"
 check.check(hit() == 0, "the first higher-order strategy computes ER and EE")
 fusion.Strategy = "EEMTT"

@@ -25,7 +25,8 @@ def linear(points):
 # A: 20x18x16 at 1 mm. B: a linear field sampled on a coarser, rotated, shifted grid.
 dims_a, spacing_a, origin_a, dir_a = (20, 18, 16), (1.0, 1.0, 1.0), (0.0, 0.0, 0.0), np.eye(3)
 rot = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # 90 degrees about z
-dims_b, spacing_b, origin_b = (12, 14, 10), (2.0, 1.5, 2.0), (19.5, -0.7, -1.0)
+# B covers x in [-4, 15.5] only (index j runs along -x): A overlaps it in part.
+dims_b, spacing_b, origin_b = (12, 14, 10), (2.0, 1.5, 2.0), (15.5, -0.7, -1.0)
 values_a = linear(grid_points(dims_a, spacing_a, origin_a, dir_a)) ** 2
 values_b = linear(grid_points(dims_b, spacing_b, origin_b, rot))
 a = image_source(values_a.astype(np.float64), dims_a, spacing_a, origin_a, name="a", direction=dir_a)
@@ -44,7 +45,7 @@ for filter_name in ("InformationFusion", "InformationMeasures"):
     check.check(err < 1e-4, f"{filter_name}: trilinear resampling of a linear field is exact (err {err:.2e})")
 
 # Identical grids: no resampling, B's own values.
-same = image_source(values_b[: np.prod(dims_a)].astype(np.float32), dims_a, spacing_a, origin_a, name="same")
+same = image_source((np.sqrt(values_a) + 1.0).astype(np.float32), dims_a, spacing_a, origin_a, name="same")
 out = fetch_image(InformationFusion(InputA=a, InputB=same))  # noqa: F821
 check.check(field_value(out, "ResampledB") == 0.0, "identical grids are not resampled")
 check.check(field_value(out, "OverlapFraction") == 1.0, "identical grids overlap fully")
