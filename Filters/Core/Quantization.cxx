@@ -377,11 +377,13 @@ int64_t binPassThresholds(const T* values,
         const double v = static_cast<double>(raw);
         double t = (v * factor - lo) * scale;
         t = t < 0.0 ? 0.0 : (t > top ? top : t);
-        // The estimate differs from the formula by a few ulps of t (<< 1 bin), so one
-        // step each way, branch-free, reproduces it exactly (thr[0] = -inf, thr[N] = inf).
+        // The estimate t differs from the formula's value by a few ulps (< 1e-11 for
+        // t <= 4096), so its floor is the formula's bin unless t lies within 1e-9 of an
+        // integer; there one step each way against the thresholds settles it exactly
+        // (thr[0] = -inf, thr[N] = inf). t = 0 means v = lo: bin 0 either way.
         int b = static_cast<int>(t);
         const double frac = t - static_cast<double>(b);
-        if (frac < 1e-9 || frac > 1.0 - 1e-9)
+        if (frac > 1.0 - 1e-9 || (frac < 1e-9 && t > 0.0))
         {
           b -= v < thr[b];
           b += v >= thr[b + 1];
