@@ -55,15 +55,70 @@ std::string shapeText(const GridShape& s)
   return std::to_string(s.nx) + "x" + std::to_string(s.ny) + "x" + std::to_string(s.nz);
 }
 
-/// Counts blocks into a partitioned table: one hash operation per run of equal keys,
-/// issued kDepth runs after its slot was prefetched so that the cache misses of a big
-/// table overlap.
+/// Adds (key, count) pairs to a partitioned table, each kDepth pairs after its slot was
+/// prefetched, so that the cache misses of a big table overlap.
+class PrefetchedAdder
+{
+public:
+  PrefetchedAdder(TripleTable* parts, uint32_t partitions)
+    : parts_(parts)
+    , partitions_(partitions)
+  {
+  }
+  ~PrefetchedAdder() { drain(); }
+  PrefetchedAdder(const PrefetchedAdder&) = delete;
+  PrefetchedAdder& operator=(const PrefetchedAdder&) = delete;
+
+  void push(uint64_t key, uint64_t count)
+  {
+    const uint64_t h = detail::mixHash(key);
+    const uint32_t part = detail::partitionOf(h, partitions_);
+    detail::prefetchWrite(parts_[part].slotAddress(h));
+    Pending& slot = ring_[head_];
+    if (filled_ == kDepth)
+    {
+      parts_[slot.part].add(slot.key, slot.hash, slot.count);
+    }
+    else
+    {
+      ++filled_;
+    }
+    slot = Pending{ key, h, count, part };
+    head_ = (head_ + 1) % kDepth;
+  }
+
+  void drain()
+  {
+    for (int i = 0; i < filled_; ++i)
+    {
+      const Pending& p = ring_[(head_ + kDepth - filled_ + i) % kDepth];
+      parts_[p.part].add(p.key, p.hash, p.count);
+    }
+    filled_ = 0;
+    head_ = 0;
+  }
+
+private:
+  static constexpr int kDepth = 16;
+  struct Pending
+  {
+    uint64_t key, hash, count;
+    uint32_t part;
+  };
+
+  TripleTable* parts_;
+  uint32_t partitions_;
+  Pending ring_[kDepth];
+  int head_ = 0;
+  int filled_ = 0;
+};
+
+/// Counts blocks into a partitioned table, one addition per run of equal keys.
 class RunCounter
 {
 public:
   explicit RunCounter(std::vector<TripleTable>& parts)
-    : parts_(parts)
-    , partitions_(static_cast<uint32_t>(parts.size()))
+    : adder_(parts.data(), static_cast<uint32_t>(parts.size()))
   {
   }
   ~RunCounter() { drain(); }
@@ -89,7 +144,7 @@ public:
       {
         if (run_ > 0)
         {
-          push(last_, run_);
+          adder_.push(last_, run_);
         }
         last_ = key;
         run_ = 1;
@@ -101,51 +156,16 @@ public:
   {
     if (run_ > 0)
     {
-      push(last_, run_);
+      adder_.push(last_, run_);
       run_ = 0;
     }
-    for (int i = 0; i < filled_; ++i)
-    {
-      const Pending& p = ring_[(head_ + kDepth - filled_ + i) % kDepth];
-      parts_[p.part].add(p.key, p.hash, p.count);
-    }
-    filled_ = 0;
-    head_ = 0;
+    adder_.drain();
   }
 
 private:
-  static constexpr int kDepth = 16;
-  struct Pending
-  {
-    uint64_t key, hash, count;
-    uint32_t part;
-  };
-
-  void push(uint64_t key, uint64_t count)
-  {
-    const uint64_t h = detail::mixHash(key);
-    const uint32_t part = detail::partitionOf(h, partitions_);
-    detail::prefetchWrite(parts_[part].slotAddress(h));
-    Pending& slot = ring_[head_];
-    if (filled_ == kDepth)
-    {
-      parts_[slot.part].add(slot.key, slot.hash, slot.count);
-    }
-    else
-    {
-      ++filled_;
-    }
-    slot = Pending{ key, h, count, part };
-    head_ = (head_ + 1) % kDepth;
-  }
-
-  std::vector<TripleTable>& parts_;
-  uint32_t partitions_;
+  PrefetchedAdder adder_;
   uint64_t last_ = 0;
   uint64_t run_ = 0;
-  Pending ring_[kDepth];
-  int head_ = 0;
-  int filled_ = 0;
 };
 
 /// Every block whose first voxel (lowest index) lies in the box, along x, y and z.
@@ -279,7 +299,7 @@ void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape)
     1);
 
   // 2. Partition p of the result merges partition p of every thread's table.
-  t->parts.resize(partitions);
+  std::vector<TripleTable> counts(partitions);
   parallelFor(
     0,
     partitions,
@@ -296,30 +316,38 @@ void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape)
           }
         }
         TripleTable merged = std::move(local[biggest][p]);
+        uint64_t entries = 0;
+        for (size_t c = 0; c < local.size(); ++c)
+        {
+          entries += c == biggest ? merged.size() : local[c][p].size();
+        }
+        merged.reserve(entries);
         for (size_t c = 0; c < local.size(); ++c)
         {
           if (c != biggest)
           {
             const TripleTable& from = local[c][p];
-            for (size_t i = 0; i < from.capacity(); ++i)
             {
-              if (from.occupied(i))
+              PrefetchedAdder into(&merged, 1);
+              for (size_t i = 0; i < from.capacity(); ++i)
               {
-                const uint64_t key = from.keyAt(i);
-                merged.add(key, detail::mixHash(key), from.countAt(i));
+                if (from.occupied(i))
+                {
+                  into.push(from.keyAt(i), from.countAt(i));
+                }
               }
             }
             local[c][p].clear();
           }
         }
-        t->parts[p] = std::move(merged);
+        counts[p] = std::move(merged);
       }
     },
     1);
   local.clear();
 
   uint64_t total = 0, distinct = 0;
-  for (const TripleTable& part : t->parts)
+  for (const TripleTable& part : counts)
   {
     distinct += part.size();
     forEachTriple(part, [&](size_t, uint32_t, uint32_t, uint32_t, uint64_t c) { total += 2 * c; });
@@ -346,7 +374,7 @@ void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape)
           p13[p] = detail::BigBuffer<uint64_t>(nn, true);
           uint64_t* a12 = p12[p].data();
           uint64_t* a13 = p13[p].data();
-          forEachTriple(t->parts[p],
+          forEachTriple(counts[p],
             [&](size_t, uint32_t lo, uint32_t v, uint32_t hi, uint64_t c)
             {
               a12[size_t(lo) * n + v] += c;
@@ -380,25 +408,75 @@ void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape)
   }
   else
   {
-    for (uint32_t p = 0; p < partitions; ++p)
-    {
-      forEachTriple(t->parts[p],
-        [&](size_t, uint32_t lo, uint32_t v, uint32_t hi, uint64_t c)
+    // Sparse: each thread counts the pairs of its triple partition, then the partial
+    // tables are merged (there are far fewer pairs than triples).
+    std::vector<detail::PairTable> p12(partitions), p13(partitions);
+    parallelFor(
+      0,
+      partitions,
+      [&](int64_t b, int64_t e, int)
+      {
+        for (int64_t p = b; p < e; ++p)
         {
-          uint64_t k = detail::packPair(lo, v);
-          t->p12Sparse.add(k, detail::mixHash(k), c);
-          k = detail::packPair(hi, v);
-          t->p12Sparse.add(k, detail::mixHash(k), c);
-          k = detail::packPair(lo, hi);
-          t->p13Sparse.add(k, detail::mixHash(k), lo == hi ? 2 * c : c);
-        });
-    }
+          const TripleTable& part = counts[p];
+          p12[p] = detail::PairTable(detail::PairTable::log2CapacityFor(part.size() / 8));
+          p13[p] = detail::PairTable(detail::PairTable::log2CapacityFor(part.size() / 8));
+          forEachTriple(part,
+            [&](size_t, uint32_t lo, uint32_t v, uint32_t hi, uint64_t c)
+            {
+              uint64_t k = detail::packPair(lo, v);
+              p12[p].add(k, detail::mixHash(k), c);
+              k = detail::packPair(hi, v);
+              p12[p].add(k, detail::mixHash(k), c);
+              k = detail::packPair(lo, hi);
+              p13[p].add(k, detail::mixHash(k), lo == hi ? 2 * c : c);
+            });
+        }
+      },
+      1);
+    auto merge = [&](std::vector<detail::PairTable>& tables, detail::PairTable& into)
+    {
+      size_t biggest = 0;
+      for (size_t p = 1; p < tables.size(); ++p)
+      {
+        biggest = tables[p].size() > tables[biggest].size() ? p : biggest;
+      }
+      into = std::move(tables[biggest]);
+      for (size_t p = 0; p < tables.size(); ++p)
+      {
+        if (p == biggest)
+        {
+          continue;
+        }
+        for (size_t i = 0; i < tables[p].capacity(); ++i)
+        {
+          if (tables[p].occupied(i))
+          {
+            const uint64_t k = tables[p].keyAt(i);
+            into.add(k, detail::mixHash(k), tables[p].countAt(i));
+          }
+        }
+        tables[p].clear();
+      }
+    };
+    parallelFor(
+      0,
+      2,
+      [&](int64_t b, int64_t e, int)
+      {
+        for (int64_t which = b; which < e; ++which)
+        {
+          merge(which == 0 ? p12 : p13, which == 0 ? t->p12Sparse : t->p13Sparse);
+        }
+      },
+      1);
   }
 
   // 4. Per-triple log terms (see BlockHistogramTables.h for the evaluation order) and the
   // globals, summed in fixed point.
+  // Each count table is copied into its final table (terms beside the keys) and freed.
   std::vector<Int128> sumRate(partitions, 0), sumErasure(partitions, 0);
-  t->terms.resize(partitions);
+  t->parts.resize(partitions);
   const Tables& tc = *t;
   parallelFor(
     0,
@@ -407,39 +485,40 @@ void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape)
     {
       for (int64_t p = b; p < e; ++p)
       {
-        const TripleTable& part = tc.parts[p];
-        detail::BigBuffer<detail::TripleTerms> terms(part.capacity(), false);
+        detail::TripleTermsTable part(counts[p]);
+        counts[p].clear();
+        detail::TermSlot* slots = part.slots();
         Int128 rate = 0, erasure = 0;
         constexpr size_t kAhead = 32;
         const size_t capacity = part.capacity();
         for (size_t i = 0; i < capacity; ++i)
         {
-          if (i + kAhead < capacity && part.occupied(i + kAhead))
+          if (i + kAhead < capacity && slots[i + kAhead].word != 0)
           {
-            tc.prefetchPairs(part.keyAt(i + kAhead));
+            tc.prefetchPairs(slots[i + kAhead].word & detail::TripleTermsTable::kKeyMask);
           }
-          if (!part.occupied(i))
+          detail::TermSlot& slot = slots[i];
+          if (slot.word == 0)
           {
             continue;
           }
           uint32_t lo, v, hi;
-          detail::unpackTriple(part.keyAt(i), lo, v, hi);
-          const uint64_t count = part.countAt(i);
+          detail::unpackTriple(slot.word & detail::TripleTermsTable::kKeyMask, lo, v, hi);
+          const uint64_t count = part.countOf(slot);
           const double p3 = static_cast<double>(lo == hi ? 2 * count : count);
           const double p12lo = static_cast<double>(tc.p12(lo, v));
           const double p12hi = static_cast<double>(tc.p12(hi, v));
           const double p13 = static_cast<double>(tc.p13(lo, hi));
-          detail::TripleTerms& entry = terms[i];
-          entry.erLo = std::log2(p3 / p12lo);
-          entry.erHi = std::log2(p3 / p12hi);
-          entry.ee = std::log2((p3 * p3 * p3) / ((p12lo * p12hi) * p13));
+          slot.erLo = std::log2(p3 / p12lo);
+          slot.erHi = std::log2(p3 / p12hi);
+          slot.ee = std::log2((p3 * p3 * p3) / ((p12lo * p12hi) * p13));
           // The readings (l,v,h) and (h,v,l) hold P3 = count each (or one reading of
           // 2 count when l == h, where erLo == erHi).
           const double c = static_cast<double>(count);
-          rate += toFixed(c * (entry.erLo + entry.erHi));
-          erasure += toFixed(2.0 * c * entry.ee);
+          rate += toFixed(c * (slot.erLo + slot.erHi));
+          erasure += toFixed(2.0 * c * slot.ee);
         }
-        t->terms[p] = std::move(terms);
+        t->parts[p] = std::move(part);
         sumRate[p] = rate;
         sumErasure[p] = erasure;
       }
@@ -519,13 +598,9 @@ uint64_t BlockHistogram::memoryBytes() const
   }
   const Tables& t = *tables_;
   uint64_t bytes = sizeof(Tables);
-  for (const TripleTable& p : t.parts)
+  for (const detail::TripleTermsTable& p : t.parts)
   {
     bytes += p.memoryBytes();
-  }
-  for (const auto& terms : t.terms)
-  {
-    bytes += terms.bytes();
   }
   bytes += t.p12Dense.bytes() + t.p13Dense.bytes();
   bytes += t.p12Sparse.memoryBytes() + t.p13Sparse.memoryBytes();

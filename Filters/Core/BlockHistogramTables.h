@@ -8,12 +8,14 @@
 /// as 12 + 12 + 12 bits. The triple table is an open-addressing hash table (linear probing)
 /// of 8-byte slots, key in the low 36 bits and count in the high 28 (a count that would not
 /// fit moves to a small overflow map), cut into `partitions` independent sub-tables by the
-/// key's hash so that threads can build and merge them without locks. Beside every slot,
-/// TripleTerms holds the block's log terms, computed once per distinct triple: the map pass
-/// then needs one lookup per block and no logarithm.
+/// key's hash so that threads can build and merge them without locks. Once counted, each partition
+/// is copied slot for slot into a table of 32-byte slots that also hold the block's log terms,
+/// computed once per distinct triple: the map pass then needs one lookup (one cache line) per block
+/// and no logarithm.
 ///
-/// Memory: 8 bytes per slot while counting, 32 per slot once the terms exist, at a load
-/// factor between 0.35 and 0.7: about 45 to 90 bytes per distinct triple, never N^3.
+/// Memory: 8 bytes per slot while counting, 32 per slot once the terms exist (both for a
+/// moment), at a load factor between 0.35 and 0.7: about 45 to 90 bytes per distinct
+/// triple, never N^3.
 ///
 /// Evaluation order (the results are defined by it, bit for bit). With counts as doubles,
 /// for the canonical triple (l, v, h) and P3 = P3(l, v, h):
@@ -35,6 +37,14 @@
 
 #if defined(__linux__)
 #include <sys/mman.h>
+#endif
+
+/// Forced inlining for the prefetch helpers: GCC treats a function that only prefetches
+/// as pure and drops calls to it when it is not inlined.
+#if defined(__GNUC__) || defined(__clang__)
+#define INFOFUSION_PREFETCH_INLINE inline __attribute__((always_inline))
+#else
+#define INFOFUSION_PREFETCH_INLINE inline
 #endif
 
 namespace infofusion
@@ -92,7 +102,7 @@ inline uint32_t partitionOf(uint64_t hash, uint32_t partitions)
     (static_cast<uint64_t>(static_cast<uint32_t>(hash)) * partitions) >> 32);
 }
 
-inline void prefetchRead(const void* p)
+INFOFUSION_PREFETCH_INLINE void prefetchRead(const void* p)
 {
 #if defined(__GNUC__) || defined(__clang__)
   __builtin_prefetch(p, 0, 3);
@@ -101,7 +111,7 @@ inline void prefetchRead(const void* p)
 #endif
 }
 
-inline void prefetchWrite(const void* p)
+INFOFUSION_PREFETCH_INLINE void prefetchWrite(const void* p)
 {
 #if defined(__GNUC__) || defined(__clang__)
   __builtin_prefetch(p, 1, 3);
@@ -122,8 +132,18 @@ public:
   BigBuffer(size_t n, bool zeroed)
     : size_(n)
   {
-    const size_t bytes = std::max<size_t>(n * sizeof(T), 1);
-    data_ = static_cast<T*>(zeroed ? std::calloc(bytes, 1) : std::malloc(bytes));
+    size_t bytes = std::max<size_t>(n * sizeof(T), 1);
+    if (zeroed)
+    {
+      data_ = static_cast<T*>(std::calloc(bytes, 1));
+    }
+    else
+    {
+      // Cache-line aligned (2 MiB for big buffers), so that no slot straddles two lines.
+      const size_t align = bytes >= (size_t(4) << 20) ? (size_t(2) << 20) : 64;
+      bytes = (bytes + align - 1) / align * align;
+      data_ = static_cast<T*>(std::aligned_alloc(align, bytes));
+    }
     if (!data_)
     {
       throw std::bad_alloc();
@@ -204,6 +224,17 @@ public:
   static constexpr uint64_t kSaturated = (uint64_t(1) << (64 - KeyBits)) - 1;
 
   explicit PackedCountTable(int log2Capacity = 4) { reset(log2Capacity); }
+
+  /// The log2 capacity at which `entries` keys stay under the load limit.
+  static int log2CapacityFor(uint64_t entries)
+  {
+    int log2 = 4;
+    while (log2 < 62 && ((uint64_t(1) << log2) / 10) * 7 < entries)
+    {
+      ++log2;
+    }
+    return log2;
+  }
 
   /// Adds `count` (>= 1) to the key's count, inserting it first.
   void add(uint64_t key, uint64_t hash, uint64_t count)
@@ -287,6 +318,9 @@ public:
 
   uint64_t homeIndex(uint64_t hash) const { return hash >> shift_; }
   const uint64_t* slotAddress(uint64_t hash) const { return slots_.data() + (hash >> shift_); }
+  uint64_t wordAt(size_t i) const { return slots_[i]; }
+  int log2Capacity() const { return 64 - shift_; }
+  std::unordered_map<uint64_t, uint64_t> takeOverflow() { return std::move(overflow_); }
   uint64_t size() const { return size_; }
   uint64_t capacity() const { return slots_.size(); }
   uint64_t memoryBytes() const { return slots_.bytes() + overflow_.size() * 4 * sizeof(uint64_t); }
@@ -297,6 +331,15 @@ public:
     overflow_.clear();
     size_ = 0;
     growAt_ = 0;
+  }
+
+  /// Makes room for `entries` keys in all, so that adding them does not grow the table.
+  void reserve(uint64_t entries)
+  {
+    if (entries > growAt_)
+    {
+      rehash(log2CapacityFor(entries));
+    }
   }
 
 private:
@@ -310,11 +353,13 @@ private:
     growAt_ = (slots_.size() / 10) * 7; // load factor 0.7
   }
 
-  void grow()
+  void grow() { rehash(64 - shift_ + 1); }
+
+  void rehash(int log2Capacity)
   {
     BigBuffer<uint64_t> old = std::move(slots_);
     const uint64_t size = size_;
-    reset(64 - shift_ + 1);
+    reset(log2Capacity);
     for (size_t j = 0; j < old.size(); ++j)
     {
       const uint64_t w = old[j];
@@ -343,12 +388,84 @@ private:
 using TripleTable = PackedCountTable<3 * kBinBits>;
 using PairTable = PackedCountTable<2 * kBinBits>;
 
-/// The precomputed log terms of one canonical triple (l, v, h).
-struct TripleTerms
+/// One slot of the final triple table: the count table's word (key and count, 0 when
+/// empty) and the precomputed log terms of its canonical triple (l, v, h).
+struct TermSlot
 {
+  uint64_t word;
   double erLo;
   double erHi;
   double ee;
+};
+
+/// The final triple table: the count table's layout (same capacity, same positions) with
+/// the terms in the slot, so that a map lookup touches a single cache line.
+class TripleTermsTable
+{
+public:
+  static constexpr uint64_t kKeyMask = TripleTable::kKeyMask;
+  static constexpr uint64_t kSaturated = TripleTable::kSaturated;
+
+  TripleTermsTable() = default;
+
+  /// Copies the words of `counts` (and takes its overflow); the terms are left unset.
+  explicit TripleTermsTable(TripleTable& counts)
+    : slots_(counts.capacity(), false)
+    , shift_(64 - counts.log2Capacity())
+    , mask_(counts.capacity() - 1)
+    , size_(counts.size())
+    , overflow_(counts.takeOverflow())
+  {
+    for (size_t i = 0; i < slots_.size(); ++i)
+    {
+      slots_[i] = TermSlot{ counts.wordAt(i), 0.0, 0.0, 0.0 };
+    }
+  }
+
+  const TermSlot* slotAddress(uint64_t hash) const { return slots_.data() + (hash >> shift_); }
+
+  const TermSlot* find(uint64_t key, uint64_t hash) const
+  {
+    uint64_t i = hash >> shift_;
+    for (;;)
+    {
+      const TermSlot& s = slots_[i];
+      if (s.word == 0)
+      {
+        return nullptr;
+      }
+      if ((s.word & kKeyMask) == key)
+      {
+        return &s;
+      }
+      i = (i + 1) & mask_;
+    }
+  }
+
+  uint64_t countOf(const TermSlot& s) const
+  {
+    const uint64_t c = s.word >> (3 * kBinBits);
+    return c != kSaturated ? c : overflow_.at(s.word & kKeyMask);
+  }
+
+  uint64_t count(uint64_t key, uint64_t hash) const
+  {
+    const TermSlot* s = find(key, hash);
+    return s ? countOf(*s) : 0;
+  }
+
+  uint64_t size() const { return size_; }
+  uint64_t capacity() const { return slots_.size(); }
+  TermSlot* slots() { return slots_.data(); }
+  const TermSlot* slots() const { return slots_.data(); }
+  uint64_t memoryBytes() const { return slots_.bytes() + overflow_.size() * 4 * sizeof(uint64_t); }
+
+private:
+  BigBuffer<TermSlot> slots_;
+  int shift_ = 64;
+  uint64_t mask_ = 0;
+  uint64_t size_ = 0;
+  std::unordered_map<uint64_t, uint64_t> overflow_;
 };
 
 /// A box of rows [y0, y1) x [z0, z1), full length in x: one thread's share.
@@ -389,10 +506,8 @@ struct BlockHistogram::Tables
 
   /// Partition p of the triple table. A slot's count is the number of (one-direction)
   /// blocks read as (l, v, h) or (h, v, l): P3(l, v, h) = count, or 2 count when l == h.
-  /// terms[p][i] belongs to parts[p]'s slot i (unset where the slot is empty).
   uint32_t partitions = 1;
-  std::vector<detail::TripleTable> parts;
-  std::vector<detail::BigBuffer<detail::TripleTerms>> terms;
+  std::vector<detail::TripleTermsTable> parts;
 
   /// Pairs: dense N x N (index u * N + v) when N <= kDensePairBins, else sparse (packPair).
   /// Dense P13 holds both orders; sparse P13 holds (min, max). P23(v, w) = P12(w, v).
@@ -406,21 +521,17 @@ struct BlockHistogram::Tables
 
   uint32_t partitionOf(uint64_t hash) const { return detail::partitionOf(hash, partitions); }
 
-  /// Prefetches what a lookup of this hash most likely touches: its home slot and terms.
-  void prefetch(uint64_t hash) const
+  /// Prefetches the home slot of this hash (where a lookup most likely ends).
+  INFOFUSION_PREFETCH_INLINE void prefetch(uint64_t hash) const
   {
-    const uint32_t p = partitionOf(hash);
-    const detail::TripleTable& t = parts[p];
-    detail::prefetchRead(t.slotAddress(hash));
-    detail::prefetchRead(terms[p].data() + t.homeIndex(hash));
+    detail::prefetchRead(parts[partitionOf(hash)].slotAddress(hash));
   }
 
-  const detail::TripleTerms* find(uint64_t key) const
+  const detail::TermSlot* find(uint64_t key) const { return find(key, detail::mixHash(key)); }
+
+  const detail::TermSlot* find(uint64_t key, uint64_t h) const
   {
-    const uint64_t h = detail::mixHash(key);
-    const uint32_t p = partitionOf(h);
-    const int64_t i = parts[p].findIndex(key, h);
-    return i >= 0 ? terms[p].data() + i : nullptr;
+    return parts[partitionOf(h)].find(key, h);
   }
 
   /// The number of (one-direction) blocks with this canonical key.
@@ -430,15 +541,22 @@ struct BlockHistogram::Tables
     return parts[partitionOf(h)].count(key, h);
   }
 
-  void prefetchPairs(uint64_t key) const
+  /// Prefetches the three pair counts the terms of this triple need.
+  INFOFUSION_PREFETCH_INLINE void prefetchPairs(uint64_t key) const
   {
+    uint32_t lo, v, hi;
+    detail::unpackTriple(key, lo, v, hi);
     if (densePairs)
     {
-      uint32_t lo, v, hi;
-      detail::unpackTriple(key, lo, v, hi);
       detail::prefetchRead(p12Dense.data() + size_t(lo) * bins + v);
       detail::prefetchRead(p12Dense.data() + size_t(hi) * bins + v);
       detail::prefetchRead(p13Dense.data() + size_t(lo) * bins + hi);
+    }
+    else
+    {
+      detail::prefetchRead(p12Sparse.slotAddress(detail::mixHash(detail::packPair(lo, v))));
+      detail::prefetchRead(p12Sparse.slotAddress(detail::mixHash(detail::packPair(hi, v))));
+      detail::prefetchRead(p13Sparse.slotAddress(detail::mixHash(detail::packPair(lo, hi))));
     }
   }
 

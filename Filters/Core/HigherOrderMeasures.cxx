@@ -14,7 +14,7 @@ namespace infofusion
 namespace
 {
 using detail::Box;
-using detail::TripleTerms;
+using detail::TermSlot;
 
 /// No valid key has bits above the 36th.
 constexpr uint64_t kNoKey = ~uint64_t(0);
@@ -33,35 +33,57 @@ struct BlockTerms
 
 constexpr BlockTerms kNoBlock{ 0.0, 0.0, 0.0, 0.0 };
 
-/// Looks the blocks of a row up, one find per run of equal keys, with the slots
-/// prefetched kDistance blocks ahead.
+/// Looks the blocks of a row up, one find per run of equal keys. When the tables are too
+/// big for the cache, each new key's slot and terms are prefetched kDistance blocks ahead.
 class TermLookup
 {
 public:
   explicit TermLookup(const BlockHistogram::Tables& tables)
     : tables_(tables)
   {
+    uint64_t bytes = 0;
+    for (size_t p = 0; p < tables.parts.size(); ++p)
+    {
+      bytes += tables.parts[p].memoryBytes();
+    }
+    prefetch_ = bytes > (uint64_t(2) << 20);
   }
 
   /// Blocks p0[i], p1[i], p2[i] for i < n into out[i].
   void row(const uint16_t* p0, const uint16_t* p1, const uint16_t* p2, int64_t n, BlockTerms* out)
   {
     keys_.resize(static_cast<size_t>(n));
+    hashes_.resize(static_cast<size_t>(n));
     uint64_t* keys = keys_.data();
+    uint64_t* hashes = hashes_.data();
     for (int64_t i = 0; i < n; ++i)
     {
       const uint32_t a = p0[i], b = p1[i], c = p2[i];
       keys[i] = detail::anyInvalid(a, b, c) ? kNoKey : detail::canonicalKey(a, b, c);
     }
-    for (int64_t i = 0; i < std::min(n, kDistance); ++i)
+    // The hash of every key that starts a run (the only ones that may need a find).
+    uint64_t previous = kNoKey;
+    for (int64_t i = 0; i < n; ++i)
     {
-      prefetch(keys, i);
+      const uint64_t key = keys[i];
+      if (key != previous && key != kNoKey)
+      {
+        hashes[i] = detail::mixHash(key);
+      }
+      previous = key;
+    }
+    if (prefetch_)
+    {
+      for (int64_t i = 0; i < std::min(n, kDistance); ++i)
+      {
+        prefetchAt(i);
+      }
     }
     for (int64_t i = 0; i < n; ++i)
     {
-      if (i + kDistance < n)
+      if (prefetch_ && i + kDistance < n)
       {
-        prefetch(keys, i + kDistance);
+        prefetchAt(i + kDistance);
       }
       const uint64_t key = keys[i];
       if (key == kNoKey)
@@ -71,7 +93,8 @@ public:
       }
       if (key != last_)
       {
-        entry_ = tables_.find(key);
+        // key != last_ implies key != keys[i - 1], so hashes[i] is set.
+        entry_ = tables_.find(key, hashes[i]);
         if (!entry_)
         {
           throw std::invalid_argument(
@@ -89,20 +112,21 @@ public:
   }
 
 private:
-  void prefetch(const uint64_t* keys, int64_t i) const
+  INFOFUSION_PREFETCH_INLINE void prefetchAt(int64_t i) const
   {
-    const uint64_t key = keys[i];
-    if (key != kNoKey && (i == 0 || key != keys[i - 1]))
+    const uint64_t key = keys_[i];
+    if (key != kNoKey && (i == 0 || key != keys_[i - 1]))
     {
-      tables_.prefetch(detail::mixHash(key));
+      tables_.prefetch(hashes_[i]);
     }
   }
 
   static constexpr int64_t kDistance = 16;
   const BlockHistogram::Tables& tables_;
-  std::vector<uint64_t> keys_;
+  bool prefetch_ = false;
+  std::vector<uint64_t> keys_, hashes_;
   uint64_t last_ = kNoKey;
-  const TripleTerms* entry_ = nullptr;
+  const TermSlot* entry_ = nullptr;
 };
 
 float finish(double sum, double blocks)
@@ -111,10 +135,17 @@ float finish(double sum, double blocks)
                       : std::numeric_limits<float>::quiet_NaN();
 }
 
-/// The maps over one box. Every block is looked up once: the x blocks of the current row,
-/// a ring of 3 rows of y blocks (starting at y-2, y-1, y) and a ring of 3 planes of z
-/// blocks (starting at z-2, z-1, z) cover everything a voxel needs. A box recomputes the
-/// 2 rows / planes before its start.
+int64_t modulo(int64_t a, int64_t m)
+{
+  return ((a % m) + m) % m;
+}
+
+/// The maps over one box. Every block is looked up once. The x blocks of the current row,
+/// a ring of 3 rows of y blocks (starting at y-2, y-1, y) and the z blocks starting in the
+/// current plane give their terms at once; what a z block gives later planes waits in
+/// per-plane buffers: its EE term for the next plane (2 planes kept) and its ER end term
+/// for the one after (3 planes kept), NaN where no block fits. A box recomputes the 2 rows
+/// and planes before its start.
 void mapBox(const BlockHistogram::Tables& tables,
   const uint16_t* bins,
   const GridShape& shape,
@@ -125,27 +156,35 @@ void mapBox(const BlockHistogram::Tables& tables,
   const int64_t nx = shape.nx, ny = shape.ny, nz = shape.nz;
   const int64_t plane = nx * ny;
   const int64_t rows = box.y1 - box.y0;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   TermLookup lookX(tables), lookY(tables), lookZ(tables);
 
   // xRow[i]: the x block starting at i - 2.
   std::vector<BlockTerms> xRow(nx + 2, kNoBlock);
-  std::vector<BlockTerms> yRing(3 * nx);
-  detail::BigBuffer<BlockTerms> zRing(3 * nx * rows, false);
+  std::vector<BlockTerms> yRing(3 * nx), zRow(nx, kNoBlock);
   const std::vector<BlockTerms> none(nx, kNoBlock);
+  detail::BigBuffer<double> pendingEE(2 * nx * rows, false), pendingER(3 * nx * rows, false);
 
-  auto zStart = [&](int64_t s) -> const BlockTerms*
-  { return (s >= 0 && s + 2 < nz) ? zRing.data() + (s % 3) * nx * rows : nullptr; };
-  auto fillZ = [&](int64_t s)
+  // The z blocks starting at plane s, row y, into zRow (none where they do not fit).
+  auto lookUpZ = [&](int64_t s, int64_t y) -> const BlockTerms*
   {
     if (s < 0 || s + 2 >= nz)
     {
-      return;
+      return none.data();
     }
-    BlockTerms* out = zRing.data() + (s % 3) * nx * rows;
-    for (int64_t y = box.y0; y < box.y1; ++y)
+    const uint16_t* p = bins + shape.index(0, y, s);
+    lookZ.row(p, p + plane, p + 2 * plane, nx, zRow.data());
+    return zRow.data();
+  };
+  auto keepZ = [&](int64_t s, int64_t y, const BlockTerms* blocks)
+  {
+    double* ee = pendingEE.data() + modulo(s, 2) * nx * rows + (y - box.y0) * nx;
+    double* er = pendingER.data() + modulo(s, 3) * nx * rows + (y - box.y0) * nx;
+    for (int64_t x = 0; x < nx; ++x)
     {
-      const uint16_t* p = bins + shape.index(0, y, s);
-      lookZ.row(p, p + plane, p + 2 * plane, nx, out + (y - box.y0) * nx);
+      const bool fits = blocks[x].w > 0.0;
+      ee[x] = fits ? blocks[x].ee : nan;
+      er[x] = fits ? blocks[x].erEnd : nan;
     }
   };
   auto yStart = [&](int64_t s) -> const BlockTerms*
@@ -160,12 +199,15 @@ void mapBox(const BlockHistogram::Tables& tables,
     lookY.row(p, p + nx, p + 2 * nx, nx, yRing.data() + (s % 3) * nx);
   };
 
-  fillZ(box.z0 - 2);
-  fillZ(box.z0 - 1);
+  for (int64_t s = box.z0 - 2; s < box.z0; ++s)
+  {
+    for (int64_t y = box.y0; y < box.y1; ++y)
+    {
+      keepZ(s, y, lookUpZ(s, y));
+    }
+  }
   for (int64_t z = box.z0; z < box.z1; ++z)
   {
-    fillZ(z);
-    const BlockTerms* zPlanes[3] = { zStart(z - 2), zStart(z - 1), zStart(z) };
     fillY(box.y0 - 2, z);
     fillY(box.y0 - 1, z);
     for (int64_t y = box.y0; y < box.y1; ++y)
@@ -177,32 +219,37 @@ void mapBox(const BlockHistogram::Tables& tables,
       {
         lookX.row(row, row + 1, row + 2, nx - 2, xRow.data() + 2);
       }
+      const BlockTerms* xb = xRow.data();
       const BlockTerms* ye = yStart(y - 2);
       const BlockTerms* yc = yStart(y - 1);
       const BlockTerms* ys = yStart(y);
       const int64_t offset = (y - box.y0) * nx;
-      const BlockTerms* ze = zPlanes[0] ? zPlanes[0] + offset : none.data();
-      const BlockTerms* zc = zPlanes[1] ? zPlanes[1] + offset : none.data();
-      const BlockTerms* zs = zPlanes[2] ? zPlanes[2] + offset : none.data();
-      const BlockTerms* xb = xRow.data();
+      const double* ze = pendingER.data() + modulo(z - 2, 3) * nx * rows + offset;
+      const double* zc = pendingEE.data() + modulo(z - 1, 2) * nx * rows + offset;
+      const BlockTerms* zs = lookUpZ(z, y);
       for (int64_t x = 0; x < nx; ++x)
       {
         // Fixed order: x end, x start, y end, y start, z end, z start; EE: x, y, z.
+        // A missing block adds +0.0, which changes no sum.
         if (erMap)
         {
-          const double sum =
-            ((((xb[x].erEnd + xb[x + 2].erStart) + ye[x].erEnd) + ys[x].erStart) + ze[x].erEnd) +
+          const bool zeFits = ze[x] == ze[x];
+          const double sum = ((((xb[x].erEnd + xb[x + 2].erStart) + ye[x].erEnd) + ys[x].erStart) +
+                               (zeFits ? ze[x] : 0.0)) +
             zs[x].erStart;
-          const double k = xb[x].w + xb[x + 2].w + ye[x].w + ys[x].w + ze[x].w + zs[x].w;
+          const double k =
+            xb[x].w + xb[x + 2].w + ye[x].w + ys[x].w + (zeFits ? 1.0 : 0.0) + zs[x].w;
           erMap[voxel0 + x] = finish(sum, k);
         }
         if (eeMap)
         {
-          const double sum = (xb[x + 1].ee + yc[x].ee) + zc[x].ee;
-          const double k = xb[x + 1].w + yc[x].w + zc[x].w;
+          const bool zcFits = zc[x] == zc[x];
+          const double sum = (xb[x + 1].ee + yc[x].ee) + (zcFits ? zc[x] : 0.0);
+          const double k = xb[x + 1].w + yc[x].w + (zcFits ? 1.0 : 0.0);
           eeMap[voxel0 + x] = finish(sum, k);
         }
       }
+      keepZ(z, y, zs);
     }
   }
 }
