@@ -108,6 +108,25 @@ int vtkInformationFusion::GetHigherOrderRuns() const
   return this->Cache->HigherOrderRuns;
 }
 
+double vtkInformationFusion::GlobalMeasureOf(int measure, bool referenceIsA) const
+{
+  const vtkFusionMeasureCache& cache = *this->Cache;
+  switch (static_cast<infofusion::Measure>(measure))
+  {
+    case infofusion::Measure::ConditionalEntropy:
+      // sum_i p(i) CE_A(i) = H(B|A) (SPEC 3): the voxel mean of CE_A.
+      return referenceIsA ? cache.Channel.conditionalEntropyBgivenA
+                          : cache.Channel.conditionalEntropyAgivenB;
+    case infofusion::Measure::MutualInformation:
+      return cache.Channel.mutualInformation;
+    case infofusion::Measure::EntropyRate:
+      return referenceIsA ? cache.HigherOrderA.entropyRate : cache.HigherOrderB.entropyRate;
+    case infofusion::Measure::ErasureEntropy:
+      return referenceIsA ? cache.HigherOrderA.erasureEntropy : cache.HigherOrderB.erasureEntropy;
+  }
+  return this->Threshold;
+}
+
 int vtkInformationFusion::FillInputPortInformation(int port, vtkInformation* info)
 {
   vtkFusionOutput::FillTwoImageInputs(port, info);
@@ -233,6 +252,7 @@ int vtkInformationFusion::RequestData(
   float* fused = Reuse(this->Fused, "Fused", 1, n)->GetPointer(0);
   uint8_t* source = Reuse(this->Source, "Source", 1, n)->GetPointer(0);
   uint8_t* redGreen = Reuse(this->FusedRedGreen, "FusedRedGreen", 3, n)->GetPointer(0);
+  double thresholdUsed = this->Threshold;
   try
   {
     infofusion::normalizeAndCollapse(
@@ -243,7 +263,10 @@ int vtkInformationFusion::RequestData(
     infofusion::FusionParameters parameters;
     parameters.strategy = strategy;
     parameters.reference = this->ReferenceModel == 1 ? infofusion::Model::B : infofusion::Model::A;
-    parameters.threshold = this->Threshold;
+    parameters.threshold = this->AutomaticThreshold
+      ? this->GlobalMeasureOf(static_cast<int>(measure), parameters.reference == infofusion::Model::A)
+      : this->Threshold;
+    thresholdUsed = parameters.threshold;
     const bool normalized = infofusion::isNormalized(strategy);
     infofusion::decideSource(parameters, normalized ? normalizedA : rawA->GetPointer(0),
       normalized ? normalizedB : rawB->GetPointer(0), cache.ModelA, cache.ModelB, source);
@@ -301,6 +324,11 @@ int vtkInformationFusion::RequestData(
     vtkFusionOutput::SetFieldValue(fd, "MI_AB", c.mutualInformation);
   }
   vtkFusionOutput::SetFieldString(fd, "Strategy", this->GetStrategyName());
+  if (infofusion::isAsymmetric(strategy))
+  {
+    vtkFusionOutput::SetFieldValue(fd, "ThresholdUsed", thresholdUsed);
+    vtkFusionOutput::SetFieldString(fd, "ReferenceModel", this->ReferenceModel == 1 ? "B" : "A");
+  }
   vtkFusionOutput::SetFieldValue(fd, "Bins", this->Bins);
   vtkFusionOutput::SetFieldString(fd, "ArrayA", inputs.ArrayA->GetName() ? inputs.ArrayA->GetName() : "");
   vtkFusionOutput::SetFieldString(fd, "ArrayB", inputs.OutputNameB().c_str());
@@ -319,6 +347,7 @@ void vtkInformationFusion::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Bins: " << this->Bins << "\n";
   os << indent << "ReferenceModel: " << (this->ReferenceModel == 1 ? "B" : "A") << "\n";
   os << indent << "Threshold: " << this->Threshold << "\n";
+  os << indent << "AutomaticThreshold: " << this->AutomaticThreshold << "\n";
   os << indent << "CollapseMinA: " << this->CollapseMinA << " CollapseMaxA: " << this->CollapseMaxA
      << "\n";
   os << indent << "CollapseMinB: " << this->CollapseMinB << " CollapseMaxB: " << this->CollapseMaxB

@@ -44,7 +44,7 @@ public:
   };
 
   ///@{
-  /// The fusion strategy (default NMCE). Out-of-range values are refused at execution.
+  /// The fusion strategy (default MILTT). Out-of-range values are refused at execution.
   vtkSetMacro(Strategy, int);
   vtkGetMacro(Strategy, int);
   /// By name ("MCE" ... "EELTT"); an unknown name is an error and leaves it unchanged.
@@ -65,9 +65,20 @@ public:
   ///@}
 
   ///@{
-  /// Threshold T in bits on the raw measure, for the asymmetric strategies.
+  /// Threshold T in bits on the raw measure, for the asymmetric strategies. Used when
+  /// AutomaticThreshold is off.
   vtkSetMacro(Threshold, double);
   vtkGetMacro(Threshold, double);
+  ///@}
+
+  ///@{
+  /// When on (default), T is the reference model's global value of the measure, i.e.
+  /// its average: H(O|R) for CE (the mean of CE_R over the voxels), I(A;B) for MI (the
+  /// mean of MI_R), H(X3|X1,X2) of R for ER and H^- of R for EE. The asymmetric
+  /// strategies then read "R where its measure is above (below) its average".
+  vtkSetMacro(AutomaticThreshold, vtkTypeBool);
+  vtkGetMacro(AutomaticThreshold, vtkTypeBool);
+  vtkBooleanMacro(AutomaticThreshold, vtkTypeBool);
   ///@}
 
   ///@{
@@ -117,10 +128,12 @@ protected:
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  int Strategy = NMCE;
+  // The best of the 16 on the phantom's objective quality table (README).
+  int Strategy = MILTT;
   int Bins = 256;
   int ReferenceModel = 0;
-  double Threshold = 0.0;
+  double Threshold = 1.0;
+  vtkTypeBool AutomaticThreshold = true;
   double CollapseMinA = 0.0;
   double CollapseMaxA = 0.0;
   double CollapseMinB = 0.0;
@@ -134,6 +147,9 @@ private:
   void operator=(const vtkInformationFusion&) = delete;
 
   bool CheckParameters();
+  /// The reference model's global value of a measure (the automatic threshold);
+  /// `measure` is an infofusion::Measure (kept out of this wrapped header).
+  double GlobalMeasureOf(int measure, bool referenceIsA) const;
 
   std::unique_ptr<vtkFusionMeasureCache> Cache;
   // Output arrays kept across executions: refilling touched memory is far cheaper

@@ -27,6 +27,8 @@ def parse_args():
     parser.add_argument("--b", help="model B (e.g. an MR), resampled onto A's grid if needed")
     parser.add_argument("--strategy", default=None, help="one of the 16 strategies (default: the filter's)")
     parser.add_argument("--bins", type=int, default=256)
+    parser.add_argument("--collapse-max", type=float, default=1.0,
+                        help="percent of each map's highest voxels collapsed to 1 (colour maps; default 1)")
     parser.add_argument("--dimensions", type=int, nargs=3, default=None,
                         help="phantom size when no --a/--b is given")
     return parser.parse_args()
@@ -106,6 +108,10 @@ def main():
 
     fusion = InformationFusion(InputA=input_a, InputB=input_b)  # noqa: F821
     fusion.Bins = args.bins
+    # A few rare intensities carry extreme measures; collapsing the top 1 % keeps the
+    # colour-coded maps readable (thesis 3.5.2). MILTT's decision uses the raw maps.
+    fusion.CollapseMaxA = args.collapse_max
+    fusion.CollapseMaxB = args.collapse_max
     if args.strategy:
         fusion.Strategy = args.strategy
     fusion.UpdatePipeline()

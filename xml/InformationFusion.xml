@@ -10,7 +10,7 @@
         point arrays on A's grid: Fused (the chosen model's intensity normalized to [0,1]),
         Source (0 = A, 1 = B), FusedRedGreen (A red, B green), both models, the raw measure
         maps the strategy used and their normalized, collapsed versions
-        (e.g. CE_A_Normalized) for colour-coded display with the "InfoFusion Blue to Red"
+        (e.g. MI_A_Normalized) for colour-coded display with the "InfoFusion Blue to Red"
         preset. The measures are cached: changing only Strategy, Reference Model, Threshold
         or a collapse re-runs the decision, not the measures.
       </Documentation>
@@ -60,7 +60,7 @@
         <Documentation>The point array of B to use (one component). Defaults to B's
           active scalars.</Documentation>
       </StringVectorProperty>
-      <IntVectorProperty name="Strategy" command="SetStrategy" number_of_elements="1" default_values="1">
+      <IntVectorProperty name="Strategy" command="SetStrategy" number_of_elements="1" default_values="11">
         <EnumerationDomain name="enum">
           <Entry value="0" text="MCE"/>
           <Entry value="1" text="NMCE"/>
@@ -83,7 +83,10 @@
           (the same on normalized, collapsed maps), MMI (A where MI_A &gt;= MI_B), NMMI, MER
           (A where ER_A &gt; ER_B), NMER, MEE (A where EE_A &gt; EE_B), NMEE. Asymmetric, with
           reference model R and threshold T: CEMTT/CELTT (R where CE_R &gt; T / &lt; T), MIMTT/MILTT,
-          ERMTT/ERLTT, EEMTT/EELTT; elsewhere the other model.</Documentation>
+          ERMTT/ERLTT, EEMTT/EELTT; elsewhere the other model. The default, MILTT with
+          Reference Model A and the automatic threshold, is the best of the 16 on the
+          phantom's objective quality table (README): A is shown where its intensity tells
+          less than average about B.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Bins" command="SetBins" number_of_elements="1" default_values="256">
         <IntRangeDomain name="range" min="2" max="4096"/>
@@ -101,10 +104,24 @@
         <Documentation>The reference model R of the asymmetric strategies (*MTT, *LTT):
           R is shown where its measure passes the threshold, the other model elsewhere.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="AutomaticThreshold" label="Automatic Threshold"
+        command="SetAutomaticThreshold" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>When on (default), the threshold T of the asymmetric strategies is the
+          reference model's global value of the measure, i.e. its average over the voxels:
+          H(O|R) for CE, I(A;B) for MI, the entropy rate H(X3|X1,X2) of R for ER and its
+          erasure entropy for EE. The value used is in the output's field data
+          (ThresholdUsed). Turn it off to set Threshold by hand.</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="Threshold" command="SetThreshold" number_of_elements="1" default_values="1.0">
         <DoubleRangeDomain name="range" min="0" max="64"/>
         <Documentation>The threshold T of the asymmetric strategies, in bits, on the raw
-          (not normalized) measure of the reference model.</Documentation>
+          (not normalized) measure of the reference model. Used when Automatic Threshold
+          is off.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="enabled_state"
+            property="AutomaticThreshold" value="0"/>
+        </Hints>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="CollapseMinA" label="Collapse Min A" command="SetCollapseMinA"
         number_of_elements="1" default_values="0">
@@ -147,6 +164,7 @@
         <Property name="Strategy"/>
         <Property name="Bins"/>
         <Property name="ReferenceModel"/>
+        <Property name="AutomaticThreshold"/>
         <Property name="Threshold"/>
       </PropertyGroup>
       <PropertyGroup label="Collapse (normalized maps)">

@@ -11,6 +11,8 @@ from infofusion_testing import Checker, parse_args
 
 args = parse_args()
 check = Checker()
+for stale in os.listdir(args.output):  # a rerun must not see the last run's pictures
+    os.remove(os.path.join(args.output, stale))
 root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 command = [shutil.which("pvpython"), os.path.join(root, "scripts", "fuse.py"), "--plugin", args.plugin,
            "--output", args.output, "--dimensions", "64", "64", "48"]
@@ -41,6 +43,6 @@ for name in pngs:
     png.Update()
     dims = png.GetOutput().GetDimensions()
     scalars = png.GetOutput().GetPointData().GetScalars()
-    lo, hi = scalars.GetRange(0)
-    check.check(dims[0] >= 64 and dims[1] >= 64 and hi > lo, f"{name}: {dims[:2]} pixels, not blank")
+    spread = max(scalars.GetRange(c)[1] - scalars.GetRange(c)[0] for c in range(scalars.GetNumberOfComponents()))
+    check.check(dims[0] >= 64 and dims[1] >= 64 and spread > 0, f"{name}: {dims[:2]} pixels, not blank")
 check.close()

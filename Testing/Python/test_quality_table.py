@@ -4,15 +4,16 @@ strategies, printed like the thesis's tables 6.3-6.5.
 A = the phantom's CT, B = its MR-T1. For each tissue: the fraction of its voxels taken
 from the expected modality (MR for parenchyma, ventricles, soft tissue and lesion; CT
 for bone and sinuses), and the thesis's symbol (++ >= 0.9, + >= 0.6, - below).
-Asymmetric strategies use R = A (CT) and T = the mean of R's raw measure map: "more
-(less) than the model's average", a rule with no tuning.
+Asymmetric strategies use R = A (CT) and the automatic threshold, T = R's global
+measure (its average over the voxels): "more (less) than the model's average", a rule
+with no tuning.
 """
 import os
 
 import numpy as np
 
 import infofusion_rules as rules
-from infofusion_testing import Checker, fetch_image, load_plugin, parse_args, point_array
+from infofusion_testing import Checker, fetch_image, field_value, load_plugin, parse_args, point_array
 
 args = parse_args(lambda p: p.add_argument("--dimensions", type=int, nargs=3, default=[128, 128, 96]))
 simple = load_plugin(args, globals())
@@ -39,17 +40,15 @@ rows = []
 for strategy in rules.STRATEGIES:
     fusion.Strategy = strategy
     fusion.ReferenceModel = "A"
-    if rules.is_asymmetric(strategy):
-        measure = rules.measure_of(strategy)
-        fusion.Threshold = 0.0
-        fusion.Threshold = float(np.nanmean(point_array(fetch_image(fusion), f"{measure}_A")))
-    source = point_array(fetch_image(fusion), "Source")
+    fusion.AutomaticThreshold = 1
+    out = fetch_image(fusion)
+    source = point_array(out, "Source")
     fractions = []
     for name, values, expected in TISSUES:
         mask = np.isin(labels, values)
         fractions.append(float(np.mean(source[mask] == expected)))
     check.check(all(0.0 <= f <= 1.0 for f in fractions), f"{strategy}: fractions are in [0, 1]")
-    rows.append((strategy, fractions, fusion.Threshold if rules.is_asymmetric(strategy) else None))
+    rows.append((strategy, fractions, field_value(out, "ThresholdUsed") if rules.is_asymmetric(strategy) else None))
 
 header = f"{'strategy':9s}" + "".join(f"{name:>16s}" for name, _, _ in TISSUES) + "   ++  T (bits)"
 lines = [f"Phantom {args.dimensions[0]}x{args.dimensions[1]}x{args.dimensions[2]}, Bins 256, "
@@ -67,4 +66,8 @@ print(table)
 with open(os.path.join(args.output, "quality_table.txt"), "w") as f:
     f.write(table + "\n")
 check.check(best[1] >= 4, f"the best strategy ({best[0]}) reaches ++ on at least 4 of 6 tissues ({best[1]})")
+# The filter's default strategy is the table's best (the README says so).
+default = InformationFusion(InputA=simple.OutputPort(phantom, 0), InputB=simple.OutputPort(phantom, 1))  # noqa: F821
+check.check(default.Strategy == best[0] or dict((r[0], sum(symbol(f) == "++" for f in r[1])) for r in rows)[default.Strategy] == best[1],
+            f"the default strategy {default.Strategy} is among the best of the table ({best[0]})")
 check.close()

@@ -18,7 +18,7 @@ check = Checker()
 
 t1 = simple.OpenDataFile(os.path.join(args.data, "stroke_T1.nii.gz"))
 flair = simple.OpenDataFile(os.path.join(args.data, "stroke_FLAIR.nii.gz"))
-fusion = InformationFusion(InputA=t1, InputB=flair, Bins=256)  # noqa: F821
+fusion = InformationFusion(InputA=t1, InputB=flair, Bins=256, AutomaticThreshold=0)  # noqa: F821
 
 collapse = {"CollapseMinA": 10.0, "CollapseMaxA": 5.0, "CollapseMinB": 2.0, "CollapseMaxB": 20.0}
 for strategy in rules.STRATEGIES:
@@ -74,5 +74,24 @@ for strategy in rules.STRATEGIES:
                 f"{strategy}: FusedRedGreen is red where A, green where B")
     print(f"{strategy:6s} B fraction {fraction_b:.3f}  T={fusion.Threshold:.3f}  cache hit "
           f"{int(field_value(out, 'MeasureCacheHit'))}")
+
+# The automatic threshold is the reference's global measure: for CE and MI that is the
+# voxel mean of the reference map (SPEC 3's identities), within float rounding.
+fusion.AutomaticThreshold = 1
+for strategy, reference in (("CELTT", "A"), ("CEMTT", "B"), ("MILTT", "A"), ("MIMTT", "B")):
+    fusion.Strategy = strategy
+    fusion.ReferenceModel = reference
+    out = fetch_image(fusion)
+    used = field_value(out, "ThresholdUsed")
+    measure = rules.measure_of(strategy)
+    mean = float(np.mean(point_array(out, f"{measure}_{reference}").astype(np.float64)))
+    global_name = {"CE": "H_B_given_A" if reference == "A" else "H_A_given_B", "MI": "MI_AB"}[measure]
+    check.check(used == field_value(out, global_name), f"{strategy}/{reference}: T = {global_name} = {used:.6f}")
+    check.check(abs(used - mean) < 1e-5, f"{strategy}/{reference}: T equals the mean of the map ({mean:.6f})")
+    ma = point_array(out, f"{measure}_A").astype(np.float64)
+    mb = point_array(out, f"{measure}_B").astype(np.float64)
+    valid = np.ones(ma.shape, dtype=bool)
+    want = rules.decide(strategy, ma, mb, valid, valid, reference, used)
+    check.check(np.array_equal(want, point_array(out, "Source")), f"{strategy}/{reference}: Source follows T")
 
 check.close()
