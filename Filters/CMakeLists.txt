@@ -1,18 +1,16 @@
-# Thin VTK wrappers over the core. ITK stays in .cxx files.
-set(classes)
-# TEMPORARY while the classes are being written in parallel: take those that exist.
-foreach (c IN ITEMS vtkMedicalImageReader vtkMultimodalHeadPhantom vtkIntensityQuantization
-    vtkInformationMeasures vtkInformationFusion vtkInfoFusionPresets)
-  if (EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${c}.h" AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${c}.cxx")
-    list(APPEND classes ${c})
-  endif ()
-endforeach ()
-set(private_classes)
-foreach (c IN ITEMS vtkFusionInputs vtkFusionMeasureCache vtkFusionOutput)
-  if (EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${c}.h" AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${c}.cxx")
-    list(APPEND private_classes ${c})
-  endif ()
-endforeach ()
+# Thin VTK wrappers over the core. ITK stays in .cxx files (the reader).
+set(classes
+  vtkMedicalImageReader
+  vtkMultimodalHeadPhantom
+  vtkIntensityQuantization
+  vtkInformationMeasures
+  vtkInformationFusion)
+
+# Shared plumbing of the two-input filters; not wrapped.
+set(private_classes
+  vtkFusionInputs
+  vtkFusionMeasureCache
+  vtkFusionOutput)
 
 vtk_module_add_module(InfoFusion::Filters
   CLASSES ${classes}

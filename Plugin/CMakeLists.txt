@@ -1,14 +1,12 @@
 # One plugin, InfoFusion, holding the filters module and every server-manager XML.
 set(infofusion_xml_dir "${CMAKE_CURRENT_SOURCE_DIR}/../xml")
 
-# TEMPORARY while the XML is being written in parallel: take the files that exist.
-set(infofusion_xml)
-foreach (x IN ITEMS MedicalImageReader MultimodalHeadPhantom IntensityQuantization
-    InformationMeasures InformationFusion)
-  if (EXISTS "${infofusion_xml_dir}/${x}.xml")
-    list(APPEND infofusion_xml "${infofusion_xml_dir}/${x}.xml")
-  endif ()
-endforeach ()
+set(infofusion_xml
+  "${infofusion_xml_dir}/MedicalImageReader.xml"
+  "${infofusion_xml_dir}/MultimodalHeadPhantom.xml"
+  "${infofusion_xml_dir}/IntensityQuantization.xml"
+  "${infofusion_xml_dir}/InformationMeasures.xml"
+  "${infofusion_xml_dir}/InformationFusion.xml")
 
 paraview_add_plugin(InfoFusion
   VERSION "${PROJECT_VERSION}"

@@ -4,6 +4,7 @@
 /// SPEC section 3: n(i,j) over the voxels valid in both models.
 #include "Quantization.h"
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 

@@ -20,26 +20,15 @@ function (infofusion_add_core_test stem)
     DISCOVERY_TIMEOUT 60)
 endfunction ()
 
-infofusion_add_core_test(TestParallelFor)
-# TEMPORARY while the tests are being written in parallel: take the files that exist.
-foreach (t IN ITEMS TestQuantization TestJointHistogram TestChannelMeasures
+foreach (t IN ITEMS TestParallelFor TestQuantization TestJointHistogram TestChannelMeasures
     TestNormalization TestFusionRules TestTrilinearResampler TestBlockHistogram
     TestHigherOrderMeasures TestHeadPhantom)
-  if (EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${t}.cxx")
-    infofusion_add_core_test(${t})
-  endif ()
+  infofusion_add_core_test(${t})
 endforeach ()
-foreach (t IN ITEMS TestChannelIdentitiesRealData TestHigherOrderRealData)
-  if (EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${t}.cxx")
-    infofusion_add_core_test(${t} ITK)
-  endif ()
-endforeach ()
+infofusion_add_core_test(TestChannelIdentitiesRealData ITK)
+infofusion_add_core_test(TestHigherOrderRealData ITK)
 
-foreach (part IN ITEMS ReaderFixtures)
-  if (EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake")
-    include("${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake")
-  endif ()
-endforeach ()
+include("${CMAKE_CURRENT_SOURCE_DIR}/ReaderFixtures.cmake")
 
 # The VTK filters, driven from C++ (cache counters and refusals).
 add_executable(TestFusionFilters TestFusionFilters.cxx)
