@@ -140,46 +140,57 @@ int64_t modulo(int64_t a, int64_t m)
   return ((a % m) + m) % m;
 }
 
-/// The maps over one box. Every block is looked up once. The x blocks of the current row,
-/// a ring of 3 rows of y blocks (starting at y-2, y-1, y) and the z blocks starting in the
-/// current plane give their terms at once; what a z block gives later planes waits in
-/// per-plane buffers: its EE term for the next plane (2 planes kept) and its ER end term
-/// for the one after (3 planes kept), NaN where no block fits. A box recomputes the 2 rows
-/// and planes before its start.
+/// The maps over the planes [a0, a1) of the outer axis A (z when OuterIsZ, else y); the
+/// inner axis B (the other of y and z) and x are full. The outer axis is the longer of y
+/// and z, so the buffers below stay a few planes of the shorter cross-section.
+///
+/// Every block is looked up once. The x blocks of the current row and the A blocks starting
+/// in the current plane give their terms at once; a ring of 3 rows of B blocks (starting at
+/// b-2, b-1, b) covers the B axis; what an A block gives later planes waits in per-plane
+/// buffers: its EE term for the next plane (2 planes kept) and its ER end term for the one
+/// after (3 planes kept), NaN where no block fits. A box recomputes the 2 planes before
+/// its start.
+template <bool OuterIsZ>
 void mapBox(const BlockHistogram::Tables& tables,
   const uint16_t* bins,
   const GridShape& shape,
-  const Box& box,
+  int64_t a0,
+  int64_t a1,
   float* erMap,
   float* eeMap)
 {
-  const int64_t nx = shape.nx, ny = shape.ny, nz = shape.nz;
-  const int64_t plane = nx * ny;
-  const int64_t rows = box.y1 - box.y0;
+  const int64_t nx = shape.nx;
+  const int64_t stepA = OuterIsZ ? nx * shape.ny : nx;
+  const int64_t stepB = OuterIsZ ? nx : nx * shape.ny;
+  const int64_t nA = OuterIsZ ? shape.nz : shape.ny;
+  const int64_t nB = OuterIsZ ? shape.ny : shape.nz;
+  const bool blocksAlongA = nA >= 3;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  TermLookup lookX(tables), lookY(tables), lookZ(tables);
+  TermLookup lookX(tables), lookA(tables), lookB(tables);
 
   // xRow[i]: the x block starting at i - 2.
   std::vector<BlockTerms> xRow(nx + 2, kNoBlock);
-  std::vector<BlockTerms> yRing(3 * nx), zRow(nx, kNoBlock);
+  std::vector<BlockTerms> ringB(3 * nx), aRow(nx, kNoBlock);
   const std::vector<BlockTerms> none(nx, kNoBlock);
-  detail::BigBuffer<double> pendingEE(2 * nx * rows, false), pendingER(3 * nx * rows, false);
+  const std::vector<double> noPending(nx, nan);
+  const int64_t pendingPlane = blocksAlongA ? nx * nB : 0;
+  detail::BigBuffer<double> pendingEE(2 * pendingPlane, false), pendingER(3 * pendingPlane, false);
 
-  // The z blocks starting at plane s, row y, into zRow (none where they do not fit).
-  auto lookUpZ = [&](int64_t s, int64_t y) -> const BlockTerms*
+  // The A blocks starting at plane s, row b (none where they do not fit).
+  auto lookUpA = [&](int64_t s, int64_t b) -> const BlockTerms*
   {
-    if (s < 0 || s + 2 >= nz)
+    if (s < 0 || s + 2 >= nA)
     {
       return none.data();
     }
-    const uint16_t* p = bins + shape.index(0, y, s);
-    lookZ.row(p, p + plane, p + 2 * plane, nx, zRow.data());
-    return zRow.data();
+    const uint16_t* p = bins + s * stepA + b * stepB;
+    lookA.row(p, p + stepA, p + 2 * stepA, nx, aRow.data());
+    return aRow.data();
   };
-  auto keepZ = [&](int64_t s, int64_t y, const BlockTerms* blocks)
+  auto keepA = [&](int64_t s, int64_t b, const BlockTerms* blocks)
   {
-    double* ee = pendingEE.data() + modulo(s, 2) * nx * rows + (y - box.y0) * nx;
-    double* er = pendingER.data() + modulo(s, 3) * nx * rows + (y - box.y0) * nx;
+    double* ee = pendingEE.data() + modulo(s, 2) * pendingPlane + b * nx;
+    double* er = pendingER.data() + modulo(s, 3) * pendingPlane + b * nx;
     for (int64_t x = 0; x < nx; ++x)
     {
       const bool fits = blocks[x].w > 0.0;
@@ -187,69 +198,96 @@ void mapBox(const BlockHistogram::Tables& tables,
       er[x] = fits ? blocks[x].erEnd : nan;
     }
   };
-  auto yStart = [&](int64_t s) -> const BlockTerms*
-  { return (s >= 0 && s + 2 < ny) ? yRing.data() + (s % 3) * nx : none.data(); };
-  auto fillY = [&](int64_t s, int64_t z)
+  auto ringStart = [&](int64_t s) -> const BlockTerms*
+  { return (s >= 0 && s + 2 < nB) ? ringB.data() + (s % 3) * nx : none.data(); };
+  auto fillRing = [&](int64_t s, int64_t a)
   {
-    if (s < 0 || s + 2 >= ny)
+    if (s >= 0 && s + 2 < nB)
     {
-      return;
+      const uint16_t* p = bins + a * stepA + s * stepB;
+      lookB.row(p, p + stepB, p + 2 * stepB, nx, ringB.data() + (s % 3) * nx);
     }
-    const uint16_t* p = bins + shape.index(0, s, z);
-    lookY.row(p, p + nx, p + 2 * nx, nx, yRing.data() + (s % 3) * nx);
   };
 
-  for (int64_t s = box.z0 - 2; s < box.z0; ++s)
+  if (blocksAlongA)
   {
-    for (int64_t y = box.y0; y < box.y1; ++y)
+    for (int64_t s = a0 - 2; s < a0; ++s)
     {
-      keepZ(s, y, lookUpZ(s, y));
+      for (int64_t b = 0; b < nB; ++b)
+      {
+        keepA(s, b, lookUpA(s, b));
+      }
     }
   }
-  for (int64_t z = box.z0; z < box.z1; ++z)
+  for (int64_t a = a0; a < a1; ++a)
   {
-    fillY(box.y0 - 2, z);
-    fillY(box.y0 - 1, z);
-    for (int64_t y = box.y0; y < box.y1; ++y)
+    for (int64_t b = 0; b < nB; ++b)
     {
-      fillY(y, z);
-      const int64_t voxel0 = shape.index(0, y, z);
+      fillRing(b, a);
+      const int64_t voxel0 = a * stepA + b * stepB;
       const uint16_t* row = bins + voxel0;
       if (nx >= 3)
       {
         lookX.row(row, row + 1, row + 2, nx - 2, xRow.data() + 2);
       }
       const BlockTerms* xb = xRow.data();
-      const BlockTerms* ye = yStart(y - 2);
-      const BlockTerms* yc = yStart(y - 1);
-      const BlockTerms* ys = yStart(y);
-      const int64_t offset = (y - box.y0) * nx;
-      const double* ze = pendingER.data() + modulo(z - 2, 3) * nx * rows + offset;
-      const double* zc = pendingEE.data() + modulo(z - 1, 2) * nx * rows + offset;
-      const BlockTerms* zs = lookUpZ(z, y);
+      // Ring axis: blocks starting at b-2 (end), b-1 (centre), b (start).
+      const BlockTerms* re = ringStart(b - 2);
+      const BlockTerms* rc = ringStart(b - 1);
+      const BlockTerms* rs = ringStart(b);
+      // Pending axis: end and centre terms from earlier planes, start terms now.
+      const double* pe = blocksAlongA ? pendingER.data() + modulo(a - 2, 3) * pendingPlane + b * nx
+                                      : noPending.data();
+      const double* pc = blocksAlongA ? pendingEE.data() + modulo(a - 1, 2) * pendingPlane + b * nx
+                                      : noPending.data();
+      const BlockTerms* ps = lookUpA(a, b);
       for (int64_t x = 0; x < nx; ++x)
       {
+        const bool peFits = pe[x] == pe[x];
+        const bool pcFits = pc[x] == pc[x];
+        const double peTerm = peFits ? pe[x] : 0.0;
+        const double pcTerm = pcFits ? pc[x] : 0.0;
+        const double peW = peFits ? 1.0 : 0.0;
+        const double pcW = pcFits ? 1.0 : 0.0;
         // Fixed order: x end, x start, y end, y start, z end, z start; EE: x, y, z.
         // A missing block adds +0.0, which changes no sum.
         if (erMap)
         {
-          const bool zeFits = ze[x] == ze[x];
-          const double sum = ((((xb[x].erEnd + xb[x + 2].erStart) + ye[x].erEnd) + ys[x].erStart) +
-                               (zeFits ? ze[x] : 0.0)) +
-            zs[x].erStart;
-          const double k =
-            xb[x].w + xb[x + 2].w + ye[x].w + ys[x].w + (zeFits ? 1.0 : 0.0) + zs[x].w;
+          double sum, k;
+          if (OuterIsZ)
+          {
+            sum = ((((xb[x].erEnd + xb[x + 2].erStart) + re[x].erEnd) + rs[x].erStart) + peTerm) +
+              ps[x].erStart;
+            k = xb[x].w + xb[x + 2].w + re[x].w + rs[x].w + peW + ps[x].w;
+          }
+          else
+          {
+            sum = ((((xb[x].erEnd + xb[x + 2].erStart) + peTerm) + ps[x].erStart) + re[x].erEnd) +
+              rs[x].erStart;
+            k = xb[x].w + xb[x + 2].w + peW + ps[x].w + re[x].w + rs[x].w;
+          }
           erMap[voxel0 + x] = finish(sum, k);
         }
         if (eeMap)
         {
-          const bool zcFits = zc[x] == zc[x];
-          const double sum = (xb[x + 1].ee + yc[x].ee) + (zcFits ? zc[x] : 0.0);
-          const double k = xb[x + 1].w + yc[x].w + (zcFits ? 1.0 : 0.0);
+          double sum, k;
+          if (OuterIsZ)
+          {
+            sum = (xb[x + 1].ee + rc[x].ee) + pcTerm;
+            k = xb[x + 1].w + rc[x].w + pcW;
+          }
+          else
+          {
+            sum = (xb[x + 1].ee + pcTerm) + rc[x].ee;
+            k = xb[x + 1].w + pcW + rc[x].w;
+          }
           eeMap[voxel0 + x] = finish(sum, k);
         }
       }
-      keepZ(z, y, zs);
+      if (blocksAlongA)
+      {
+        keepA(a, b, ps);
+      }
     }
   }
 }
@@ -300,7 +338,9 @@ void computeHigherOrderMaps(const QuantizedModel& model,
   const BlockHistogram::Tables& tables = histogram.tables();
   if (entropyRateMap || erasureEntropyMap)
   {
+    // splitBoxes cuts along the longer of y and z: that is the outer axis of every box.
     const std::vector<Box> boxes = detail::splitBoxes(shape, threadCount());
+    const bool outerIsZ = shape.nz >= shape.ny;
     parallelFor(
       0,
       static_cast<int64_t>(boxes.size()),
@@ -308,7 +348,17 @@ void computeHigherOrderMaps(const QuantizedModel& model,
       {
         for (int64_t c = b; c < e; ++c)
         {
-          mapBox(tables, model.bins.data(), shape, boxes[c], entropyRateMap, erasureEntropyMap);
+          const Box& box = boxes[c];
+          if (outerIsZ)
+          {
+            mapBox<true>(
+              tables, model.bins.data(), shape, box.z0, box.z1, entropyRateMap, erasureEntropyMap);
+          }
+          else
+          {
+            mapBox<false>(
+              tables, model.bins.data(), shape, box.y0, box.y1, entropyRateMap, erasureEntropyMap);
+          }
         }
       },
       1);
