@@ -11,6 +11,11 @@
 #include <string>
 #include <type_traits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#define INFOFUSION_QUANTIZE_SSE2 1
+#endif
+
 namespace infofusion
 {
 namespace
@@ -341,6 +346,109 @@ int64_t binPassLookup(const T* values,
   return valid.total();
 }
 
+#if defined(INFOFUSION_QUANTIZE_SSE2)
+/// SSE2 version of the estimate-and-correct bin pass for float and double input, four
+/// voxels per step; the same arithmetic as the scalar loop below (any t within 1e-9 of
+/// an integer is corrected against the thresholds, so the bins are the formula's).
+/// Returns the first voxel it did not handle (the tail goes to the scalar loop) and adds
+/// the valid voxels it saw to `valid`.
+template <typename T>
+int64_t binBlockSse2(const T* in,
+  const uint8_t* mask,
+  int64_t begin,
+  int64_t end,
+  double factor,
+  double lo,
+  double scale,
+  double top,
+  const double* thr,
+  uint16_t* dst,
+  int64_t& valid)
+{
+  const __m128d vFactor = _mm_set1_pd(factor);
+  const __m128d vLo = _mm_set1_pd(lo);
+  const __m128d vScale = _mm_set1_pd(scale);
+  const __m128d vTop = _mm_set1_pd(top);
+  const __m128d vZero = _mm_setzero_pd();
+  const __m128d vHalf = _mm_set1_pd(0.5);
+  const __m128d vNear = _mm_set1_pd(0.5 - 1e-9);
+  const __m128d vAbsD = _mm_castsi128_pd(_mm_set1_epi64x(0x7FFFFFFFFFFFFFFFLL));
+  const __m128i vZeroI = _mm_setzero_si128();
+  static constexpr int kBitCount[16] = { 0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4 };
+  int64_t n = 0;
+  int64_t i = begin;
+  for (; i + 4 <= end; i += 4)
+  {
+    __m128d d0, d1;
+    __m128i finite; // 4 x 32-bit lane masks
+    if constexpr (std::is_same<T, float>::value)
+    {
+      const __m128 x = _mm_loadu_ps(in + i);
+      const __m128 absX = _mm_and_ps(x, _mm_castsi128_ps(_mm_set1_epi32(0x7FFFFFFF)));
+      finite = _mm_castps_si128(_mm_cmple_ps(absX, _mm_set1_ps(std::numeric_limits<float>::max())));
+      d0 = _mm_cvtps_pd(x);
+      d1 = _mm_cvtps_pd(_mm_movehl_ps(x, x));
+    }
+    else
+    {
+      d0 = _mm_loadu_pd(in + i);
+      d1 = _mm_loadu_pd(in + i + 2);
+      const __m128d big = _mm_set1_pd(std::numeric_limits<double>::max());
+      const __m128d f0 = _mm_cmple_pd(_mm_and_pd(d0, vAbsD), big);
+      const __m128d f1 = _mm_cmple_pd(_mm_and_pd(d1, vAbsD), big);
+      finite = _mm_castps_si128(
+        _mm_shuffle_ps(_mm_castpd_ps(f0), _mm_castpd_ps(f1), _MM_SHUFFLE(2, 0, 2, 0)));
+    }
+    if (mask)
+    {
+      int m;
+      std::memcpy(&m, mask + i, sizeof m);
+      const __m128i bytes = _mm_cvtsi32_si128(m);
+      const __m128i lanes = _mm_unpacklo_epi16(_mm_unpacklo_epi8(bytes, vZeroI), vZeroI);
+      finite = _mm_andnot_si128(_mm_cmpeq_epi32(lanes, vZeroI), finite);
+    }
+    // t = clamp((v * factor - lo) * scale, 0, top); NaN and inf lanes clamp harmlessly
+    // (maxpd returns its second operand for NaN) and are overwritten below.
+    __m128d t0 = _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(d0, vFactor), vLo), vScale);
+    __m128d t1 = _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(d1, vFactor), vLo), vScale);
+    t0 = _mm_min_pd(_mm_max_pd(t0, vZero), vTop);
+    t1 = _mm_min_pd(_mm_max_pd(t1, vZero), vTop);
+    const __m128i k0 = _mm_cvttpd_epi32(t0);
+    const __m128i k1 = _mm_cvttpd_epi32(t1);
+    const __m128d frac0 = _mm_sub_pd(t0, _mm_cvtepi32_pd(k0));
+    const __m128d frac1 = _mm_sub_pd(t1, _mm_cvtepi32_pd(k1));
+    const __m128d near0 = _mm_and_pd(
+      _mm_cmpgt_pd(_mm_and_pd(_mm_sub_pd(frac0, vHalf), vAbsD), vNear), _mm_cmpgt_pd(t0, vZero));
+    const __m128d near1 = _mm_and_pd(
+      _mm_cmpgt_pd(_mm_and_pd(_mm_sub_pd(frac1, vHalf), vAbsD), vNear), _mm_cmpgt_pd(t1, vZero));
+    const __m128i k = _mm_unpacklo_epi64(k0, k1);
+    // Bins <= 4095 pack without saturation; invalid lanes become 0xFFFF.
+    const __m128i packed = _mm_packs_epi32(k, k);
+    const __m128i invalid16 = _mm_packs_epi32(_mm_xor_si128(finite, _mm_set1_epi32(-1)), vZeroI);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(dst + i), _mm_or_si128(packed, invalid16));
+    const int validBits = _mm_movemask_ps(_mm_castsi128_ps(finite));
+    n += kBitCount[validBits];
+    const int nearBits = (_mm_movemask_pd(near0) | (_mm_movemask_pd(near1) << 2)) & validBits;
+    if (nearBits)
+    {
+      for (int l = 0; l < 4; ++l)
+      {
+        if (nearBits & (1 << l))
+        {
+          const double v = static_cast<double>(in[i + l]);
+          int b = dst[i + l];
+          b -= v < thr[b];
+          b += v >= thr[b + 1];
+          dst[i + l] = static_cast<uint16_t>(b);
+        }
+      }
+    }
+  }
+  valid += n;
+  return i;
+}
+#endif
+
 template <typename T>
 int64_t binPassThresholds(const T* values,
   const uint8_t* overlap,
@@ -365,7 +473,14 @@ int64_t binPassThresholds(const T* values,
       const uint8_t* mask = overlap;
       uint16_t* dst = out;
       int64_t n = 0;
-      for (int64_t i = begin; i < end; ++i)
+      int64_t first = begin;
+#if defined(INFOFUSION_QUANTIZE_SSE2)
+      if constexpr (std::is_same<T, float>::value || std::is_same<T, double>::value)
+      {
+        first = binBlockSse2(in, mask, begin, end, factor, lo, scale, top, thr, dst, n);
+      }
+#endif
+      for (int64_t i = first; i < end; ++i)
       {
         const T raw = in[i];
         if ((mask && !mask[i]) || !isFiniteValue(raw))

@@ -309,6 +309,74 @@ TYPED_TEST(QuantizationTyped, MatchesTheSpecFormulaOnRandomData)
   }
 }
 
+template <typename T>
+class QuantizationFloating : public ::testing::Test
+{
+};
+using FloatingTypes = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(QuantizationFloating, FloatingTypes);
+
+TYPED_TEST(QuantizationFloating, MaskAndNonFiniteValuesAnywhereInALongArray)
+{
+  // Long enough for the vectorized path, with NaN, +-inf and masked voxels at every
+  // position modulo 4, against the formula and the validity rule written out here.
+  using T = TypeParam;
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(-7.0, 9.0);
+  const int64_t n = 4099;
+  std::vector<T> v(n);
+  std::vector<uint8_t> overlap(n, 1);
+  for (int64_t i = 0; i < n; ++i)
+  {
+    v[i] = static_cast<T>(u(rng));
+    const int kind = static_cast<int>(rng() % 10);
+    if (kind == 0)
+    {
+      v[i] = std::numeric_limits<T>::quiet_NaN();
+    }
+    else if (kind == 1)
+    {
+      v[i] = (rng() % 2 ? 1 : -1) * std::numeric_limits<T>::infinity();
+    }
+    else if (kind == 2)
+    {
+      overlap[i] = 0;
+      v[i] = static_cast<T>(1000); // outside the overlap: must not widen the range
+    }
+  }
+  for (const uint8_t* mask :
+    { static_cast<const uint8_t*>(nullptr), static_cast<const uint8_t*>(overlap.data()) })
+  {
+    for (int bins : { 2, 13, 256, 4096 })
+    {
+      QuantizedModel m;
+      quantize(v.data(), mask, n, bins, m);
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      int64_t valid = 0;
+      for (int64_t i = 0; i < n; ++i)
+      {
+        if (std::isfinite(static_cast<double>(v[i])) && (!mask || mask[i]))
+        {
+          lo = std::min(lo, static_cast<double>(v[i]));
+          hi = std::max(hi, static_cast<double>(v[i]));
+          ++valid;
+        }
+      }
+      ASSERT_EQ(m.lo, lo);
+      ASSERT_EQ(m.hi, hi);
+      EXPECT_EQ(m.validCount, valid);
+      int wrong = 0;
+      for (int64_t i = 0; i < n; ++i)
+      {
+        const bool ok = std::isfinite(static_cast<double>(v[i])) && (!mask || mask[i]);
+        const int expected = ok ? specBin(static_cast<double>(v[i]), lo, hi, bins) : kInvalidBin;
+        wrong += m.bins[i] != expected;
+      }
+      EXPECT_EQ(wrong, 0) << "bins " << bins << (mask ? " with mask" : "");
+    }
+  }
+}
+
 TEST(Quantization, FloatsAtEveryBoundaryOfManyBinCounts)
 {
   // Values placed on, just below and just above lo + k (hi - lo) / N.
