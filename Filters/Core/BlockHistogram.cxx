@@ -361,43 +361,50 @@ void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape)
   t->densePairs = n <= Tables::kDensePairBins;
   if (t->densePairs)
   {
+    // One pair of N x N arrays per thread, summed after; a single pair, filled by one
+    // thread, when that would take more than 128 MiB.
     const size_t nn = size_t(n) * n;
-    std::vector<detail::BigBuffer<uint64_t>> p12(partitions), p13(partitions);
+    const uint32_t copies =
+      uint64_t(partitions) * nn * 2 * sizeof(uint64_t) <= (uint64_t(128) << 20) ? partitions : 1;
+    std::vector<detail::BigBuffer<uint64_t>> p12(copies), p13(copies);
     parallelFor(
       0,
-      partitions,
+      copies,
       [&](int64_t b, int64_t e, int)
       {
-        for (int64_t p = b; p < e; ++p)
+        for (int64_t c = b; c < e; ++c)
         {
-          p12[p] = detail::BigBuffer<uint64_t>(nn, true);
-          p13[p] = detail::BigBuffer<uint64_t>(nn, true);
-          uint64_t* a12 = p12[p].data();
-          uint64_t* a13 = p13[p].data();
-          forEachTriple(counts[p],
-            [&](size_t, uint32_t lo, uint32_t v, uint32_t hi, uint64_t c)
-            {
-              a12[size_t(lo) * n + v] += c;
-              a12[size_t(hi) * n + v] += c;
-              a13[size_t(lo) * n + hi] += c;
-              a13[size_t(hi) * n + lo] += c;
-            });
+          p12[c] = detail::BigBuffer<uint64_t>(nn, true);
+          p13[c] = detail::BigBuffer<uint64_t>(nn, true);
+          uint64_t* a12 = p12[c].data();
+          uint64_t* a13 = p13[c].data();
+          auto add = [&](size_t, uint32_t lo, uint32_t v, uint32_t hi, uint64_t count)
+          {
+            a12[size_t(lo) * n + v] += count;
+            a12[size_t(hi) * n + v] += count;
+            a13[size_t(lo) * n + hi] += count;
+            a13[size_t(hi) * n + lo] += count;
+          };
+          for (uint32_t p = static_cast<uint32_t>(c); p < partitions; p += copies)
+          {
+            forEachTriple(counts[p], add);
+          }
         }
       },
       1);
-    if (partitions > 1)
+    if (copies > 1)
     {
       parallelFor(
         0,
         static_cast<int64_t>(nn),
         [&](int64_t b, int64_t e, int)
         {
-          for (uint32_t p = 1; p < partitions; ++p)
+          for (uint32_t c = 1; c < copies; ++c)
           {
             for (int64_t i = b; i < e; ++i)
             {
-              p12[0][i] += p12[p][i];
-              p13[0][i] += p13[p][i];
+              p12[0][i] += p12[c][i];
+              p13[0][i] += p13[c][i];
             }
           }
         },

@@ -26,8 +26,11 @@ public:
   BlockHistogram(BlockHistogram&&) noexcept;
   BlockHistogram& operator=(BlockHistogram&&) noexcept;
 
-  /// Counts every block lying fully in the valid region of `model` on `shape`.
-  /// Throws std::invalid_argument if the model's size does not match the shape.
+  /// Counts every block lying fully in the valid region of `model` on `shape`, and
+  /// precomputes the per-triple log terms the maps need (BlockHistogramTables.h). Uses
+  /// threadCount() threads; the counts do not depend on it.
+  /// Throws std::invalid_argument if the model's size does not match the shape, if its bin
+  /// count is outside [kMinBins, kMaxBins], or if a bin is >= N and not kInvalidBin.
   void build(const QuantizedModel& model, const GridShape& shape);
 
   int binCount() const;
@@ -40,7 +43,9 @@ public:
   uint64_t pairCount23(int v, int w) const;
   /// P13(u,w) = sum_v P3(u,v,w), the pair at distance 2.
   uint64_t pairCount13(int u, int w) const;
-  /// Stored (canonical) triples and the bytes all tables hold.
+  /// Stored (canonical) triples and the bytes all tables hold (about 45 to 90 bytes per
+  /// canonical triple, plus the pair tables: dense N x N up to N = 1024, sparse above).
+  /// The query functions return 0 outside [0, N) and before build().
   uint64_t distinctTriples() const;
   uint64_t memoryBytes() const;
 
