@@ -15,3 +15,9 @@ add_test(NAME Core.IsVtkAndItkFree
 
 add_subdirectory(Cxx)
 add_subdirectory(Python)
+
+# Every proxy and property documents itself in the XML (the GUI shows it as tooltips).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Xml.EveryPropertyIsDocumented
+  COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/CheckXmlDocumentation.py"
+          "${PROJECT_SOURCE_DIR}/xml")

@@ -1,0 +1,36 @@
+"""Every proxy and every property in the plugin's server-manager XML carries a
+non-empty <Documentation> (issue 2), and every proxy shows in the InfoFusion menu or is
+a reader registered with ParaView's reader factory."""
+import glob
+import sys
+import xml.etree.ElementTree as ET
+
+PROPERTY_TAGS = ("IntVectorProperty", "DoubleVectorProperty", "StringVectorProperty",
+                 "InputProperty", "ProxyProperty", "IdTypeVectorProperty")
+problems, checked = [], 0
+files = sorted(glob.glob(sys.argv[1] + "/*.xml"))
+if not files:
+    sys.exit(f"no XML under {sys.argv[1]}")
+for path in files:
+    root = ET.parse(path).getroot()
+    for proxy in root.iter():
+        if not proxy.tag.endswith("Proxy") or proxy.tag in PROPERTY_TAGS or proxy.tag == "ProxyProperty":
+            continue
+        name = proxy.get("name")
+        doc = proxy.find("Documentation")
+        if doc is None or not "".join(doc.itertext()).strip():
+            problems.append(f"{path}: proxy {name} has no Documentation")
+        hints = proxy.find("Hints")
+        if hints is None or (hints.find("ShowInMenu") is None and hints.find("ReaderFactory") is None):
+            problems.append(f"{path}: proxy {name} is neither in a menu nor a registered reader")
+        for prop in proxy:
+            if prop.tag not in PROPERTY_TAGS or prop.get("panel_visibility") == "never":
+                continue
+            checked += 1
+            doc = prop.find("Documentation")
+            if doc is None or not "".join(doc.itertext()).strip():
+                problems.append(f"{path}: {name}.{prop.get('name')} has no Documentation")
+print(f"{len(files)} XML files, {checked} properties checked")
+for p in problems:
+    print("FAIL:", p)
+sys.exit(1 if problems else 0)
