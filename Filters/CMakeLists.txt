@@ -1,5 +1,6 @@
 # Thin VTK wrappers over the core. ITK stays in .cxx files (the reader).
 set(classes
+  vtkTwoModelAlgorithm
   vtkMedicalImageReader
   vtkMultimodalHeadPhantom
   vtkIntensityQuantization

@@ -61,18 +61,7 @@ ArrayT* Reuse(vtkSmartPointer<ArrayT>& array, const char* name, int components, 
 }
 } // namespace
 
-vtkInformationFusion::vtkInformationFusion()
-  : Cache(new vtkFusionMeasureCache)
-{
-  this->SetNumberOfInputPorts(2);
-  this->SetNumberOfOutputPorts(1);
-}
-
-vtkInformationFusion::~vtkInformationFusion()
-{
-  this->SetArrayNameA(nullptr);
-  this->SetArrayNameB(nullptr);
-}
+vtkInformationFusion::vtkInformationFusion() = default;
 
 void vtkInformationFusion::SetStrategyName(const char* name)
 {
@@ -95,19 +84,6 @@ const char* vtkInformationFusion::GetStrategyName() const
   return infofusion::strategyName(infofusion::strategyFromIndex(this->Strategy));
 }
 
-int vtkInformationFusion::GetQuantizationRuns() const
-{
-  return this->Cache->QuantizationRuns;
-}
-int vtkInformationFusion::GetChannelMeasureRuns() const
-{
-  return this->Cache->ChannelRuns;
-}
-int vtkInformationFusion::GetHigherOrderRuns() const
-{
-  return this->Cache->HigherOrderRuns;
-}
-
 double vtkInformationFusion::GlobalMeasureOf(int measure, bool referenceIsA) const
 {
   const vtkFusionMeasureCache& cache = *this->Cache;
@@ -125,24 +101,6 @@ double vtkInformationFusion::GlobalMeasureOf(int measure, bool referenceIsA) con
       return referenceIsA ? cache.HigherOrderA.erasureEntropy : cache.HigherOrderB.erasureEntropy;
   }
   return this->Threshold;
-}
-
-int vtkInformationFusion::FillInputPortInformation(int port, vtkInformation* info)
-{
-  vtkFusionOutput::FillTwoImageInputs(port, info);
-  return 1;
-}
-
-int vtkInformationFusion::RequestInformation(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
-{
-  return vtkFusionOutput::CopyInformationFromA(inputVector, outputVector);
-}
-
-int vtkInformationFusion::RequestUpdateExtent(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
-{
-  return vtkFusionOutput::RequestWholeInputs(inputVector);
 }
 
 bool vtkInformationFusion::CheckParameters()
@@ -192,30 +150,12 @@ int vtkInformationFusion::RequestData(
   const bool higherOrder = measure == infofusion::Measure::EntropyRate ||
     measure == infofusion::Measure::ErasureEntropy;
 
-  std::string error;
   vtkFusionInputs inputs;
-  if (!inputs.Gather(inputVector, this->ArrayNameA, this->ArrayNameB, error))
+  if (!this->UpdateMeasures(inputVector, !higherOrder, higherOrder, inputs))
   {
-    vtkErrorMacro(<< error);
     return 0;
   }
-  auto progress = [this](double p) { this->UpdateProgress(p); };
-  const int runsBefore =
-    this->Cache->QuantizationRuns + this->Cache->ChannelRuns + this->Cache->HigherOrderRuns;
   vtkFusionMeasureCache& cache = *this->Cache;
-  if (!cache.Prepare(inputs, this->Bins, progress, error) ||
-    (!higherOrder && !cache.EnsureChannelMeasures(progress, error)) ||
-    (higherOrder && !cache.EnsureHigherOrderMeasures(progress, error)))
-  {
-    vtkErrorMacro(<< error);
-    return 0;
-  }
-  if (cache.ModelA.isConstant() || cache.ModelB.isConstant())
-  {
-    vtkWarningMacro(<< "Input " << (cache.ModelA.isConstant() ? "A" : "B")
-                    << " is constant over its valid voxels: every voxel is in bin 0 and its "
-                       "measures carry no information.");
-  }
 
   vtkFloatArray* rawA = nullptr;
   vtkFloatArray* rawB = nullptr;
@@ -290,52 +230,24 @@ int vtkInformationFusion::RequestData(
     return 0;
   }
 
-  output->CopyStructure(inputs.ImageA);
+  this->WriteModels(output, inputs, !higherOrder, higherOrder);
   vtkPointData* pd = output->GetPointData();
-  pd->Initialize();
   pd->AddArray(this->Fused);
   pd->SetActiveScalars("Fused");
   pd->AddArray(this->Source);
   pd->AddArray(this->FusedRedGreen);
-  pd->AddArray(inputs.ArrayA);
-  pd->AddArray(inputs.OutputArrayB());
   pd->AddArray(rawA);
   pd->AddArray(rawB);
   pd->AddArray(this->NormalizedA);
   pd->AddArray(this->NormalizedB);
 
   vtkFieldData* fd = output->GetFieldData();
-  fd->Initialize();
-  if (higherOrder)
-  {
-    vtkFusionOutput::SetFieldValue(fd, "EntropyRate_A", cache.HigherOrderA.entropyRate);
-    vtkFusionOutput::SetFieldValue(fd, "EntropyRate_B", cache.HigherOrderB.entropyRate);
-    vtkFusionOutput::SetFieldValue(fd, "ErasureEntropy_A", cache.HigherOrderA.erasureEntropy);
-    vtkFusionOutput::SetFieldValue(fd, "ErasureEntropy_B", cache.HigherOrderB.erasureEntropy);
-  }
-  else
-  {
-    const auto& c = cache.Channel;
-    vtkFusionOutput::SetFieldValue(fd, "H_A", c.entropyA);
-    vtkFusionOutput::SetFieldValue(fd, "H_B", c.entropyB);
-    vtkFusionOutput::SetFieldValue(fd, "H_AB", c.jointEntropy);
-    vtkFusionOutput::SetFieldValue(fd, "H_B_given_A", c.conditionalEntropyBgivenA);
-    vtkFusionOutput::SetFieldValue(fd, "H_A_given_B", c.conditionalEntropyAgivenB);
-    vtkFusionOutput::SetFieldValue(fd, "MI_AB", c.mutualInformation);
-  }
   vtkFusionOutput::SetFieldString(fd, "Strategy", this->GetStrategyName());
   if (infofusion::isAsymmetric(strategy))
   {
     vtkFusionOutput::SetFieldValue(fd, "ThresholdUsed", thresholdUsed);
     vtkFusionOutput::SetFieldString(fd, "ReferenceModel", this->ReferenceModel == 1 ? "B" : "A");
   }
-  vtkFusionOutput::SetFieldValue(fd, "Bins", this->Bins);
-  vtkFusionOutput::SetFieldString(fd, "ArrayA", inputs.ArrayA->GetName() ? inputs.ArrayA->GetName() : "");
-  vtkFusionOutput::SetFieldString(fd, "ArrayB", inputs.OutputNameB().c_str());
-  vtkFusionOutput::SetFieldValue(fd, "ResampledB", inputs.Resampled ? 1.0 : 0.0);
-  vtkFusionOutput::SetFieldValue(fd, "OverlapFraction",
-    static_cast<double>(inputs.OverlapCount) / static_cast<double>(n));
-  vtkFusionOutput::SetFieldValue(fd, "MeasureCacheHit", (cache.QuantizationRuns + cache.ChannelRuns + cache.HigherOrderRuns == runsBefore) ? 1.0 : 0.0);
   this->UpdateProgress(1.0);
   return 1;
 }
@@ -344,7 +256,6 @@ void vtkInformationFusion::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Strategy: " << this->GetStrategyName() << "\n";
-  os << indent << "Bins: " << this->Bins << "\n";
   os << indent << "ReferenceModel: " << (this->ReferenceModel == 1 ? "B" : "A") << "\n";
   os << indent << "Threshold: " << this->Threshold << "\n";
   os << indent << "AutomaticThreshold: " << this->AutomaticThreshold << "\n";
@@ -352,5 +263,4 @@ void vtkInformationFusion::PrintSelf(ostream& os, vtkIndent indent)
      << "\n";
   os << indent << "CollapseMinB: " << this->CollapseMinB << " CollapseMaxB: " << this->CollapseMaxB
      << "\n";
-  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
 }

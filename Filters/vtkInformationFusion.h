@@ -20,20 +20,17 @@
 #define vtkInformationFusion_h
 
 #include "InfoFusionFiltersModule.h"
-#include "vtkImageAlgorithm.h"
 #include "vtkSmartPointer.h"
-
-#include <memory>
+#include "vtkTwoModelAlgorithm.h"
 
 class vtkFloatArray;
-class vtkFusionMeasureCache;
 class vtkUnsignedCharArray;
 
-class INFOFUSIONFILTERS_EXPORT vtkInformationFusion : public vtkImageAlgorithm
+class INFOFUSIONFILTERS_EXPORT vtkInformationFusion : public vtkTwoModelAlgorithm
 {
 public:
   static vtkInformationFusion* New();
-  vtkTypeMacro(vtkInformationFusion, vtkImageAlgorithm);
+  vtkTypeMacro(vtkInformationFusion, vtkTwoModelAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// The strategies, in the order of SPEC section 6.
@@ -50,12 +47,6 @@ public:
   /// By name ("MCE" ... "EELTT"); an unknown name is an error and leaves it unchanged.
   void SetStrategyName(const char* name);
   const char* GetStrategyName() const;
-  ///@}
-
-  ///@{
-  /// Intensity bins per model, 2 to 4096 (default 256); refused, not clamped.
-  vtkSetMacro(Bins, int);
-  vtkGetMacro(Bins, int);
   ///@}
 
   ///@{
@@ -94,43 +85,14 @@ public:
   vtkGetMacro(CollapseMaxB, double);
   ///@}
 
-  ///@{
-  /// Threads; 0 (default) uses INFOFUSION_NUM_THREADS or all cores. Results are
-  /// identical for any value.
-  vtkSetClampMacro(NumberOfThreads, int, 0, 1024);
-  vtkGetMacro(NumberOfThreads, int);
-  ///@}
-
-  ///@{
-  /// How many times the expensive stages actually ran (the cache at work).
-  int GetQuantizationRuns() const;
-  int GetChannelMeasureRuns() const;
-  int GetHigherOrderRuns() const;
-  ///@}
-
-  ///@{
-  /// The point array of each input to use; empty (default) takes the active scalars.
-  vtkSetStringMacro(ArrayNameA);
-  vtkGetStringMacro(ArrayNameA);
-  vtkSetStringMacro(ArrayNameB);
-  vtkGetStringMacro(ArrayNameB);
-  ///@}
-
-  void SetInputAConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(0, output); }
-  void SetInputBConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
-
 protected:
   vtkInformationFusion();
-  ~vtkInformationFusion() override;
+  ~vtkInformationFusion() override = default;
 
-  int FillInputPortInformation(int port, vtkInformation* info) override;
-  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
-  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   // The best of the 16 on the phantom's objective quality table (README).
   int Strategy = MILTT;
-  int Bins = 256;
   int ReferenceModel = 0;
   double Threshold = 1.0;
   vtkTypeBool AutomaticThreshold = true;
@@ -138,9 +100,6 @@ protected:
   double CollapseMaxA = 0.0;
   double CollapseMinB = 0.0;
   double CollapseMaxB = 0.0;
-  int NumberOfThreads = 0;
-  char* ArrayNameA = nullptr;
-  char* ArrayNameB = nullptr;
 
 private:
   vtkInformationFusion(const vtkInformationFusion&) = delete;
@@ -151,7 +110,6 @@ private:
   /// `measure` is an infofusion::Measure (kept out of this wrapped header).
   double GlobalMeasureOf(int measure, bool referenceIsA) const;
 
-  std::unique_ptr<vtkFusionMeasureCache> Cache;
   // Output arrays kept across executions: refilling touched memory is far cheaper
   // than faulting in fresh pages.
   vtkSmartPointer<vtkFloatArray> Fused;

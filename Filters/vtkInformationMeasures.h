@@ -14,25 +14,14 @@
 #define vtkInformationMeasures_h
 
 #include "InfoFusionFiltersModule.h"
-#include "vtkImageAlgorithm.h"
+#include "vtkTwoModelAlgorithm.h"
 
-#include <memory>
-
-class vtkFusionMeasureCache;
-
-class INFOFUSIONFILTERS_EXPORT vtkInformationMeasures : public vtkImageAlgorithm
+class INFOFUSIONFILTERS_EXPORT vtkInformationMeasures : public vtkTwoModelAlgorithm
 {
 public:
   static vtkInformationMeasures* New();
-  vtkTypeMacro(vtkInformationMeasures, vtkImageAlgorithm);
+  vtkTypeMacro(vtkInformationMeasures, vtkTwoModelAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
-
-  ///@{
-  /// Intensity bins per model, 2 to 4096 (default 256). Out-of-range values are
-  /// refused at execution with an error, not clamped.
-  vtkSetMacro(Bins, int);
-  vtkGetMacro(Bins, int);
-  ///@}
 
   ///@{
   /// Also compute the entropy-rate and erasure-entropy maps (default off).
@@ -41,45 +30,17 @@ public:
   vtkBooleanMacro(HigherOrder, vtkTypeBool);
   ///@}
 
-  ///@{
-  /// Threads for the computation; 0 (default) uses INFOFUSION_NUM_THREADS or all
-  /// cores. Results are identical for any value.
-  vtkSetClampMacro(NumberOfThreads, int, 0, 1024);
-  vtkGetMacro(NumberOfThreads, int);
-  ///@}
-
-  /// Convenience for C++: connect the two models.
-  ///@{
-  /// The point array of each input to use; empty (default) takes the active scalars.
-  vtkSetStringMacro(ArrayNameA);
-  vtkGetStringMacro(ArrayNameA);
-  vtkSetStringMacro(ArrayNameB);
-  vtkGetStringMacro(ArrayNameB);
-  ///@}
-
-  void SetInputAConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(0, output); }
-  void SetInputBConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
-
 protected:
-  vtkInformationMeasures();
-  ~vtkInformationMeasures() override;
+  vtkInformationMeasures() = default;
+  ~vtkInformationMeasures() override = default;
 
-  int FillInputPortInformation(int port, vtkInformation* info) override;
-  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
-  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  int Bins = 256;
   vtkTypeBool HigherOrder = false;
-  int NumberOfThreads = 0;
-  char* ArrayNameA = nullptr;
-  char* ArrayNameB = nullptr;
 
 private:
   vtkInformationMeasures(const vtkInformationMeasures&) = delete;
   void operator=(const vtkInformationMeasures&) = delete;
-
-  std::unique_ptr<vtkFusionMeasureCache> Cache;
 };
 
 #endif
