@@ -53,37 +53,52 @@ public:
   void row(const uint16_t* p0, const uint16_t* p1, const uint16_t* p2, int64_t n, BlockTerms* out)
   {
     keys_.resize(static_cast<size_t>(n));
-    hashes_.resize(static_cast<size_t>(n));
     uint64_t* keys = keys_.data();
-    uint64_t* hashes = hashes_.data();
     for (int64_t i = 0; i < n; ++i)
     {
       const uint32_t a = p0[i], b = p1[i], c = p2[i];
       keys[i] = detail::anyInvalid(a, b, c) ? kNoKey : detail::canonicalKey(a, b, c);
     }
-    // The hash of every key that starts a run (the only ones that may need a find).
-    uint64_t previous = kNoKey;
-    for (int64_t i = 0; i < n; ++i)
-    {
-      const uint64_t key = keys[i];
-      if (key != previous && key != kNoKey)
-      {
-        hashes[i] = detail::mixHash(key);
-      }
-      previous = key;
-    }
     if (prefetch_)
     {
-      for (int64_t i = 0; i < std::min(n, kDistance); ++i)
+      hashes_.resize(static_cast<size_t>(n));
+      lookUp<true>(p0, p2, n, out);
+    }
+    else
+    {
+      lookUp<false>(p0, p2, n, out);
+    }
+  }
+
+private:
+  template <bool Prefetch>
+  void lookUp(const uint16_t* p0, const uint16_t* p2, int64_t n, BlockTerms* out)
+  {
+    const uint64_t* keys = keys_.data();
+    uint64_t* hashes = hashes_.data();
+    // A key that starts a run (the only kind that may need a find) gets its hash, and its
+    // slot prefetched, kDistance blocks ahead.
+    auto issue = [&](int64_t j)
+    {
+      const uint64_t key = keys[j];
+      if (key != kNoKey && (j == 0 || key != keys[j - 1]))
       {
-        prefetchAt(i);
+        hashes[j] = detail::mixHash(key);
+        tables_.prefetch(hashes[j]);
+      }
+    };
+    if (Prefetch)
+    {
+      for (int64_t j = 0; j < std::min(n, kDistance); ++j)
+      {
+        issue(j);
       }
     }
     for (int64_t i = 0; i < n; ++i)
     {
-      if (prefetch_ && i + kDistance < n)
+      if (Prefetch && i + kDistance < n)
       {
-        prefetchAt(i + kDistance);
+        issue(i + kDistance);
       }
       const uint64_t key = keys[i];
       if (key == kNoKey)
@@ -94,7 +109,7 @@ public:
       if (key != last_)
       {
         // key != last_ implies key != keys[i - 1], so hashes[i] is set.
-        entry_ = tables_.find(key, hashes[i]);
+        entry_ = Prefetch ? tables_.find(key, hashes[i]) : tables_.find(key);
         if (!entry_)
         {
           throw std::invalid_argument(
@@ -108,16 +123,6 @@ public:
       out[i].erStart = c <= a ? entry_->erLo : entry_->erHi;
       out[i].ee = entry_->ee;
       out[i].w = 1.0;
-    }
-  }
-
-private:
-  INFOFUSION_PREFETCH_INLINE void prefetchAt(int64_t i) const
-  {
-    const uint64_t key = keys_[i];
-    if (key != kNoKey && (i == 0 || key != keys_[i - 1]))
-    {
-      tables_.prefetch(hashes_[i]);
     }
   }
 
