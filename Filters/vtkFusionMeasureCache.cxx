@@ -145,17 +145,11 @@ bool vtkFusionMeasureCache::EnsureChannelMeasures(const Progress& progress, std:
     infofusion::computeJointHistogram(this->ModelA, this->ModelB, joint);
     infofusion::computeChannelMeasures(joint, this->Channel);
     const vtkIdType n = static_cast<vtkIdType>(this->ModelA.bins.size());
-    infofusion::mapPerBinToVoxels(this->ModelA, this->ModelB,
-      this->Channel.conditionalEntropyPerBinA,
-      MapArray(this->ConditionalEntropyA, "CE_A", n)->GetPointer(0));
-    infofusion::mapPerBinToVoxels(this->ModelB, this->ModelA,
-      this->Channel.conditionalEntropyPerBinB,
-      MapArray(this->ConditionalEntropyB, "CE_B", n)->GetPointer(0));
-    infofusion::mapPerBinToVoxels(this->ModelA, this->ModelB,
-      this->Channel.mutualInformationPerBinA,
-      MapArray(this->MutualInformationA, "MI_A", n)->GetPointer(0));
-    infofusion::mapPerBinToVoxels(this->ModelB, this->ModelA,
-      this->Channel.mutualInformationPerBinB,
+    // One pass writes all four maps (each voxel's two bins are read once).
+    infofusion::mapChannelMeasuresToVoxels(this->ModelA, this->ModelB, this->Channel,
+      MapArray(this->ConditionalEntropyA, "CE_A", n)->GetPointer(0),
+      MapArray(this->ConditionalEntropyB, "CE_B", n)->GetPointer(0),
+      MapArray(this->MutualInformationA, "MI_A", n)->GetPointer(0),
       MapArray(this->MutualInformationB, "MI_B", n)->GetPointer(0));
   }
   catch (const std::exception& e)
