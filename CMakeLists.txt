@@ -19,7 +19,8 @@ include(CTest)
 # Naming components keeps the configure from pulling in every VTK module (and its -dev packages).
 find_package(ParaView 5.11 REQUIRED COMPONENTS RemotingCore RemotingServerManager RemotingViews VTKExtensionsCore)
 find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIOMeta
-  ITKIONRRD ITKIOGDCM ITKImageIntensity)
+  ITKIONRRD ITKIOGDCM ITKImageIntensity
+  ITKRegistrationMethodsv4 ITKMetricsv4 ITKOptimizersv4 ITKTransform ITKImageGrid ITKSmoothing ITKImageFunction ITKImageStatistics)
 find_package(Threads REQUIRED)
 
 set(BUILD_SHARED_LIBS ON)

@@ -5,7 +5,8 @@ set(classes
   vtkMultimodalHeadPhantom
   vtkIntensityQuantization
   vtkInformationMeasures
-  vtkInformationFusion)
+  vtkInformationFusion
+  vtkMultimodalRegistration)
 
 # Shared plumbing of the two-input filters; not wrapped.
 set(private_classes

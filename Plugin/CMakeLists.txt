@@ -6,7 +6,8 @@ set(infofusion_xml
   "${infofusion_xml_dir}/MultimodalHeadPhantom.xml"
   "${infofusion_xml_dir}/IntensityQuantization.xml"
   "${infofusion_xml_dir}/InformationMeasures.xml"
-  "${infofusion_xml_dir}/InformationFusion.xml")
+  "${infofusion_xml_dir}/InformationFusion.xml"
+  "${infofusion_xml_dir}/MultimodalRegistration.xml")
 
 paraview_add_plugin(InfoFusion
   VERSION "${PROJECT_VERSION}"

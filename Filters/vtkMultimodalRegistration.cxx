@@ -1,0 +1,737 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkMultimodalRegistration.h"
+
+#include "vtkFusionOutput.h"
+
+#include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkMatrix3x3.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+
+// ITK stays in this file: ParaView's client-server wrapping parses the header.
+#include <itkAffineTransform.h>
+#include <itkCenteredTransformInitializer.h>
+#include <itkCommand.h>
+#include <itkEuler3DTransform.h>
+#include <itkImage.h>
+#include <itkImageRegistrationMethodv4.h>
+#include <itkLinearInterpolateImageFunction.h>
+#include <itkMattesMutualInformationImageToImageMetricv4.h>
+#include <itkMultiThreaderBase.h>
+#include <itkRegistrationParameterScalesFromPhysicalShift.h>
+#include <itkRegularStepGradientDescentOptimizerv4.h>
+#include <itkResampleImageFilter.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <sstream>
+#include <string>
+
+vtkStandardNewMacro(vtkMultimodalRegistration);
+
+namespace
+{
+using ImageType = itk::Image<float, 3>;
+using OptimizerType = itk::RegularStepGradientDescentOptimizerv4<double>;
+
+// ITK 5.2's Mattes metric adds each thread's joint-PDF derivatives into one shared sum
+// under a mutex, in the order the threads happen to take it; floating-point addition is
+// not associative, so the last digits vary from run to run. One work unit makes the
+// sum sequential (Deterministic on). The histogram itself is reduced in work-unit order.
+constexpr itk::ThreadIdType kDeterministicWorkUnits = 1;
+// Each level stops when the step has shrunk to this fraction of its first step.
+constexpr double kMinimumStepFraction = 1.0 / 256.0;
+
+/// Mattes MI whose work-unit count is fixed (the threaders are protected in ITK).
+class FixedWorkUnitMattesMetric
+  : public itk::MattesMutualInformationImageToImageMetricv4<ImageType, ImageType>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(FixedWorkUnitMattesMetric);
+  using Self = FixedWorkUnitMattesMetric;
+  using Superclass = itk::MattesMutualInformationImageToImageMetricv4<ImageType, ImageType>;
+  using Pointer = itk::SmartPointer<Self>;
+  itkNewMacro(Self);
+  itkTypeMacro(FixedWorkUnitMattesMetric, MattesMutualInformationImageToImageMetricv4);
+
+  void FixWorkUnits(itk::ThreadIdType units)
+  {
+    this->m_DenseGetValueAndDerivativeThreader->SetNumberOfWorkUnits(units);
+    this->m_SparseGetValueAndDerivativeThreader->SetNumberOfWorkUnits(units);
+  }
+
+protected:
+  FixedWorkUnitMattesMetric() = default;
+  ~FixedWorkUnitMattesMetric() override = default;
+};
+
+/// Sets ITK's default thread count for a scope (filters read it when they are made).
+class ItkThreadScope
+{
+public:
+  explicit ItkThreadScope(int threads)
+    : Previous(itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads())
+  {
+    if (threads <= 0)
+    {
+      if (const char* env = std::getenv("INFOFUSION_NUM_THREADS"))
+      {
+        threads = std::atoi(env);
+      }
+    }
+    if (threads > 0)
+    {
+      itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(
+        static_cast<itk::ThreadIdType>(threads));
+    }
+  }
+  ~ItkThreadScope() { itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(this->Previous); }
+  ItkThreadScope(const ItkThreadScope&) = delete;
+  ItkThreadScope& operator=(const ItkThreadScope&) = delete;
+
+private:
+  itk::ThreadIdType Previous;
+};
+
+vtkDataArray* PickArray(vtkImageData* image, const char* name)
+{
+  vtkPointData* pd = image->GetPointData();
+  if (name && *name)
+  {
+    return pd->GetArray(name);
+  }
+  if (vtkDataArray* scalars = pd->GetScalars())
+  {
+    return scalars;
+  }
+  return pd->GetNumberOfArrays() > 0 ? pd->GetArray(0) : nullptr;
+}
+
+/// Why `image` cannot be registered, or empty when it can.
+std::string CheckImage(vtkImageData* image,
+  vtkDataArray* array,
+  const char* which,
+  const char* name)
+{
+  std::ostringstream message;
+  message << "The " << which << " image";
+  if (!image)
+  {
+    message << " is missing or is not a vtkImageData.";
+    return message.str();
+  }
+  int dims[3];
+  image->GetDimensions(dims);
+  if (image->GetNumberOfPoints() == 0)
+  {
+    message << " is empty (no voxels).";
+    return message.str();
+  }
+  if (!array)
+  {
+    if (name && *name)
+    {
+      message << " has no point array named '" << name << "'.";
+    }
+    else
+    {
+      message << " has no point scalar array.";
+    }
+    return message.str();
+  }
+  if (array->GetNumberOfComponents() != 1)
+  {
+    message << "'s array '" << (array->GetName() ? array->GetName() : "") << "' has "
+            << array->GetNumberOfComponents()
+            << " components; registration needs a scalar (1-component) volume.";
+    return message.str();
+  }
+  if (array->GetNumberOfTuples() != image->GetNumberOfPoints())
+  {
+    message << "'s array is not a point array of the image.";
+    return message.str();
+  }
+  if (dims[0] < 2 || dims[1] < 2 || dims[2] < 2)
+  {
+    message << " is " << dims[0] << " x " << dims[1] << " x " << dims[2]
+            << ": registration needs a 3-D volume (at least 2 voxels along each axis), not a "
+            << "2-D slice.";
+    return message.str();
+  }
+  return std::string();
+}
+
+/// The scalar array copied into an itk::Image in the image's physical space. Non-finite
+/// voxels become the minimum. `minimum`/`maximum` receive the finite range.
+template <typename T>
+void CopyValues(const T* values, vtkIdType n, float* out, double& minimum, double& maximum)
+{
+  minimum = std::numeric_limits<double>::infinity();
+  maximum = -std::numeric_limits<double>::infinity();
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    const double v = static_cast<double>(values[i]);
+    if (std::isfinite(v))
+    {
+      minimum = std::min(minimum, v);
+      maximum = std::max(maximum, v);
+    }
+  }
+  const float fill = std::isfinite(minimum) ? static_cast<float>(minimum) : 0.0f;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    const double v = static_cast<double>(values[i]);
+    out[i] = std::isfinite(v) ? static_cast<float>(v) : fill;
+  }
+}
+
+ImageType::Pointer ToItkImage(vtkImageData* image,
+  vtkDataArray* array,
+  double& minimum,
+  double& maximum,
+  std::string& error)
+{
+  int extent[6];
+  image->GetExtent(extent);
+  const double* spacing = image->GetSpacing();
+  const double* origin = image->GetOrigin();
+  vtkMatrix3x3* direction = image->GetDirectionMatrix();
+
+  ImageType::SizeType size;
+  ImageType::SpacingType itkSpacing;
+  ImageType::PointType itkOrigin;
+  ImageType::DirectionType itkDirection;
+  for (int r = 0; r < 3; ++r)
+  {
+    size[r] = static_cast<itk::SizeValueType>(extent[2 * r + 1] - extent[2 * r] + 1);
+    itkSpacing[r] = spacing[r];
+    for (int c = 0; c < 3; ++c)
+    {
+      itkDirection(r, c) = direction->GetElement(r, c);
+    }
+  }
+  // ParaView extents need not start at 0: fold the start into the origin (as GeometryOf).
+  for (int r = 0; r < 3; ++r)
+  {
+    itkOrigin[r] = origin[r];
+    for (int c = 0; c < 3; ++c)
+    {
+      itkOrigin[r] += itkDirection(r, c) * extent[2 * c] * spacing[c];
+    }
+  }
+  for (int r = 0; r < 3; ++r)
+  {
+    if (!(spacing[r] > 0.0) || !std::isfinite(spacing[r]) || !std::isfinite(itkOrigin[r]))
+    {
+      error = "has a non-positive or non-finite spacing or a non-finite origin.";
+      return nullptr;
+    }
+  }
+  if (std::abs(direction->Determinant()) < 1e-6)
+  {
+    error = "has a singular direction matrix.";
+    return nullptr;
+  }
+
+  auto itkImage = ImageType::New();
+  ImageType::RegionType region;
+  region.SetSize(size);
+  itkImage->SetRegions(region);
+  itkImage->SetSpacing(itkSpacing);
+  itkImage->SetOrigin(itkOrigin);
+  itkImage->SetDirection(itkDirection);
+  itkImage->Allocate();
+  const vtkIdType n = array->GetNumberOfTuples();
+  switch (array->GetDataType())
+  {
+    vtkTemplateMacro(CopyValues(static_cast<const VTK_TT*>(array->GetVoidPointer(0)),
+      n,
+      itkImage->GetBufferPointer(),
+      minimum,
+      maximum));
+    default:
+      error = std::string("has an array of type ") + array->GetDataTypeAsString() +
+        ", not a numeric type.";
+      return nullptr;
+  }
+  if (!std::isfinite(minimum))
+  {
+    error = "has no finite voxel value.";
+    return nullptr;
+  }
+  return itkImage;
+}
+
+/// Progress per iteration, a per-level step size, and the abort check.
+class RegistrationObserver : public itk::Command
+{
+public:
+  using Self = RegistrationObserver;
+  using Pointer = itk::SmartPointer<Self>;
+  itkNewMacro(Self);
+
+  vtkAlgorithm* Filter = nullptr;
+  OptimizerType* Optimizer = nullptr;
+  int Levels = 1;
+  int IterationsPerLevel = 1;
+  double BaseStep = 1.0; // mm, at full resolution
+  int Level = -1;
+  bool Aborted = false;
+  std::string IterationsDone;
+
+  void Execute(itk::Object* caller, const itk::EventObject& event) override
+  {
+    this->Execute(static_cast<const itk::Object*>(caller), event);
+  }
+
+  void Execute(const itk::Object*, const itk::EventObject& event) override
+  {
+    if (itk::MultiResolutionIterationEvent().CheckEvent(&event))
+    {
+      this->NoteLevelEnd();
+      ++this->Level;
+      // The shrink factor of this level: coarse levels take coarse steps.
+      const double shrink = std::ldexp(1.0, this->Levels - 1 - this->Level);
+      this->Optimizer->SetMaximumStepSizeInPhysicalUnits(this->BaseStep * shrink);
+      this->Optimizer->SetMinimumStepLength(0.0);
+      this->FirstIteration = true;
+      if (this->Aborted || this->Filter->GetAbortExecute())
+      {
+        this->Aborted = true;
+        this->Optimizer->SetNumberOfIterations(0);
+      }
+      return;
+    }
+    if (!itk::IterationEvent().CheckEvent(&event))
+    {
+      return;
+    }
+    if (this->FirstIteration)
+    {
+      // The learning rate was estimated on this level's first step (DoEstimateLearningRateOnce).
+      this->Optimizer->SetMinimumStepLength(
+        this->Optimizer->GetLearningRate() * kMinimumStepFraction);
+      this->FirstIteration = false;
+    }
+    const double iteration = static_cast<double>(this->Optimizer->GetCurrentIteration() + 1);
+    const double fraction =
+      (std::max(this->Level, 0) + std::min(1.0, iteration / this->IterationsPerLevel)) /
+      this->Levels;
+    this->Filter->UpdateProgress(std::min(0.95, 0.95 * fraction));
+    if (this->Filter->GetAbortExecute())
+    {
+      this->Aborted = true;
+      this->Optimizer->StopOptimization();
+    }
+  }
+
+  void NoteLevelEnd()
+  {
+    if (this->Level >= 0)
+    {
+      this->IterationsDone += (this->IterationsDone.empty() ? "" : " ") +
+        std::to_string(this->Optimizer->GetCurrentIteration());
+    }
+  }
+
+protected:
+  RegistrationObserver() = default;
+
+private:
+  bool FirstIteration = true;
+};
+
+struct Settings
+{
+  int initialization = 1;
+  int levels = 3;
+  int iterations = 200;
+  int bins = 50;
+  double samplingFraction = 0.1;
+  int samplingStrategy = 1;
+  int seed = 121212;
+  bool deterministic = true;
+  vtkAlgorithm* filter = nullptr;
+};
+
+struct Result
+{
+  double matrix[16];
+  double metricValue = 0.0;
+  bool aborted = false;
+  std::string iterationsPerLevel;
+  std::string stopCondition;
+  ImageType::Pointer resampled;
+};
+
+/// Fixed voxels (on a coarse lattice) that map inside the moving image's extent.
+template <typename TransformT>
+bool Overlaps(const ImageType* fixed, const ImageType* moving, const TransformT* transform)
+{
+  const auto size = fixed->GetLargestPossibleRegion().GetSize();
+  const auto movingRegion = moving->GetLargestPossibleRegion();
+  ImageType::IndexType index;
+  for (index[2] = 0; index[2] < static_cast<itk::IndexValueType>(size[2]); index[2] += 2)
+  {
+    for (index[1] = 0; index[1] < static_cast<itk::IndexValueType>(size[1]); index[1] += 2)
+    {
+      for (index[0] = 0; index[0] < static_cast<itk::IndexValueType>(size[0]); index[0] += 2)
+      {
+        ImageType::PointType point;
+        fixed->TransformIndexToPhysicalPoint(index, point);
+        itk::ContinuousIndex<double, 3> continuous;
+        moving->TransformPhysicalPointToContinuousIndex(
+          transform->TransformPoint(point), continuous);
+        if (movingRegion.IsInside(continuous))
+        {
+          return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
+template <typename TransformT>
+void RunRegistration(const ImageType* fixed,
+  const ImageType* moving,
+  float outside,
+  const Settings& settings,
+  Result& result)
+{
+  auto transform = TransformT::New();
+  transform->SetIdentity();
+  if (settings.initialization != vtkMultimodalRegistration::None)
+  {
+    using InitializerType = itk::CenteredTransformInitializer<TransformT, ImageType, ImageType>;
+    auto initializer = InitializerType::New();
+    initializer->SetTransform(transform);
+    initializer->SetFixedImage(fixed);
+    initializer->SetMovingImage(moving);
+    if (settings.initialization == vtkMultimodalRegistration::Moments)
+    {
+      initializer->MomentsOn();
+    }
+    else
+    {
+      initializer->GeometryOn();
+    }
+    initializer->InitializeTransform();
+  }
+  else
+  {
+    // Rotate about the fixed image's centre, as the initializers do.
+    const auto size = fixed->GetLargestPossibleRegion().GetSize();
+    itk::ContinuousIndex<double, 3> middle;
+    for (unsigned i = 0; i < 3; ++i)
+    {
+      middle[i] = 0.5 * (static_cast<double>(size[i]) - 1.0);
+    }
+    typename TransformT::InputPointType centre;
+    fixed->TransformContinuousIndexToPhysicalPoint(middle, centre);
+    transform->SetCenter(centre);
+  }
+  if (!Overlaps(fixed, moving, transform.GetPointer()))
+  {
+    itkGenericExceptionMacro(
+      "the images do not overlap after initialization: no voxel of the fixed image maps "
+      "inside the moving image (check their origins, directions and spacings, or use "
+      "Initialization 'Geometry' or 'Moments')");
+  }
+
+  auto metric = FixedWorkUnitMattesMetric::New();
+  metric->SetNumberOfHistogramBins(static_cast<itk::SizeValueType>(settings.bins));
+  metric->SetUseMovingImageGradientFilter(false);
+  metric->SetUseFixedImageGradientFilter(false);
+  if (settings.deterministic)
+  {
+    metric->FixWorkUnits(kDeterministicWorkUnits);
+  }
+
+  auto scales = itk::RegistrationParameterScalesFromPhysicalShift<FixedWorkUnitMattesMetric>::New();
+  scales->SetMetric(metric);
+
+  auto optimizer = OptimizerType::New();
+  optimizer->SetNumberOfIterations(static_cast<itk::SizeValueType>(settings.iterations));
+  optimizer->SetRelaxationFactor(0.5);
+  optimizer->SetGradientMagnitudeTolerance(1e-8);
+  optimizer->SetScalesEstimator(scales);
+  optimizer->SetDoEstimateScales(true);
+  optimizer->SetDoEstimateLearningRateOnce(true);
+  optimizer->SetDoEstimateLearningRateAtEachIteration(false);
+  optimizer->SetReturnBestParametersAndValue(true);
+
+  using RegistrationType = itk::ImageRegistrationMethodv4<ImageType, ImageType, TransformT>;
+  auto registration = RegistrationType::New();
+  registration->SetFixedImage(fixed);
+  registration->SetMovingImage(moving);
+  registration->SetMetric(metric);
+  registration->SetOptimizer(optimizer);
+  registration->SetInitialTransform(transform);
+  registration->InPlaceOn();
+
+  const auto levels = static_cast<unsigned>(settings.levels);
+  typename RegistrationType::ShrinkFactorsArrayType shrink(levels);
+  typename RegistrationType::SmoothingSigmasArrayType sigmas(levels);
+  typename RegistrationType::MetricSamplingPercentageArrayType sampling(levels);
+  for (unsigned level = 0; level < levels; ++level)
+  {
+    const unsigned factor = 1u << (levels - 1 - level);
+    shrink[level] = factor;
+    sigmas[level] = factor > 1 ? 0.5 * factor : 0.0;
+    sampling[level] = settings.samplingFraction;
+  }
+  registration->SetNumberOfLevels(levels);
+  registration->SetShrinkFactorsPerLevel(shrink);
+  registration->SetSmoothingSigmasPerLevel(sigmas);
+  registration->SetSmoothingSigmasAreSpecifiedInPhysicalUnits(false);
+  registration->SetMetricSamplingStrategy(
+    settings.samplingStrategy == vtkMultimodalRegistration::Regular
+      ? RegistrationType::MetricSamplingStrategyEnum::REGULAR
+      : RegistrationType::MetricSamplingStrategyEnum::RANDOM);
+  registration->SetMetricSamplingPercentagePerLevel(sampling);
+  registration->MetricSamplingReinitializeSeed(settings.seed);
+
+  const auto spacing = fixed->GetSpacing();
+  auto observer = RegistrationObserver::New();
+  observer->Filter = settings.filter;
+  observer->Optimizer = optimizer;
+  observer->Levels = settings.levels;
+  observer->IterationsPerLevel = settings.iterations;
+  observer->BaseStep = std::min({ spacing[0], spacing[1], spacing[2] });
+  optimizer->AddObserver(itk::IterationEvent(), observer);
+  registration->AddObserver(itk::MultiResolutionIterationEvent(), observer);
+
+  registration->Update();
+  observer->NoteLevelEnd();
+  result.aborted = observer->Aborted;
+  result.iterationsPerLevel = observer->IterationsDone;
+  result.stopCondition = optimizer->GetStopConditionDescription();
+  result.metricValue = optimizer->GetValue();
+
+  const TransformT* solved = registration->GetTransformOutput()->Get();
+  const auto matrix = solved->GetMatrix();
+  const auto offset = solved->GetOffset();
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      result.matrix[4 * r + c] = matrix(r, c);
+    }
+    result.matrix[4 * r + 3] = offset[r];
+  }
+  result.matrix[12] = result.matrix[13] = result.matrix[14] = 0.0;
+  result.matrix[15] = 1.0;
+
+  using ResampleType = itk::ResampleImageFilter<ImageType, ImageType>;
+  auto resample = ResampleType::New();
+  resample->SetInput(moving);
+  resample->SetTransform(solved);
+  resample->SetInterpolator(itk::LinearInterpolateImageFunction<ImageType, double>::New());
+  resample->SetOutputParametersFromImage(fixed);
+  resample->SetDefaultPixelValue(outside);
+  resample->Update();
+  result.resampled = resample->GetOutput();
+}
+} // namespace
+
+vtkMultimodalRegistration::vtkMultimodalRegistration()
+{
+  this->SetNumberOfInputPorts(2);
+  this->SetNumberOfOutputPorts(1);
+}
+
+vtkMultimodalRegistration::~vtkMultimodalRegistration()
+{
+  this->SetFixedArrayName(nullptr);
+  this->SetMovingArrayName(nullptr);
+}
+
+int vtkMultimodalRegistration::FillInputPortInformation(int port, vtkInformation* info)
+{
+  vtkFusionOutput::FillTwoImageInputs(port, info);
+  return 1;
+}
+
+int vtkMultimodalRegistration::RequestInformation(vtkInformation*,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
+{
+  // The output lies on the fixed image's grid.
+  return vtkFusionOutput::CopyInformationFromA(inputVector, outputVector);
+}
+
+int vtkMultimodalRegistration::RequestUpdateExtent(vtkInformation*,
+  vtkInformationVector** inputVector,
+  vtkInformationVector*)
+{
+  return vtkFusionOutput::RequestWholeInputs(inputVector);
+}
+
+int vtkMultimodalRegistration::RequestData(vtkInformation*,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
+{
+  vtkImageData* output = vtkImageData::GetData(outputVector, 0);
+  vtkImageData* fixedImage = vtkImageData::GetData(inputVector[0], 0);
+  vtkImageData* movingImage = vtkImageData::GetData(inputVector[1], 0);
+  if (!(this->SamplingPercentage > 0.0 && this->SamplingPercentage <= 100.0))
+  {
+    vtkErrorMacro(<< "SamplingPercentage = " << this->SamplingPercentage
+                  << " is outside (0, 100] percent.");
+    return 0;
+  }
+  vtkDataArray* fixedArray = fixedImage ? PickArray(fixedImage, this->FixedArrayName) : nullptr;
+  vtkDataArray* movingArray = movingImage ? PickArray(movingImage, this->MovingArrayName) : nullptr;
+  for (const std::string& problem :
+    { CheckImage(fixedImage, fixedArray, "fixed", this->FixedArrayName),
+      CheckImage(movingImage, movingArray, "moving", this->MovingArrayName) })
+  {
+    if (!problem.empty())
+    {
+      vtkErrorMacro(<< problem);
+      return 0;
+    }
+  }
+
+  Result result;
+  try
+  {
+    ItkThreadScope threads(this->NumberOfThreads);
+    std::string error;
+    double fixedMin = 0.0, fixedMax = 0.0, movingMin = 0.0, movingMax = 0.0;
+    ImageType::Pointer fixed = ToItkImage(fixedImage, fixedArray, fixedMin, fixedMax, error);
+    if (!fixed)
+    {
+      vtkErrorMacro(<< "The fixed image " << error);
+      return 0;
+    }
+    ImageType::Pointer moving = ToItkImage(movingImage, movingArray, movingMin, movingMax, error);
+    if (!moving)
+    {
+      vtkErrorMacro(<< "The moving image " << error);
+      return 0;
+    }
+    if (fixedMin == fixedMax || movingMin == movingMax)
+    {
+      vtkErrorMacro(<< "The " << (fixedMin == fixedMax ? "fixed" : "moving")
+                    << " image is constant (every voxel is "
+                    << (fixedMin == fixedMax ? fixedMin : movingMin)
+                    << "): mutual information has nothing to align.");
+      return 0;
+    }
+
+    Settings settings;
+    settings.initialization = this->Initialization;
+    settings.levels = this->Levels;
+    settings.iterations = this->Iterations;
+    settings.bins = this->MetricBins;
+    settings.samplingFraction = this->SamplingPercentage / 100.0;
+    settings.samplingStrategy = this->SamplingStrategy;
+    settings.seed = this->RandomSeed;
+    settings.deterministic = this->Deterministic != 0;
+    settings.filter = this;
+    this->UpdateProgress(0.0);
+    if (this->TransformType == Affine)
+    {
+      RunRegistration<itk::AffineTransform<double, 3>>(
+        fixed, moving, static_cast<float>(movingMin), settings, result);
+    }
+    else
+    {
+      RunRegistration<itk::Euler3DTransform<double>>(
+        fixed, moving, static_cast<float>(movingMin), settings, result);
+    }
+  }
+  catch (const itk::ExceptionObject& e)
+  {
+    std::string description = e.GetDescription();
+    const std::string prefix = "ITK ERROR: ";
+    if (description.compare(0, prefix.size(), prefix) == 0)
+    {
+      description.erase(0, prefix.size());
+    }
+    vtkErrorMacro(<< "Registration failed: " << description);
+    return 0;
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< "Registration failed: " << e.what());
+    return 0;
+  }
+  if (result.aborted)
+  {
+    vtkWarningMacro(<< "Registration aborted; the output holds the transform reached so far.");
+  }
+  for (int i = 0; i < 16; ++i)
+  {
+    if (!std::isfinite(result.matrix[i]))
+    {
+      vtkErrorMacro(<< "Registration diverged: the transform is not finite.");
+      return 0;
+    }
+  }
+  std::copy(result.matrix, result.matrix + 16, this->TransformMatrix);
+  this->FinalMetricValue = result.metricValue;
+
+  output->SetExtent(fixedImage->GetExtent());
+  output->SetSpacing(fixedImage->GetSpacing());
+  output->SetOrigin(fixedImage->GetOrigin());
+  output->SetDirectionMatrix(fixedImage->GetDirectionMatrix());
+  vtkNew<vtkFloatArray> values;
+  values->SetName(movingArray->GetName() ? movingArray->GetName() : "Registered");
+  const vtkIdType n = fixedImage->GetNumberOfPoints();
+  values->SetNumberOfValues(n);
+  std::copy(result.resampled->GetBufferPointer(),
+    result.resampled->GetBufferPointer() + n,
+    values->GetPointer(0));
+  output->GetPointData()->SetScalars(values);
+
+  vtkFieldData* fieldData = output->GetFieldData();
+  vtkNew<vtkDoubleArray> transform;
+  transform->SetName("Transform");
+  transform->SetNumberOfComponents(16);
+  transform->SetNumberOfTuples(1);
+  transform->SetTypedTuple(0, result.matrix);
+  fieldData->AddArray(transform);
+  vtkFusionOutput::SetFieldValue(fieldData, "MetricValue", result.metricValue);
+  vtkFusionOutput::SetFieldString(
+    fieldData, "TransformType", this->TransformType == Affine ? "Affine" : "Rigid");
+  const char* initializations[3] = { "Geometry", "Moments", "None" };
+  vtkFusionOutput::SetFieldString(
+    fieldData, "Initialization", initializations[this->Initialization]);
+  vtkFusionOutput::SetFieldString(
+    fieldData, "IterationsPerLevel", result.iterationsPerLevel.c_str());
+  vtkFusionOutput::SetFieldString(fieldData, "StopCondition", result.stopCondition.c_str());
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+void vtkMultimodalRegistration::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "TransformType: " << (this->TransformType == Affine ? "Affine" : "Rigid") << "\n";
+  os << indent << "Initialization: " << this->Initialization << "\n";
+  os << indent << "Levels: " << this->Levels << "\n";
+  os << indent << "Iterations: " << this->Iterations << "\n";
+  os << indent << "MetricBins: " << this->MetricBins << "\n";
+  os << indent << "SamplingPercentage: " << this->SamplingPercentage << "\n";
+  os << indent << "SamplingStrategy: " << (this->SamplingStrategy == Regular ? "Regular" : "Random")
+     << "\n";
+  os << indent << "RandomSeed: " << this->RandomSeed << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "Deterministic: " << this->Deterministic << "\n";
+  os << indent << "FixedArrayName: " << (this->FixedArrayName ? this->FixedArrayName : "(none)")
+     << "\n";
+  os << indent << "MovingArrayName: " << (this->MovingArrayName ? this->MovingArrayName : "(none)")
+     << "\n";
+}

@@ -1,0 +1,171 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class   vtkMultimodalRegistration
+ * @brief   rigid or affine registration of a moving volume onto a fixed one by Mattes MI
+ *
+ * Input port 0 is the fixed image, port 1 the moving image. Both are placed in physical
+ * space by their origin, spacing and direction (the plugin's reader keeps ITK's LPS
+ * space). ITK 5.2's v4 framework (ImageRegistrationMethodv4, Mattes mutual information,
+ * regular-step gradient descent with physical-shift parameter scales) runs over a
+ * pyramid of Levels (shrink factors ..., 4, 2, 1), starting from a transform that aligns
+ * the images' geometric centres or centres of mass.
+ *
+ * Output: the moving image resampled onto the fixed grid (linear interpolation; outside
+ * the moving image, its minimum), so the fusion filters need no resampling. Field data:
+ * Transform (16 doubles, row-major 4x4, mapping fixed physical points to moving physical
+ * points), MetricValue (the final Mattes metric, negative MI), TransformType,
+ * Initialization and IterationsPerLevel.
+ *
+ * The samples come from a fixed seed and, with Deterministic on (default), the metric
+ * runs as one work unit: the result does not depend on NumberOfThreads and is the same
+ * to the last digit on every run.
+ */
+#ifndef vtkMultimodalRegistration_h
+#define vtkMultimodalRegistration_h
+
+#include "InfoFusionFiltersModule.h"
+#include "vtkImageAlgorithm.h"
+
+class INFOFUSIONFILTERS_EXPORT vtkMultimodalRegistration : public vtkImageAlgorithm
+{
+public:
+  static vtkMultimodalRegistration* New();
+  vtkTypeMacro(vtkMultimodalRegistration, vtkImageAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum TransformTypes
+  {
+    Rigid = 0, ///< itk::Euler3DTransform: 3 rotations, 3 translations
+    Affine = 1 ///< itk::AffineTransform: 12 parameters
+  };
+
+  enum Initializations
+  {
+    Geometry = 0, ///< align the centres of the two images' physical extents
+    Moments = 1,  ///< align the centres of mass (intensity moments)
+    None = 2      ///< identity: the physical placement as it is
+  };
+
+  enum SamplingStrategies
+  {
+    Regular = 0,
+    Random = 1
+  };
+
+  ///@{
+  /// Rigid (default) or Affine.
+  vtkSetClampMacro(TransformType, int, Rigid, Affine);
+  vtkGetMacro(TransformType, int);
+  ///@}
+
+  ///@{
+  /// Geometry, Moments (default) or None.
+  vtkSetClampMacro(Initialization, int, Geometry, None);
+  vtkGetMacro(Initialization, int);
+  ///@}
+
+  ///@{
+  /// Pyramid levels, 1 to 6 (default 3: shrink factors 4, 2, 1 with Gaussian smoothing
+  /// sigmas 2, 1, 0 voxels).
+  vtkSetClampMacro(Levels, int, 1, 6);
+  vtkGetMacro(Levels, int);
+  ///@}
+
+  ///@{
+  /// Maximum optimizer iterations per level (default 200).
+  vtkSetClampMacro(Iterations, int, 1, 100000);
+  vtkGetMacro(Iterations, int);
+  ///@}
+
+  ///@{
+  /// Histogram bins of the Mattes metric, 5 to 512 (default 50).
+  vtkSetClampMacro(MetricBins, int, 5, 512);
+  vtkGetMacro(MetricBins, int);
+  ///@}
+
+  ///@{
+  /// Percent of the fixed voxels sampled by the metric at each level, (0, 100]
+  /// (default 10). Values outside are refused at execution.
+  vtkSetMacro(SamplingPercentage, double);
+  vtkGetMacro(SamplingPercentage, double);
+  ///@}
+
+  ///@{
+  /// Regular (a jittered lattice) or Random (default); both drawn from RandomSeed.
+  vtkSetClampMacro(SamplingStrategy, int, Regular, Random);
+  vtkGetMacro(SamplingStrategy, int);
+  ///@}
+
+  ///@{
+  /// Seed of the metric's sample points (default 121212): the same seed, the same result.
+  vtkSetMacro(RandomSeed, int);
+  vtkGetMacro(RandomSeed, int);
+  ///@}
+
+  ///@{
+  /// Threads; 0 (default) uses INFOFUSION_NUM_THREADS or ITK's default. With
+  /// Deterministic on, the result is identical for any value.
+  vtkSetClampMacro(NumberOfThreads, int, 0, 1024);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
+  ///@{
+  /// On (default): the metric runs as one work unit, so the result is bit-identical on
+  /// every run and for any NumberOfThreads (ITK 5.2's Mattes metric adds the threads'
+  /// derivative buffers into one sum under a mutex, in whatever order the threads take
+  /// it, which changes the last digits from run to run). Off: the metric is threaded too;
+  /// runs then agree to about 1e-3 mm (within the last step length), not to the last digit.
+  vtkSetMacro(Deterministic, vtkTypeBool);
+  vtkGetMacro(Deterministic, vtkTypeBool);
+  vtkBooleanMacro(Deterministic, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /// The point array of each input; empty (default) takes the active scalars.
+  vtkSetStringMacro(FixedArrayName);
+  vtkGetStringMacro(FixedArrayName);
+  vtkSetStringMacro(MovingArrayName);
+  vtkGetStringMacro(MovingArrayName);
+  ///@}
+
+  ///@{
+  /// The result of the last execution: the 4x4 row-major matrix mapping fixed physical
+  /// points to moving physical points, and the final metric value.
+  const double* GetTransformMatrix() const { return this->TransformMatrix; }
+  vtkGetMacro(FinalMetricValue, double);
+  ///@}
+
+  void SetFixedImageConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(0, output); }
+  void SetMovingImageConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
+
+protected:
+  vtkMultimodalRegistration();
+  ~vtkMultimodalRegistration() override;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  int TransformType = Rigid;
+  int Initialization = Moments;
+  int Levels = 3;
+  int Iterations = 200;
+  int MetricBins = 50;
+  double SamplingPercentage = 10.0;
+  int SamplingStrategy = Random;
+  int RandomSeed = 121212;
+  int NumberOfThreads = 0;
+  vtkTypeBool Deterministic = true;
+  char* FixedArrayName = nullptr;
+  char* MovingArrayName = nullptr;
+
+  double TransformMatrix[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
+  double FinalMetricValue = 0.0;
+
+private:
+  vtkMultimodalRegistration(const vtkMultimodalRegistration&) = delete;
+  void operator=(const vtkMultimodalRegistration&) = delete;
+};
+
+#endif
