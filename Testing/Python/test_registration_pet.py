@@ -1,0 +1,58 @@
+"""Structure versus function: fixed = spm_avg152T1, moving = spm_PET (the same MNI space, 2 mm
+voxels) resampled in this test through a known rigid transform onto a grid of its own.
+
+The two SPM templates are not aligned to the millimetre under mutual information:
+registering the untransformed PET to the T1 (same grid, identity expected) settles
+(-1.3, +1.0, -1.9) mm away, whatever the bins, levels or sampling, so the absolute error
+against the known transform cannot drop below about 2.5 mm. The test therefore checks
+  - recovery of the known transform relative to the pair's own optimum T0 (the
+    registration of the untransformed pair): mean error below 1 mm, max below 2 mm;
+  - the absolute error against the known transform: mean below 3 mm (what holds),
+over the head voxels (T1 > 0.1; the template's background is not 0, so T1 > 0 is the
+whole box)."""
+import os
+
+import numpy as np
+
+from infofusion_testing import Checker, field_value, load_plugin, parse_args
+from test_registration_support import (apply, matrix_text, moving_image, read_volume, register,
+                                       rotation, target_registration_error, transform_about)
+
+args = parse_args()
+simple = load_plugin(args, globals())
+check = Checker()
+
+t1_reader, t1 = read_volume(simple, os.path.join(args.data, "spm_avg152T1.nii.gz"))
+pet_reader, pet = read_volume(simple, os.path.join(args.data, "spm_PET.nii.gz"))
+head = t1.points(t1.values > 0.1)
+box = t1.points()
+print(f"T1 > 0.1 on {len(head)} of {t1.values.size} voxels")
+SETTINGS = dict(TransformType="Rigid", Levels=3, Iterations=200, MetricBins=32,
+                SamplingPercentage=20.0)
+
+_, own, optimum, seconds = register(MultimodalRegistration, t1_reader, pet_reader, **SETTINGS)
+offset = target_registration_error(optimum, np.eye(4), head)
+print(f"PET untransformed: optimum {np.round(optimum[:3, 3], 2)} mm translation, "
+      f"{offset.mean():.3f} mm mean from identity; {seconds:.1f} s")
+
+truth = transform_about(rotation(5.0, -4.0, 6.0), (6.0, -7.0, 5.0), t1.centre())
+moving = moving_image(pet, truth, spacing=(2.2, 2.0, 2.4))
+_, output, estimated, seconds = register(MultimodalRegistration, t1_reader, moving.source(),
+                                         **SETTINGS)
+expected = truth @ optimum
+relative = np.linalg.norm(apply(estimated, head) - apply(expected, head), axis=1)
+absolute = target_registration_error(estimated, truth, head)
+start = target_registration_error(np.eye(4), truth, head)
+whole = target_registration_error(estimated, truth, box)
+print(f"PET: TRE before mean {start.mean():.2f} max {start.max():.2f} mm; after, against the "
+      f"known transform: mean {absolute.mean():.3f} max {absolute.max():.3f} mm (whole box mean "
+      f"{whole.mean():.3f}); against known transform x own optimum: mean {relative.mean():.3f} "
+      f"max {relative.max():.3f} mm; {seconds:.1f} s; metric "
+      f"{field_value(output, 'MetricValue'):.5f}; iterations per level "
+      f"{output.GetFieldData().GetAbstractArray('IterationsPerLevel').GetValue(0)}")
+print(f"PET: transform {matrix_text(estimated)}")
+check.check(relative.mean() < 1.0, f"PET: mean error to the pair's optimum {relative.mean():.3f} mm >= 1")
+check.check(relative.max() < 2.0, f"PET: max error to the pair's optimum {relative.max():.3f} mm >= 2")
+check.check(absolute.mean() < 3.0, f"PET: mean TRE {absolute.mean():.3f} mm >= 3 mm")
+check.check(tuple(output.GetDimensions()) == t1.dims, "PET: output is not on the fixed grid")
+check.close()

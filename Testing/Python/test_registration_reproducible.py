@@ -1,0 +1,89 @@
+"""Reproducibility: the same inputs give the same transform, to the last printed digit
+(17 significant digits), on two runs and with 1 and 2 threads, for both transform types.
+Also: progress is reported per iteration, and an abort stops the run early."""
+import os
+import time
+
+import numpy as np
+
+from infofusion_testing import Checker, MessageCapture, load_plugin, parse_args, point_array
+from test_registration_support import (matrix_text, moving_image, read_volume, register,
+                                       rotation, transform_about)
+
+args = parse_args()
+simple = load_plugin(args, globals())
+check = Checker()
+
+t1_reader, t1 = read_volume(simple, os.path.join(args.data, "spm_avg152T1.nii.gz"))
+_, pet = read_volume(simple, os.path.join(args.data, "spm_PET.nii.gz"))
+truth = transform_about(rotation(5.0, -4.0, 6.0), (6.0, -7.0, 5.0), t1.centre())
+moving = moving_image(pet, truth, spacing=(2.2, 2.0, 2.4)).source()
+SETTINGS = dict(Levels=3, Iterations=60, SamplingPercentage=10.0)
+
+for kind in ("Rigid", "Affine"):
+    runs = {}
+    threads_list = (0, 0, 1, 2) if kind == "Rigid" else (1, 2)
+    for n, threads in enumerate(threads_list):
+        _, output, transform, seconds = register(MultimodalRegistration, t1_reader, moving, TransformType=kind,
+                                                 NumberOfThreads=threads, **SETTINGS)
+        metric = output.GetFieldData().GetArray("MetricValue").GetTuple1(0)
+        values = point_array(output, output.GetPointData().GetScalars().GetName()).copy()
+        label = f"{kind}, run {n + 1}, NumberOfThreads={threads}"
+        runs[label] = (matrix_text(transform), f"{metric:.17g}", values)
+        print(f"{label}: {seconds:.1f} s, metric {metric:.17g}\n  {matrix_text(transform)}")
+    reference_label, reference = next(iter(runs.items()))
+    for label, run in runs.items():
+        check.check(run[0] == reference[0], f"{label}: transform differs from {reference_label}")
+        check.check(run[1] == reference[1], f"{label}: metric differs from {reference_label}")
+        check.check(np.array_equal(run[2], reference[2]),
+                    f"{label}: resampled output differs from {reference_label}")
+
+# Deterministic off: the metric is threaded and ITK sums the threads' derivatives in the
+# order they finish, so only a tolerance holds: about 1e-3 mm is seen (the optimizer's
+# step-halving decisions amplify last-digit differences, bounded by the last step length);
+# 0.05 mm is asserted, over the fixed image's corners (the farthest points).
+from test_registration_support import apply  # noqa: E402
+
+corners = t1.corners()
+threaded = [register(MultimodalRegistration, t1_reader, moving, TransformType=kind,
+                     NumberOfThreads=2, Deterministic=0, RandomSeed=5, **SETTINGS)[2]
+            for kind in ("Rigid", "Rigid", "Affine", "Affine")]
+for first, second, kind in ((threaded[0], threaded[1], "Rigid"), (threaded[2], threaded[3], "Affine")):
+    spread = np.linalg.norm(apply(first, corners) - apply(second, corners), axis=1).max()
+    print(f"{kind}, Deterministic=0, two runs with 2 threads: corners differ by {spread:.3g} mm")
+    check.check(spread < 0.05, f"{kind}, Deterministic=0: runs differ by {spread:.3g} mm >= 0.05")
+
+# Progress per iteration, then an abort once the progress passes 30 %.
+registration = MultimodalRegistration(FixedImage=t1_reader, MovingImage=moving, **SETTINGS)
+algorithm = registration.GetClientSideObject()
+progress = []
+abort_at = [None]
+
+
+def on_progress(caller, event):
+    value = caller.GetProgress()
+    progress.append(value)
+    if abort_at[0] is not None and value > abort_at[0]:
+        caller.SetAbortExecute(1)
+
+
+tag = algorithm.AddObserver("ProgressEvent", on_progress)
+registration.UpdatePipeline()
+steps = len(progress)
+print(f"progress events in a full run: {steps}")
+check.check(steps > 3 * 5, f"only {steps} progress events (expected one per iteration)")
+check.check(all(b >= a for a, b in zip(progress, progress[1:])), "progress is not monotonic")
+
+progress.clear()
+abort_at[0] = 0.3
+registration.RandomSeed = 7  # a new request, so the pipeline re-executes
+with MessageCapture() as capture:
+    start = time.perf_counter()
+    registration.UpdatePipeline()
+    aborted_seconds = time.perf_counter() - start
+print(f"aborted run: {len(progress)} progress events, {aborted_seconds:.1f} s; "
+      f"messages: {capture.output.strip()[:200]!r}")
+check.check(len(progress) < steps, "the abort did not shorten the run")
+algorithm.RemoveObserver(tag)
+algorithm.SetAbortExecute(0)
+check.close()
