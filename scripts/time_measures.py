@@ -1,6 +1,8 @@
 """First timings of the measures on the stroke pair (T1 = A, FLAIR = B) through the
-filters, at 1 and 2 threads. Not a benchmark harness (that is a later issue): the median
-of a few re-executions of a fresh filter each time, so no cache is involved.
+filters, at 1 and 2 threads. Not a benchmark harness (that is a later issue). Two figures:
+the first execution of a fresh filter (fresh output arrays: page faults included) and the
+median re-execution after Bins changed (every measure recomputed, output arrays reused).
+Both include ParaView's own bookkeeping after an update (array ranges etc.).
 
     pvpython scripts/time_measures.py --plugin build/lib/.../InfoFusion.so --data ../shared/data
 """
@@ -25,7 +27,7 @@ t1.UpdatePipeline()
 flair.UpdatePipeline()
 
 
-def timed(make):
+def first_execution(make):
     times = []
     for _ in range(args.repeats):
         proxy = make()
@@ -36,12 +38,26 @@ def timed(make):
     return statistics.median(times)
 
 
+def re_execution(make):
+    proxy = make()
+    proxy.UpdatePipeline()
+    times = []
+    for i in range(args.repeats):
+        proxy.Bins = args.bins + (1 if i % 2 == 0 else 0)  # invalidates the cache
+        start = time.perf_counter()
+        proxy.UpdatePipeline()
+        times.append(time.perf_counter() - start)
+    simple.Delete(proxy)
+    return statistics.median(times)
+
+
 for threads in (1, 2):
-    channel = timed(lambda: InformationMeasures(InputA=t1, InputB=flair, Bins=args.bins,  # noqa: F821
-                                                HigherOrder=0, NumberOfThreads=threads))
-    everything = timed(lambda: InformationMeasures(InputA=t1, InputB=flair, Bins=args.bins,  # noqa: F821
-                                                   HigherOrder=1, NumberOfThreads=threads))
-    print(f"threads {threads}: CE+MI (quantize, joint histogram, tables, 4 maps) {channel * 1000:.1f} ms; "
-          f"ER+EE of both models {(everything - channel) * 1000:.1f} ms "
-          f"(whole filter with HigherOrder {everything * 1000:.1f} ms), "
-          f"124x160x140 = 2.78 M voxels, {args.bins} bins")
+    row = []
+    for label, timer in (("first execution", first_execution), ("re-execution", re_execution)):
+        channel = timer(lambda: InformationMeasures(InputA=t1, InputB=flair, Bins=args.bins,  # noqa: F821
+                                                    HigherOrder=0, NumberOfThreads=threads))
+        everything = timer(lambda: InformationMeasures(InputA=t1, InputB=flair, Bins=args.bins,  # noqa: F821
+                                                       HigherOrder=1, NumberOfThreads=threads))
+        row.append(f"{label}: CE+MI {channel * 1000:.1f} ms, ER+EE of both models "
+                   f"{(everything - channel) * 1000:.1f} ms (whole filter {everything * 1000:.1f} ms)")
+    print(f"threads {threads}: " + "; ".join(row) + f"; 2.78 M voxels, about {args.bins} bins")
