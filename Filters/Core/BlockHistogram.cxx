@@ -315,13 +315,9 @@ void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape)
             biggest = c;
           }
         }
+        // (No reserve: the boxes share most of their keys, so the sum of the sizes would
+        // oversize the table.)
         TripleTable merged = std::move(local[biggest][p]);
-        uint64_t entries = 0;
-        for (size_t c = 0; c < local.size(); ++c)
-        {
-          entries += c == biggest ? merged.size() : local[c][p].size();
-        }
-        merged.reserve(entries);
         for (size_t c = 0; c < local.size(); ++c)
         {
           if (c != biggest)

@@ -333,15 +333,6 @@ public:
     growAt_ = 0;
   }
 
-  /// Makes room for `entries` keys in all, so that adding them does not grow the table.
-  void reserve(uint64_t entries)
-  {
-    if (entries > growAt_)
-    {
-      rehash(log2CapacityFor(entries));
-    }
-  }
-
 private:
   void reset(int log2Capacity)
   {
