@@ -8,9 +8,7 @@
 #include "ParallelFor.h"
 #include "Quantization.h"
 
-#include <itkImage.h>
-#include <itkImageFileReader.h>
-#include <itkNiftiImageIO.h>
+#include "RealDataVolume.h"
 
 #include <gtest/gtest.h>
 
@@ -29,38 +27,11 @@ using namespace infofusion;
 namespace
 {
 
-struct Volume
-{
-  std::vector<float> values;
-  int64_t size[3] = { 0, 0, 0 };
-};
+using Volume = RealDataVolume;
 
-/// Loads (once) a volume of the data folder, as float with the NIfTI scaling applied.
 const Volume& load(const std::string& name)
 {
-  static std::map<std::string, Volume> cache;
-  auto found = cache.find(name);
-  if (found != cache.end())
-  {
-    return found->second;
-  }
-  const char* dir = std::getenv("INFOFUSION_DATA_DIR");
-  const std::string path = std::string(dir ? dir : "../shared/data") + "/" + name;
-  using Image = itk::Image<float, 3>;
-  auto reader = itk::ImageFileReader<Image>::New();
-  reader->SetImageIO(itk::NiftiImageIO::New());
-  reader->SetFileName(path);
-  reader->Update();
-  Image* image = reader->GetOutput();
-  const auto region = image->GetLargestPossibleRegion().GetSize();
-  Volume v;
-  for (int a = 0; a < 3; ++a)
-  {
-    v.size[a] = static_cast<int64_t>(region[a]);
-  }
-  const size_t n = static_cast<size_t>(v.size[0] * v.size[1] * v.size[2]);
-  v.values.assign(image->GetBufferPointer(), image->GetBufferPointer() + n);
-  return cache.emplace(name, std::move(v)).first->second;
+  return loadRealData(name);
 }
 
 struct Pair
@@ -86,10 +57,9 @@ void checkIdentities(const std::string& nameA, const std::string& nameB)
   const Volume& va = load(nameA);
   const Volume& vb = load(nameB);
   ASSERT_GT(va.values.size(), 100000u);
-  for (int a = 0; a < 3; ++a)
-  {
-    ASSERT_EQ(va.size[a], vb.size[a]) << nameA << " and " << nameB << " share a grid";
-  }
+  ASSERT_TRUE(va.shape.nx == vb.shape.nx && va.shape.ny == vb.shape.ny &&
+    va.shape.nz == vb.shape.nz)
+    << nameA << " and " << nameB << " share a grid";
   for (int bins : { 2, 256, 4096 })
   {
     SCOPED_TRACE(nameA + " / " + nameB + ", " + std::to_string(bins) + " bins");

@@ -8,9 +8,7 @@
 #include "HigherOrderReference.h"
 #include "ParallelFor.h"
 
-#include <itkImage.h>
-#include <itkImageFileReader.h>
-#include <itkNiftiImageIO.h>
+#include "RealDataVolume.h"
 
 #include <gtest/gtest.h>
 
@@ -28,41 +26,11 @@ using namespace infofusion;
 namespace
 {
 
-struct Volume
-{
-  std::vector<float> values;
-  GridShape shape;
-};
+using Volume = RealDataVolume;
 
-/// Loads (once) a volume of the data folder as float, with the NIfTI scaling applied.
 const Volume& load(const std::string& name)
 {
-  static std::map<std::string, Volume> cache;
-  auto found = cache.find(name);
-  if (found != cache.end())
-  {
-    return found->second;
-  }
-  const char* dir = std::getenv("INFOFUSION_DATA_DIR");
-  const std::string path = std::string(dir ? dir : "../shared/data") + "/" + name;
-  if (!std::ifstream(path).good())
-  {
-    ADD_FAILURE() << "missing real data file " << path << " (set INFOFUSION_DATA_DIR)";
-  }
-  using Image = itk::Image<float, 3>;
-  auto reader = itk::ImageFileReader<Image>::New();
-  reader->SetImageIO(itk::NiftiImageIO::New());
-  reader->SetFileName(path);
-  reader->Update();
-  Image* image = reader->GetOutput();
-  const auto size = image->GetLargestPossibleRegion().GetSize();
-  Volume v;
-  v.shape = GridShape{
-    static_cast<int64_t>(size[0]), static_cast<int64_t>(size[1]), static_cast<int64_t>(size[2])
-  };
-  const size_t n = static_cast<size_t>(v.shape.voxelCount());
-  v.values.assign(image->GetBufferPointer(), image->GetBufferPointer() + n);
-  return cache.emplace(name, std::move(v)).first->second;
+  return loadRealData(name);
 }
 
 /// SPEC section 2: bin(v) = min(N-1, floor((v - lo) / (hi - lo) * N)) over the finite
