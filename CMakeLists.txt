@@ -47,3 +47,9 @@ paraview_plugin_build(
 if (BUILD_TESTING)
   add_subdirectory(Testing)
 endif ()
+
+# Google Benchmark harness (scripts/benchmark.sh); skipped where libbenchmark-dev is absent.
+find_package(benchmark QUIET)
+if (benchmark_FOUND)
+  add_subdirectory(Benchmarks)
+endif ()
