@@ -176,13 +176,18 @@ void BM_ChannelTables(benchmark::State& state)
   QuantizedModel qa, qb;
   JointHistogram joint;
   ChannelMeasures measures;
-  for (auto _ : state)
+  auto body = [&]
   {
     quantize(w.a.data(), w.overlap.data(), n, 256, qa);
     quantize(w.b.data(), w.overlap.data(), n, 256, qb);
     computeJointHistogram(qa, qb, joint);
     computeChannelMeasures(joint, measures);
     benchmark::DoNotOptimize(measures.mutualInformation);
+  };
+  body(); // untimed: the bin arrays' first-touch page faults belong to a first execution
+  for (auto _ : state)
+  {
+    body();
   }
   setLabel(state, w);
 }
@@ -197,7 +202,7 @@ void BM_ChannelMaps(benchmark::State& state)
   JointHistogram joint;
   ChannelMeasures measures;
   std::vector<float> ceA(n), ceB(n), miA(n), miB(n);
-  for (auto _ : state)
+  auto body = [&]
   {
     quantize(w.a.data(), w.overlap.data(), n, 256, qa);
     quantize(w.b.data(), w.overlap.data(), n, 256, qb);
@@ -205,6 +210,11 @@ void BM_ChannelMaps(benchmark::State& state)
     computeChannelMeasures(joint, measures);
     mapChannelMeasuresToVoxels(qa, qb, measures, ceA.data(), ceB.data(), miA.data(), miB.data());
     benchmark::ClobberMemory();
+  };
+  body(); // untimed first execution: re-executions reuse every buffer
+  for (auto _ : state)
+  {
+    body();
   }
   setLabel(state, w);
 }
