@@ -42,6 +42,27 @@ std::string knownNames()
   return s;
 }
 
+/// Source per voxel: `choose(v)` (0 = A, 1 = B) where both models are valid; elsewhere
+/// the valid model, or A where neither is (SPEC 1).
+template <typename Choose>
+void decideWhereBothValid(
+  const uint16_t* binsA, const uint16_t* binsB, int64_t count, uint8_t* source, Choose&& choose)
+{
+  parallelFor(
+    0,
+    count,
+    [&](int64_t begin, int64_t end, int)
+    {
+      for (int64_t v = begin; v < end; ++v)
+      {
+        const bool validA = binsA[v] != kInvalidBin;
+        const bool validB = binsB[v] != kInvalidBin;
+        source[v] = (validA && validB) ? choose(v) : (validA || !validB ? 0 : 1);
+      }
+    },
+    kChunk);
+}
+
 /// Symmetric rules: does A win over B (both measures finite)?
 enum class Comparison
 {
@@ -58,50 +79,20 @@ void decideSymmetric(const float* mA,
   int64_t count,
   uint8_t* source)
 {
-  parallelFor(
-    0,
-    count,
-    [&](int64_t begin, int64_t end, int)
+  decideWhereBothValid(binsA, binsB, count, source,
+    [&](int64_t v) -> uint8_t
     {
-      for (int64_t v = begin; v < end; ++v)
+      const float a = mA[v];
+      const float b = mB[v];
+      if (std::isnan(a) || std::isnan(b))
       {
-        const bool validA = binsA[v] != kInvalidBin;
-        const bool validB = binsB[v] != kInvalidBin;
-        uint8_t s;
-        if (!validA || !validB)
-        {
-          s = validA || !validB ? 0 : 1;
-        }
-        else
-        {
-          const float a = mA[v];
-          const float b = mB[v];
-          if (std::isnan(a) || std::isnan(b))
-          {
-            s = std::isnan(a) && !std::isnan(b) ? 1 : 0;
-          }
-          else
-          {
-            bool chooseA;
-            if (C == Comparison::LessEqual)
-            {
-              chooseA = a <= b;
-            }
-            else if (C == Comparison::GreaterEqual)
-            {
-              chooseA = a >= b;
-            }
-            else
-            {
-              chooseA = a > b;
-            }
-            s = chooseA ? 0 : 1;
-          }
-        }
-        source[v] = s;
+        return std::isnan(a) && !std::isnan(b) ? 1 : 0;
       }
-    },
-    kChunk);
+      const bool chooseA = C == Comparison::LessEqual ? a <= b
+        : C == Comparison::GreaterEqual              ? a >= b
+                                                     : a > b;
+      return chooseA ? 0 : 1;
+    });
 }
 
 /// Asymmetric rules: R when M_R > T (More) or M_R < T (Less), else O.
@@ -115,37 +106,17 @@ void decideAsymmetric(const float* mR,
   uint8_t* source)
 {
   const uint8_t other = reference ? 0 : 1;
-  parallelFor(
-    0,
-    count,
-    [&](int64_t begin, int64_t end, int)
+  decideWhereBothValid(binsA, binsB, count, source,
+    [&](int64_t v) -> uint8_t
     {
-      for (int64_t v = begin; v < end; ++v)
+      const float r = mR[v];
+      if (std::isnan(r))
       {
-        const bool validA = binsA[v] != kInvalidBin;
-        const bool validB = binsB[v] != kInvalidBin;
-        uint8_t s;
-        if (!validA || !validB)
-        {
-          s = validA || !validB ? 0 : 1;
-        }
-        else
-        {
-          const float r = mR[v];
-          if (std::isnan(r))
-          {
-            s = other;
-          }
-          else
-          {
-            const bool chooseR = More ? (r > threshold) : (r < threshold);
-            s = chooseR ? reference : other;
-          }
-        }
-        source[v] = s;
+        return other;
       }
-    },
-    kChunk);
+      const bool chooseR = More ? (r > threshold) : (r < threshold);
+      return chooseR ? reference : other;
+    });
 }
 
 /// (v - lo) / (hi - lo) in double, safe when hi - lo overflows; 0 for a constant model.
