@@ -203,5 +203,20 @@ inline bool sameBits(const std::vector<float>& a, const std::vector<float>& b)
   return true;
 }
 
+/// A hand-made model: the given bins (kInvalidBin where invalid), range [0, 1].
+inline QuantizedModel makeModel(const std::vector<uint16_t>& bins, int n)
+{
+  QuantizedModel m;
+  m.bins = bins;
+  m.binCount = n;
+  m.lo = 0.0;
+  m.hi = 1.0;
+  for (uint16_t b : bins)
+  {
+    m.validCount += b != kInvalidBin;
+  }
+  return m;
+}
+
 } // namespace reference
 } // namespace infofusion

@@ -21,19 +21,7 @@ using namespace infofusion;
 namespace
 {
 
-QuantizedModel makeModel(const std::vector<uint16_t>& bins, int n)
-{
-  QuantizedModel m;
-  m.bins = bins;
-  m.binCount = n;
-  m.lo = 0.0;
-  m.hi = 1.0;
-  for (uint16_t b : bins)
-  {
-    m.validCount += b != kInvalidBin;
-  }
-  return m;
-}
+using reference::makeModel;
 
 struct Maps
 {
