@@ -1,0 +1,12 @@
+# VTK-free ray casting of SPEC section 8 (the "voxel shader"). Like Filters/Core, no VTK
+# or ITK include may appear here; Testing/CheckCoreIsVtkFree.cmake enforces it.
+add_library(InfoFusionRenderingCore STATIC
+  FusionVolume.cxx
+  ModelClassification.cxx
+  FusionRayCaster.cxx)
+add_library(InfoFusion::RenderingCore ALIAS InfoFusionRenderingCore)
+target_include_directories(InfoFusionRenderingCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+# ParallelFor (the thread count shared with the filters) comes from the filters' core.
+target_link_libraries(InfoFusionRenderingCore PUBLIC InfoFusion::Core Threads::Threads)
+target_compile_options(InfoFusionRenderingCore PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)

@@ -1,0 +1,436 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "FusionRayCaster.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "ParallelFor.h"
+
+namespace infofusion
+{
+namespace render
+{
+namespace
+{
+
+constexpr float kInvCode = 1.0f / 65535.0f;
+
+/// 1 - (1 - alpha)^exponent, tabulated over alpha in [0, 1] (pow per sample is the
+/// single most expensive operation otherwise).
+class OpacityCorrection
+{
+public:
+  explicit OpacityCorrection(double exponent)
+    : Identity(std::abs(exponent - 1.0) < 1e-12)
+  {
+    for (int i = 0; i <= kSize; ++i)
+    {
+      const double alpha = double(i) / kSize;
+      this->Table[i] = static_cast<float>(1.0 - std::pow(1.0 - alpha, exponent));
+    }
+    this->Table[kSize + 1] = this->Table[kSize];
+  }
+  float operator()(float alpha) const
+  {
+    if (this->Identity)
+    {
+      return alpha;
+    }
+    const float p = alpha * kSize;
+    const int i = static_cast<int>(p);
+    const float f = p - float(i);
+    return this->Table[i] + f * (this->Table[i + 1] - this->Table[i]);
+  }
+
+private:
+  static constexpr int kSize = 4096;
+  bool Identity;
+  float Table[kSize + 2];
+};
+
+struct Classified
+{
+  float r, g, b, a;
+};
+
+inline Classified classify(const ModelClassification& c, float code)
+{
+  const float last = float(c.size() - 1);
+  float p = code * c.scale() + c.offset();
+  p = p < 0.0f ? 0.0f : (p > last ? last : p);
+  int i = static_cast<int>(p);
+  i = i >= c.size() - 1 ? c.size() - 2 : i;
+  const float f = p - float(i);
+  const float* e = c.table() + 4 * i;
+  return { e[0] + f * (e[4] - e[0]), e[1] + f * (e[5] - e[1]), e[2] + f * (e[6] - e[2]),
+    e[3] + f * (e[7] - e[3]) };
+}
+
+/// Ray-box slab test over [lo, hi]; narrows [t0, t1]. False when they miss.
+bool clipToBox(const double p[3], const double d[3], const double lo[3], const double hi[3],
+  double& t0, double& t1)
+{
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    if (std::abs(d[axis]) < 1e-300)
+    {
+      if (p[axis] < lo[axis] || p[axis] > hi[axis])
+      {
+        return false;
+      }
+      continue;
+    }
+    double a = (lo[axis] - p[axis]) / d[axis];
+    double b = (hi[axis] - p[axis]) / d[axis];
+    if (a > b)
+    {
+      std::swap(a, b);
+    }
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+  }
+  return t0 <= t1;
+}
+
+void transformPoint(const std::array<double, 16>& m, double x, double y, double z, double out[3])
+{
+  double h[4];
+  for (int r = 0; r < 4; ++r)
+  {
+    h[r] = m[4 * r] * x + m[4 * r + 1] * y + m[4 * r + 2] * z + m[4 * r + 3];
+  }
+  for (int r = 0; r < 3; ++r)
+  {
+    out[r] = h[r] / h[3];
+  }
+}
+
+/// Inverse transpose of a 3x3 (normals go through it); identity if singular.
+std::array<double, 9> inverseTranspose(const std::array<double, 9>& m)
+{
+  const double c00 = m[4] * m[8] - m[5] * m[7];
+  const double c01 = m[5] * m[6] - m[3] * m[8];
+  const double c02 = m[3] * m[7] - m[4] * m[6];
+  const double det = m[0] * c00 + m[1] * c01 + m[2] * c02;
+  if (std::abs(det) < 1e-300)
+  {
+    return { { 1, 0, 0, 0, 1, 0, 0, 0, 1 } };
+  }
+  // inverse = adjugate / det; its transpose is the cofactor matrix / det.
+  return { { c00 / det, c01 / det, c02 / det, (m[2] * m[7] - m[1] * m[8]) / det,
+    (m[0] * m[8] - m[2] * m[6]) / det, (m[1] * m[6] - m[0] * m[7]) / det,
+    (m[1] * m[5] - m[2] * m[4]) / det, (m[2] * m[3] - m[0] * m[5]) / det,
+    (m[0] * m[4] - m[1] * m[3]) / det } };
+}
+
+struct Context
+{
+  const FusionVolume* volume;
+  const ModelClassification* classA;
+  const ModelClassification* classB;
+  const RayCastView* view;
+  const RayCastSettings* settings;
+  const OpacityCorrection* correctA;
+  const OpacityCorrection* correctB;
+  std::vector<uint8_t> transparentMacroCell;
+  std::array<double, 9> normalMatrix;
+  bool generalCropping;
+};
+
+inline bool insideCropping(const RayCastSettings& s, const double p[3])
+{
+  int region = 0;
+  int weight = 1;
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    const int r = p[axis] < s.croppingPlanes[2 * axis] ? 0
+                                                         : (p[axis] > s.croppingPlanes[2 * axis + 1] ? 2 : 1);
+    region += r * weight;
+    weight *= 3;
+  }
+  return (s.croppingFlags >> region) & 1;
+}
+
+struct RayResult
+{
+  float r = 0, g = 0, b = 0, a = 0;
+  int64_t samples = 0;
+  int64_t leaps = 0;
+  bool hit = false;
+};
+
+RayResult castOneRay(const Context& ctx, int px, int py)
+{
+  RayResult result;
+  const RayCastView& view = *ctx.view;
+  const RayCastSettings& s = *ctx.settings;
+  const FusionVolume& volume = *ctx.volume;
+  const auto& dims = volume.dimensions();
+  const double nx = 2.0 * (px + 0.5) / view.viewport[0] - 1.0;
+  const double ny = 2.0 * (py + 0.5) / view.viewport[1] - 1.0;
+  double p0[3], p1[3], d[3];
+  transformPoint(view.ndcToIndex, nx, ny, -1.0, p0);
+  transformPoint(view.ndcToIndex, nx, ny, 1.0, p1);
+  for (int i = 0; i < 3; ++i)
+  {
+    d[i] = p1[i] - p0[i];
+  }
+  const auto& m = view.indexToWorld;
+  const double wd[3] = { m[0] * d[0] + m[1] * d[1] + m[2] * d[2],
+    m[3] * d[0] + m[4] * d[1] + m[5] * d[2], m[6] * d[0] + m[7] * d[1] + m[8] * d[2] };
+  const double worldLength = std::sqrt(wd[0] * wd[0] + wd[1] * wd[1] + wd[2] * wd[2]);
+  if (!(worldLength > 0.0) || !std::isfinite(worldLength))
+  {
+    return result;
+  }
+  double lo[3] = { 0.0, 0.0, 0.0 };
+  double hi[3] = { double(dims[0] - 1), double(dims[1] - 1), double(dims[2] - 1) };
+  if (s.cropping && !ctx.generalCropping)
+  {
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      lo[axis] = std::max(lo[axis], s.croppingPlanes[2 * axis]);
+      hi[axis] = std::min(hi[axis], s.croppingPlanes[2 * axis + 1]);
+    }
+  }
+  double tEnter = 0.0, tExit = 1.0;
+  if (!clipToBox(p0, d, lo, hi, tEnter, tExit))
+  {
+    return result;
+  }
+  result.hit = true;
+  const double dt = s.sampleDistance / worldLength;
+  // Headlight: light and view directions both point back along the ray.
+  const float light[3] = { float(-wd[0] / worldLength), float(-wd[1] / worldLength),
+    float(-wd[2] / worldLength) };
+
+  const int nxv = dims[0], nyv = dims[1];
+  const int64_t sy = int64_t(nxv) * 3, sz = int64_t(nxv) * nyv * 3;
+  const uint16_t* voxels = volume.voxels();
+  const auto& md = volume.macroDimensions();
+  const uint8_t* transparent = ctx.transparentMacroCell.data();
+  const int cellMax[3] = { dims[0] - 2, dims[1] - 2, dims[2] - 2 };
+  float accR = 0, accG = 0, accB = 0, accA = 0;
+
+  for (int64_t k = 0;; )
+  {
+    const double t = tEnter + double(k) * dt;
+    if (t > tExit)
+    {
+      break;
+    }
+    const double p[3] = { p0[0] + t * d[0], p0[1] + t * d[1], p0[2] + t * d[2] };
+    int cell[3];
+    float f[3];
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      const double q = std::min(std::max(p[axis], 0.0), double(cellMax[axis] + 1));
+      int c = static_cast<int>(q);
+      c = c > cellMax[axis] ? cellMax[axis] : c;
+      cell[axis] = c;
+      f[axis] = static_cast<float>(q - c);
+    }
+    const int mi = cell[0] / FusionVolume::kMacroCell, mj = cell[1] / FusionVolume::kMacroCell,
+              mk = cell[2] / FusionVolume::kMacroCell;
+    if (transparent[(int64_t(mk) * md[1] + mj) * md[0] + mi])
+    {
+      // Leap to the first sample beyond this macro cell.
+      double tOut = tExit;
+      const int mc[3] = { mi, mj, mk };
+      for (int axis = 0; axis < 3; ++axis)
+      {
+        if (d[axis] > 0.0)
+        {
+          tOut = std::min(tOut, (double((mc[axis] + 1) * FusionVolume::kMacroCell) - p0[axis]) / d[axis]);
+        }
+        else if (d[axis] < 0.0)
+        {
+          tOut = std::min(tOut, (double(mc[axis] * FusionVolume::kMacroCell) - p0[axis]) / d[axis]);
+        }
+      }
+      const int64_t next = static_cast<int64_t>(std::ceil((tOut - tEnter) / dt));
+      k = std::max(k + 1, next);
+      ++result.leaps;
+      continue;
+    }
+    ++k;
+    if (ctx.generalCropping && !insideCropping(s, p))
+    {
+      continue;
+    }
+    const uint16_t* c000 = voxels + cell[2] * sz + cell[1] * sy + int64_t(cell[0]) * 3;
+    const uint16_t* corner[8] = { c000, c000 + 3, c000 + sy, c000 + sy + 3, c000 + sz,
+      c000 + sz + 3, c000 + sz + sy, c000 + sz + sy + 3 };
+    const float fx = f[0], fy = f[1], fz = f[2];
+    const float wgt[8] = { (1 - fx) * (1 - fy) * (1 - fz), fx * (1 - fy) * (1 - fz),
+      (1 - fx) * fy * (1 - fz), fx * fy * (1 - fz), (1 - fx) * (1 - fy) * fz, fx * (1 - fy) * fz,
+      (1 - fx) * fy * fz, fx * fy * fz };
+    float qa = 0, qb = 0, qw = 0;
+    for (int c = 0; c < 8; ++c)
+    {
+      qa += wgt[c] * corner[c][0];
+      qb += wgt[c] * corner[c][1];
+      qw += wgt[c] * corner[c][2];
+    }
+    const float w = std::min(1.0f, std::max(0.0f, qw * kInvCode));
+    ++result.samples;
+    const Classified ca = w < 1.0f ? classify(*ctx.classA, qa) : Classified{ 0, 0, 0, 0 };
+    const Classified cb = w > 0.0f ? classify(*ctx.classB, qb) : Classified{ 0, 0, 0, 0 };
+    const float alpha = (1 - w) * ca.a + w * cb.a;
+    if (alpha <= 0.0f)
+    {
+      continue;
+    }
+    const float alphaC = (1 - w) * (*ctx.correctA)(alpha) + w * (*ctx.correctB)(alpha);
+    float cr = (1 - w) * ca.r + w * cb.r;
+    float cg = (1 - w) * ca.g + w * cb.g;
+    float cbl = (1 - w) * ca.b + w * cb.b;
+    if (s.shade)
+    {
+      // Analytic gradient of the trilinear mixed intensity inside this cell.
+      float sv[8];
+      for (int c = 0; c < 8; ++c)
+      {
+        const float wc = corner[c][2] * kInvCode;
+        sv[c] = ((1 - wc) * corner[c][0] + wc * corner[c][1]) * kInvCode;
+      }
+      const float gx = (1 - fy) * (1 - fz) * (sv[1] - sv[0]) + fy * (1 - fz) * (sv[3] - sv[2]) +
+        (1 - fy) * fz * (sv[5] - sv[4]) + fy * fz * (sv[7] - sv[6]);
+      const float gy = (1 - fx) * (1 - fz) * (sv[2] - sv[0]) + fx * (1 - fz) * (sv[3] - sv[1]) +
+        (1 - fx) * fz * (sv[6] - sv[4]) + fx * fz * (sv[7] - sv[5]);
+      const float gz = (1 - fx) * (1 - fy) * (sv[4] - sv[0]) + fx * (1 - fy) * (sv[5] - sv[1]) +
+        (1 - fx) * fy * (sv[6] - sv[2]) + fx * fy * (sv[7] - sv[3]);
+      const auto& n = ctx.normalMatrix;
+      const float wx = float(n[0] * gx + n[1] * gy + n[2] * gz);
+      const float wy = float(n[3] * gx + n[4] * gy + n[5] * gz);
+      const float wz = float(n[6] * gx + n[7] * gy + n[8] * gz);
+      const float norm = std::sqrt(wx * wx + wy * wy + wz * wz);
+      float diffuse = 0.0f, specular = 0.0f;
+      if (norm > 1e-7f)
+      {
+        // Two-sided: a surface lit from behind is lit as from the front.
+        const float ndotl = std::abs((wx * light[0] + wy * light[1] + wz * light[2]) / norm);
+        diffuse = s.diffuse * ndotl;
+        specular = s.specular * std::pow(ndotl, s.specularPower);
+      }
+      const float lit = s.ambient + diffuse;
+      cr = std::min(1.0f, cr * lit + specular);
+      cg = std::min(1.0f, cg * lit + specular);
+      cbl = std::min(1.0f, cbl * lit + specular);
+    }
+    const float contribution = (1 - accA) * alphaC;
+    accR += contribution * cr;
+    accG += contribution * cg;
+    accB += contribution * cbl;
+    accA += contribution;
+    if (accA >= s.terminationOpacity)
+    {
+      break;
+    }
+  }
+  result.r = accR;
+  result.g = accG;
+  result.b = accB;
+  result.a = accA;
+  return result;
+}
+
+inline uint8_t toByte(float v)
+{
+  const float c = v * 255.0f + 0.5f;
+  return c <= 0.0f ? 0 : (c >= 255.0f ? 255 : static_cast<uint8_t>(c));
+}
+
+} // namespace
+
+void castRays(const FusionVolume& volume, const ModelClassification& classA,
+  const ModelClassification& classB, const RayCastView& view, const RayCastSettings& settings,
+  uint8_t* rgba, RayCastStatistics* statistics)
+{
+  if (volume.empty())
+  {
+    throw std::invalid_argument("castRays: the fused volume has no voxels");
+  }
+  if (classA.size() < 2 || classB.size() < 2)
+  {
+    throw std::invalid_argument("castRays: both transfer functions must be set");
+  }
+  if (view.viewport[0] < 1 || view.viewport[1] < 1 || view.rect[2] < 0 || view.rect[3] < 0)
+  {
+    throw std::invalid_argument("castRays: empty viewport");
+  }
+  if (!(settings.sampleDistance > 0.0) || !(settings.unitDistanceA > 0.0) ||
+    !(settings.unitDistanceB > 0.0))
+  {
+    throw std::invalid_argument("castRays: sample and unit distances must be positive");
+  }
+  const OpacityCorrection correctA(settings.sampleDistance / settings.unitDistanceA);
+  const OpacityCorrection correctB(settings.sampleDistance / settings.unitDistanceB);
+  Context ctx{ &volume, &classA, &classB, &view, &settings, &correctA, &correctB, {},
+    inverseTranspose(view.indexToWorld), settings.cropping && settings.croppingFlags != 0x2000 };
+
+  // A macro cell is transparent when neither model can show in it: A's opacity is 0
+  // over A's codes there (or w is 1 throughout) and likewise for B.
+  const auto& md = volume.macroDimensions();
+  const int64_t macroCount = int64_t(md[0]) * md[1] * md[2];
+  ctx.transparentMacroCell.resize(macroCount);
+  const uint16_t* ranges = volume.macroRanges();
+  for (int64_t i = 0; i < macroCount; ++i)
+  {
+    const uint16_t* r = ranges + 6 * i;
+    const bool aShows = r[4] < 65535 && classA.maxOpacity(r[0], r[1]) > 0.0f;
+    const bool bShows = r[5] > 0 && classB.maxOpacity(r[2], r[3]) > 0.0f;
+    ctx.transparentMacroCell[i] = !(aShows || bShows);
+  }
+
+  const int width = view.rect[2], height = view.rect[3];
+  const int threads = std::max(1, settings.threads > 0 ? settings.threads : threadCount());
+  std::atomic<int> nextRow{ 0 };
+  std::vector<RayCastStatistics> perThread(threads);
+  auto work = [&](int thread) {
+    RayCastStatistics& stats = perThread[thread];
+    // Rows are handed out one at a time: the volume covers rows unevenly.
+    for (int row = nextRow++; row < height; row = nextRow++)
+    {
+      uint8_t* out = rgba + int64_t(row) * width * 4;
+      for (int col = 0; col < width; ++col)
+      {
+        const RayResult ray = castOneRay(ctx, view.rect[0] + col, view.rect[1] + row);
+        out[4 * col] = toByte(ray.r);
+        out[4 * col + 1] = toByte(ray.g);
+        out[4 * col + 2] = toByte(ray.b);
+        out[4 * col + 3] = toByte(ray.a);
+        stats.rays += ray.hit;
+        stats.samples += ray.samples;
+        stats.leapedMacroCells += ray.leaps;
+      }
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int t = 1; t < threads; ++t)
+  {
+    workers.emplace_back(work, t);
+  }
+  work(0);
+  for (auto& worker : workers)
+  {
+    worker.join();
+  }
+  if (statistics)
+  {
+    *statistics = RayCastStatistics{};
+    for (const auto& s : perThread)
+    {
+      statistics->rays += s.rays;
+      statistics->samples += s.samples;
+      statistics->leapedMacroCells += s.leapedMacroCells;
+    }
+  }
+}
+
+} // namespace render
+} // namespace infofusion

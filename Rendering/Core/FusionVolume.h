@@ -1,0 +1,164 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// \file FusionVolume.h
+/// The ray caster's copy of model A, model B and the weight w on one grid. The three
+/// channels are interleaved as 16-bit samples (6 bytes a voxel), so the eight corners
+/// of a trilinear sample fetch all three from the same cache lines; a 16-bit step of
+/// each model's own range is finer than any transfer function table. Beside them, the
+/// min/max of each channel per macro cell of kMacroCell^3 cells lets the caster leap
+/// over space that every transfer function makes transparent.
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ParallelFor.h"
+
+namespace infofusion
+{
+namespace render
+{
+
+class FusionVolume
+{
+public:
+  static constexpr int kMacroCell = 8;
+  static constexpr int kChannels = 3; // a, b, w
+  static constexpr double kMaxCode = 65535.0;
+
+  /// Physical value range each model's 16-bit codes span (code 0 = lo, 65535 = hi).
+  struct Range
+  {
+    double lo = 0.0;
+    double hi = 1.0;
+  };
+
+  enum Channel
+  {
+    ModelA = 0,
+    ModelB = 1,
+    Weight = 2
+  };
+
+  /// Starts a volume of dims[0] x dims[1] x dims[2] points (x fastest). Throws
+  /// std::invalid_argument unless every axis has at least 2 points.
+  void reset(const int dims[3]);
+  /// Copies one channel (any arithmetic type, one value per point). A and B are coded
+  /// over their finite min..max, NaN counting as the minimum; w is clamped to [0, 1].
+  template <typename T>
+  void setChannel(Channel channel, const T* values);
+  /// After all three channels: builds the macro cells.
+  void finish() { this->buildMacroCells(); }
+
+  const std::array<int, 3>& dimensions() const { return this->Dims; }
+  const Range& rangeA() const { return this->RangeA; }
+  const Range& rangeB() const { return this->RangeB; }
+  const uint16_t* voxels() const { return this->Voxels.data(); }
+  bool empty() const { return this->MacroRanges.empty(); }
+
+  /// Macro-cell grid: cell (i, j, k) covers voxel cells [8i, 8i + 8) per axis, i.e. the
+  /// voxels [8i, 8i + 8] a trilinear sample inside it may touch.
+  const std::array<int, 3>& macroDimensions() const { return this->MacroDims; }
+  /// Per macro cell: min a, max a, min b, max b, min w, max w (codes).
+  const uint16_t* macroRanges() const { return this->MacroRanges.data(); }
+
+  /// Bytes held (voxels and macro cells).
+  size_t byteCount() const
+  {
+    return (this->Voxels.size() + this->MacroRanges.size()) * sizeof(uint16_t);
+  }
+
+private:
+  template <typename T>
+  static Range finiteRange(const T* values, int64_t count);
+  template <typename T>
+  static uint16_t code(T value, const Range& range, double scale);
+  void buildMacroCells();
+
+  std::array<int, 3> Dims{ { 0, 0, 0 } };
+  std::array<int, 3> MacroDims{ { 0, 0, 0 } };
+  Range RangeA, RangeB;
+  std::vector<uint16_t> Voxels;
+  std::vector<uint16_t> MacroRanges;
+};
+
+template <typename T>
+FusionVolume::Range FusionVolume::finiteRange(const T* values, int64_t count)
+{
+  const int chunks = parallelChunkCount(count, 1 << 16);
+  std::vector<double> lo(chunks, std::numeric_limits<double>::infinity());
+  std::vector<double> hi(chunks, -std::numeric_limits<double>::infinity());
+  parallelFor(
+    0, count,
+    [&](int64_t begin, int64_t end, int c) {
+      double l = lo[c], h = hi[c];
+      for (int64_t i = begin; i < end; ++i)
+      {
+        const double v = static_cast<double>(values[i]);
+        if (std::isfinite(v))
+        {
+          l = v < l ? v : l;
+          h = v > h ? v : h;
+        }
+      }
+      lo[c] = l;
+      hi[c] = h;
+    },
+    1 << 16);
+  Range r{ std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() };
+  for (int c = 0; c < chunks; ++c)
+  {
+    r.lo = std::min(r.lo, lo[c]);
+    r.hi = std::max(r.hi, hi[c]);
+  }
+  if (!(r.lo <= r.hi))
+  {
+    r = Range{ 0.0, 1.0 }; // no finite value at all: every voxel codes as 0
+  }
+  return r;
+}
+
+template <typename T>
+uint16_t FusionVolume::code(T value, const Range& range, double scale)
+{
+  const double v = static_cast<double>(value);
+  if (!(v > range.lo)) // NaN and the minimum
+  {
+    return 0;
+  }
+  const double c = (v - range.lo) * scale + 0.5;
+  return c >= kMaxCode ? static_cast<uint16_t>(kMaxCode) : static_cast<uint16_t>(c);
+}
+
+template <typename T>
+void FusionVolume::setChannel(Channel channel, const T* values)
+{
+  if (!values || this->Voxels.empty())
+  {
+    throw std::invalid_argument("FusionVolume::setChannel: no values, or reset() not called");
+  }
+  const int64_t count = int64_t(this->Dims[0]) * this->Dims[1] * this->Dims[2];
+  Range range{ 0.0, 1.0 };
+  if (channel != Weight)
+  {
+    range = finiteRange(values, count);
+    (channel == ModelA ? this->RangeA : this->RangeB) = range;
+  }
+  const double scale = range.hi > range.lo ? kMaxCode / (range.hi - range.lo) : 0.0;
+  uint16_t* out = this->Voxels.data() + static_cast<int>(channel);
+  parallelFor(
+    0, count,
+    [&](int64_t begin, int64_t end, int) {
+      for (int64_t i = begin; i < end; ++i)
+      {
+        out[kChannels * i] = code(values[i], range, scale);
+      }
+    },
+    1 << 16);
+}
+
+} // namespace render
+} // namespace infofusion

@@ -1,0 +1,431 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkFusionVolumeMapper.h"
+
+#include "FusionRayCaster.h"
+#include "FusionVolume.h"
+#include "ModelClassification.h"
+
+#include "vtkAlgorithm.h"
+#include "vtkCamera.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkMatrix4x4.h"
+#include "vtkObjectFactory.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkRayCastImageDisplayHelper.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkSmartPointer.h"
+#include "vtkStringArray.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace
+{
+namespace render = infofusion::render;
+
+constexpr int kTableSize = 4096;
+
+/// The name stored in a field-data string array (InformationFusion's "ArrayA"/"ArrayB").
+std::string FieldString(vtkImageData* image, const char* key)
+{
+  auto* strings = vtkStringArray::SafeDownCast(image->GetFieldData()->GetAbstractArray(key));
+  return strings && strings->GetNumberOfValues() > 0 ? strings->GetValue(0) : std::string();
+}
+
+/// One model's table from component `index` of the property. Red/green and grey replace
+/// the colours by a ramp over the colour function's range; opacity always comes from
+/// the opacity function.
+std::vector<float> SampleTransferFunction(vtkVolumeProperty* property, int index, int colorMode,
+  double& lo, double& hi)
+{
+  const bool grey = property->GetColorChannels(index) == 1;
+  vtkColorTransferFunction* colors = grey ? nullptr : property->GetRGBTransferFunction(index);
+  vtkPiecewiseFunction* greys = grey ? property->GetGrayTransferFunction(index) : nullptr;
+  vtkPiecewiseFunction* opacity = property->GetScalarOpacity(index);
+  double colorRange[2];
+  if (colors)
+  {
+    colors->GetRange(colorRange);
+  }
+  else
+  {
+    greys->GetRange(colorRange);
+  }
+  double opacityRange[2];
+  opacity->GetRange(opacityRange);
+  lo = std::min(colorRange[0], opacityRange[0]);
+  hi = std::max(colorRange[1], opacityRange[1]);
+  if (!(hi > lo))
+  {
+    hi = lo + 1.0;
+  }
+  std::vector<float> rgb(3 * kTableSize), alpha(kTableSize), rgba(4 * kTableSize);
+  if (colors)
+  {
+    colors->GetTable(lo, hi, kTableSize, rgb.data());
+  }
+  else
+  {
+    std::vector<float> g(kTableSize);
+    greys->GetTable(lo, hi, kTableSize, g.data());
+    for (int i = 0; i < kTableSize; ++i)
+    {
+      rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = g[i];
+    }
+  }
+  opacity->GetTable(lo, hi, kTableSize, alpha.data());
+  const double colorSpan = colorRange[1] > colorRange[0] ? colorRange[1] - colorRange[0] : 1.0;
+  for (int i = 0; i < kTableSize; ++i)
+  {
+    float r = rgb[3 * i], g = rgb[3 * i + 1], b = rgb[3 * i + 2];
+    if (colorMode != vtkFusionVolumeMapper::TRANSFER_FUNCTIONS)
+    {
+      const double value = lo + (hi - lo) * i / (kTableSize - 1);
+      const float ramp =
+        static_cast<float>(std::min(1.0, std::max(0.0, (value - colorRange[0]) / colorSpan)));
+      if (colorMode == vtkFusionVolumeMapper::GREY)
+      {
+        r = g = b = ramp;
+      }
+      else
+      {
+        r = index == 0 ? ramp : 0.0f; // A in red, B in green, as in the thesis's figures
+        g = index == 0 ? 0.0f : ramp;
+        b = 0.0f;
+      }
+    }
+    rgba[4 * i] = std::min(1.0f, std::max(0.0f, r));
+    rgba[4 * i + 1] = std::min(1.0f, std::max(0.0f, g));
+    rgba[4 * i + 2] = std::min(1.0f, std::max(0.0f, b));
+    rgba[4 * i + 3] = std::min(1.0f, std::max(0.0f, alpha[i]));
+  }
+  return rgba;
+}
+
+void ToArray(vtkMatrix4x4* m, std::array<double, 16>& out)
+{
+  for (int r = 0; r < 4; ++r)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      out[4 * r + c] = m->GetElement(r, c);
+    }
+  }
+}
+} // namespace
+
+struct vtkFusionVolumeMapper::Internals
+{
+  render::FusionVolume Volume;
+  // What the volume copy was made from; any change rebuilds it.
+  vtkImageData* Source = nullptr;
+  vtkDataArray* Arrays[3] = { nullptr, nullptr, nullptr };
+  vtkMTimeType Times[4] = { 0, 0, 0, 0 };
+  render::ModelClassification ClassA, ClassB;
+  std::vector<uint8_t> Image;
+  vtkSmartPointer<vtkRayCastImageDisplayHelper> Display;
+};
+
+vtkStandardNewMacro(vtkFusionVolumeMapper);
+
+vtkFusionVolumeMapper::vtkFusionVolumeMapper()
+  : Impl(new Internals)
+{
+  this->SetWeightArrayName("Source");
+}
+
+vtkFusionVolumeMapper::~vtkFusionVolumeMapper()
+{
+  this->SetArrayNameA(nullptr);
+  this->SetArrayNameB(nullptr);
+  this->SetWeightArrayName(nullptr);
+}
+
+int vtkFusionVolumeMapper::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
+  return 1;
+}
+
+void vtkFusionVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
+{
+  if (this->Impl->Display)
+  {
+    this->Impl->Display->ReleaseGraphicsResources(window);
+  }
+}
+
+void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
+{
+  this->LastRayCount = 0;
+  this->LastRayCastSeconds = 0.0;
+  if (vtkAlgorithm* producer = this->GetInputAlgorithm())
+  {
+    producer->Update();
+  }
+  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInputDataObject(0, 0));
+  if (!input)
+  {
+    vtkErrorMacro("Fusion volume: no input image.");
+    return;
+  }
+  int dims[3];
+  input->GetDimensions(dims);
+  if (dims[0] < 2 || dims[1] < 2 || dims[2] < 2)
+  {
+    vtkErrorMacro("Fusion volume: the image must have at least 2 points along each axis, it has "
+      << dims[0] << " x " << dims[1] << " x " << dims[2] << ".");
+    return;
+  }
+  const std::string names[3] = {
+    this->ArrayNameA && *this->ArrayNameA ? this->ArrayNameA : FieldString(input, "ArrayA"),
+    this->ArrayNameB && *this->ArrayNameB ? this->ArrayNameB : FieldString(input, "ArrayB"),
+    this->WeightArrayName ? this->WeightArrayName : ""
+  };
+  const char* roles[3] = { "model A", "model B", "weight" };
+  vtkDataArray* arrays[3];
+  for (int c = 0; c < 3; ++c)
+  {
+    arrays[c] = names[c].empty() ? nullptr : input->GetPointData()->GetArray(names[c].c_str());
+    if (!arrays[c])
+    {
+      vtkErrorMacro("Fusion volume: no point array '"
+        << names[c] << "' for " << roles[c]
+        << (c < 2 ? " (set ArrayName" + std::string(c == 0 ? "A" : "B") +
+                 ", or give InformationFusion's output, whose field data names it)"
+                  : std::string(" (set WeightArrayName)"))
+        << ".");
+      return;
+    }
+    if (arrays[c]->GetNumberOfComponents() != 1)
+    {
+      vtkErrorMacro("Fusion volume: array '" << names[c] << "' for " << roles[c] << " has "
+                                             << arrays[c]->GetNumberOfComponents()
+                                             << " components; it needs one.");
+      return;
+    }
+  }
+  vtkVolumeProperty* property = vol->GetProperty();
+  if (!property)
+  {
+    vtkErrorMacro("Fusion volume: the volume has no property.");
+    return;
+  }
+
+  Internals& impl = *this->Impl;
+  int drawn[4] = { 0, 0, 0, 0 }; // x0, y0, width, height of the image, in rays
+  int viewport[2] = { 0, 0 };
+  try
+  {
+    const vtkMTimeType times[4] = { input->GetMTime(), arrays[0]->GetMTime(),
+      arrays[1]->GetMTime(), arrays[2]->GetMTime() };
+    if (impl.Volume.empty() || impl.Source != input || !std::equal(arrays, arrays + 3, impl.Arrays) ||
+      !std::equal(times, times + 4, impl.Times))
+    {
+      impl.Volume.reset(dims);
+      for (int c = 0; c < 3; ++c)
+      {
+        const auto channel = static_cast<render::FusionVolume::Channel>(c);
+        void* values = arrays[c]->GetVoidPointer(0);
+        switch (arrays[c]->GetDataType())
+        {
+          vtkTemplateMacro(impl.Volume.setChannel(channel, static_cast<const VTK_TT*>(values)));
+          default:
+            vtkErrorMacro("Fusion volume: array '" << names[c] << "' has an unsupported type "
+                                                   << arrays[c]->GetDataTypeAsString() << ".");
+            impl.Source = nullptr;
+            return;
+        }
+      }
+      impl.Volume.finish();
+      impl.Source = input;
+      std::copy(arrays, arrays + 3, impl.Arrays);
+      std::copy(times, times + 4, impl.Times);
+    }
+
+    double lo, hi;
+    impl.ClassA.assign(SampleTransferFunction(property, 0, this->ColorMode, lo, hi), lo, hi,
+      impl.Volume.rangeA());
+    impl.ClassB.assign(SampleTransferFunction(property, 1, this->ColorMode, lo, hi), lo, hi,
+      impl.Volume.rangeB());
+
+    // Index space (0 .. dims-1) to world, then to NDC.
+    int extent[6];
+    input->GetExtent(extent);
+    vtkNew<vtkMatrix4x4> indexToWorld;
+    {
+      vtkNew<vtkMatrix4x4> shift;
+      shift->SetElement(0, 3, extent[0]);
+      shift->SetElement(1, 3, extent[2]);
+      shift->SetElement(2, 3, extent[4]);
+      vtkNew<vtkMatrix4x4> indexToData;
+      vtkMatrix4x4::Multiply4x4(input->GetIndexToPhysicalMatrix(), shift, indexToData);
+      vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), indexToData, indexToWorld);
+    }
+    int width = 0, height = 0, originX = 0, originY = 0;
+    ren->GetTiledSizeAndOrigin(&width, &height, &originX, &originY);
+    if (width < 1 || height < 1)
+    {
+      return;
+    }
+    vtkMatrix4x4* worldToNdc =
+      ren->GetActiveCamera()->GetCompositeProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1);
+    vtkNew<vtkMatrix4x4> indexToNdc, ndcToIndex;
+    vtkMatrix4x4::Multiply4x4(worldToNdc, indexToWorld, indexToNdc);
+    vtkMatrix4x4::Invert(indexToNdc, ndcToIndex);
+
+    render::RayCastView view;
+    ToArray(ndcToIndex, view.ndcToIndex);
+    double minSpacing = VTK_DOUBLE_MAX;
+    for (int r = 0; r < 3; ++r)
+    {
+      double column = 0.0;
+      for (int c = 0; c < 3; ++c)
+      {
+        view.indexToWorld[3 * r + c] = indexToWorld->GetElement(r, c);
+        column += indexToWorld->GetElement(c, r) * indexToWorld->GetElement(c, r);
+      }
+      minSpacing = std::min(minSpacing, std::sqrt(column));
+    }
+
+    vtkRenderWindow* window = ren->GetRenderWindow();
+    const bool interactive = this->ForceInteractive ||
+      (window && window->GetDesiredUpdateRate() > this->InteractiveUpdateRateThreshold);
+    const int step = interactive ? this->InteractiveImageSampleDistance : this->ImageSampleDistance;
+    view.viewport = { { (width + step - 1) / step, (height + step - 1) / step } };
+
+    render::RayCastSettings settings;
+    settings.sampleDistance = (this->SampleDistance > 0.0 ? this->SampleDistance : 0.5 * minSpacing) *
+      (interactive ? this->InteractiveSampleDistanceFactor : 1.0);
+    settings.unitDistanceA = property->GetScalarOpacityUnitDistance(0);
+    settings.unitDistanceB = property->GetScalarOpacityUnitDistance(1);
+    settings.shade = property->GetShade(0) != 0;
+    settings.ambient = static_cast<float>(property->GetAmbient(0));
+    settings.diffuse = static_cast<float>(property->GetDiffuse(0));
+    settings.specular = static_cast<float>(property->GetSpecular(0));
+    settings.specularPower = static_cast<float>(property->GetSpecularPower(0));
+    settings.threads = this->NumberOfThreads;
+
+    // The box the rays may meet, in index space: the volume, or the cropped sub-volume.
+    double box[6] = { 0, double(dims[0] - 1), 0, double(dims[1] - 1), 0, double(dims[2] - 1) };
+    if (this->Cropping)
+    {
+      settings.cropping = true;
+      settings.croppingFlags = this->CroppingRegionFlags;
+      const double* origin = input->GetOrigin();
+      const double* spacing = input->GetSpacing();
+      for (int axis = 0; axis < 3; ++axis)
+      {
+        double a = (this->CroppingRegionPlanes[2 * axis] - origin[axis]) / spacing[axis] - extent[2 * axis];
+        double b =
+          (this->CroppingRegionPlanes[2 * axis + 1] - origin[axis]) / spacing[axis] - extent[2 * axis];
+        settings.croppingPlanes[2 * axis] = std::min(a, b);
+        settings.croppingPlanes[2 * axis + 1] = std::max(a, b);
+        if (settings.croppingFlags == 0x2000)
+        {
+          box[2 * axis] = std::max(box[2 * axis], settings.croppingPlanes[2 * axis]);
+          box[2 * axis + 1] = std::min(box[2 * axis + 1], settings.croppingPlanes[2 * axis + 1]);
+        }
+      }
+      if (box[0] > box[1] || box[2] > box[3] || box[4] > box[5])
+      {
+        return; // everything cropped away
+      }
+    }
+
+    // Cast only the rays of the screen rectangle the box covers.
+    int rect[4] = { 0, 0, view.viewport[0], view.viewport[1] };
+    bool behindEye = false;
+    double xmin = VTK_DOUBLE_MAX, xmax = -VTK_DOUBLE_MAX, ymin = VTK_DOUBLE_MAX, ymax = -VTK_DOUBLE_MAX;
+    for (int corner = 0; corner < 8; ++corner)
+    {
+      const double p[4] = { box[corner & 1], box[2 + ((corner >> 1) & 1)], box[4 + ((corner >> 2) & 1)], 1.0 };
+      double q[4];
+      indexToNdc->MultiplyPoint(p, q);
+      if (q[3] <= 0.0)
+      {
+        behindEye = true;
+        break;
+      }
+      xmin = std::min(xmin, q[0] / q[3]);
+      xmax = std::max(xmax, q[0] / q[3]);
+      ymin = std::min(ymin, q[1] / q[3]);
+      ymax = std::max(ymax, q[1] / q[3]);
+    }
+    if (!behindEye)
+    {
+      const int x0 = std::max(0, static_cast<int>(std::floor((xmin + 1) * 0.5 * view.viewport[0])) - 1);
+      const int x1 = std::min(view.viewport[0], static_cast<int>(std::ceil((xmax + 1) * 0.5 * view.viewport[0])) + 1);
+      const int y0 = std::max(0, static_cast<int>(std::floor((ymin + 1) * 0.5 * view.viewport[1])) - 1);
+      const int y1 = std::min(view.viewport[1], static_cast<int>(std::ceil((ymax + 1) * 0.5 * view.viewport[1])) + 1);
+      if (x1 <= x0 || y1 <= y0)
+      {
+        return; // off screen
+      }
+      rect[0] = x0;
+      rect[1] = y0;
+      rect[2] = x1 - x0;
+      rect[3] = y1 - y0;
+    }
+    view.rect = { { rect[0], rect[1], rect[2], rect[3] } };
+    impl.Image.resize(size_t(rect[2]) * rect[3] * 4);
+
+    const auto start = std::chrono::steady_clock::now();
+    render::RayCastStatistics statistics;
+    render::castRays(impl.Volume, impl.ClassA, impl.ClassB, view, settings, impl.Image.data(), &statistics);
+    this->LastRayCastSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    this->LastRayCount = static_cast<vtkIdType>(rect[2]) * rect[3];
+    std::copy(rect, rect + 4, drawn);
+    viewport[0] = view.viewport[0];
+    viewport[1] = view.viewport[1];
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Fusion volume: " << e.what());
+    return;
+  }
+
+  if (!impl.Display)
+  {
+    impl.Display.TakeReference(vtkRayCastImageDisplayHelper::New());
+    if (!impl.Display)
+    {
+      vtkErrorMacro("Fusion volume: no ray-cast image display helper; the application must "
+                    "initialise VTK::RenderingVolumeOpenGL2.");
+      return;
+    }
+    impl.Display->PreMultipliedColorsOn();
+  }
+  int memorySize[2] = { drawn[2], drawn[3] };
+  int origin[2] = { drawn[0], drawn[1] };
+  // A negative depth asks the helper for the depth of the volume's centre.
+  impl.Display->RenderTexture(
+    vol, ren, memorySize, viewport, memorySize, origin, -1.0f, impl.Image.data());
+}
+
+void vtkFusionVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "ArrayNameA: " << (this->ArrayNameA ? this->ArrayNameA : "(from field data)") << "\n";
+  os << indent << "ArrayNameB: " << (this->ArrayNameB ? this->ArrayNameB : "(from field data)") << "\n";
+  os << indent << "WeightArrayName: " << (this->WeightArrayName ? this->WeightArrayName : "(none)") << "\n";
+  os << indent << "ColorMode: " << this->ColorMode << "\n";
+  os << indent << "SampleDistance: " << this->SampleDistance << "\n";
+  os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
+  os << indent << "InteractiveImageSampleDistance: " << this->InteractiveImageSampleDistance << "\n";
+  os << indent << "InteractiveSampleDistanceFactor: " << this->InteractiveSampleDistanceFactor << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+}

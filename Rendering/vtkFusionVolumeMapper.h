@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class vtkFusionVolumeMapper
+ * @brief Multi-input "voxel shader" (SPEC section 8): ray casts two co-registered
+ * volumes A and B and the fusion weight w on one grid, classifies each model with its
+ * own transfer function, mixes (1-w)(c_a, a_a) + w(c_b, a_b) and composites front to back.
+ *
+ * The input is one vtkImageData holding three point arrays (InformationFusion's output
+ * has all three): model A, model B and the weight (default "Source", 0 = A, 1 = B,
+ * interpolated trilinearly so soft weights work too). When ArrayNameA/ArrayNameB are
+ * unset, the names come from the input's field data strings "ArrayA" and "ArrayB".
+ *
+ * Transfer functions come from the vtkVolumeProperty: component 0 (GetRGBTransferFunction(0),
+ * GetScalarOpacity(0), GetScalarOpacityUnitDistance(0)) classifies A, component 1 classifies B.
+ * Shading (GetShade(0), ambient/diffuse/specular of component 0) uses a headlight and the
+ * gradient of the mixed, range-normalized intensity. Cropping uses vtkVolumeMapper's
+ * Cropping, CroppingRegionPlanes (data coordinates) and all 27 CroppingRegionFlags.
+ *
+ * The work is a CPU ray caster over std::thread (vtkSMPTools is sequential in this build);
+ * every pixel is computed by one thread alone, so images are identical for any thread count.
+ * The mathematics is in the VTK-free Rendering/Core (infofusion::render::FusionRayCaster).
+ */
+#ifndef vtkFusionVolumeMapper_h
+#define vtkFusionVolumeMapper_h
+
+#include "InfoFusionRenderingModule.h" // for export macro
+#include "vtkVolumeMapper.h"
+
+#include <memory> // for std::unique_ptr
+
+class vtkImageData;
+class vtkRayCastImageDisplayHelper;
+
+class INFOFUSIONRENDERING_EXPORT vtkFusionVolumeMapper : public vtkVolumeMapper
+{
+public:
+  static vtkFusionVolumeMapper* New();
+  vtkTypeMacro(vtkFusionVolumeMapper, vtkVolumeMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// Point-array names of model A and model B. Unset (nullptr or ""): read from the
+  /// input's field data "ArrayA" / "ArrayB".
+  vtkSetStringMacro(ArrayNameA);
+  vtkGetStringMacro(ArrayNameA);
+  vtkSetStringMacro(ArrayNameB);
+  vtkGetStringMacro(ArrayNameB);
+  ///@}
+
+  ///@{
+  /// Point array holding w (0 shows A, 1 shows B). Default "Source".
+  vtkSetStringMacro(WeightArrayName);
+  vtkGetStringMacro(WeightArrayName);
+  ///@}
+
+  /// How each model's colour c is found. Opacity always comes from the opacity functions.
+  enum ColorModes
+  {
+    TRANSFER_FUNCTIONS = 0, ///< c_a = colour TF of A, c_b = colour TF of B
+    RED_GREEN = 1,          ///< c_a = (a', 0, 0), c_b = (0, b', 0); a', b' in [0,1] over each colour TF's range
+    GREY = 2                ///< c_a = (a', a', a'), c_b = (b', b', b')
+  };
+  vtkSetClampMacro(ColorMode, int, TRANSFER_FUNCTIONS, GREY);
+  vtkGetMacro(ColorMode, int);
+
+  ///@{
+  /// Distance between ray samples in world units. 0 (default): half the smallest spacing.
+  vtkSetClampMacro(SampleDistance, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(SampleDistance, double);
+  ///@}
+
+  ///@{
+  /// One ray per ImageSampleDistance x ImageSampleDistance pixels (1 = every pixel);
+  /// the image is stretched to the viewport.
+  vtkSetClampMacro(ImageSampleDistance, int, 1, 16);
+  vtkGetMacro(ImageSampleDistance, int);
+  ///@}
+
+  ///@{
+  /// Interactive renders (the render window's DesiredUpdateRate above
+  /// InteractiveUpdateRateThreshold, as during a mouse drag in ParaView or VTK's
+  /// interactor, or ForceInteractive on) use these instead: a coarser image and longer steps.
+  vtkSetClampMacro(InteractiveImageSampleDistance, int, 1, 16);
+  vtkGetMacro(InteractiveImageSampleDistance, int);
+  vtkSetClampMacro(InteractiveSampleDistanceFactor, double, 1.0, 16.0);
+  vtkGetMacro(InteractiveSampleDistanceFactor, double);
+  vtkSetMacro(InteractiveUpdateRateThreshold, double);
+  vtkGetMacro(InteractiveUpdateRateThreshold, double);
+  vtkSetMacro(ForceInteractive, bool);
+  vtkGetMacro(ForceInteractive, bool);
+  vtkBooleanMacro(ForceInteractive, bool);
+  ///@}
+
+  ///@{
+  /// Threads of the CPU ray caster. 0 (default): InfoFusion's default (INFOFUSION_NUM_THREADS
+  /// or the hardware concurrency).
+  vtkSetClampMacro(NumberOfThreads, int, 0, 256);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
+  /// Seconds the last Render() spent casting rays (not drawing the texture).
+  vtkGetMacro(LastRayCastSeconds, double);
+  /// Rays cast by the last Render() (pixels of the screen rectangle the volume covers).
+  vtkGetMacro(LastRayCount, vtkIdType);
+
+  /// Renders the volume into the current framebuffer.
+  void Render(vtkRenderer* ren, vtkVolume* vol) override;
+  void ReleaseGraphicsResources(vtkWindow*) override;
+
+protected:
+  vtkFusionVolumeMapper();
+  ~vtkFusionVolumeMapper() override;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+
+  char* ArrayNameA = nullptr;
+  char* ArrayNameB = nullptr;
+  char* WeightArrayName = nullptr;
+  int ColorMode = TRANSFER_FUNCTIONS;
+  double SampleDistance = 0.0;
+  int ImageSampleDistance = 1;
+  int InteractiveImageSampleDistance = 2;
+  double InteractiveSampleDistanceFactor = 2.0;
+  double InteractiveUpdateRateThreshold = 1.0;
+  bool ForceInteractive = false;
+  int NumberOfThreads = 0;
+  double LastRayCastSeconds = 0.0;
+  vtkIdType LastRayCount = 0;
+
+private:
+  vtkFusionVolumeMapper(const vtkFusionVolumeMapper&) = delete;
+  void operator=(const vtkFusionVolumeMapper&) = delete;
+
+  struct Internals; // float copies of A, B, w and the empty-space grid, kept while the input is unchanged
+  std::unique_ptr<Internals> Impl;
+};
+
+#endif
