@@ -12,6 +12,9 @@ endif ()
 add_test(NAME Core.IsVtkAndItkFree
   COMMAND "${CMAKE_COMMAND}" -DCORE_DIR=${PROJECT_SOURCE_DIR}/Filters/Core
           -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckCoreIsVtkFree.cmake")
+add_test(NAME Core.RenderingIsVtkAndItkFree
+  COMMAND "${CMAKE_COMMAND}" -DCORE_DIR=${PROJECT_SOURCE_DIR}/Rendering/Core
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckCoreIsVtkFree.cmake")
 
 add_subdirectory(Cxx)
 add_subdirectory(Python)

@@ -1,4 +1,4 @@
-# Fails when any file under Filters/Core includes a VTK or ITK header or names a VTK type.
+# Fails when any file under a core (Filters/Core, Rendering/Core) includes a VTK or ITK header or names a VTK type.
 file(GLOB_RECURSE core_files "${CORE_DIR}/*.h" "${CORE_DIR}/*.cxx" "${CORE_DIR}/*.hxx" "${CORE_DIR}/*.txx")
 if (NOT core_files)
   message(FATAL_ERROR "no core sources under ${CORE_DIR}")

@@ -384,7 +384,7 @@ void castRays(const FusionVolume& volume, const ModelClassification& classA,
     const uint16_t* r = ranges + 6 * i;
     const bool aShows = r[4] < 65535 && classA.maxOpacity(r[0], r[1]) > 0.0f;
     const bool bShows = r[5] > 0 && classB.maxOpacity(r[2], r[3]) > 0.0f;
-    ctx.transparentMacroCell[i] = !(aShows || bShows);
+    ctx.transparentMacroCell[i] = settings.leapEmptySpace && !(aShows || bShows);
   }
 
   const int width = view.rect[2], height = view.rect[3];

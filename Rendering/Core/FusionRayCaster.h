@@ -60,6 +60,10 @@ struct RayCastSettings
   std::array<double, 6> croppingPlanes{ { 0, 0, 0, 0, 0, 0 } };
   int croppingFlags = 0x2000;
 
+  /// Leap over transparent macro cells. Off only to show (in tests and benchmarks) that
+  /// leaping changes no pixel and what it saves.
+  bool leapEmptySpace = true;
+
   int threads = 0; ///< 0: infofusion::threadCount()
 };
 

@@ -25,6 +25,8 @@ foreach (t IN ITEMS TestParallelFor TestQuantization TestJointHistogram TestChan
     TestHigherOrderMeasures TestHeadPhantom)
   infofusion_add_core_test(${t})
 endforeach ()
+infofusion_add_core_test(TestFusionRayCaster)
+target_link_libraries(TestFusionRayCaster PRIVATE InfoFusion::RenderingCore)
 infofusion_add_core_test(TestChannelIdentitiesRealData ITK)
 infofusion_add_core_test(TestHigherOrderRealData ITK)
 
