@@ -13,23 +13,27 @@ if not files:
     sys.exit(f"no XML under {sys.argv[1]}")
 for path in files:
     root = ET.parse(path).getroot()
-    for proxy in root.iter():
-        if not proxy.tag.endswith("Proxy") or proxy.tag in PROPERTY_TAGS or proxy.tag == "ProxyProperty":
-            continue
-        name = proxy.get("name")
-        doc = proxy.find("Documentation")
-        if doc is None or not "".join(doc.itertext()).strip():
-            problems.append(f"{path}: proxy {name} has no Documentation")
-        hints = proxy.find("Hints")
-        if hints is None or (hints.find("ShowInMenu") is None and hints.find("ReaderFactory") is None):
-            problems.append(f"{path}: proxy {name} is neither in a menu nor a registered reader")
-        for prop in proxy:
-            if prop.tag not in PROPERTY_TAGS or prop.get("panel_visibility") == "never":
+    # Proxy definitions are the children of a ProxyGroup (a SubProxy's <Proxy> only names one).
+    for group in root.iter("ProxyGroup"):
+        for proxy in group:
+            if not proxy.tag.endswith("Proxy") or proxy.tag in PROPERTY_TAGS or proxy.tag == "ProxyProperty":
                 continue
-            checked += 1
-            doc = prop.find("Documentation")
+            name = proxy.get("name")
+            doc = proxy.find("Documentation")
             if doc is None or not "".join(doc.itertext()).strip():
-                problems.append(f"{path}: {name}.{prop.get('name')} has no Documentation")
+                problems.append(f"{path}: proxy {name} has no Documentation")
+            hints = proxy.find("Hints")
+            # Representations are chosen in a view's representation list, not from a menu.
+            if group.get("name") != "representations" and (
+                    hints is None or (hints.find("ShowInMenu") is None and hints.find("ReaderFactory") is None)):
+                problems.append(f"{path}: proxy {name} is neither in a menu nor a registered reader")
+            for prop in proxy:
+                if prop.tag not in PROPERTY_TAGS or prop.get("panel_visibility") == "never":
+                    continue
+                checked += 1
+                doc = prop.find("Documentation")
+                if doc is None or not "".join(doc.itertext()).strip():
+                    problems.append(f"{path}: {name}.{prop.get('name')} has no Documentation")
 print(f"{len(files)} XML files, {checked} properties checked")
 for p in problems:
     print("FAIL:", p)

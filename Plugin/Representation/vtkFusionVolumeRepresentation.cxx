@@ -1,0 +1,290 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkFusionVolumeRepresentation.h"
+
+#include "vtkAbstractArray.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkFusionVolumeMapper.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkMath.h"
+#include "vtkObjectFactory.h"
+#include "vtkPVLODVolume.h"
+#include "vtkPartitionedDataSet.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkVariant.h"
+#include "vtkVolumeProperty.h"
+
+#include <cmath>
+
+namespace
+{
+/// A string of the field data (InformationFusion stores "ArrayA"/"ArrayB" as a
+/// vtkStringArray); "" when absent.
+std::string FieldString(vtkDataObject* data, const char* name)
+{
+  vtkFieldData* fd = data ? data->GetFieldData() : nullptr;
+  vtkAbstractArray* array = fd ? fd->GetAbstractArray(name) : nullptr;
+  if (!array || array->GetNumberOfValues() < 1)
+  {
+    return std::string();
+  }
+  return array->GetVariantValue(0).ToString();
+}
+
+bool IsSet(const char* name)
+{
+  return name != nullptr && name[0] != '\0';
+}
+}
+
+vtkStandardNewMacro(vtkFusionVolumeRepresentation);
+
+//----------------------------------------------------------------------------
+vtkFusionVolumeRepresentation::vtkFusionVolumeRepresentation()
+{
+  vtkNew<vtkFusionVolumeMapper> mapper;
+  // ParaView's box crops to the sub-volume inside it (vtkSmartVolumeMapper's default too).
+  mapper->SetCroppingRegionFlags(VTK_CROP_SUBVOLUME);
+  this->FusionMapper = mapper;
+  this->VolumeMapper = mapper;
+}
+
+//----------------------------------------------------------------------------
+vtkFusionVolumeRepresentation::~vtkFusionVolumeRepresentation() = default;
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::SetArrayNameA(const char* name)
+{
+  this->FusionMapper->SetArrayNameA(IsSet(name) ? name : nullptr);
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::SetArrayNameB(const char* name)
+{
+  this->FusionMapper->SetArrayNameB(IsSet(name) ? name : nullptr);
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::SetWeightArrayName(const char* name)
+{
+  this->FusionMapper->SetWeightArrayName(IsSet(name) ? name : "Source");
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::SetColorMode(int mode)
+{
+  if (mode < vtkFusionVolumeMapper::TRANSFER_FUNCTIONS || mode > vtkFusionVolumeMapper::GREY)
+  {
+    vtkErrorMacro("FusionColorMode must be 0 (transfer functions), 1 (red-green) or 2 (grey), not "
+      << mode);
+    return;
+  }
+  this->FusionMapper->SetColorMode(mode);
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::SetLookupTableB(vtkColorTransferFunction* lut)
+{
+  this->LookupTableB = lut;
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::SetScalarOpacityFunctionB(vtkPiecewiseFunction* pwf)
+{
+  this->ScalarOpacityFunctionB = pwf;
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::SetSampleDistance(double distance)
+{
+  this->FusionMapper->SetSampleDistance(distance);
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::SetImageSampleDistance(int pixels)
+{
+  this->FusionMapper->SetImageSampleDistance(pixels);
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::SetInteractiveImageSampleDistance(int pixels)
+{
+  this->FusionMapper->SetInteractiveImageSampleDistance(pixels);
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::SetInteractiveSampleDistanceFactor(double factor)
+{
+  this->FusionMapper->SetInteractiveSampleDistanceFactor(factor);
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::SetInteractiveUpdateRateThreshold(double rate)
+{
+  this->FusionMapper->SetInteractiveUpdateRateThreshold(rate);
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::SetForceInteractive(bool force)
+{
+  this->FusionMapper->SetForceInteractive(force);
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::SetNumberOfThreads(int threads)
+{
+  this->FusionMapper->SetNumberOfThreads(threads);
+}
+
+//----------------------------------------------------------------------------
+vtkIdType vtkFusionVolumeRepresentation::GetLastRayCount()
+{
+  return this->FusionMapper->GetLastRayCount();
+}
+
+//----------------------------------------------------------------------------
+double vtkFusionVolumeRepresentation::GetLastRayCastSeconds()
+{
+  return this->FusionMapper->GetLastRayCastSeconds();
+}
+
+//----------------------------------------------------------------------------
+int vtkFusionVolumeRepresentation::RequestData(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  this->InputIsImage = true;
+  if (inputVector[0]->GetNumberOfInformationObjects() == 1)
+  {
+    vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
+    if (input && !vtkImageData::SafeDownCast(input))
+    {
+      // The superclass would hand a rectilinear grid or a composite dataset to a mapper
+      // that reads one image: refuse it here, once, instead of at every render.
+      vtkErrorMacro("Fusion Volume renders one vtkImageData holding models A and B and the "
+                    "weight (InformationFusion's output), not a "
+        << input->GetClassName() << "; nothing is drawn.");
+      this->InputIsImage = false;
+      this->Cache = vtkSmartPointer<vtkPartitionedDataSet>::New();
+      this->VolumeMapper->RemoveAllInputs();
+      this->Actor->SetEnableLOD(1);
+      vtkMath::UninitializeBounds(this->DataBounds);
+      this->DataSize = 0;
+      return this->vtkVolumeRepresentation::RequestData(request, inputVector, outputVector);
+    }
+  }
+  return this->Superclass::RequestData(request, inputVector, outputVector);
+}
+
+//----------------------------------------------------------------------------
+std::string vtkFusionVolumeRepresentation::ResolveArrayNameB() const
+{
+  if (IsSet(this->FusionMapper->GetArrayNameB()))
+  {
+    return this->FusionMapper->GetArrayNameB();
+  }
+  return FieldString(this->FusionMapper->GetInputDataObject(0, 0), "ArrayB");
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::UpdateTransferFunctionsB()
+{
+  if (!this->LookupTableB || !this->ScalarOpacityFunctionB)
+  {
+    // The defaults span B's data range; rebuilt only when that range changes, so the
+    // mapper's classification tables stay valid between renders.
+    double range[2] = { 0.0, 1.0 };
+    auto image = vtkImageData::SafeDownCast(this->FusionMapper->GetInputDataObject(0, 0));
+    const std::string nameB = this->ResolveArrayNameB();
+    vtkDataArray* arrayB =
+      image && !nameB.empty() ? image->GetPointData()->GetArray(nameB.c_str()) : nullptr;
+    if (arrayB)
+    {
+      arrayB->GetRange(range, 0);
+    }
+    if (!(std::isfinite(range[0]) && std::isfinite(range[1])) || range[1] <= range[0])
+    {
+      range[1] = range[0] + 1.0;
+    }
+    if (range[0] != this->DefaultRangeB[0] || range[1] != this->DefaultRangeB[1])
+    {
+      this->DefaultRangeB[0] = range[0];
+      this->DefaultRangeB[1] = range[1];
+      this->DefaultLookupTableB->RemoveAllPoints();
+      this->DefaultLookupTableB->AddRGBPoint(range[0], 0.0, 0.0, 0.0);
+      this->DefaultLookupTableB->AddRGBPoint(range[1], 1.0, 1.0, 1.0);
+      this->DefaultOpacityB->RemoveAllPoints();
+      this->DefaultOpacityB->AddPoint(range[0], 0.0);
+      this->DefaultOpacityB->AddPoint(range[1], 1.0);
+    }
+  }
+
+  vtkColorTransferFunction* color =
+    this->LookupTableB ? this->LookupTableB.Get() : this->DefaultLookupTableB.Get();
+  vtkPiecewiseFunction* opacity = this->ScalarOpacityFunctionB
+    ? this->ScalarOpacityFunctionB.Get()
+    : this->DefaultOpacityB.Get();
+  if (this->Property->GetRGBTransferFunction(1) != color)
+  {
+    this->Property->SetColor(1, color);
+  }
+  if (this->Property->GetScalarOpacity(1) != opacity)
+  {
+    this->Property->SetScalarOpacity(1, opacity);
+  }
+  // One unit distance for both models: ParaView's property sets component 0's.
+  const double unit = this->Property->GetScalarOpacityUnitDistance(0);
+  if (this->Property->GetScalarOpacityUnitDistance(1) != unit)
+  {
+    this->Property->SetScalarOpacityUnitDistance(1, unit);
+  }
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::UpdateMapperParameters()
+{
+  // Scalar array selection, cropping planes from CroppingOrigin/CroppingScale, the actor's
+  // mapper and visibility (off while no colour array is chosen, as for "Volume").
+  this->Superclass::UpdateMapperParameters();
+  if (!this->InputIsImage)
+  {
+    this->Actor->SetVisibility(false);
+    return;
+  }
+  this->UpdateTransferFunctionsB();
+
+  // A is classified with the colouring array's transfer functions; say so once when the
+  // colouring array is not A's, since the picture is then rarely what was meant.
+  vtkInformation* info = this->GetInputArrayInformation(0);
+  const char* colorName =
+    info && info->Has(vtkDataObject::FIELD_NAME()) ? info->Get(vtkDataObject::FIELD_NAME()) : nullptr;
+  std::string nameA = IsSet(this->FusionMapper->GetArrayNameA())
+    ? std::string(this->FusionMapper->GetArrayNameA())
+    : FieldString(this->FusionMapper->GetInputDataObject(0, 0), "ArrayA");
+  if (IsSet(colorName) && !nameA.empty() && nameA != colorName)
+  {
+    std::string key = std::string(colorName) + "|" + nameA;
+    if (key != this->LastColorWarning)
+    {
+      this->LastColorWarning = key;
+      vtkWarningMacro("Fusion Volume: colouring by '"
+        << colorName << "' while model A is '" << nameA << "'; A is classified with '"
+        << colorName << "''s transfer functions. Colour by '" << nameA << "' to use A's own.");
+    }
+  }
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "LookupTableB: " << this->LookupTableB.Get() << endl;
+  os << indent << "ScalarOpacityFunctionB: " << this->ScalarOpacityFunctionB.Get() << endl;
+  os << indent << "DefaultRangeB: " << this->DefaultRangeB[0] << ", " << this->DefaultRangeB[1]
+     << endl;
+  os << indent << "FusionMapper:" << endl;
+  this->FusionMapper->PrintSelf(os, indent.GetNextIndent());
+}

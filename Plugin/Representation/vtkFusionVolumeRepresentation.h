@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class   vtkFusionVolumeRepresentation
+ * @brief   ParaView's image volume representation drawn by vtkFusionVolumeMapper
+ *
+ * The "Fusion Volume" representation type of image data (xml/FusionVolumeRepresentation.xml).
+ * It is vtkImageVolumeRepresentation with its mapper replaced by vtkFusionVolumeMapper
+ * (SPEC section 8), so data delivery, the outline LOD, shading (Shade, Ambient, Diffuse,
+ * Specular, SpecularPower), cropping (UseCropping, CroppingOrigin, CroppingScale: the
+ * sub-volume inside the box) and the transfer functions of model A (LookupTable,
+ * ScalarOpacityFunction, ScalarOpacityUnitDistance: component 0 of the volume property)
+ * work as in the "Volume" type. Model B is classified with component 1, set here through
+ * SetLookupTableB / SetScalarOpacityFunctionB; where either is unset, a grey ramp and a
+ * linear opacity ramp over B's data range stand in.
+ *
+ * Still and interactive renders reach the mapper through the render window's desired
+ * update rate (vtkPVRenderView sets 0.002 for still and 5 for interactive renders), which
+ * the mapper compares with its InteractiveUpdateRateThreshold.
+ */
+#ifndef vtkFusionVolumeRepresentation_h
+#define vtkFusionVolumeRepresentation_h
+
+#include "InfoFusionRepresentationModule.h" // for export macro
+#include "vtkImageVolumeRepresentation.h"
+#include "vtkNew.h"          // for vtkNew
+#include "vtkSmartPointer.h" // for vtkSmartPointer
+
+#include <string> // for std::string
+
+class vtkColorTransferFunction;
+class vtkFusionVolumeMapper;
+class vtkPiecewiseFunction;
+
+class INFOFUSIONREPRESENTATION_EXPORT vtkFusionVolumeRepresentation
+  : public vtkImageVolumeRepresentation
+{
+public:
+  static vtkFusionVolumeRepresentation* New();
+  vtkTypeMacro(vtkFusionVolumeRepresentation, vtkImageVolumeRepresentation);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// Point arrays of model A and B; empty (default): the input's field data "ArrayA" and
+  /// "ArrayB", which InformationFusion writes.
+  void SetArrayNameA(const char* name);
+  void SetArrayNameB(const char* name);
+  ///@}
+
+  /// Point array of the fusion weight w (0 shows A, 1 shows B). Default "Source".
+  void SetWeightArrayName(const char* name);
+
+  /// vtkFusionVolumeMapper::ColorModes: 0 transfer functions, 1 red-green, 2 grey.
+  void SetColorMode(int mode);
+
+  ///@{
+  /// Colour and opacity transfer functions of model B (component 1 of the volume
+  /// property). nullptr: a grey ramp, or a linear opacity ramp, over B's data range.
+  void SetLookupTableB(vtkColorTransferFunction* lut);
+  void SetScalarOpacityFunctionB(vtkPiecewiseFunction* pwf);
+  ///@}
+
+  ///@{
+  /// Forwarded to the mapper (see vtkFusionVolumeMapper).
+  void SetSampleDistance(double distance);
+  void SetImageSampleDistance(int pixels);
+  void SetInteractiveImageSampleDistance(int pixels);
+  void SetInteractiveSampleDistanceFactor(double factor);
+  void SetInteractiveUpdateRateThreshold(double rate);
+  void SetForceInteractive(bool force);
+  void SetNumberOfThreads(int threads);
+  ///@}
+
+  ///@{
+  /// What the mapper reported for its last render, for tests and the GUI's information.
+  vtkIdType GetLastRayCount();
+  double GetLastRayCastSeconds();
+  ///@}
+
+protected:
+  vtkFusionVolumeRepresentation();
+  ~vtkFusionVolumeRepresentation() override;
+
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  void UpdateMapperParameters() override;
+
+private:
+  vtkFusionVolumeRepresentation(const vtkFusionVolumeRepresentation&) = delete;
+  void operator=(const vtkFusionVolumeRepresentation&) = delete;
+
+  /// B's point array in the delivered data (ArrayNameB, else field data "ArrayB").
+  std::string ResolveArrayNameB() const;
+  /// Installs component 1's transfer functions, building the defaults over B's range.
+  void UpdateTransferFunctionsB();
+
+  vtkFusionVolumeMapper* FusionMapper; // owned by the superclass's VolumeMapper
+  bool InputIsImage = true;
+  std::string LastColorWarning;
+
+  vtkSmartPointer<vtkColorTransferFunction> LookupTableB;
+  vtkSmartPointer<vtkPiecewiseFunction> ScalarOpacityFunctionB;
+  vtkNew<vtkColorTransferFunction> DefaultLookupTableB;
+  vtkNew<vtkPiecewiseFunction> DefaultOpacityB;
+  double DefaultRangeB[2] = { 0.0, -1.0 };
+};
+
+#endif
