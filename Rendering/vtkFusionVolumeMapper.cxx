@@ -255,11 +255,12 @@ void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       std::copy(times, times + 4, impl.Times);
     }
 
+    // (The table is sampled before its range is read: argument order is unspecified.)
     double lo, hi;
-    impl.ClassA.assign(SampleTransferFunction(property, 0, this->ColorMode, lo, hi), lo, hi,
-      impl.Volume.rangeA());
-    impl.ClassB.assign(SampleTransferFunction(property, 1, this->ColorMode, lo, hi), lo, hi,
-      impl.Volume.rangeB());
+    const std::vector<float> tableA = SampleTransferFunction(property, 0, this->ColorMode, lo, hi);
+    impl.ClassA.assign(tableA, lo, hi, impl.Volume.rangeA());
+    const std::vector<float> tableB = SampleTransferFunction(property, 1, this->ColorMode, lo, hi);
+    impl.ClassB.assign(tableB, lo, hi, impl.Volume.rangeB());
 
     // Index space (0 .. dims-1) to world, then to NDC.
     int extent[6];

@@ -16,6 +16,10 @@ add_test(NAME Core.RenderingIsVtkAndItkFree
   COMMAND "${CMAKE_COMMAND}" -DCORE_DIR=${PROJECT_SOURCE_DIR}/Rendering/Core
           -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckCoreIsVtkFree.cmake")
 
+# Rendering tests run under a private Xvfb each (see the script for why not xvfb-run -a).
+find_program(XVFB_EXECUTABLE NAMES Xvfb REQUIRED)
+set(INFOFUSION_XVFB_RUN "${CMAKE_CURRENT_SOURCE_DIR}/run-with-xvfb.sh")
+
 add_subdirectory(Cxx)
 add_subdirectory(Python)
 

@@ -37,3 +37,23 @@ add_executable(TestFusionFilters TestFusionFilters.cxx)
 target_link_libraries(TestFusionFilters PRIVATE InfoFusion::Filters VTK::CommonCore
   VTK::CommonDataModel VTK::CommonExecutionModel GTest::gtest_main)
 gtest_discover_tests(TestFusionFilters TEST_PREFIX "Filters." DISCOVERY_TIMEOUT 60)
+
+# The fused volume mapper in a real render window. Every test runs under its own Xvfb
+# (rendering is X11 only here).
+add_executable(TestFusionVolumeMapper TestFusionVolumeMapper.cxx)
+target_link_libraries(TestFusionVolumeMapper PRIVATE InfoFusion::Rendering InfoFusion::Filters
+  VTK::CommonCore VTK::CommonDataModel VTK::RenderingCore VTK::RenderingVolume
+  VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::IOImage GTest::gtest_main)
+vtk_module_autoinit(TARGETS TestFusionVolumeMapper
+  MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
+set_target_properties(TestFusionVolumeMapper PROPERTIES
+  CROSSCOMPILING_EMULATOR "${INFOFUSION_XVFB_RUN}")
+# Folders compiled in (gtest_discover_tests cannot pass several environment variables).
+target_compile_definitions(TestFusionVolumeMapper PRIVATE
+  INFOFUSION_DATA_DIR_DEFAULT="${INFOFUSION_DATA_DIR}"
+  INFOFUSION_BASELINE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/Testing/Data/Baselines"
+  INFOFUSION_TEST_OUTPUT_DEFAULT="${CMAKE_CURRENT_BINARY_DIR}/TestFusionVolumeMapper")
+gtest_discover_tests(TestFusionVolumeMapper
+  TEST_PREFIX "Rendering."
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "INFOFUSION_NUM_THREADS=2")

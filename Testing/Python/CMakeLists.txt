@@ -1,12 +1,11 @@
 # pvpython tests: each script loads the built plugin and checks real outputs.
 find_program(PVPYTHON_EXECUTABLE NAMES pvpython pvpython-5.11 REQUIRED)
-find_program(XVFB_RUN_EXECUTABLE NAMES xvfb-run)
 
 set(INFOFUSION_PLUGIN_FILE
   "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-5.11/plugins/InfoFusion/InfoFusion.so")
 
 # infofusion_add_pvpython_test(<name> <script> [RENDERING] [ARGS ...])
-# RENDERING runs it under xvfb-run (rendering is X11 only here).
+# RENDERING runs it under a private Xvfb (rendering is X11 only here).
 function (infofusion_add_pvpython_test name script)
   cmake_parse_arguments(arg "RENDERING" "TIMEOUT" "ARGS" ${ARGN})
   set(command "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
@@ -14,7 +13,7 @@ function (infofusion_add_pvpython_test name script)
     --plugin "${INFOFUSION_PLUGIN_FILE}" --data "${INFOFUSION_DATA_DIR}"
     --output "${CMAKE_CURRENT_BINARY_DIR}/${name}" ${arg_ARGS})
   if (arg_RENDERING)
-    set(command "${XVFB_RUN_EXECUTABLE}" -a ${command})
+    set(command "${INFOFUSION_XVFB_RUN}" ${command})
   endif ()
   add_test(NAME "Python.${name}" COMMAND ${command})
   if (NOT arg_TIMEOUT)

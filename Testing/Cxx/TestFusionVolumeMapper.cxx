@@ -1,0 +1,370 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// vtkFusionVolumeMapper in a real render window (run under xvfb-run): against VTK's own
+// single-volume CPU ray caster where the fusion reduces to one model, against committed
+// baselines, and for its invariances and refusals.
+#include "ImageComparison.h"
+
+#include "vtkFusionVolumeMapper.h"
+#include "vtkInformationFusion.h"
+#include "vtkMedicalImageReader.h"
+#include "vtkMultimodalHeadPhantom.h"
+
+#include "vtkCallbackCommand.h"
+#include "vtkCamera.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkCommand.h"
+#include "vtkDataArray.h"
+#include "vtkFieldData.h"
+#include "vtkFixedPointVolumeRayCastMapper.h"
+#include "vtkImageData.h"
+#include "vtkNew.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkSmartPointer.h"
+#include "vtkStringArray.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <string>
+
+namespace
+{
+constexpr int kSize = 300;
+
+vtkSmartPointer<vtkImageData> PhantomFusion()
+{
+  static vtkSmartPointer<vtkImageData> cached;
+  if (!cached)
+  {
+    vtkNew<vtkMultimodalHeadPhantom> phantom;
+    phantom->SetDimensions(96, 96, 72);
+    vtkNew<vtkInformationFusion> fusion;
+    fusion->SetInputConnection(0, phantom->GetOutputPort(0));
+    fusion->SetInputConnection(1, phantom->GetOutputPort(1));
+    fusion->Update();
+    cached = vtkSmartPointer<vtkImageData>::New();
+    cached->ShallowCopy(fusion->GetOutput());
+  }
+  return cached;
+}
+
+vtkSmartPointer<vtkImageData> StrokeFusion(const char* strategy)
+{
+  const std::string data = testing_images::Environment("INFOFUSION_DATA_DIR", INFOFUSION_DATA_DIR_DEFAULT);
+  vtkNew<vtkMedicalImageReader> t1, flair;
+  t1->SetFileName((data + "/stroke_T1.nii.gz").c_str());
+  flair->SetFileName((data + "/stroke_FLAIR.nii.gz").c_str());
+  vtkNew<vtkInformationFusion> fusion;
+  fusion->SetInputConnection(0, t1->GetOutputPort());
+  fusion->SetInputConnection(1, flair->GetOutputPort());
+  fusion->SetStrategyName(strategy);
+  fusion->Update();
+  auto out = vtkSmartPointer<vtkImageData>::New();
+  out->ShallowCopy(fusion->GetOutput());
+  return out;
+}
+
+/// A copy of `fused` whose weight array is `value` everywhere.
+vtkSmartPointer<vtkImageData> WithConstantWeight(vtkImageData* fused, unsigned char value)
+{
+  auto copy = vtkSmartPointer<vtkImageData>::New();
+  copy->ShallowCopy(fused);
+  vtkNew<vtkUnsignedCharArray> source;
+  source->SetName("Source");
+  source->SetNumberOfValues(fused->GetNumberOfPoints());
+  source->FillValue(value);
+  copy->GetPointData()->RemoveArray("Source");
+  copy->GetPointData()->AddArray(source);
+  return copy;
+}
+
+/// A colour ramp and an opacity that is 0 below `start` of the array's range and rises
+/// to `top` at its maximum: background transparent, structure visible.
+void SetTransferFunctions(vtkVolumeProperty* property, int index, vtkDataArray* array,
+  double start, double top, bool warm)
+{
+  double r[2];
+  array->GetRange(r);
+  const double span = r[1] - r[0];
+  vtkNew<vtkColorTransferFunction> colors;
+  if (warm)
+  {
+    colors->AddRGBPoint(r[0], 0.2, 0.05, 0.0);
+    colors->AddRGBPoint(r[0] + 0.5 * span, 0.9, 0.5, 0.2);
+    colors->AddRGBPoint(r[1], 1.0, 1.0, 0.85);
+  }
+  else
+  {
+    colors->AddRGBPoint(r[0], 0.0, 0.05, 0.2);
+    colors->AddRGBPoint(r[0] + 0.5 * span, 0.2, 0.6, 0.9);
+    colors->AddRGBPoint(r[1], 0.85, 1.0, 1.0);
+  }
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(r[0], 0.0);
+  opacity->AddPoint(r[0] + start * span, 0.0);
+  opacity->AddPoint(r[1], top);
+  property->SetColor(index, colors);
+  property->SetScalarOpacity(index, opacity);
+  property->SetScalarOpacityUnitDistance(index, 2.0);
+}
+
+struct Scene
+{
+  vtkNew<vtkRenderWindow> window;
+  vtkNew<vtkRenderer> renderer;
+  vtkNew<vtkVolume> volume;
+  vtkNew<vtkVolumeProperty> property;
+  vtkNew<vtkFusionVolumeMapper> mapper;
+
+  explicit Scene(vtkImageData* fused)
+  {
+    window->SetSize(kSize, kSize);
+    window->SetMultiSamples(0);
+    window->OffScreenRenderingOn();
+    window->AddRenderer(renderer);
+    renderer->SetBackground(0, 0, 0);
+    mapper->SetInputData(fused);
+    mapper->SetSampleDistance(0.5);
+    property->SetInterpolationTypeToLinear();
+    vtkPointData* pd = fused->GetPointData();
+    const std::string a = FieldName(fused, "ArrayA"), b = FieldName(fused, "ArrayB");
+    SetTransferFunctions(property, 0, pd->GetArray(a.c_str()), 0.42, 0.6, true);
+    SetTransferFunctions(property, 1, pd->GetArray(b.c_str()), 0.3, 0.35, false);
+    volume->SetMapper(mapper);
+    volume->SetProperty(property);
+    renderer->AddVolume(volume);
+    renderer->ResetCamera();
+    vtkCamera* camera = renderer->GetActiveCamera();
+    camera->Azimuth(35);
+    camera->Elevation(25);
+    camera->OrthogonalizeViewUp();
+    camera->Zoom(1.3);
+    renderer->ResetCameraClippingRange();
+  }
+
+  static std::string FieldName(vtkImageData* image, const char* key)
+  {
+    auto* s = vtkStringArray::SafeDownCast(image->GetFieldData()->GetAbstractArray(key));
+    return s ? s->GetValue(0) : std::string();
+  }
+
+  vtkSmartPointer<vtkImageData> Shot()
+  {
+    window->Render();
+    return testing_images::Capture(window);
+  }
+};
+
+/// Renders one model with vtkFixedPointVolumeRayCastMapper in the same scene, with the
+/// transfer function of `component` and the same sample distance.
+vtkSmartPointer<vtkImageData> FixedPointShot(Scene& scene, vtkImageData* fused, const std::string& name,
+  int component)
+{
+  auto single = vtkSmartPointer<vtkImageData>::New();
+  single->ShallowCopy(fused);
+  single->GetPointData()->SetScalars(fused->GetPointData()->GetArray(name.c_str()));
+  vtkNew<vtkFixedPointVolumeRayCastMapper> fixed;
+  fixed->SetInputData(single);
+  fixed->SetSampleDistance(scene.mapper->GetSampleDistance());
+  fixed->AutoAdjustSampleDistancesOff();
+  fixed->SetImageSampleDistance(1.0);
+  fixed->SetNumberOfThreads(2);
+  vtkNew<vtkVolumeProperty> property;
+  property->SetInterpolationTypeToLinear();
+  property->SetColor(0, scene.property->GetRGBTransferFunction(component));
+  property->SetScalarOpacity(0, scene.property->GetScalarOpacity(component));
+  property->SetScalarOpacityUnitDistance(0, scene.property->GetScalarOpacityUnitDistance(component));
+  scene.volume->SetMapper(fixed);
+  scene.volume->SetProperty(property);
+  auto shot = scene.Shot();
+  scene.volume->SetMapper(scene.mapper);
+  scene.volume->SetProperty(scene.property);
+  return shot;
+}
+
+void ExpectCloseToFixedPoint(unsigned char weight)
+{
+  vtkSmartPointer<vtkImageData> fused = WithConstantWeight(PhantomFusion(), weight);
+  Scene scene(fused);
+  const auto ours = scene.Shot();
+  const std::string shown = Scene::FieldName(fused, weight ? "ArrayB" : "ArrayA");
+  const std::string hidden = Scene::FieldName(fused, weight ? "ArrayA" : "ArrayB");
+  const auto vtk = FixedPointShot(scene, fused, shown, weight);
+  const auto d = testing_images::Compare(ours, vtk, 16);
+  std::cout << "[vs vtkFixedPointVolumeRayCastMapper, Source = " << int(weight) << "] mean "
+            << d.mean << " max " << d.max << ", " << d.fractionOver * 100
+            << "% of pixels over 16 levels; coverage " << testing_images::CoveredFraction(ours)
+            << "\n";
+  ASSERT_TRUE(d.comparable);
+  EXPECT_GT(testing_images::CoveredFraction(ours), 0.15);
+  EXPECT_LE(d.mean, 1.5);
+  EXPECT_LE(d.fractionOver, 0.01);
+  // The comparison can tell the models apart: the other model's rendering is far off.
+  const auto other = FixedPointShot(scene, fused, hidden, weight ? 0 : 1);
+  const auto wrong = testing_images::Compare(ours, other, 16);
+  std::cout << "[negative control, the other model] mean " << wrong.mean << ", "
+            << wrong.fractionOver * 100 << "% over 16\n";
+  EXPECT_GT(wrong.mean, 4 * d.mean + 1.0);
+  if (d.mean > 1.5 || d.fractionOver > 0.01)
+  {
+    const std::string out = testing_images::Environment("INFOFUSION_TEST_OUTPUT", INFOFUSION_TEST_OUTPUT_DEFAULT);
+    testing_images::WritePng(ours, out + "/fixedpoint_ours.png");
+    testing_images::WritePng(vtk, out + "/fixedpoint_vtk.png");
+  }
+}
+} // namespace
+
+TEST(FusionVolumeMapper, SourceZeroMatchesVtkFixedPointOnA)
+{
+  ExpectCloseToFixedPoint(0);
+}
+
+TEST(FusionVolumeMapper, SourceOneMatchesVtkFixedPointOnB)
+{
+  ExpectCloseToFixedPoint(1);
+}
+
+TEST(FusionVolumeMapper, PhantomRedGreenBaseline)
+{
+  Scene scene(PhantomFusion());
+  scene.mapper->SetColorMode(vtkFusionVolumeMapper::RED_GREEN);
+  const auto shot = scene.Shot();
+  // Red/green: no blue at all.
+  const unsigned char* p = testing_images::Bytes(shot);
+  int blue = 0;
+  for (int i = 0; i < kSize * kSize; ++i)
+  {
+    blue = std::max<int>(blue, p[3 * i + 2]);
+  }
+  EXPECT_EQ(blue, 0);
+  testing_images::ExpectMatchesBaseline(shot, "Mapper_PhantomRedGreen");
+}
+
+TEST(FusionVolumeMapper, PhantomGreyBaseline)
+{
+  Scene scene(PhantomFusion());
+  scene.mapper->SetColorMode(vtkFusionVolumeMapper::GREY);
+  const auto shot = scene.Shot();
+  const unsigned char* p = testing_images::Bytes(shot);
+  int spread = 0;
+  for (int i = 0; i < kSize * kSize; ++i)
+  {
+    spread = std::max(spread, std::abs(int(p[3 * i]) - int(p[3 * i + 1])));
+    spread = std::max(spread, std::abs(int(p[3 * i + 1]) - int(p[3 * i + 2])));
+  }
+  EXPECT_LE(spread, 1); // grey: r = g = b
+  testing_images::ExpectMatchesBaseline(shot, "Mapper_PhantomGrey");
+}
+
+TEST(FusionVolumeMapper, PhantomCroppedBaseline)
+{
+  Scene scene(PhantomFusion());
+  const auto whole = scene.Shot();
+  double b[6];
+  PhantomFusion()->GetBounds(b);
+  // Keep the back-left octant's complement: a corner cut out shows the interior.
+  scene.mapper->CroppingOn();
+  scene.mapper->SetCroppingRegionPlanes(b[0], 0.5 * (b[0] + b[1]), b[2], 0.5 * (b[2] + b[3]),
+    0.5 * (b[4] + b[5]), b[5]);
+  scene.mapper->SetCroppingRegionFlags(0x7FFFFFF & ~(1 << (1 + 3 * 1 + 9 * 1)) & ~(1 << (0 + 3 * 0 + 9 * 2)));
+  const auto cut = scene.Shot();
+  EXPECT_GT(testing_images::Compare(whole, cut, 16).fractionOver, 0.01);
+  testing_images::ExpectMatchesBaseline(cut, "Mapper_PhantomCropped");
+}
+
+TEST(FusionVolumeMapper, PhantomShadedBaseline)
+{
+  Scene scene(PhantomFusion());
+  const auto flat = scene.Shot();
+  scene.property->ShadeOn(0);
+  scene.property->SetAmbient(0, 0.25);
+  scene.property->SetDiffuse(0, 0.75);
+  scene.property->SetSpecular(0, 0.3);
+  const auto shaded = scene.Shot();
+  EXPECT_GT(testing_images::Compare(flat, shaded, 16).fractionOver, 0.05);
+  testing_images::ExpectMatchesBaseline(shaded, "Mapper_PhantomShaded");
+}
+
+TEST(FusionVolumeMapper, StrokeTwoStrategiesBaselines)
+{
+  const auto miltt = StrokeFusion("MILTT");
+  const auto nmer = StrokeFusion("NMER");
+  Scene first(miltt);
+  const auto shotMiltt = first.Shot();
+  Scene second(nmer);
+  const auto shotNmer = second.Shot();
+  EXPECT_GT(testing_images::CoveredFraction(shotMiltt), 0.1);
+  // Different strategies choose different voxels, so the pictures differ.
+  EXPECT_GT(testing_images::Compare(shotMiltt, shotNmer, 16).fractionOver, 0.01);
+  testing_images::ExpectMatchesBaseline(shotMiltt, "Mapper_StrokeMILTT");
+  testing_images::ExpectMatchesBaseline(shotNmer, "Mapper_StrokeNMER");
+}
+
+TEST(FusionVolumeMapper, SameImageForAnyThreadCount)
+{
+  Scene scene(PhantomFusion());
+  scene.property->ShadeOn(0);
+  scene.mapper->SetNumberOfThreads(1);
+  const auto one = scene.Shot();
+  scene.mapper->SetNumberOfThreads(2);
+  const auto two = scene.Shot();
+  scene.mapper->SetNumberOfThreads(5);
+  const auto five = scene.Shot();
+  EXPECT_EQ(testing_images::Compare(one, two, 0).max, 0);
+  EXPECT_EQ(testing_images::Compare(one, five, 0).max, 0);
+}
+
+TEST(FusionVolumeMapper, InteractiveRendersCastFewerRays)
+{
+  Scene scene(PhantomFusion());
+  scene.Shot();
+  const vtkIdType still = scene.mapper->GetLastRayCount();
+  scene.mapper->ForceInteractiveOn();
+  scene.mapper->SetInteractiveImageSampleDistance(2);
+  const auto coarse = scene.Shot();
+  const vtkIdType interactive = scene.mapper->GetLastRayCount();
+  EXPECT_GT(still, 0);
+  EXPECT_LE(interactive, still / 3);
+  EXPECT_GT(testing_images::CoveredFraction(coarse), 0.15); // still fills the same area
+  // And the render window's desired update rate switches it the same way.
+  scene.mapper->ForceInteractiveOff();
+  scene.window->SetDesiredUpdateRate(15.0);
+  scene.Shot();
+  EXPECT_EQ(scene.mapper->GetLastRayCount(), interactive);
+}
+
+TEST(FusionVolumeMapper, RefusesInputWithoutItsArrays)
+{
+  vtkNew<vtkImageData> plain;
+  plain->SetDimensions(8, 8, 8);
+  plain->AllocateScalars(VTK_FLOAT, 1);
+  Scene scene(PhantomFusion());
+  scene.mapper->SetInputData(plain);
+  int errors = 0;
+  vtkNew<vtkCallbackCommand> counter;
+  counter->SetClientData(&errors);
+  counter->SetCallback([](vtkObject*, unsigned long, void* data, void*) { ++*static_cast<int*>(data); });
+  scene.mapper->AddObserver(vtkCommand::ErrorEvent, counter);
+  const auto shot = scene.Shot();
+  EXPECT_GE(errors, 1);
+  EXPECT_EQ(testing_images::CoveredFraction(shot), 0.0); // nothing drawn, no crash
+  // A two-component weight is refused too.
+  auto fused = WithConstantWeight(PhantomFusion(), 0);
+  vtkNew<vtkUnsignedCharArray> wide;
+  wide->SetName("Wide");
+  wide->SetNumberOfComponents(2);
+  wide->SetNumberOfTuples(fused->GetNumberOfPoints());
+  wide->FillValue(0);
+  fused->GetPointData()->AddArray(wide);
+  scene.mapper->SetInputData(fused);
+  scene.mapper->SetWeightArrayName("Wide");
+  errors = 0;
+  scene.Shot();
+  EXPECT_GE(errors, 1);
+}
