@@ -4,7 +4,22 @@ voxels) resampled in this test through a known rigid transform onto a grid of it
 The two SPM templates are not aligned to the millimetre under mutual information:
 registering the untransformed PET to the T1 (same grid, identity expected) settles
 (-1.3, +1.0, -1.9) mm away, whatever the bins, levels or sampling, so the absolute error
-against the known transform cannot drop below about 2.5 mm. The test therefore checks
+against the known transform cannot drop below about 2.5 mm. This is the data, not the
+settings (measured with the filter and with a C++ copy of its ITK set-up, issue 3's note):
+  - identity-pair mean error from identity, Rigid / Affine: 2.48-2.79 / 2.55-2.87 mm for
+    MetricBins 16-64, SamplingPercentage 20-100 (also dense, every voxel), finest sigma
+    0, 1 or 2 voxels, Levels 1-4, Geometry, Moments or no initialization; a fixed mask
+    T1 > 0.1, 0.3 or 0.5 gives 2.2-2.8 / 3.1-4.3 mm; against this test's known transform
+    none falls below 2 mm for both types (best 2.24 Rigid, 2.13 Affine);
+  - the dense Mattes MI (32 bins, every voxel) is higher at the optimum than at identity
+    (0.910 vs 0.856), and so is ITK's JointHistogramMutualInformation metric (1.415 vs
+    1.374);
+  - exchanging fixed and moving reverses the offset, (+1.5, -1.0, +1.6) mm;
+  - with the same settings the avg152T2 and avg152PD templates register to the T1 within
+    0.53 mm mean of identity (Rigid; T2 Affine 0.90 mm), so the settings find the MNI
+    alignment where the pair has it.
+Regular sampling stops at 1.5 mm on the identity pair only by chance (its dense MI is lower
+than the optimum's) and gives 2.5 mm against the known transform. The test therefore checks
   - recovery of the known transform relative to the pair's own optimum T0 (the
     registration of the untransformed pair): mean error below 1 mm, max below 2 mm;
   - the absolute error against the known transform: mean below 3 mm (what holds),
