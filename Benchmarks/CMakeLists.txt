@@ -8,3 +8,5 @@ target_include_directories(InfoFusionBenchmarks PRIVATE ${ITK_INCLUDE_DIRS})
 get_filename_component(infofusion_bench_data "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 target_compile_definitions(InfoFusionBenchmarks PRIVATE
   "INFOFUSION_BENCH_DEFAULT_DATA_DIR=\"${infofusion_bench_data}\"")
+
+include("${CMAKE_CURRENT_SOURCE_DIR}/RenderBenchmarks.cmake")
