@@ -1,0 +1,226 @@
+"""The "Fusion Volume" representation from pvpython (SPEC section 8, issue 4): the fused
+phantom rendered through ParaView's per-array transfer functions, compared with a committed
+baseline, plus checks that need no baseline: the picture is not empty, Red-Green has no
+blue and Grey no colour, switching the colour mode changes the picture, cropping removes
+pixels, B's colour map changes only the pixels where B shows, B's defaults show B, and
+ParaView's interactive renders reach the mapper's interactive settings."""
+import os
+
+import numpy as np
+
+from infofusion_images import BASELINE_DIR, compare, compare_with_baseline, difference, read_png
+from infofusion_testing import Checker, MessageCapture, load_plugin, parse_args
+
+args = parse_args()
+simple = load_plugin(args, globals())
+
+check = Checker()
+SIZE = [360, 360]
+
+
+def points(pairs):
+    """ParaView's opacity points (x, y, midpoint, sharpness) from (x, y) pairs."""
+    return [v for i in range(0, len(pairs), 2) for v in (pairs[i], pairs[i + 1], 0.5, 0.0)]
+
+
+BASELINE = "FusionVolumeRepresentation.png"
+
+# The phantom at 2 mm (96 x 96 x 72): the same head as the default grid, in less time.
+phantom = MultimodalHeadPhantom(Dimensions=[96, 96, 72], Spacing=[2.0, 2.0, 2.0])  # noqa: F821
+fusion = InformationFusion(InputA=simple.OutputPort(phantom, 0),  # noqa: F821
+                           InputB=simple.OutputPort(phantom, 1))
+fusion.UpdatePipeline()
+
+view = simple.CreateView("RenderView")
+view.ViewSize = SIZE
+view.OrientationAxesVisibility = 0
+view.UseColorPaletteForBackground = 0
+view.Background = [0.0, 0.0, 0.0]
+rep = simple.Show(fusion, view)
+rep.SetRepresentationType("Fusion Volume")
+simple.ColorBy(rep, ("POINTS", "CT"))  # A's transfer functions are the colouring array's
+rep.ScalarOpacityUnitDistance = 2.0
+
+# A (CT): bone ivory; soft tissue and air transparent.
+lut_a = simple.GetColorTransferFunction("CT")
+lut_a.AutomaticRescaleRangeMode = "Never"
+lut_a.RGBPoints = [-1000.0, 0.0, 0.0, 0.0, 200.0, 0.55, 0.45, 0.35, 1100.0, 1.0, 0.97, 0.88,
+                   3071.0, 1.0, 1.0, 1.0]
+opacity_a = simple.GetOpacityTransferFunction("CT")
+opacity_a.Points = points([-1024.0, 0.0, 250.0, 0.0, 700.0, 0.2, 1100.0, 0.8, 3071.0, 0.8])
+# B (MR-T1, fat = 1): CSF (0.2) blue, the lesion (0.4) yellow, both opaque; grey and white
+# matter (0.6, 0.8) and scalp and fat (0.9, 1) a faint haze.
+lut_b = simple.GetColorTransferFunction("MR_T1")
+lut_b.AutomaticRescaleRangeMode = "Never"
+lut_b.RGBPoints = [0.0, 0.0, 0.0, 0.0, 0.2, 0.15, 0.35, 1.0, 0.4, 1.0, 0.85, 0.1, 0.6, 0.75, 0.45, 0.4,
+                   0.8, 0.95, 0.85, 0.75, 1.0, 1.0, 0.9, 0.7]
+opacity_b = simple.GetOpacityTransferFunction("MR_T1")
+opacity_b.Points = points([0.0, 0.0, 0.13, 0.0, 0.2, 0.25, 0.27, 0.0, 0.36, 0.0, 0.4, 0.5, 0.44, 0.0,
+                           0.5, 0.002, 0.85, 0.002, 0.92, 0.006, 1.0, 0.006])
+rep.LookupTableB = lut_b
+rep.ScalarOpacityFunctionB = opacity_b
+
+# Front-left, a little above (x left-right, y posterior-anterior, z inferior-superior),
+# with the top half cropped away to show the inside (thesis section 3.6). Set after a first
+# render, which would reset it.
+simple.Render(view)
+view.CameraPosition = [-208.0, 264.0, 136.0]
+view.CameraFocalPoint = [0.0, 0.0, 0.0]
+view.CameraViewUp = [0.0, 0.0, 1.0]
+view.CameraViewAngle = 30.0
+view.CameraParallelProjection = 0
+bounds = fusion.GetDataInformation().GetBounds()
+rep.UseCropping = 1
+rep.CroppingOrigin = [0.0, 0.0, 0.5 * bounds[4]]  # planes = origin + bounds * scale
+rep.CroppingScale = [1.0, 1.0, 0.5]
+
+
+def shot(name):
+    path = os.path.join(args.output, name + ".png")
+    simple.Render(view)
+    simple.SaveScreenshot(path, view, ImageResolution=SIZE, TransparentBackground=0)
+    return read_png(path)
+
+
+def foreground(pixels):
+    return pixels.max(axis=-1) > 8
+
+
+def rays():
+    rep.SMProxy.UpdatePropertyInformation()
+    return int(rep.GetPropertyValue("FusionLastRayCount"))
+
+
+npix = SIZE[0] * SIZE[1]
+full = shot("fusion_transfer_functions")  # the baseline
+covered = foreground(full)
+colours = len(np.unique(full.reshape(-1, 3), axis=0))
+print(f"transfer functions: {100 * covered.mean():.1f}% of pixels covered, {colours} colours")
+check.check(0.10 < covered.mean() < 0.90,
+            f"the head covers 10-90% of the picture ({100 * covered.mean():.1f}%)")
+check.check(colours > 200, f"the picture is not flat ({colours} distinct colours)")
+result = compare_with_baseline(os.path.join(args.output, "fusion_transfer_functions.png"), BASELINE,
+                               args.output)
+check.check(result is not None and result.ok, f"matches the baseline {BASELINE}: {result}")
+still_rays = rays()
+check.check(still_rays > 0.1 * npix,
+            f"a still render casts a ray per pixel of the head ({still_rays} rays)")
+
+# Red-Green: A red, B green, no blue anywhere (shading is off: no white highlights).
+rep.FusionColorMode = "Red-Green"
+red_green = shot("fusion_red_green")
+red = (red_green[..., 0].astype(int) > red_green[..., 1].astype(int) + 30).mean()
+green = (red_green[..., 1].astype(int) > red_green[..., 0].astype(int) + 30).mean()
+print(f"red-green: largest blue {red_green[..., 2].max()}, {100 * red:.1f}% red, "
+      f"{100 * green:.1f}% green pixels")
+check.check(red_green[..., 2].max() <= 2, f"Red-Green has no blue (largest {red_green[..., 2].max()})")
+check.check(red > 0.01 and green > 0.01,
+            f"both A (red, {100 * red:.1f}%) and B (green, {100 * green:.1f}%) show")
+switched = compare(red_green, full)
+check.check(switched.fraction > 0.05, f"switching FusionColorMode changes the picture: {switched}")
+baseline_path = os.path.join(BASELINE_DIR, BASELINE)
+if os.path.exists(baseline_path):
+    check.check(not compare(red_green, read_png(baseline_path)).ok,
+                "the baseline comparison rejects the Red-Green picture")
+
+rep.FusionColorMode = "Grey"
+grey = shot("fusion_grey").astype(int)
+spread = int((grey.max(axis=-1) - grey.min(axis=-1)).max())
+check.check(spread <= 1 and foreground(grey.astype(np.uint8)).mean() > 0.1,
+            f"Grey is grey (largest channel spread {spread}) and not empty")
+rep.FusionColorMode = "Transfer Functions"
+
+# Cropping: without it the top of the head comes back; with it, pixels go and none appear.
+rep.UseCropping = 0
+uncropped = foreground(shot("fusion_uncropped"))
+rep.UseCropping = 1
+print(f"cropped: {100 * covered.mean():.1f}% of pixels covered "
+      f"(uncropped {100 * uncropped.mean():.1f}%)")
+check.check(covered.mean() < 0.85 * uncropped.mean(), "cropping removes pixels")
+check.check((covered & ~uncropped).mean() < 0.001, "cropping adds no pixels outside the uncropped head")
+
+# B's colour map changes only the pixels where B shows, and changes them. B shows where
+# it adds green to the Red-Green picture, widened by a pixel for the texture's filtering.
+# Green there is B's intensity over [0, 1], at least 0.13 where B's opacity is not zero, so
+# a contribution that rounds to 0 green is below 0.5 / 0.13 < 4 levels in any colour.
+TINY_B = 4
+b_green = red_green[..., 1] > 0
+padded = np.pad(b_green, 1)
+b_shows = np.max([padded[1 + dy:1 + dy + SIZE[1], 1 + dx:1 + dx + SIZE[0]]
+                  for dy in (-1, 0, 1) for dx in (-1, 0, 1)], axis=0)
+other_lut = simple.GetColorTransferFunction("InfoFusionTestOtherB")
+other_lut.AutomaticRescaleRangeMode = "Never"
+other_lut.RGBPoints = [0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 1.0]
+rep.LookupTableB = other_lut
+recoloured = shot("fusion_other_lut_b")
+rep.LookupTableB = lut_b
+change = difference(full, recoloured)
+outside = int(change[~b_shows].max()) if (~b_shows).any() else 0
+print(f"B shows on {100 * b_shows.mean():.1f}% of pixels; another LookupTableB changes "
+      f"{100 * (change > 2).mean():.1f}%, by at most {outside} levels elsewhere")
+check.check(b_shows.mean() > 0.05, f"B shows on part of the picture ({100 * b_shows.mean():.1f}%)")
+check.check((change > 2).mean() > 0.5 * b_green.mean(), "another LookupTableB recolours where B shows")
+check.check(outside <= TINY_B,
+            f"another LookupTableB changes nothing where B does not show (at most {outside} levels)")
+
+# Unset B transfer functions: the documented defaults (grey ramp, linear opacity) show B
+# where it showed, unlike a zero opacity.
+no_b_opacity = simple.GetOpacityTransferFunction("InfoFusionTestNoB")
+no_b_opacity.Points = points([0.0, 0.0, 1.0, 0.0])
+rep.ScalarOpacityFunctionB = no_b_opacity
+without_b = shot("fusion_without_b")
+check.check(int(difference(full, without_b)[~b_shows].max()) <= TINY_B,
+            "a zero opacity for B changes nothing where B does not show")
+rep.LookupTableB = None
+rep.ScalarOpacityFunctionB = None
+defaults = shot("fusion_default_b")
+check.check((difference(defaults, without_b) > 2)[b_green].mean() > 0.5,
+            "with B's transfer functions unset B still shows (the defaults)")
+rep.LookupTableB = lut_b
+rep.ScalarOpacityFunctionB = opacity_b
+again = shot("fusion_transfer_functions_again")
+check.check(difference(again, full).max() <= 1, "restoring the transfer functions restores the picture")
+
+# Interactive renders: ParaView's InteractiveRender (desired update rate 5) and
+# FusionForceInteractive both cast one ray per 2 x 2 pixels (FusionInteractiveImageSampleDistance).
+view.StillRender()
+still = rays()
+view.InteractiveRender()
+interactive = rays()
+rep.FusionForceInteractive = 1
+view.StillRender()
+forced = rays()
+rep.FusionForceInteractive = 0
+view.StillRender()
+back = rays()
+print(f"rays: still {still}, interactive {interactive}, forced {forced}, still again {back}")
+check.check(still == still_rays and back == still, "still renders cast every pixel's ray")
+check.check(abs(interactive - still / 4) < 0.1 * still / 4,
+            "ParaView's interactive render casts a quarter of the rays")
+check.check(forced == interactive, "FusionForceInteractive casts as many rays as an interactive render")
+
+# Colouring by another array than A's classifies A with that array's transfer functions:
+# the representation says so.
+with MessageCapture() as messages:
+    simple.ColorBy(rep, ("POINTS", "MR_T1"))
+    shot("fusion_coloured_by_b")
+check.check("while model A is 'CT'" in messages.output,
+            f"colouring by B's array warns that A is CT: {messages.output[:300]!r}")
+simple.ColorBy(rep, ("POINTS", "CT"))
+rep.LookupTable = lut_a
+rep.ScalarOpacityFunction = opacity_a
+
+# A volume without B or the weight: an error, no picture, no crash.
+ct_only = simple.Show(simple.OutputPort(phantom, 0), view)
+simple.Hide(fusion, view)
+with MessageCapture() as messages:
+    ct_only.SetRepresentationType("Fusion Volume")
+    simple.ColorBy(ct_only, ("POINTS", "CT"))
+    shot("fusion_bad_input")
+# Views go before the interpreter: ParaView's teardown at exit can crash with a live view.
+simple.Delete(ct_only)
+simple.Delete(rep)
+simple.Delete(view)
+check.check("error" in messages.output.lower(),
+            f"rendering the phantom's CT alone reports an error: {messages.output[:300]!r}")
+check.close()
