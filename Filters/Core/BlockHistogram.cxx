@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -72,34 +73,29 @@ public:
   void push(uint64_t key, uint64_t count)
   {
     const uint64_t h = detail::mixHash(key);
-    const uint32_t part = detail::partitionOf(h, partitions_);
+    const uint32_t part = partitions_ == 1 ? 0 : detail::partitionOf(h, partitions_);
     detail::prefetchWrite(parts_[part].slotAddress(h));
-    Pending& slot = ring_[head_];
-    if (filled_ == kDepth)
+    Pending& slot = ring_[pushed_ & (kDepth - 1)];
+    if (pushed_ >= kDepth)
     {
       parts_[slot.part].add(slot.key, slot.hash, slot.count);
     }
-    else
-    {
-      ++filled_;
-    }
     slot = Pending{ key, h, count, part };
-    head_ = (head_ + 1) % kDepth;
+    ++pushed_;
   }
 
   void drain()
   {
-    for (int i = 0; i < filled_; ++i)
+    for (uint64_t i = pushed_ > kDepth ? pushed_ - kDepth : 0; i < pushed_; ++i)
     {
-      const Pending& p = ring_[(head_ + kDepth - filled_ + i) % kDepth];
+      const Pending& p = ring_[i & (kDepth - 1)];
       parts_[p.part].add(p.key, p.hash, p.count);
     }
-    filled_ = 0;
-    head_ = 0;
+    pushed_ = 0;
   }
 
 private:
-  static constexpr int kDepth = 16;
+  static constexpr uint64_t kDepth = 16; // a power of 2
   struct Pending
   {
     uint64_t key, hash, count;
@@ -109,11 +105,10 @@ private:
   TripleTable* parts_;
   uint32_t partitions_;
   Pending ring_[kDepth];
-  int head_ = 0;
-  int filled_ = 0;
+  uint64_t pushed_ = 0;
 };
 
-/// Counts blocks into a partitioned table, one addition per run of equal keys.
+/// Counts blocks into a partitioned table, one addition per run of equal keys in a row.
 class RunCounter
 {
 public:
@@ -121,51 +116,27 @@ public:
     : adder_(parts.data(), static_cast<uint32_t>(parts.size()))
   {
   }
-  ~RunCounter() { drain(); }
-  RunCounter(const RunCounter&) = delete;
-  RunCounter& operator=(const RunCounter&) = delete;
 
   /// The blocks (p0[i], p1[i], p2[i]) for i < n.
   void row(const uint16_t* p0, const uint16_t* p1, const uint16_t* p2, int64_t n)
   {
-    for (int64_t i = 0; i < n; ++i)
+    runs_.split(p0, p1, p2, n, false);
+    const uint64_t* key = runs_.runKey.data();
+    const uint32_t* start = runs_.runStart.data();
+    for (int64_t r = 0; r < runs_.runs; ++r)
     {
-      const uint32_t a = p0[i], b = p1[i], c = p2[i];
-      if (detail::anyInvalid(a, b, c))
+      if (key[r] != detail::kNoKey)
       {
-        continue;
-      }
-      const uint64_t key = detail::canonicalKey(a, b, c);
-      if (key == last_ && run_ > 0)
-      {
-        ++run_;
-      }
-      else
-      {
-        if (run_ > 0)
-        {
-          adder_.push(last_, run_);
-        }
-        last_ = key;
-        run_ = 1;
+        adder_.push(key[r], start[r + 1] - start[r]);
       }
     }
   }
 
-  void drain()
-  {
-    if (run_ > 0)
-    {
-      adder_.push(last_, run_);
-      run_ = 0;
-    }
-    adder_.drain();
-  }
+  void drain() { adder_.drain(); }
 
 private:
   PrefetchedAdder adder_;
-  uint64_t last_ = 0;
-  uint64_t run_ = 0;
+  detail::RowRuns runs_;
 };
 
 /// Every block whose first voxel (lowest index) lies in the box, along x, y and z.
@@ -224,12 +195,15 @@ void checkInputs(const QuantizedModel& model, const GridShape& shape)
     static_cast<int64_t>(model.bins.size()),
     [&](int64_t b, int64_t e, int)
     {
-      bool local = false;
+      // bin + 1 wraps kInvalidBin to 0 and maps every other bin >= N above N; a max
+      // reduction over uint16 vectorizes.
+      uint16_t top = 0;
       for (int64_t i = b; i < e; ++i)
       {
-        local |= (bins[i] >= n) & (bins[i] != kInvalidBin);
+        const uint16_t next = static_cast<uint16_t>(bins[i] + 1);
+        top = next > top ? next : top;
       }
-      if (local)
+      if (top > n)
       {
         bad = true;
       }
@@ -258,6 +232,144 @@ void forEachTriple(const TripleTable& part, Body&& body)
   }
 }
 
+/// The retained pool behind detail::acquireMemory: released big buffers, oldest first.
+struct RetainedPool
+{
+  std::mutex mutex;
+  std::vector<detail::MemoryBlock> blocks;
+  uint64_t bytes = 0;
+};
+
+RetainedPool& retainedPool()
+{
+  static RetainedPool* pool = new RetainedPool(); // never destroyed: buffers may outlive main
+  return *pool;
+}
+
+constexpr size_t kHugePage = size_t(2) << 20;
+
+void freeBlock(const detail::MemoryBlock& b)
+{
+#if defined(__linux__)
+  munmap(b.base, b.length);
+#else
+  std::free(b.base);
+#endif
+}
+
+} // namespace
+
+namespace detail
+{
+
+MemoryBlock acquireMemory(size_t bytes, bool zeroed)
+{
+  {
+    RetainedPool& pool = retainedPool();
+    std::lock_guard<std::mutex> lock(pool.mutex);
+    size_t best = pool.blocks.size();
+    for (size_t i = 0; i < pool.blocks.size(); ++i)
+    {
+      const size_t c = pool.blocks[i].capacity;
+      if (c >= bytes && c <= 2 * bytes + kHugePage &&
+        (best == pool.blocks.size() || c < pool.blocks[best].capacity))
+      {
+        best = i;
+      }
+    }
+    if (best < pool.blocks.size())
+    {
+      const MemoryBlock b = pool.blocks[best];
+      pool.blocks.erase(pool.blocks.begin() + static_cast<std::ptrdiff_t>(best));
+      pool.bytes -= b.length;
+      if (zeroed)
+      {
+        std::memset(b.data, 0, bytes);
+      }
+      return b;
+    }
+  }
+  MemoryBlock b;
+  const size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+#if defined(__linux__)
+  // Fresh anonymous pages are zero; over-allocate one huge page to align.
+  b.length = rounded + kHugePage;
+  void* base = mmap(nullptr, b.length, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (base == MAP_FAILED)
+  {
+    throw std::bad_alloc();
+  }
+  b.base = base;
+  b.data = reinterpret_cast<void*>(
+    (reinterpret_cast<uintptr_t>(base) + kHugePage - 1) & ~uintptr_t(kHugePage - 1));
+  b.capacity = rounded;
+#if defined(MADV_HUGEPAGE)
+  madvise(b.data, rounded, MADV_HUGEPAGE);
+#endif
+#else
+  b.length = rounded;
+  b.base = std::aligned_alloc(kHugePage, rounded);
+  if (!b.base)
+  {
+    throw std::bad_alloc();
+  }
+  b.data = b.base;
+  b.capacity = rounded;
+  if (zeroed)
+  {
+    std::memset(b.data, 0, bytes);
+  }
+#endif
+  return b;
+}
+
+void releaseMemory(const MemoryBlock& block)
+{
+  RetainedPool& pool = retainedPool();
+  std::vector<MemoryBlock> evicted;
+  {
+    std::lock_guard<std::mutex> lock(pool.mutex);
+    pool.blocks.push_back(block);
+    pool.bytes += block.length;
+    while (pool.bytes > kRetainedMemoryLimit && !pool.blocks.empty())
+    {
+      evicted.push_back(pool.blocks.front());
+      pool.bytes -= pool.blocks.front().length;
+      pool.blocks.erase(pool.blocks.begin());
+    }
+  }
+  for (const MemoryBlock& b : evicted)
+  {
+    freeBlock(b);
+  }
+}
+
+} // namespace detail
+
+void releaseRetainedMemory()
+{
+  RetainedPool& pool = retainedPool();
+  std::vector<detail::MemoryBlock> blocks;
+  {
+    std::lock_guard<std::mutex> lock(pool.mutex);
+    blocks.swap(pool.blocks);
+    pool.bytes = 0;
+  }
+  for (const detail::MemoryBlock& b : blocks)
+  {
+    freeBlock(b);
+  }
+}
+
+uint64_t retainedMemoryBytes()
+{
+  RetainedPool& pool = retainedPool();
+  std::lock_guard<std::mutex> lock(pool.mutex);
+  return pool.bytes;
+}
+
+namespace
+{
 } // namespace
 
 BlockHistogram::BlockHistogram() = default;

@@ -18,6 +18,16 @@
 namespace infofusion
 {
 
+/// The big table buffers (1 MiB and more) of a histogram are not given back to the system
+/// when it is destroyed: up to kRetainedMemoryLimit bytes of them are kept, and the next
+/// histogram's tables reuse them (cleared with memset). On this project's VMs the first
+/// touch of fresh memory costs about 2 ms per MB, more than the counting, so a histogram
+/// built after another one (model B after model A, a re-execution) runs much faster.
+/// releaseRetainedMemory() gives them back; retainedMemoryBytes() says how much is kept.
+constexpr uint64_t kRetainedMemoryLimit = uint64_t(1) << 30;
+void releaseRetainedMemory();
+uint64_t retainedMemoryBytes();
+
 class BlockHistogram
 {
 public:

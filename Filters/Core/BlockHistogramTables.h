@@ -15,7 +15,12 @@
 ///
 /// Memory: 8 bytes per slot while counting, 32 per slot once the terms exist (both for a
 /// moment), at a load factor between 0.35 and 0.7: about 45 to 90 bytes per distinct
-/// triple, never N^3.
+/// triple, never N^3. Buffers of 1 MiB and more come from a retained pool (acquireMemory):
+/// a later histogram reuses the pages of an earlier one instead of faulting in fresh ones.
+///
+/// Rows. Both passes work a row of blocks at a time (RowRuns): the canonical keys of the
+/// row (SSE2, eight blocks a step), then the runs of equal keys without branches; the
+/// count pass adds each run once, the map pass finds each run once.
 ///
 /// Evaluation order (the results are defined by it, bit for bit). With counts as doubles,
 /// for the canonical triple (l, v, h) and P3 = P3(l, v, h):
@@ -37,6 +42,9 @@
 
 #if defined(__linux__)
 #include <sys/mman.h>
+#endif
+#if defined(__SSE2__)
+#include <emmintrin.h>
 #endif
 
 /// Forced inlining for the prefetch helpers: GCC treats a function that only prefetches
@@ -85,6 +93,115 @@ inline bool anyInvalid(uint32_t a, uint32_t b, uint32_t c)
   return ((a | b | c) & ~uint32_t(kBinMask)) != 0;
 }
 
+/// The key of a block with an invalid voxel: no valid key has bits above the 36th.
+constexpr uint64_t kNoKey = ~uint64_t(0);
+
+/// Row buffers of the count and map passes: the blocks' canonical keys, then the runs of
+/// equal keys. Reused from row to row (no allocation once the first row has sized them).
+struct RowRuns
+{
+  std::vector<uint64_t> keys;    // per block; kNoKey where a voxel is invalid
+  std::vector<uint64_t> runKey;  // per run
+  std::vector<uint32_t> runStart; // per run, plus runStart[runs] = n
+  std::vector<uint32_t> runOf;   // per block: its run (only filled by split(..., true))
+  int64_t runs = 0;
+
+  /// Keys of the blocks (p0[i], p1[i], p2[i]) for i < n, and their runs. Branch-free:
+  /// about half the blocks of real data start a run, too many for a predicted branch.
+  void split(const uint16_t* p0, const uint16_t* p1, const uint16_t* p2, int64_t n, bool perBlock)
+  {
+    const size_t size = static_cast<size_t>(n) + 1;
+    if (keys.size() < size)
+    {
+      keys.resize(size);
+      runKey.resize(size);
+      runStart.resize(size);
+      runOf.resize(size);
+    }
+    uint64_t* k = keys.data();
+    int64_t i = 0;
+#if defined(__SSE2__)
+    // Eight blocks a step. Valid bins are below 4096, so signed 16-bit min and max are
+    // right on every lane that is kept; the others become kNoKey.
+    const __m128i highNibble = _mm_set1_epi16(static_cast<short>(0xF000));
+    const __m128i zero = _mm_setzero_si128();
+    for (; i + 8 <= n; i += 8)
+    {
+      const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p0 + i));
+      const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p1 + i));
+      const __m128i c = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p2 + i));
+      const __m128i invalid = _mm_xor_si128(
+        _mm_cmpeq_epi16(_mm_and_si128(_mm_or_si128(_mm_or_si128(a, b), c), highNibble), zero),
+        _mm_set1_epi16(-1));
+      const __m128i lo = _mm_min_epi16(a, c);
+      const __m128i hi = _mm_max_epi16(a, c);
+      for (int half = 0; half < 2; ++half)
+      {
+        const __m128i lo32 = half ? _mm_unpackhi_epi16(lo, zero) : _mm_unpacklo_epi16(lo, zero);
+        const __m128i b32 = half ? _mm_unpackhi_epi16(b, zero) : _mm_unpacklo_epi16(b, zero);
+        const __m128i hi32 = half ? _mm_unpackhi_epi16(hi, zero) : _mm_unpacklo_epi16(hi, zero);
+        const __m128i bad32 =
+          half ? _mm_unpackhi_epi16(invalid, invalid) : _mm_unpacklo_epi16(invalid, invalid);
+        // key = lo << 24 | b << 12 | hi: the low word takes lo's low 8 bits, the high
+        // word lo >> 8.
+        const __m128i low = _mm_or_si128(_mm_or_si128(_mm_slli_epi32(lo32, 2 * kBinBits),
+                                           _mm_slli_epi32(b32, kBinBits)),
+          hi32);
+        const __m128i high = _mm_srli_epi32(lo32, 32 - 2 * kBinBits);
+        const __m128i k01 =
+          _mm_or_si128(_mm_unpacklo_epi32(low, high), _mm_unpacklo_epi32(bad32, bad32));
+        const __m128i k23 =
+          _mm_or_si128(_mm_unpackhi_epi32(low, high), _mm_unpackhi_epi32(bad32, bad32));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(k + i + 4 * half), k01);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(k + i + 4 * half + 2), k23);
+      }
+    }
+#endif
+    for (; i < n; ++i)
+    {
+      const uint32_t a = p0[i], b = p1[i], c = p2[i];
+      const uint32_t lo = a < c ? a : c;
+      const uint32_t hi = a < c ? c : a;
+      const uint64_t key = (uint64_t(lo) << (2 * kBinBits)) | (uint64_t(b) << kBinBits) | hi;
+      // Valid bins are below 4096 and kInvalidBin is 0xFFFF (build() checks that no bin
+      // lies in [N, 0xFFFF)), so one test covers the three voxels.
+      k[i] = (a | b | c) > kBinMask ? kNoKey : key;
+    }
+    // Compaction without branches: every step writes the slot of the next run, and only a
+    // new key moves on. `previous` starts as a value no key takes.
+    uint64_t* rk = runKey.data();
+    uint32_t* rs = runStart.data();
+    uint32_t* ro = runOf.data();
+    uint64_t previous = kNoKey - 1;
+    int64_t m = 0;
+    if (perBlock)
+    {
+      for (int64_t i = 0; i < n; ++i)
+      {
+        const uint64_t key = k[i];
+        rk[m] = key;
+        rs[m] = static_cast<uint32_t>(i);
+        m += key != previous;
+        ro[i] = static_cast<uint32_t>(m - 1);
+        previous = key;
+      }
+    }
+    else
+    {
+      for (int64_t i = 0; i < n; ++i)
+      {
+        const uint64_t key = k[i];
+        rk[m] = key;
+        rs[m] = static_cast<uint32_t>(i);
+        m += key != previous;
+        previous = key;
+      }
+    }
+    rs[m] = static_cast<uint32_t>(n);
+    runs = m;
+  }
+};
+
 /// MurmurHash3's 64-bit finalizer: the high bits pick the slot, the low 32 the partition.
 inline uint64_t mixHash(uint64_t k)
 {
@@ -120,10 +237,32 @@ INFOFUSION_PREFETCH_INLINE void prefetchWrite(const void* p)
 #endif
 }
 
-/// Storage for the big tables, of trivial types. Zeroed storage comes from calloc, which
-/// gets fresh (already zero) pages from the system without writing them; big buffers ask
-/// for transparent huge pages, since first-touch page faults and TLB misses on random
-/// access otherwise cost as much as the counting itself.
+/// A big buffer's memory: `data` (2 MiB aligned) holds `capacity` bytes; `base` and
+/// `length` are what to give back to the system.
+struct MemoryBlock
+{
+  void* base = nullptr;
+  size_t length = 0;
+  void* data = nullptr;
+  size_t capacity = 0;
+};
+
+/// Buffers of at least this many bytes come from, and go back to, the retained pool.
+constexpr size_t kPooledBytes = size_t(1) << 20;
+
+/// Memory for `bytes` (>= kPooledBytes), zeroed when asked: a buffer that an earlier table
+/// released (BlockHistogram.cxx keeps them, see releaseRetainedMemory) when one of between
+/// `bytes` and twice that is there, else fresh pages (asked to be transparent huge pages).
+/// Reused memory is cleared with memset, far cheaper than the first touch of fresh pages
+/// (about 2 ms per MB on these VMs). Thread-safe. Throws std::bad_alloc.
+MemoryBlock acquireMemory(size_t bytes, bool zeroed);
+/// Gives a block back to the pool (which frees the oldest beyond its byte limit).
+void releaseMemory(const MemoryBlock& block);
+
+/// Storage for the big tables, of trivial types. Small buffers come from calloc or
+/// aligned_alloc (64-byte aligned, so that no slot straddles two lines); big ones from
+/// acquireMemory, since first-touch page faults and TLB misses on random access otherwise
+/// cost as much as the counting itself.
 template <typename T>
 class BigBuffer
 {
@@ -133,52 +272,43 @@ public:
     : size_(n)
   {
     size_t bytes = std::max<size_t>(n * sizeof(T), 1);
+    if (bytes >= kPooledBytes)
+    {
+      block_ = acquireMemory(bytes, zeroed);
+      data_ = static_cast<T*>(block_.data);
+      return;
+    }
     if (zeroed)
     {
       data_ = static_cast<T*>(std::calloc(bytes, 1));
     }
     else
     {
-      // Cache-line aligned (2 MiB for big buffers), so that no slot straddles two lines.
-      const size_t align = bytes >= (size_t(4) << 20) ? (size_t(2) << 20) : 64;
-      bytes = (bytes + align - 1) / align * align;
-      data_ = static_cast<T*>(std::aligned_alloc(align, bytes));
+      bytes = (bytes + 63) / 64 * 64;
+      data_ = static_cast<T*>(std::aligned_alloc(64, bytes));
     }
     if (!data_)
     {
       throw std::bad_alloc();
     }
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    constexpr uintptr_t kHuge = uintptr_t(2) << 20;
-    if (bytes >= 2 * kHuge)
-    {
-      const uintptr_t begin = (reinterpret_cast<uintptr_t>(data_) + kHuge - 1) & ~(kHuge - 1);
-      const uintptr_t end = (reinterpret_cast<uintptr_t>(data_) + bytes) & ~(kHuge - 1);
-      if (end > begin)
-      {
-        madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-      }
-    }
-#endif
   }
-  ~BigBuffer()
-  {
-    std::free(data_);
-  }
+  ~BigBuffer() { release(); }
   BigBuffer(const BigBuffer&) = delete;
   BigBuffer& operator=(const BigBuffer&) = delete;
   BigBuffer(BigBuffer&& o) noexcept
     : data_(std::exchange(o.data_, nullptr))
     , size_(std::exchange(o.size_, 0))
+    , block_(std::exchange(o.block_, MemoryBlock{}))
   {
   }
   BigBuffer& operator=(BigBuffer&& o) noexcept
   {
     if (this != &o)
     {
-      std::free(data_);
+      release();
       data_ = std::exchange(o.data_, nullptr);
       size_ = std::exchange(o.size_, 0);
+      block_ = std::exchange(o.block_, MemoryBlock{});
     }
     return *this;
   }
@@ -209,8 +339,24 @@ public:
   }
 
 private:
+  void release()
+  {
+    if (block_.base)
+    {
+      releaseMemory(block_);
+    }
+    else
+    {
+      std::free(data_);
+    }
+    block_ = MemoryBlock{};
+    data_ = nullptr;
+    size_ = 0;
+  }
+
   T* data_ = nullptr;
   size_t size_ = 0;
+  MemoryBlock block_;
 };
 
 /// Open addressing with linear probing over 8-byte slots: key in the low KeyBits bits,

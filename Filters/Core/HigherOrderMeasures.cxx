@@ -16,8 +16,7 @@ namespace
 using detail::Box;
 using detail::TermSlot;
 
-/// No valid key has bits above the 36th.
-constexpr uint64_t kNoKey = ~uint64_t(0);
+using detail::kNoKey;
 
 /// What one block (a, b, c) at voxels (s, s+e, s+2e) gives the voxels it touches:
 /// erEnd to s+2e (read as (a, b, c)), erStart to s (read as (c, b, a)), ee to s+e.
@@ -33,8 +32,11 @@ struct BlockTerms
 
 constexpr BlockTerms kNoBlock{ 0.0, 0.0, 0.0, 0.0 };
 
+/// The terms a missing block gives (kNoBlock): every term +0.0.
+const TermSlot kAbsentSlot{ 0, 0.0, 0.0, 0.0 };
+
 /// Looks the blocks of a row up, one find per run of equal keys. When the tables are too
-/// big for the cache, each new key's slot and terms are prefetched kDistance blocks ahead.
+/// big for the cache, each run's slot is prefetched kDistance runs ahead.
 class TermLookup
 {
 public:
@@ -52,86 +54,89 @@ public:
   /// Blocks p0[i], p1[i], p2[i] for i < n into out[i].
   void row(const uint16_t* p0, const uint16_t* p1, const uint16_t* p2, int64_t n, BlockTerms* out)
   {
-    keys_.resize(static_cast<size_t>(n));
-    uint64_t* keys = keys_.data();
-    for (int64_t i = 0; i < n; ++i)
+    runs_.split(p0, p1, p2, n, true);
+    const int64_t m = runs_.runs;
+    if (slots_.size() < static_cast<size_t>(m))
     {
-      const uint32_t a = p0[i], b = p1[i], c = p2[i];
-      keys[i] = detail::anyInvalid(a, b, c) ? kNoKey : detail::canonicalKey(a, b, c);
+      slots_.resize(static_cast<size_t>(m));
+      hashes_.resize(static_cast<size_t>(m));
     }
     if (prefetch_)
     {
-      hashes_.resize(static_cast<size_t>(n));
-      lookUp<true>(p0, p2, n, out);
+      findRuns<true>(m);
     }
     else
     {
-      lookUp<false>(p0, p2, n, out);
+      findRuns<false>(m);
+    }
+    // Read as (a, b, c) the block ends at c: its ER term is erLo when a <= c (canonical
+    // order), else erHi; from the other end it is the other one (the two are equal,
+    // bit for bit, when a == c).
+    const uint32_t* runOf = runs_.runOf.data();
+    const TermSlot* const* slots = slots_.data();
+    for (int64_t i = 0; i < n; ++i)
+    {
+      const TermSlot* e = slots[runOf[i]];
+      const bool swap = p0[i] > p2[i];
+      out[i].erEnd = swap ? e->erHi : e->erLo;
+      out[i].erStart = swap ? e->erLo : e->erHi;
+      out[i].ee = e->ee;
+      out[i].w = e == &kAbsentSlot ? 0.0 : 1.0;
     }
   }
 
 private:
   template <bool Prefetch>
-  void lookUp(const uint16_t* p0, const uint16_t* p2, int64_t n, BlockTerms* out)
+  void findRuns(int64_t m)
   {
-    const uint64_t* keys = keys_.data();
+    const uint64_t* keys = runs_.runKey.data();
     uint64_t* hashes = hashes_.data();
-    // A key that starts a run (the only kind that may need a find) gets its hash, and its
-    // slot prefetched, kDistance blocks ahead.
-    auto issue = [&](int64_t j)
+    const TermSlot** slots = slots_.data();
+    auto issue = [&](int64_t r)
     {
-      const uint64_t key = keys[j];
-      if (key != kNoKey && (j == 0 || key != keys[j - 1]))
+      const uint64_t key = keys[r];
+      if (key != kNoKey)
       {
-        hashes[j] = detail::mixHash(key);
-        tables_.prefetch(hashes[j]);
+        hashes[r] = detail::mixHash(key);
+        tables_.prefetch(hashes[r]);
       }
     };
     if (Prefetch)
     {
-      for (int64_t j = 0; j < std::min(n, kDistance); ++j)
+      for (int64_t r = 0; r < std::min(m, kDistance); ++r)
       {
-        issue(j);
+        issue(r);
       }
     }
-    for (int64_t i = 0; i < n; ++i)
+    for (int64_t r = 0; r < m; ++r)
     {
-      if (Prefetch && i + kDistance < n)
+      if (Prefetch && r + kDistance < m)
       {
-        issue(i + kDistance);
+        issue(r + kDistance);
       }
-      const uint64_t key = keys[i];
+      const uint64_t key = keys[r];
       if (key == kNoKey)
       {
-        out[i] = kNoBlock;
+        slots[r] = &kAbsentSlot;
         continue;
       }
-      if (key != last_)
+      const TermSlot* entry = Prefetch ? tables_.find(key, hashes[r]) : tables_.find(key);
+      if (!entry)
       {
-        // key != last_ implies key != keys[i - 1], so hashes[i] is set.
-        entry_ = Prefetch ? tables_.find(key, hashes[i]) : tables_.find(key);
-        if (!entry_)
-        {
-          throw std::invalid_argument(
-            "computeHigherOrderMaps: the model has a block that the histogram never counted "
-            "(was it built from another model?)");
-        }
-        last_ = key;
+        throw std::invalid_argument(
+          "computeHigherOrderMaps: the model has a block that the histogram never counted "
+          "(was it built from another model?)");
       }
-      const uint32_t a = p0[i], c = p2[i];
-      out[i].erEnd = a <= c ? entry_->erLo : entry_->erHi;
-      out[i].erStart = c <= a ? entry_->erLo : entry_->erHi;
-      out[i].ee = entry_->ee;
-      out[i].w = 1.0;
+      slots[r] = entry;
     }
   }
 
   static constexpr int64_t kDistance = 16;
   const BlockHistogram::Tables& tables_;
   bool prefetch_ = false;
-  std::vector<uint64_t> keys_, hashes_;
-  uint64_t last_ = kNoKey;
-  const TermSlot* entry_ = nullptr;
+  detail::RowRuns runs_;
+  std::vector<uint64_t> hashes_;
+  std::vector<const TermSlot*> slots_;
 };
 
 float finish(double sum, double blocks)
