@@ -1,7 +1,9 @@
-# Google Benchmark harness over the VTK-free core, on the stroke pair resampled to the
-# thesis's size (512x512x29) and to 8x that; ITK loads the data and is the Mattes MI peer.
+# Google Benchmark harness over the VTK-free core and the InformationFusion filter, on the
+# stroke pair resampled to the thesis's size (512x512x29) and to 8x that; ITK loads the data
+# and is the Mattes MI peer.
 add_executable(InfoFusionBenchmarks InfoFusionBenchmarks.cxx)
-target_link_libraries(InfoFusionBenchmarks PRIVATE InfoFusion::Core benchmark::benchmark
+target_link_libraries(InfoFusionBenchmarks PRIVATE InfoFusion::Core InfoFusion::Filters
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel benchmark::benchmark
   ${ITK_LIBRARIES})
 target_include_directories(InfoFusionBenchmarks PRIVATE ${ITK_INCLUDE_DIRS})
 # The data directory when INFOFUSION_DATA_DIR is not set: ../shared/data beside the repository.

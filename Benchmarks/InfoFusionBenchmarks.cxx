@@ -2,10 +2,13 @@
 /// \file InfoFusionBenchmarks.cxx
 /// Timings of the core measures on real data: stroke_T1 and stroke_FLAIR resampled
 /// trilinearly onto the thesis's grid (512x512x29 = 7.6 M voxels, "thesis") and onto
-/// 1024x1024x58 ("8x"), rounded to int16. The workloads are built once, outside the timed
-/// loops. Peer: ITK's Mattes mutual information (GetValue) on the thesis-size pair.
+/// 1024x1024x58 ("8x"), stored as 12-bit int16: round(16 v), see kInt16Scale. The workloads
+/// are built once, outside the timed loops. Peer: ITK's Mattes mutual information
+/// (GetValue) on the thesis-size pair. The whole InformationFusion filter (VTK) is timed
+/// for MCE and NMER: first execution of a fresh filter, re-execution with every measure
+/// recomputed, and re-execution after only a decision parameter changed.
 /// Data: $INFOFUSION_DATA_DIR, default ../shared/data beside the repository.
-/// The thesis-size arrays are also written to $INFOFUSION_BENCH_DIR (default /tmp) as raw
+/// `--write-workloads` writes both pairs to $INFOFUSION_BENCH_DIR (default /tmp) as raw
 /// int16 for Benchmarks/numpy_peer.py.
 #include "BlockHistogram.h"
 #include "ChannelMeasures.h"
@@ -15,6 +18,14 @@
 #include "ParallelFor.h"
 #include "Quantization.h"
 #include "TrilinearResampler.h"
+#include "vtkInformationFusion.h"
+
+#include <vtkFieldData.h>
+#include <vtkImageData.h>
+#include <vtkPointData.h>
+#include <vtkShortArray.h>
+#include <vtkSmartPointer.h>
+#include <vtkTrivialProducer.h>
 
 #include <itkIdentityTransform.h>
 #include <itkImage.h>
@@ -25,6 +36,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include <cmath>
@@ -80,7 +92,14 @@ Source loadSource(const std::string& name)
   return s;
 }
 
-/// One resampled pair: int16 values (rounded), 1 where the point lies inside the source.
+/// The resampled (float) intensities are stored as round(kInt16Scale * v). The stroke
+/// volumes are uint8 (0..252 and 0..255); plain rounding would leave at most 256 integer
+/// levels (232 in the resampled T1), so 1024 bins would sort the same levels as 256 and
+/// measure nothing more. Times 16 gives 12-bit values (0..4080), as a scanner's int16
+/// data, and keeps the interpolation's sub-integer detail: all 1024 bins get used.
+constexpr double kInt16Scale = 16.0;
+
+/// One resampled pair: int16 values, 1 where the point lies inside the source.
 struct Workload
 {
   GridShape shape;
@@ -114,7 +133,7 @@ void resampleOnto(const Source& src,
   for (size_t i = 0; i < values.size(); ++i)
   {
     const float v = r.values[i];
-    values[i] = std::isfinite(v) ? static_cast<int16_t>(std::lround(v)) : int16_t(0);
+    values[i] = std::isfinite(v) ? static_cast<int16_t>(std::lround(kInt16Scale * v)) : int16_t(0);
   }
 }
 
@@ -150,16 +169,26 @@ const Workload& workload(int which)
     w.spacing[a] = g.spacing[a];
     w.origin[a] = g.origin[a];
   }
-  if (which == 0)
+  return cache.emplace(which, std::move(w)).first->second;
+}
+
+/// `--write-workloads`: both pairs as raw int16 for Benchmarks/numpy_peer.py, in
+/// $INFOFUSION_BENCH_DIR (default /tmp): infofusion_{thesis,8x}_{T1,FLAIR}.i16, _shape.txt.
+int writeWorkloads()
+{
+  const char* dir = std::getenv("INFOFUSION_BENCH_DIR");
+  for (int which : { 0, 1 })
   {
-    const char* dir = std::getenv("INFOFUSION_BENCH_DIR");
-    const std::string base = std::string(dir ? dir : "/tmp") + "/infofusion_thesis_";
+    const Workload& w = workload(which);
+    const std::string base =
+      std::string(dir ? dir : "/tmp") + (which == 0 ? "/infofusion_thesis_" : "/infofusion_8x_");
     writeRaw(w.a, base + "T1.i16");
     writeRaw(w.b, base + "FLAIR.i16");
     std::ofstream(base + "shape.txt")
       << w.shape.nx << " " << w.shape.ny << " " << w.shape.nz << "\n";
+    std::cout << "[infofusion] wrote " << base << "{T1,FLAIR}.i16" << std::endl;
   }
-  return cache.emplace(which, std::move(w)).first->second;
+  return 0;
 }
 
 void setLabel(benchmark::State& state, const Workload& w)
@@ -220,14 +249,17 @@ void BM_ChannelMaps(benchmark::State& state)
 }
 
 /// Higher-order maps of one model (T1): block histogram built, then the ER map, the EE map
-/// or both. Args: workload, threads, bins, which (0: ER, 1: EE, 2: both). Quantization is
-/// outside the timed loop.
+/// or both. Args: workload, threads, bins, which (0: ER, 1: EE, 2: both), cold (1: the
+/// table memory that earlier histograms left for reuse is given back before each
+/// iteration, untimed, so every iteration pays the first touch of fresh pages, as the first
+/// histogram of a process does). Quantization is outside the timed loop.
 void BM_HigherOrder(benchmark::State& state)
 {
   const Workload& w = workload(static_cast<int>(state.range(0)));
   setThreadCount(static_cast<int>(state.range(1)));
   const int bins = static_cast<int>(state.range(2));
   const int which = static_cast<int>(state.range(3));
+  const bool cold = state.range(4) != 0;
   const int64_t n = w.shape.voxelCount();
   QuantizedModel q;
   quantize(w.a.data(), w.overlap.data(), n, bins, q);
@@ -235,6 +267,12 @@ void BM_HigherOrder(benchmark::State& state)
   uint64_t tableBytes = 0, triples = 0;
   for (auto _ : state)
   {
+    if (cold)
+    {
+      state.PauseTiming();
+      releaseRetainedMemory();
+      state.ResumeTiming();
+    }
     BlockHistogram h;
     h.build(q, w.shape);
     computeHigherOrderMaps(
@@ -291,6 +329,199 @@ void BM_ItkMattesGetValue(benchmark::State& state)
   setLabel(state, w);
 }
 
+/// The workload as two vtkImageData on one grid (A = T1, B = FLAIR), arrays borrowed from
+/// the workload (no copy), each behind a trivial producer as a pipeline source.
+struct FusionInputs
+{
+  vtkSmartPointer<vtkTrivialProducer> a, b;
+};
+
+vtkSmartPointer<vtkImageData> imageOf(const Workload& w, const std::vector<int16_t>& v,
+  const char* name)
+{
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(static_cast<int>(w.shape.nx), static_cast<int>(w.shape.ny),
+    static_cast<int>(w.shape.nz));
+  image->SetSpacing(w.spacing);
+  image->SetOrigin(w.origin);
+  auto array = vtkSmartPointer<vtkShortArray>::New();
+  array->SetName(name);
+  array->SetArray(const_cast<int16_t*>(v.data()), static_cast<vtkIdType>(v.size()), 1);
+  image->GetPointData()->SetScalars(array);
+  return image;
+}
+
+const FusionInputs& fusionInputs(int which)
+{
+  static std::map<int, FusionInputs> cache;
+  auto found = cache.find(which);
+  if (found != cache.end())
+  {
+    return found->second;
+  }
+  const Workload& w = workload(which);
+  FusionInputs in;
+  in.a = vtkSmartPointer<vtkTrivialProducer>::New();
+  in.b = vtkSmartPointer<vtkTrivialProducer>::New();
+  in.a->SetOutput(imageOf(w, w.a, "T1"));
+  in.b->SetOutput(imageOf(w, w.b, "FLAIR"));
+  return cache.emplace(which, std::move(in)).first->second;
+}
+
+/// Marks both inputs modified: the next Update recomputes every measure (the filter's
+/// cache keys on the inputs' modification times) into the arrays it already holds.
+void touchInputs(const FusionInputs& in)
+{
+  for (vtkTrivialProducer* p : { in.a.Get(), in.b.Get() })
+  {
+    vtkImageData* image = vtkImageData::SafeDownCast(p->GetOutputDataObject(0));
+    image->GetPointData()->GetScalars()->Modified();
+    image->Modified();
+  }
+}
+
+vtkSmartPointer<vtkInformationFusion> makeFusion(const FusionInputs& in, int strategy, int threads)
+{
+  auto f = vtkSmartPointer<vtkInformationFusion>::New();
+  f->SetInputAConnection(in.a->GetOutputPort());
+  f->SetInputBConnection(in.b->GetOutputPort());
+  f->SetStrategy(strategy);
+  f->SetBins(256);
+  f->SetNumberOfThreads(threads);
+  return f;
+}
+
+bool measureCacheHit(vtkInformationFusion* f)
+{
+  vtkDataArray* hit = f->GetOutput()->GetFieldData()->GetArray("MeasureCacheHit");
+  return hit && hit->GetTuple1(0) == 1.0;
+}
+
+/// Whole InformationFusion filter, first execution: a fresh filter each iteration, so every
+/// measure and output array is new. Between iterations (untimed) the previous filter is
+/// deleted and malloc_trim hands its freed memory back to the system, so that the new
+/// arrays pay their first-touch page faults as in a fresh process. Args: workload,
+/// threads, strategy (vtkInformationFusion::Strategies).
+void BM_FusionFirstExecution(benchmark::State& state)
+{
+  const FusionInputs& in = fusionInputs(static_cast<int>(state.range(0)));
+  const int threads = static_cast<int>(state.range(1));
+  const int strategy = static_cast<int>(state.range(2));
+  vtkSmartPointer<vtkInformationFusion> f;
+  for (auto _ : state)
+  {
+    state.PauseTiming();
+    f = nullptr;
+    malloc_trim(0);
+    touchInputs(in);
+    state.ResumeTiming();
+    f = makeFusion(in, strategy, threads);
+    f->Update();
+  }
+  if (measureCacheHit(f))
+  {
+    state.SkipWithError("a fresh filter reported a cache hit");
+  }
+  state.counters["voxels"] = static_cast<double>(workload(static_cast<int>(state.range(0))).shape.voxelCount());
+}
+
+/// Whole filter, re-executed after its inputs changed: every measure recomputed, into the
+/// output and measure arrays of the previous execution. Args as above.
+void BM_FusionReExecution(benchmark::State& state)
+{
+  const FusionInputs& in = fusionInputs(static_cast<int>(state.range(0)));
+  auto f = makeFusion(in, static_cast<int>(state.range(2)), static_cast<int>(state.range(1)));
+  f->Update();
+  const int runsBefore = f->GetQuantizationRuns();
+  for (auto _ : state)
+  {
+    state.PauseTiming();
+    touchInputs(in);
+    state.ResumeTiming();
+    f->Update();
+  }
+  if (f->GetQuantizationRuns() - runsBefore != static_cast<int>(state.iterations()))
+  {
+    state.SkipWithError("the measures were not recomputed at every iteration");
+  }
+  state.counters["voxels"] = static_cast<double>(workload(static_cast<int>(state.range(0))).shape.voxelCount());
+}
+
+/// Whole filter, re-executed after only a decision parameter changed: the measures come
+/// from the filter's cache (checked: MeasureCacheHit = 1 and no stage re-ran), and the
+/// normalization, collapse, decision and fused output are recomputed. Args: workload,
+/// threads, strategy, change (0: Strategy toggled within the measure, MCE <-> NMCE or
+/// NMER <-> MER; 1: CollapseMinA and CollapseMaxB toggled 0 <-> 10 %; 2: Threshold).
+void BM_FusionDecisionOnly(benchmark::State& state)
+{
+  const FusionInputs& in = fusionInputs(static_cast<int>(state.range(0)));
+  const int strategy = static_cast<int>(state.range(2));
+  const int change = static_cast<int>(state.range(3));
+  auto f = makeFusion(in, strategy, static_cast<int>(state.range(1)));
+  touchInputs(in);
+  f->Update();
+  const int runs =
+    f->GetQuantizationRuns() + f->GetChannelMeasureRuns() + f->GetHigherOrderRuns();
+  // The other strategy of the same measure.
+  const int partner = strategy == vtkInformationFusion::MCE ? vtkInformationFusion::NMCE
+    : strategy == vtkInformationFusion::NMER                ? vtkInformationFusion::MER
+                                                            : strategy;
+  int64_t i = 0;
+  bool allHits = true;
+  for (auto _ : state)
+  {
+    const bool odd = (i++ % 2) == 0;
+    switch (change)
+    {
+      case 0:
+        f->SetStrategy(odd ? partner : strategy);
+        break;
+      case 1:
+        f->SetCollapseMinA(odd ? 10.0 : 0.0);
+        f->SetCollapseMaxB(odd ? 10.0 : 0.0);
+        break;
+      default:
+        f->SetThreshold(odd ? 0.5 : 1.0);
+        break;
+    }
+    f->Update();
+    allHits = allHits && measureCacheHit(f);
+  }
+  if (!allHits ||
+    f->GetQuantizationRuns() + f->GetChannelMeasureRuns() + f->GetHigherOrderRuns() != runs)
+  {
+    state.SkipWithError("a decision-only change recomputed a measure");
+  }
+  state.counters["voxels"] = static_cast<double>(workload(static_cast<int>(state.range(0))).shape.voxelCount());
+}
+
+void fusionArgs(benchmark::internal::Benchmark* b)
+{
+  b->ArgNames({ "size", "threads", "strategy" });
+  for (int t : { 1, 2 })
+  {
+    for (int strategy : { vtkInformationFusion::MCE, vtkInformationFusion::NMER })
+    {
+      b->Args({ 0, t, strategy });
+    }
+  }
+}
+
+void decisionArgs(benchmark::internal::Benchmark* b)
+{
+  b->ArgNames({ "size", "threads", "strategy", "change" });
+  for (int t : { 1, 2 })
+  {
+    for (int strategy : { vtkInformationFusion::MCE, vtkInformationFusion::NMER })
+    {
+      for (int change : { 0, 1, 2 })
+      {
+        b->Args({ 0, t, strategy, change });
+      }
+    }
+  }
+}
+
 void channelArgs(benchmark::internal::Benchmark* b)
 {
   b->ArgNames({ "size", "threads" });
@@ -305,17 +536,20 @@ void channelArgs(benchmark::internal::Benchmark* b)
 
 void higherOrderArgs(benchmark::internal::Benchmark* b)
 {
-  b->ArgNames({ "size", "threads", "bins", "maps" });
+  b->ArgNames({ "size", "threads", "bins", "maps", "cold" });
   for (int t : { 1, 2 })
   {
     for (int bins : { 16, 64, 256, 1024 })
     {
       for (int which : { 0, 1 })
       {
-        b->Args({ 0, t, bins, which });
+        b->Args({ 0, t, bins, which, 0 });
       }
     }
-    b->Args({ 1, t, 256, 0 }); // 8x, ER at 256 bins
+    b->Args({ 0, t, 256, 0, 1 }); // ER with fresh table memory
+    b->Args({ 0, t, 1024, 0, 1 });
+    b->Args({ 1, t, 256, 0, 0 }); // 8x, ER and EE at 256 bins
+    b->Args({ 1, t, 256, 1, 0 });
   }
 }
 
@@ -324,6 +558,15 @@ void higherOrderArgs(benchmark::internal::Benchmark* b)
 BENCHMARK(BM_ChannelTables)->Apply(channelArgs)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ChannelMaps)->Apply(channelArgs)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HigherOrder)->Apply(higherOrderArgs)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FusionFirstExecution)
+  ->Apply(fusionArgs)
+  ->UseRealTime()
+  ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FusionReExecution)->Apply(fusionArgs)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FusionDecisionOnly)
+  ->Apply(decisionArgs)
+  ->UseRealTime()
+  ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ItkMattesGetValue)
   ->ArgName("threads")
   ->Arg(1)
@@ -369,6 +612,10 @@ int main(int argc, char** argv)
     if (std::strncmp(argv[i], "--peak-rss=", 11) == 0)
     {
       return peakRss(std::atoi(argv[i] + 11));
+    }
+    if (std::strcmp(argv[i], "--write-workloads") == 0)
+    {
+      return writeWorkloads();
     }
   }
   benchmark::Initialize(&argc, argv);

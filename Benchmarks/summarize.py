@@ -15,14 +15,19 @@ def main():
             continue
         name = b.get("run_name", b["name"])
         scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b.get("time_unit", "ns")]
+        if b.get("error_occurred"):
+            print("%-72s %12s  %s" % (name, "ERROR", b.get("error_message", "")))
+            continue
         extra = " ".join("%s=%.4g" % (k, b[k]) for k in ("table_bytes", "distinct_triples",
                                                         "mattes_value") if k in b)
         print("%-72s %12.2f  %s" % (name, b["real_time"] * scale, extra))
     if len(sys.argv) > 2:
         with open(sys.argv[2]) as f:
-            peer = json.loads(f.read().strip().splitlines()[-1])
-        print("%-72s %12.2f" % ("numpy_peer histogram2d CE+MI (thesis size, 256 bins)",
-                                peer["median_ms"]))
+            for line in f.read().strip().splitlines():
+                peer = json.loads(line)
+                print("%-72s %12.2f" % ("numpy_peer histogram2d CE+MI (%s, %d bins)"
+                                        % (peer.get("size", "thesis"), peer["bins"]),
+                                        peer["median_ms"]))
 
 
 if __name__ == "__main__":

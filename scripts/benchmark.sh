@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds InfoFusion (scripts/build.sh) and runs the Google Benchmark harness on the stroke
-# pair resampled to the thesis's size and to 8x, the peak resident set of ER+EE in fresh
-# processes, then the numpy peer on the same arrays, and prints a summary.
+# pair resampled to the thesis's size and to 8x (core measures, the whole InformationFusion
+# filter, ITK's Mattes MI), the peak resident set of ER+EE in fresh processes, then the
+# numpy peer on the same arrays (both sizes), and prints a summary.
 #   scripts/benchmark.sh [out.json]   (BENCHMARK_REPETITIONS, default 5; extra flags in
 #   BENCHMARK_ARGS, e.g. BENCHMARK_ARGS=--benchmark_filter=HigherOrder)
 set -euo pipefail
@@ -19,6 +20,7 @@ echo "[infofusion] load before: $(uptime)"
   ${BENCHMARK_ARGS:-} > /dev/null
 echo "[infofusion] benchmark results: $out"
 for bins in 16 64 256 1024; do "$bench" --peak-rss=$bins; done | tee "$out.rss.jsonl"
+"$bench" --write-workloads
 python="$(command -v pvpython || command -v python3)"
 "$python" "$root/Benchmarks/numpy_peer.py" | tee "$out.numpy.json"
 echo "[infofusion] load after: $(uptime)"
