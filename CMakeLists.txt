@@ -34,6 +34,7 @@ add_subdirectory(Rendering/Core)
 
 paraview_plugin_scan(
   PLUGIN_FILES      "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"
+                    "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/Workspace/paraview.plugin"
   PROVIDES_PLUGINS  infofusion_plugins
   ENABLE_BY_DEFAULT ON
   HIDE_PLUGINS_FROM_CACHE ON)

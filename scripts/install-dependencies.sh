@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # Installs what a fresh Debian 12 machine lacks to build and test InfoFusion.
 # ParaView 5.11's CMake config looks for -dev packages that paraview-dev does not pull in.
+# libqt5opengl5-dev and libboost-dev: the InfoFusionWorkspace GUI plugin (Plugin/Workspace) links
+# ParaView's Qt components, whose link interfaces name Qt5::OpenGL and Boost::boost.
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   paraview-dev python3-paraview python3-numpy
   libinsighttoolkit5-dev libgtest-dev libbenchmark-dev
   qtbase5-dev qttools5-dev libqt5svg5-dev qtxmlpatterns5-dev-tools libqt5xmlpatterns5-dev
+  libqt5opengl5-dev libboost-dev
   libutfcpp-dev libglew-dev liblz4-dev libhdf5-openmpi-dev libopenmpi-dev
   libavformat-dev libavcodec-dev libswscale-dev libogg-dev libtheora-dev libnetcdf-dev
   libexpat1-dev libfreetype-dev libjpeg-dev libpng-dev libtiff-dev libxml2-dev liblzma-dev
