@@ -120,9 +120,10 @@ def main():
     notes_path = os.path.join(args.output, "gui_notes.txt")
     notes = open(notes_path).read().split() if os.path.exists(notes_path) else []
     print("pipeline browser clicks made active:", notes)
-    if notes != ["stroke_T1", "stroke_FLAIR", "InformationFusion1"]:
-        failures.append(f"clicking the pipeline browser's rows /0/0, /0/1, /0/0/0 made {notes} active, "
-                        "not stroke_T1, stroke_FLAIR, InformationFusion1")
+    if notes != ["stroke_T1", "stroke_FLAIR", "InformationFusion1", "IntensityQuantization1"]:
+        failures.append(f"clicking the pipeline browser's rows /0/0, /0/1, /0/0/0, then the Filters "
+                        f"menu's Intensity Quantization, made {notes} active, not stroke_T1, "
+                        "stroke_FLAIR, InformationFusion1, IntensityQuantization1")
     if setup and not setup.get("setup"):
         failures.append("gui_setup.py failed: " + setup.get("error", "?"))
     if check and not check.get("check"):
