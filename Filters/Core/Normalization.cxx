@@ -118,18 +118,64 @@ NormalizationSummary normalizeAndCollapse(const float* map,
         high[c].assign(kRadix, 0);
         h = high[c].data();
       }
-      for (int64_t i = begin; i < end; ++i)
+      if (!h)
       {
-        const float v = map[i];
-        if (!std::isfinite(v))
+        // No collapse: branch-free in independent lanes, so that it vectorizes
+        // (|v| <= max is false for NaN and +-inf; min and max do not depend on order).
+        constexpr int kLanes = 16;
+        const float inf = std::numeric_limits<float>::infinity();
+        const float top = std::numeric_limits<float>::max();
+        float lmn[kLanes], lmx[kLanes];
+        int32_t lfinite[kLanes];
+        for (int l = 0; l < kLanes; ++l)
         {
-          continue;
+          lmn[l] = inf;
+          lmx[l] = -inf;
+          lfinite[l] = 0;
         }
-        p.minimum = v < p.minimum ? v : p.minimum;
-        p.maximum = v > p.maximum ? v : p.maximum;
-        ++p.finite;
-        if (h)
+        int64_t i = begin;
+        for (; i + kLanes <= end; i += kLanes)
         {
+          for (int l = 0; l < kLanes; ++l)
+          {
+            const float v = map[i + l];
+            const bool ok = std::fabs(v) <= top;
+            const float forMin = ok ? v : inf;
+            const float forMax = ok ? v : -inf;
+            lmn[l] = forMin < lmn[l] ? forMin : lmn[l];
+            lmx[l] = forMax > lmx[l] ? forMax : lmx[l];
+            lfinite[l] += ok ? 1 : 0;
+          }
+        }
+        for (; i < end; ++i)
+        {
+          const float v = map[i];
+          if (std::fabs(v) <= top)
+          {
+            lmn[0] = v < lmn[0] ? v : lmn[0];
+            lmx[0] = v > lmx[0] ? v : lmx[0];
+            ++lfinite[0];
+          }
+        }
+        for (int l = 0; l < kLanes; ++l)
+        {
+          p.minimum = lmn[l] < p.minimum ? lmn[l] : p.minimum;
+          p.maximum = lmx[l] > p.maximum ? lmx[l] : p.maximum;
+          p.finite += lfinite[l];
+        }
+      }
+      else
+      {
+        for (int64_t i = begin; i < end; ++i)
+        {
+          const float v = map[i];
+          if (!std::isfinite(v))
+          {
+            continue;
+          }
+          p.minimum = v < p.minimum ? v : p.minimum;
+          p.maximum = v > p.maximum ? v : p.maximum;
+          ++p.finite;
           ++h[orderedKey(v) >> 16];
         }
       }
@@ -246,28 +292,19 @@ NormalizationSummary normalizeAndCollapse(const float* map,
     count,
     [&](int64_t begin, int64_t end, int)
     {
+      // Branch-free, so that it vectorizes; the same arithmetic for every voxel.
+      const float nan = std::numeric_limits<float>::quiet_NaN();
+      const float top = std::numeric_limits<float>::max();
+      const float low = doLow ? lowCut : -std::numeric_limits<float>::infinity();
+      const float high = doHigh ? highCut : std::numeric_limits<float>::infinity();
       for (int64_t i = begin; i < end; ++i)
       {
         const float v = map[i];
-        if (!std::isfinite(v))
-        {
-          out[i] = std::numeric_limits<float>::quiet_NaN();
-          continue;
-        }
         float m = static_cast<float>((static_cast<double>(v) - minimum) * inverse);
-        if (m > 1.0f)
-        {
-          m = 1.0f;
-        }
-        if (doLow && v <= lowCut)
-        {
-          m = 0.0f;
-        }
-        if (doHigh && v >= highCut)
-        {
-          m = 1.0f;
-        }
-        out[i] = m;
+        m = m > 1.0f ? 1.0f : m;
+        m = (doLow && v <= low) ? 0.0f : m;
+        m = (doHigh && v >= high) ? 1.0f : m;
+        out[i] = std::fabs(v) <= top ? m : nan;
       }
     },
     kChunk);

@@ -107,6 +107,25 @@ bool nativeRange(const T* values, const uint8_t* overlap, int64_t count, T& lo, 
         mn = fmn;
         mx = fmx;
       }
+      else if constexpr (!std::is_floating_point<T>::value)
+      {
+        // Integers with a mask: a voxel outside the overlap takes the neutral value of
+        // each reduction, selected with a bit mask (GCC does not vectorize the ?: form).
+        const T top = std::numeric_limits<T>::max();
+        const T bottom = std::numeric_limits<T>::lowest();
+        uint8_t seen = 0;
+        for (int64_t i = begin; i < end; ++i)
+        {
+          const T v = values[i];
+          const T inside = static_cast<T>(-static_cast<T>(overlap[i] != 0)); // all ones or 0
+          const T forMin = static_cast<T>((v & inside) | (top & ~inside));
+          const T forMax = static_cast<T>((v & inside) | (bottom & ~inside));
+          mn = forMin < mn ? forMin : mn;
+          mx = forMax > mx ? forMax : mx;
+          seen |= overlap[i];
+        }
+        any = seen != 0;
+      }
       else
       {
         for (int64_t i = begin; i < end; ++i)
