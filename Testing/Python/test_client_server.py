@@ -1,0 +1,114 @@
+"""Client-server: the plugin loads on a local pvserver (it is marked required on the
+server), and a pvpython client connected to it fuses the phantom there, fetches the
+result and renders it with the Fusion Volume representation (server-side rendering).
+
+Run by ctest under a private Xvfb (the server renders). The test starts its own pvserver
+on a free port and stops it at the end.
+"""
+import os
+import socket
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+from infofusion_testing import Checker, parse_args, point_array
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("localhost", 0))
+        return s.getsockname()[1]
+
+
+def start_server(port, log_path):
+    log = open(log_path, "w")
+    server = subprocess.Popen(
+        ["pvserver", f"--server-port={port}", "--force-offscreen-rendering", "--multi-clients"],
+        stdout=log, stderr=subprocess.STDOUT)
+    deadline = time.time() + 60
+    while time.time() < deadline:
+        if server.poll() is not None:
+            raise RuntimeError(f"pvserver exited with {server.returncode}; see {log_path}")
+        try:
+            with socket.create_connection(("localhost", port), timeout=1):
+                pass
+            return server
+        except OSError:
+            time.sleep(0.2)
+    server.kill()
+    raise RuntimeError(f"pvserver did not listen on port {port} within 60 s; see {log_path}")
+
+
+def main():
+    args = parse_args()
+    check = Checker()
+    port = free_port()
+    server = start_server(port, os.path.join(args.output, "pvserver.log"))
+    try:
+        from paraview import servermanager, simple
+
+        connection = simple.Connect("localhost", port)
+        check.check(connection is not None and servermanager.ActiveConnection.IsRemote(),
+                    "the client is connected to a remote server")
+        # The plugin must be loaded on the server (remote=True) and the client.
+        simple.LoadPlugin(args.plugin, remote=True, ns=globals())
+        simple.LoadPlugin(args.plugin, remote=False, ns=globals())
+        phantom = MultimodalHeadPhantom(Dimensions=[64, 64, 48])  # noqa: F821 (from the plugin)
+        fusion = InformationFusion(InputA=simple.OutputPort(phantom, 0),  # noqa: F821
+                                   InputB=simple.OutputPort(phantom, 1))
+        fusion.Strategy = "NMCE"
+        fusion.UpdatePipeline()
+        info = fusion.GetDataInformation()
+        check.check(info.GetNumberOfPoints() == 64 * 64 * 48,
+                    f"the server's fusion output has every voxel (got {info.GetNumberOfPoints()})")
+
+        fetched = servermanager.Fetch(fusion)
+        source = point_array(fetched, "Source")
+        check.check(source.size == 64 * 64 * 48 and set(np.unique(source)) <= {0, 1},
+                    "the fetched Source array is 0/1 per voxel")
+        check.check(0 < source.mean() < 1, f"both models are chosen somewhere (mean {source.mean():.3f})")
+
+        view = simple.CreateView("RenderView")
+        view.ViewSize = [320, 320]
+        view.UseColorPaletteForBackground = 0
+        view.Background = [0, 0, 0]
+        view.OrientationAxesVisibility = 0
+        rep = simple.Show(fusion, view)
+        rep.SetRepresentationType("Fusion Volume")
+        simple.ColorBy(rep, ("POINTS", "CT"))
+        rep.FusionColorMode = "Red-Green"
+        view.ResetCamera()
+        view.CameraPosition = [view.CameraFocalPoint[0] + 200, view.CameraFocalPoint[1] - 150,
+                               view.CameraFocalPoint[2] + 120]
+        view.CameraViewUp = [0, 0, 1]
+        view.ResetCamera()
+        shot = os.path.join(args.output, "client_server_fusion.png")
+        simple.SaveScreenshot(shot, view, ImageResolution=[320, 320])
+        check.check(os.path.exists(shot), "the screenshot was written")
+
+        from vtkmodules.util import numpy_support
+        from vtkmodules.vtkIOImage import vtkPNGReader
+
+        reader = vtkPNGReader()
+        reader.SetFileName(shot)
+        reader.Update()
+        pixels = numpy_support.vtk_to_numpy(reader.GetOutput().GetPointData().GetScalars())
+        lit = (pixels[:, :3] > 8).any(axis=1)
+        check.check(lit.mean() > 0.1, f"the fused volume covers the view (lit {lit.mean():.3f})")
+        check.check(pixels[lit, 2].max() <= 8, "Red-Green mode on the server draws no blue")
+        check.check((pixels[lit, 0] > 40).any() and (pixels[lit, 1] > 40).any(),
+                    "both red (A) and green (B) show")
+        simple.Disconnect()
+    finally:
+        server.terminate()
+        try:
+            server.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            server.kill()
+    check.close()
+
+
+if __name__ == "__main__":
+    main()
