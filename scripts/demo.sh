@@ -8,6 +8,9 @@ out="$(mkdir -p "${1:-$root/infofusion-output}" && cd "${1:-$root/infofusion-out
 "$root/scripts/install-dependencies.sh"
 "$root/scripts/build.sh"
 build="${INFOFUSION_BUILD_DIR:-$root/build}"
-pvpython "$root/scripts/fuse.py" \
+# ParaView renders through X11 here: without a display, fused_3d.png is drawn under xvfb.
+runner=()
+[ -n "${DISPLAY:-}" ] || runner=(xvfb-run -a)
+"${runner[@]}" pvpython --force-offscreen-rendering "$root/scripts/fuse.py" \
   --plugin "$build/lib/paraview-5.11/plugins/InfoFusion/InfoFusion.so" --output "$out"
 echo "[infofusion] output folder: $out"

@@ -10,6 +10,7 @@
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkMath.h"
+#include "vtkMatrix3x3.h"
 #include "vtkObjectFactory.h"
 #include "vtkPVLODVolume.h"
 #include "vtkPartitionedDataSet.h"
@@ -18,6 +19,7 @@
 #include "vtkVariant.h"
 #include "vtkVolumeProperty.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace
@@ -79,8 +81,8 @@ void vtkFusionVolumeRepresentation::SetColorMode(int mode)
 {
   if (mode < vtkFusionVolumeMapper::TRANSFER_FUNCTIONS || mode > vtkFusionVolumeMapper::GREY)
   {
-    vtkErrorMacro("FusionColorMode must be 0 (transfer functions), 1 (red-green) or 2 (grey), not "
-      << mode);
+    vtkErrorMacro(
+      "FusionColorMode must be 0 (transfer functions), 1 (red-green) or 2 (grey), not " << mode);
     return;
   }
   this->FusionMapper->SetColorMode(mode);
@@ -153,8 +155,9 @@ double vtkFusionVolumeRepresentation::GetLastRayCastSeconds()
 }
 
 //----------------------------------------------------------------------------
-int vtkFusionVolumeRepresentation::RequestData(
-  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+int vtkFusionVolumeRepresentation::RequestData(vtkInformation* request,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
 {
   this->InputIsImage = true;
   if (inputVector[0]->GetNumberOfInformationObjects() == 1)
@@ -224,9 +227,8 @@ void vtkFusionVolumeRepresentation::UpdateTransferFunctionsB()
 
   vtkColorTransferFunction* color =
     this->LookupTableB ? this->LookupTableB.Get() : this->DefaultLookupTableB.Get();
-  vtkPiecewiseFunction* opacity = this->ScalarOpacityFunctionB
-    ? this->ScalarOpacityFunctionB.Get()
-    : this->DefaultOpacityB.Get();
+  vtkPiecewiseFunction* opacity =
+    this->ScalarOpacityFunctionB ? this->ScalarOpacityFunctionB.Get() : this->DefaultOpacityB.Get();
   if (this->Property->GetRGBTransferFunction(1) != color)
   {
     this->Property->SetColor(1, color);
@@ -244,6 +246,45 @@ void vtkFusionVolumeRepresentation::UpdateTransferFunctionsB()
 }
 
 //----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::UpdateCroppingPlanes()
+{
+  auto image = vtkImageData::SafeDownCast(this->FusionMapper->GetInputDataObject(0, 0));
+  if (!this->FusionMapper->GetCropping() || !image || image->GetDirectionMatrix()->IsIdentity())
+  {
+    return;
+  }
+  // The superclass's box is in physical space (from the physical bounds); the mapper's
+  // planes are origin + index * spacing, before the direction matrix. Take the box of the
+  // physical box's corners there: exact for axis permutations and flips (scanner images),
+  // the enclosing box for oblique ones.
+  double planes[6];
+  this->FusionMapper->GetCroppingRegionPlanes(planes);
+  const double* origin = image->GetOrigin();
+  const double* spacing = image->GetSpacing();
+  double box[6] = { VTK_DOUBLE_MAX,
+    -VTK_DOUBLE_MAX,
+    VTK_DOUBLE_MAX,
+    -VTK_DOUBLE_MAX,
+    VTK_DOUBLE_MAX,
+    -VTK_DOUBLE_MAX };
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    const double xyz[3] = {
+      planes[corner & 1], planes[2 + ((corner >> 1) & 1)], planes[4 + ((corner >> 2) & 1)]
+    };
+    double ijk[3];
+    image->TransformPhysicalPointToContinuousIndex(xyz, ijk);
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      const double d = origin[axis] + ijk[axis] * spacing[axis];
+      box[2 * axis] = std::min(box[2 * axis], d);
+      box[2 * axis + 1] = std::max(box[2 * axis + 1], d);
+    }
+  }
+  this->FusionMapper->SetCroppingRegionPlanes(box);
+}
+
+//----------------------------------------------------------------------------
 void vtkFusionVolumeRepresentation::UpdateMapperParameters()
 {
   // Scalar array selection, cropping planes from CroppingOrigin/CroppingScale, the actor's
@@ -255,12 +296,14 @@ void vtkFusionVolumeRepresentation::UpdateMapperParameters()
     return;
   }
   this->UpdateTransferFunctionsB();
+  this->UpdateCroppingPlanes();
 
   // A is classified with the colouring array's transfer functions; say so once when the
   // colouring array is not A's, since the picture is then rarely what was meant.
   vtkInformation* info = this->GetInputArrayInformation(0);
-  const char* colorName =
-    info && info->Has(vtkDataObject::FIELD_NAME()) ? info->Get(vtkDataObject::FIELD_NAME()) : nullptr;
+  const char* colorName = info && info->Has(vtkDataObject::FIELD_NAME())
+    ? info->Get(vtkDataObject::FIELD_NAME())
+    : nullptr;
   std::string nameA = IsSet(this->FusionMapper->GetArrayNameA())
     ? std::string(this->FusionMapper->GetArrayNameA())
     : FieldString(this->FusionMapper->GetInputDataObject(0, 0), "ArrayA");
@@ -271,8 +314,8 @@ void vtkFusionVolumeRepresentation::UpdateMapperParameters()
     {
       this->LastColorWarning = key;
       vtkWarningMacro("Fusion Volume: colouring by '"
-        << colorName << "' while model A is '" << nameA << "'; A is classified with '"
-        << colorName << "''s transfer functions. Colour by '" << nameA << "' to use A's own.");
+        << colorName << "' while model A is '" << nameA << "'; A is classified with '" << colorName
+        << "''s transfer functions. Colour by '" << nameA << "' to use A's own.");
     }
   }
 }

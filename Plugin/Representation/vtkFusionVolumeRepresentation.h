@@ -7,11 +7,11 @@
  * It is vtkImageVolumeRepresentation with its mapper replaced by vtkFusionVolumeMapper
  * (SPEC section 8), so data delivery, the outline LOD, shading (Shade, Ambient, Diffuse,
  * Specular, SpecularPower), cropping (UseCropping, CroppingOrigin, CroppingScale: the
- * sub-volume inside the box) and the transfer functions of model A (LookupTable,
- * ScalarOpacityFunction, ScalarOpacityUnitDistance: component 0 of the volume property)
- * work as in the "Volume" type. Model B is classified with component 1, set here through
- * SetLookupTableB / SetScalarOpacityFunctionB; where either is unset, a grey ramp and a
- * linear opacity ramp over B's data range stand in.
+ * sub-volume inside the box, a box in physical space also for images with a direction matrix) and
+ * the transfer functions of model A (LookupTable, ScalarOpacityFunction, ScalarOpacityUnitDistance:
+ * component 0 of the volume property) work as in the "Volume" type. Model B is classified with
+ * component 1, set here through SetLookupTableB / SetScalarOpacityFunctionB; where either is unset,
+ * a grey ramp and a linear opacity ramp over B's data range stand in.
  *
  * Still and interactive renders reach the mapper through the render window's desired
  * update rate (vtkPVRenderView sets 0.002 for still and 5 for interactive renders), which
@@ -91,6 +91,8 @@ private:
   std::string ResolveArrayNameB() const;
   /// Installs component 1's transfer functions, building the defaults over B's range.
   void UpdateTransferFunctionsB();
+  /// Turns the superclass's physical cropping box into the mapper's pre-direction planes.
+  void UpdateCroppingPlanes();
 
   vtkFusionVolumeMapper* FusionMapper; // owned by the superclass's VolumeMapper
   bool InputIsImage = true;
