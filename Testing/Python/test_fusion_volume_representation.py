@@ -181,6 +181,20 @@ rep.ScalarOpacityFunctionB = opacity_b
 again = shot("fusion_transfer_functions_again")
 check.check(difference(again, full).max() <= 1, "restoring the transfer functions restores the picture")
 
+# FusionArrayA/B override the field data's names: swapped, each model meets the other's
+# transfer functions; emptied again, the field data's names come back.
+with MessageCapture():
+    rep.FusionArrayA = "MR_T1"
+    rep.FusionArrayB = "CT"
+    swapped = shot("fusion_arrays_swapped")
+rep.FusionArrayA = ""
+rep.FusionArrayB = ""
+unswapped = shot("fusion_arrays_from_field_data")
+check.check(compare(swapped, full).fraction > 0.05, "FusionArrayA/FusionArrayB choose the models' arrays")
+check.check(difference(unswapped, full).max() <= 1, "empty FusionArrayA/FusionArrayB read the field data again")
+rep.SMProxy.UpdatePropertyInformation()
+check.check(rep.GetPropertyValue("FusionLastRayCastSeconds") > 0.0, "the last ray-cast time is reported")
+
 # Interactive renders: ParaView's InteractiveRender (desired update rate 5) and
 # FusionForceInteractive both cast one ray per 2 x 2 pixels (FusionInteractiveImageSampleDistance).
 view.StillRender()
