@@ -33,6 +33,13 @@ try:
             if rep.GetProperty("Representation") is not None and rep.Visibility]
         SaveScreenshot(os.path.join(output, "gui_first_view.png"), first, ImageResolution=[400, 400])
         SaveScreenshot(os.path.join(output, "gui_workspace.png"), workspace, ImageResolution=[1200, 600])
+    second = GetLayoutByName("InfoFusion Workspace 2")
+    report["second_workspace_views"] = len(GetViewsInLayout(second)) if second is not None else 0
+    pair = FindSource("InformationFusion2")
+    if pair is not None:
+        pxm = servermanager.ProxyManager()
+        report["second_fusion_inputs"] = [pxm.GetProxyName("sources", pair.InputA),
+                                          pxm.GetProxyName("sources", pair.InputB)]
     report["sources"] = sorted(name for name, _ in GetSources().keys())
     report["check"] = True
 except Exception:

@@ -4,7 +4,8 @@
      active: both readers and the fusion filter must sit where a user sees them. The third
      click selects the fusion; the InfoFusion toolbar button then builds the workspace for
      it. Last, Filters > Alphabetical > Intensity Quantization on stroke_FLAIR, through the
-     menu and the Apply button; gui_check.py records the result. -->
+     menu and the Apply button; then both readers are selected (gui_select_pair.py) and the
+     button builds a second workspace with a new fusion; gui_check.py records the result. -->
 <pqevents>
   <pqevent object="pqClientMainWindow/menubar/menu_View" command="activate" arguments="Python Shell" />
   <pqevent object="pqClientMainWindow/pipelineBrowserDock/pipelineBrowser" command="currentChanged" arguments="/0/0|0" />
@@ -19,5 +20,7 @@
   <pqevent object="pqClientMainWindow/menubar/menuFilters/Alphabetical" command="activate" arguments="IntensityQuantization" />
   <pqevent object="pqClientMainWindow/propertiesDock/propertiesPanel/Accept" command="activate" arguments="" />
   <pqevent object="pqClientMainWindow/pythonShellDock/pythonShell/consoleWidget" command="executeCommand" arguments="exec(open(__import__('os').environ['INFOFUSION_GUI_NOTE']).read())" />
+  <pqevent object="pqClientMainWindow/pythonShellDock/pythonShell/consoleWidget" command="executeCommand" arguments="exec(open(__import__('os').environ['INFOFUSION_GUI_SELECT_PAIR']).read())" />
+  <pqevent object="pqClientMainWindow/InfoFusion/1QToolButton0" command="activate" arguments="" />
   <pqevent object="pqClientMainWindow/pythonShellDock/pythonShell/consoleWidget" command="executeCommand" arguments="exec(open(__import__('os').environ['INFOFUSION_GUI_CHECK']).read())" />
 </pqevents>

@@ -80,7 +80,8 @@ def main():
 
     env = dict(os.environ, INFOFUSION_GUI_DATA=args.data, INFOFUSION_GUI_OUTPUT=args.output,
                INFOFUSION_GUI_CHECK=os.path.join(HERE, "gui_check.py"),
-               INFOFUSION_GUI_NOTE=os.path.join(HERE, "gui_note.py"), INFOFUSION_NUM_THREADS="2")
+               INFOFUSION_GUI_NOTE=os.path.join(HERE, "gui_note.py"),
+               INFOFUSION_GUI_SELECT_PAIR=os.path.join(HERE, "gui_select_pair.py"), INFOFUSION_NUM_THREADS="2")
     command = [args.xvfb_run, args.paraview, "--dr",
                f"--plugin-search-paths={args.plugin_dir}/InfoFusion,{args.plugin_dir}/InfoFusionWorkspace", "--plugins=InfoFusion,InfoFusionWorkspace",
                f"--script={os.path.join(HERE, 'gui_setup.py')}",
@@ -132,16 +133,24 @@ def main():
         for name in ("stroke_T1", "stroke_FLAIR", "InformationFusion1"):
             if name not in check.get("sources", []):
                 failures.append(f"no {name} among the GUI's sources {check.get('sources')}")
+        if check.get("second_workspace_views") != 5 or \
+                check.get("second_fusion_inputs") != ["stroke_T1", "stroke_FLAIR"]:
+            failures.append("with both readers selected, the button made a workspace of "
+                            f"{check.get('second_workspace_views')} views and a fusion of "
+                            f"{check.get('second_fusion_inputs')}, not 5 views and stroke_T1, stroke_FLAIR")
         if not check.get("workspace"):
             failures.append(f"the toolbar button made no 'InfoFusion Workspace' layout "
                             f"(layouts {check.get('layouts')})")
         if check.get("views") != 5:
             failures.append(f"the workspace holds {check.get('views')} views, not 5")
-        camera_links = [n for n in check.get("links", []) if n.startswith("InfoFusionWorkspaceCamera")]
-        if len(camera_links) != 4:
-            failures.append(f"{len(camera_links)} workspace camera links, not 4: {check.get('links')}")
-        if "InfoFusionWorkspaceSlice" not in check.get("links", []):
-            failures.append("no slice link")
+        # Each workspace: four camera links around its fused view, one slice link.
+        for prefix, slice_link in (("InfoFusionWorkspaceCamera.", "InfoFusionWorkspaceSlice"),
+                                   ("InfoFusionWorkspaceCamera2.", "InfoFusionWorkspaceSlice2")):
+            camera_links = [n for n in check.get("links", []) if n.startswith(prefix)]
+            if len(camera_links) != 4:
+                failures.append(f"{len(camera_links)} {prefix}* camera links, not 4: {check.get('links')}")
+            if slice_link not in check.get("links", []):
+                failures.append(f"no {slice_link} link")
         wanted = "Fusion Volume" if args.require_fusion_volume else setup.get("fused_representation")
         if wanted not in check.get("fused_representations", []):
             failures.append(f"the fused view shows {check.get('fused_representations')}, not {wanted!r}")
