@@ -314,8 +314,8 @@ void vtkFusionVolumeRepresentation::UpdateMapperParameters()
     {
       this->LastColorWarning = key;
       vtkWarningMacro("Fusion Volume: colouring by '"
-        << colorName << "' while model A is '" << nameA << "'; A is classified with '" << colorName
-        << "''s transfer functions. Colour by '" << nameA << "' to use A's own.");
+        << colorName << "' while model A is '" << nameA << "'; A is classified with the transfer "
+        << "functions of '" << colorName << "'. Colour by '" << nameA << "' to use A's own.");
     }
   }
 }
