@@ -28,6 +28,21 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}"
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
 
+# AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh): every target of this
+# build folder is instrumented; ParaView, VTK and ITK are not (they are only linked).
+option(INFOFUSION_SANITIZE "Build with -fsanitize=address,undefined -fno-sanitize-recover=all" OFF)
+# libFuzzer targets (Testing/Fuzz), clang only; with INFOFUSION_SANITIZE the objects also get
+# -fsanitize=fuzzer-no-link so the fuzzers see coverage of the core.
+option(INFOFUSION_FUZZ "Build the libFuzzer targets of Testing/Fuzz (needs clang)" OFF)
+if (INFOFUSION_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+  if (INFOFUSION_FUZZ)
+    add_compile_options(-fsanitize=fuzzer-no-link)
+  endif ()
+endif ()
+
 # The VTK-free cores: plain C++17 over raw arrays (the measures, and the ray caster).
 add_subdirectory(Filters/Core)
 add_subdirectory(Rendering/Core)

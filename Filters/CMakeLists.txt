@@ -14,9 +14,12 @@ set(private_classes
   vtkFusionMeasureCache
   vtkFusionOutput)
 
+# The reader's header validation, VTK- and ITK-free (Testing/Fuzz fuzzes it on raw bytes).
 vtk_module_add_module(InfoFusion::Filters
   CLASSES ${classes}
-  PRIVATE_CLASSES ${private_classes})
+  PRIVATE_CLASSES ${private_classes}
+  SOURCES MedicalImageHeader.cxx
+  PRIVATE_HEADERS MedicalImageHeader.h)
 
 vtk_module_link(InfoFusion::Filters
   PRIVATE InfoFusion::Core ${ITK_LIBRARIES})

@@ -22,6 +22,9 @@ set(INFOFUSION_XVFB_RUN "${CMAKE_CURRENT_SOURCE_DIR}/run-with-xvfb.sh")
 
 add_subdirectory(Cxx)
 add_subdirectory(Python)
+if (INFOFUSION_FUZZ)
+  add_subdirectory(Fuzz)
+endif ()
 
 # Every proxy and property documents itself in the XML (the GUI shows it as tooltips).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

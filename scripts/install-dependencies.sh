@@ -3,6 +3,7 @@
 # ParaView 5.11's CMake config looks for -dev packages that paraview-dev does not pull in.
 # libqt5opengl5-dev and libboost-dev: the InfoFusionWorkspace GUI plugin (Plugin/Workspace) links
 # ParaView's Qt components, whose link interfaces name Qt5::OpenGL and Boost::boost.
+# clang and libclang-rt-14-dev: scripts/sanitize.sh's libFuzzer targets (Testing/Fuzz).
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
@@ -16,6 +17,7 @@ packages=(
   libdouble-conversion-dev libgl2ps-dev libgdal-dev libeigen3-dev libjsoncpp-dev
   libpugixml-dev libcgns-dev python3-dev libgl-dev libxt-dev libtbb-dev libsdl2-dev
   zlib1g-dev xvfb xauth libgl1-mesa-dri
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -354,8 +354,11 @@ int64_t binPassLookup(const T* values,
       int64_t n = 0;
       for (int64_t i = begin; i < end; ++i)
       {
-        const uint16_t b = table[static_cast<U>(static_cast<U>(values[i]) - static_cast<U>(lo))];
+        // lo is the minimum over the overlap only: a voxel outside it may lie outside
+        // [lo, hi], beyond the table, so it reads entry 0 instead (found by FuzzCore).
+        const U d = static_cast<U>(static_cast<U>(values[i]) - static_cast<U>(lo));
         const bool inside = overlap[i] != 0;
+        const uint16_t b = table[inside ? d : U(0)];
         out[i] = inside ? b : kInvalidBin;
         n += inside;
       }

@@ -161,6 +161,35 @@ TEST(Quantization, OverlapMaskExcludesVoxelsFromRangeAndBins)
   EXPECT_EQ(hi, 100.0);
 }
 
+TEST(Quantization, VoxelsOutsideTheOverlapAndItsRangeAreNeverLookedUp)
+{
+  // Integer models go through a per-value table over [lo, hi] of the overlap. Voxels
+  // outside the overlap may lie far outside that range (here 2e9 below lo, and above hi):
+  // they must not index the table (FuzzCore found the out-of-bounds read; with int32 it
+  // reads gigabytes away and crashes without AddressSanitizer too). Every type, both ends.
+  const std::vector<uint8_t> overlap = { 1, 0, 1, 0, 1 };
+  {
+    const std::vector<int> v = { 1000, -2000000000, 1001, 2000000000, 1002 };
+    QuantizedModel m;
+    quantize(v.data(), overlap.data(), 5, 3, m);
+    EXPECT_EQ(m.bins, (std::vector<uint16_t>{ 0, kInvalidBin, 1, kInvalidBin, 2 }));
+    EXPECT_EQ(m.lo, 1000.0);
+    EXPECT_EQ(m.hi, 1002.0);
+  }
+  {
+    const std::vector<uint8_t> v = { 50, 0, 51, 255, 52 };
+    QuantizedModel m;
+    quantize(v.data(), overlap.data(), 5, 3, m);
+    EXPECT_EQ(m.bins, (std::vector<uint16_t>{ 0, kInvalidBin, 1, kInvalidBin, 2 }));
+  }
+  {
+    const std::vector<int16_t> v = { -1000, -32768, -999, 32767, -998 };
+    QuantizedModel m;
+    quantize(v.data(), overlap.data(), 5, 3, m);
+    EXPECT_EQ(m.bins, (std::vector<uint16_t>{ 0, kInvalidBin, 1, kInvalidBin, 2 }));
+  }
+}
+
 TEST(Quantization, BinCountOutsideTwoTo4096Throws)
 {
   const std::vector<float> v = { 0, 1, 2 };
