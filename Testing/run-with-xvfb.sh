@@ -1,28 +1,49 @@
 #!/usr/bin/env bash
-# Runs a command under a private Xvfb (24-bit screen). Unlike `xvfb-run -a`, whose free-
-# display search races when tests run in parallel (two tests on :99, and the first to
-# finish kills the other's server), Xvfb -displayfd picks a free display atomically.
+# Runs a command under a private Xvfb (24-bit screen). `xvfb-run -a` races when tests run
+# in parallel (two tests pick the same free display, and the first to finish kills the
+# other's server); `Xvfb -displayfd` creates no lock file, so other X servers may take
+# its display. Here Xvfb is started on an explicit, randomly chosen display: it takes
+# /tmp/.X<n>-lock atomically (holding its pid) and exits if that display is taken, and
+# we retry with another number.
 set -euo pipefail
 dir="$(mktemp -d)"
-Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp 3>"$dir/display" >"$dir/log" 2>&1 &
-server=$!
+server=""
 cleanup() {
-  kill "$server" 2>/dev/null || true
-  wait "$server" 2>/dev/null || true
+  if [ -n "$server" ]; then
+    kill "$server" 2>/dev/null || true
+    wait "$server" 2>/dev/null || true
+  fi
   rm -rf "$dir"
 }
 trap cleanup EXIT
 trap 'cleanup; exit 143' INT TERM
-for _ in $(seq 200); do
-  if grep -q '^[0-9][0-9]*$' "$dir/display" 2>/dev/null; then
+
+display=""
+for attempt in $(seq 20); do
+  n=$(( 100 + (RANDOM % 900) ))
+  Xvfb ":$n" -screen 0 1280x1024x24 -nolisten tcp >"$dir/log" 2>&1 &
+  server=$!
+  for _ in $(seq 200); do
+    if ! kill -0 "$server" 2>/dev/null; then
+      break # display taken (or another failure): try another number
+    fi
+    if [ -S "/tmp/.X11-unix/X$n" ] && grep -qs "$server" "/tmp/.X$n-lock"; then
+      display=":$n" # our server holds the lock and listens
+      break
+    fi
+    sleep 0.05
+  done
+  if [ -n "$display" ]; then
     break
   fi
-  if ! kill -0 "$server" 2>/dev/null; then
-    echo "run-with-xvfb: Xvfb did not start:" >&2
-    cat "$dir/log" >&2
-    exit 1
-  fi
-  sleep 0.05
+  kill "$server" 2>/dev/null || true
+  wait "$server" 2>/dev/null || true
+  server=""
 done
-export DISPLAY=":$(head -n1 "$dir/display")"
+if [ -z "$display" ]; then
+  echo "run-with-xvfb: could not start Xvfb after 20 attempts:" >&2
+  cat "$dir/log" >&2
+  exit 1
+fi
+export DISPLAY="$display"
 "$@"
