@@ -199,14 +199,21 @@ void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   for (int c = 0; c < 3; ++c)
   {
     arrays[c] = names[c].empty() ? nullptr : input->GetPointData()->GetArray(names[c].c_str());
+    if (!arrays[c] && names[c].empty())
+    {
+      vtkErrorMacro("Fusion volume: no array is named for "
+        << roles[c]
+        << (c < 2 ? ": set ArrayName" + std::string(c == 0 ? "A" : "B") +
+                 ", or render InformationFusion's output, whose field data '" +
+                 std::string(c == 0 ? "ArrayA" : "ArrayB") + "' names it."
+                  : std::string(": set WeightArrayName."))
+        );
+      return;
+    }
     if (!arrays[c])
     {
-      vtkErrorMacro("Fusion volume: no point array '"
-        << names[c] << "' for " << roles[c]
-        << (c < 2 ? " (set ArrayName" + std::string(c == 0 ? "A" : "B") +
-                 ", or give InformationFusion's output, whose field data names it)"
-                  : std::string(" (set WeightArrayName)"))
-        << ".");
+      vtkErrorMacro("Fusion volume: the input has no point array '" << names[c] << "' for "
+                                                                     << roles[c] << ".");
       return;
     }
     if (arrays[c]->GetNumberOfComponents() != 1)
