@@ -116,6 +116,18 @@ case("NIfTI bad vox_offset", patched_nifti("voxoffset.nii", 108, "<f", -10.0),
 case("NIfTI singular sform", patched_nifti("singular.nii", 280, "<12f", *([0.0] * 12)),
      "reading the header failed in ITK", "orthonormal")
 
+# Issue 6's rows: zero dimensions, a header that lies about the file's size, spacing.
+case("NIfTI zero dimension", patched_nifti("zerodim.nii", 44, "<h", 0),
+     "has an invalid dimension dim[2] = 0")
+case("NIfTI dim[0] = 0", patched_nifti("rank0.nii", 40, "<h", 0), "has an invalid dim[0] = 0")
+case("NIfTI vox_offset beyond the end of the file",
+     patched_nifti("voxoffset_far.nii", 108, "<f", 100000.0),
+     "holds 0 bytes of voxel data where the header describes 48", "it is truncated")
+case("NIfTI dimensions larger than the file", patched_nifti("bigdims.nii", 42, "<3h", 40, 30, 20),
+     "holds 48 bytes of voxel data where the header describes 48000", "it is truncated")
+case("NIfTI infinite spacing", patched_nifti("infspacing.nii", 88, "<f", float("inf")),
+     "has an invalid voxel spacing pixdim[3] = inf")
+
 write_nifti(path_of("timeseries.nii.gz"), np.stack([volume, volume]), spacing, origin, direction)
 case("4-D NIfTI", path_of("timeseries.nii.gz"), "it is 4-D with 2 volumes",
      "only the first volume is read", kind="warning")
@@ -155,11 +167,36 @@ for label, old, new, fragment in [
          "more than the 32 GiB"),
         ("unknown type", "ElementType = MET_SHORT", "ElementType = MET_QUATERNION",
          "unsupported ElementType"),
-        ("no ElementDataFile", "ElementDataFile = LOCAL", "", "no ElementDataFile field")]:
+        ("no ElementDataFile", "ElementDataFile = LOCAL", "", "no ElementDataFile field"),
+        ("NaN spacing", "ElementSpacing = 0.5", "ElementSpacing = nan", "invalid ElementSpacing"),
+        ("negative spacing", "ElementSpacing = 0.5", "ElementSpacing = -0.5",
+         "invalid ElementSpacing"),
+        ("zero NDims", "NDims = 3", "NDims = 0", "has NDims = 0")]:
     name = "mha_" + label.replace(" ", "_") + ".mha"
     voxels = volume.tobytes() if "ElementDataFile" in new else b""
     case(f"MetaImage {label}", write(name, good_mha.replace(old, new).encode() + voxels),
          fragment)
+
+# 4 x (2^31-1) voxels of 2 bytes is 2^125 bytes: the product overflows 64 bits, which the
+# division-based check catches before multiplying.
+huge4d = (good_mha.replace("NDims = 3", "NDims = 4")
+          .replace("DimSize = 4 3 2", "DimSize = 2147483647 2147483647 2147483647 2147483647")
+          .replace("ElementSpacing = 0.5 0.75 2.0", "ElementSpacing = 0.5 0.75 2.0 1.0"))
+huge4d = "\n".join(line for line in huge4d.split("\n")
+                    if not line.startswith(("TransformMatrix", "Offset")))
+case("MetaImage dimensions x type size overflowing 64 bits",
+     write("mha_overflow.mha", huge4d.encode() + volume.tobytes()),
+     "describes 2147483647 x 2147483647 x 2147483647 x 2147483647 voxels of 2 bytes, "
+     "more than the 32 GiB this reader accepts")
+# A direction matrix that is not orthonormal (a shear) and a singular one.
+sheared = np.array([[1.0, 0.5, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+case("MetaImage sheared TransformMatrix (not orthonormal)", write("mha_sheared.mha",
+     metaimage_header(volume, spacing, origin, sheared) + volume.tobytes()),
+     "has a direction matrix that is not orthonormal")
+singular = np.array([[1.0, 1.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+case("MetaImage singular TransformMatrix", write("mha_singular.mha",
+     metaimage_header(volume, spacing, origin, singular) + volume.tobytes()),
+     "has a degenerate orientation (its direction matrix is singular)")
 
 # NRRD.
 case("NRRD raw cut short", write("short.nrrd", nrrd_header(volume, spacing, origin, direction)
@@ -186,10 +223,23 @@ for label, old, new, fragment in [
          "invalid space direction"),
         ("dimension 7", "dimension: 3", "dimension: 7", "has dimension 7"),
         ("huge sizes", "sizes: 4 3 2", "sizes: 2000000000 2000000000 2000000000",
-         "more than the 32 GiB")]:
+         "more than the 32 GiB"),
+        ("negative size", "sizes: 4", "sizes: -4", "invalid 'sizes' field")]:
     name = "nrrd_" + label.replace(" ", "_") + ".nrrd"
     case(f"NRRD {label}", write(name, good_nrrd.replace(old, new, 1).encode() + b"\n" +
                                 volume.tobytes()), fragment)
+
+nrrd4d = (good_nrrd.replace("dimension: 3", "dimension: 4")
+          .replace("sizes: 4 3 2", "sizes: 2147483647 2147483647 2147483647 2147483647"))
+case("NRRD dimensions x type size overflowing 64 bits",
+     write("nrrd_overflow.nrrd", nrrd4d.encode() + b"\n" + volume.tobytes()),
+     "describes 2147483647 x 2147483647 x 2147483647 x 2147483647 voxels of 2 bytes, "
+     "more than the 32 GiB this reader accepts")
+# Space directions that are not orthogonal: ITK takes their norms as the spacing and the
+# unit vectors as the direction, which is then not orthonormal.
+case("NRRD non-orthogonal space directions", write("sheared.nrrd", nrrd_header(
+    volume, spacing, origin, sheared) + b"\n" + volume.tobytes()),
+    "has a direction matrix that is not orthonormal")
 
 # A folder without DICOM (opened through the proxy: OpenDataFile finds no reader for it).
 os.makedirs(path_of("not_dicom"), exist_ok=True)
