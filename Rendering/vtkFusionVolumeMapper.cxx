@@ -325,6 +325,7 @@ void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     settings.specular = static_cast<float>(property->GetSpecular(0));
     settings.specularPower = static_cast<float>(property->GetSpecularPower(0));
     settings.threads = this->NumberOfThreads;
+    settings.jitter = this->Jittering;
 
     // The box the rays may meet, in index space: the volume, or the cropped sub-volume.
     double box[6] = { 0, double(dims[0] - 1), 0, double(dims[1] - 1), 0, double(dims[2] - 1) };
@@ -436,4 +437,5 @@ void vtkFusionVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "InteractiveImageSampleDistance: " << this->InteractiveImageSampleDistance << "\n";
   os << indent << "InteractiveSampleDistanceFactor: " << this->InteractiveSampleDistanceFactor << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "Jittering: " << this->Jittering << "\n";
 }

@@ -92,6 +92,15 @@ public:
   ///@}
 
   ///@{
+  /// Start each ray a pixel-hashed fraction of a step late (default on): turns the rings
+  /// a regular sample lattice draws on sharp surfaces into fine, fixed noise. Off gives
+  /// vtkFixedPointVolumeRayCastMapper's sample positions.
+  vtkSetMacro(Jittering, bool);
+  vtkGetMacro(Jittering, bool);
+  vtkBooleanMacro(Jittering, bool);
+  ///@}
+
+  ///@{
   /// Threads of the CPU ray caster. 0 (default): InfoFusion's default (INFOFUSION_NUM_THREADS
   /// or the hardware concurrency).
   vtkSetClampMacro(NumberOfThreads, int, 0, 256);
@@ -123,6 +132,7 @@ protected:
   double InteractiveUpdateRateThreshold = 1.0;
   bool ForceInteractive = false;
   int NumberOfThreads = 0;
+  bool Jittering = true;
   double LastRayCastSeconds = 0.0;
   vtkIdType LastRayCount = 0;
 

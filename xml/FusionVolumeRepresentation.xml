@@ -124,6 +124,14 @@
         <Documentation>Render every frame with the interactive settings (a coarse preview
           of a large volume). Default off.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="FusionJittering" command="SetJittering"
+        number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Start each ray a pixel-hashed fraction of a sample step late (default
+          on), so that the regular sample lattice draws no rings on sharp surfaces. The
+          offsets are fixed per pixel: the image does not flicker and is the same for any
+          number of threads. Off samples exactly where VTK's CPU ray caster does.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="FusionNumberOfThreads" command="SetNumberOfThreads"
         number_of_elements="1" default_values="0" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0" max="256"/>

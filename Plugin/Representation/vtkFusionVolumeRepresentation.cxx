@@ -137,6 +137,12 @@ void vtkFusionVolumeRepresentation::SetForceInteractive(bool force)
 }
 
 //----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::SetJittering(bool jitter)
+{
+  this->FusionMapper->SetJittering(jitter);
+}
+
+//----------------------------------------------------------------------------
 void vtkFusionVolumeRepresentation::SetNumberOfThreads(int threads)
 {
   this->FusionMapper->SetNumberOfThreads(threads);

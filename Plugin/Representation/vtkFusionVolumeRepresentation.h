@@ -67,6 +67,7 @@ public:
   void SetInteractiveSampleDistanceFactor(double factor);
   void SetInteractiveUpdateRateThreshold(double rate);
   void SetForceInteractive(bool force);
+  void SetJittering(bool jitter);
   void SetNumberOfThreads(int threads);
   ///@}
 

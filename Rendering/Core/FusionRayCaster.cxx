@@ -19,6 +19,18 @@ namespace
 
 constexpr float kInvCode = 1.0f / 65535.0f;
 
+/// A fraction in [0, 1) from a pixel position (a 32-bit integer hash, lowbias32).
+inline double pixelFraction(int px, int py)
+{
+  uint32_t h = static_cast<uint32_t>(px) * 0x9E3779B1u ^ static_cast<uint32_t>(py) * 0x85EBCA77u;
+  h ^= h >> 16;
+  h *= 0x7FEB352Du;
+  h ^= h >> 15;
+  h *= 0x846CA68Bu;
+  h ^= h >> 16;
+  return h * (1.0 / 4294967296.0);
+}
+
 /// 1 - (1 - alpha)^exponent, tabulated over alpha in [0, 1] (pow per sample is the
 /// single most expensive operation otherwise).
 class OpacityCorrection
@@ -204,6 +216,10 @@ RayResult castOneRay(const Context& ctx, int px, int py)
   }
   result.hit = true;
   const double dt = s.sampleDistance / worldLength;
+  if (s.jitter)
+  {
+    tEnter += pixelFraction(px, py) * dt;
+  }
   // Headlight: light and view directions both point back along the ray.
   const float light[3] = { float(-wd[0] / worldLength), float(-wd[1] / worldLength),
     float(-wd[2] / worldLength) };

@@ -60,6 +60,11 @@ struct RayCastSettings
   std::array<double, 6> croppingPlanes{ { 0, 0, 0, 0, 0, 0 } };
   int croppingFlags = 0x2000;
 
+  /// Start each ray a fraction of a step late, the fraction a hash of the pixel: the
+  /// regular sample lattice otherwise draws rings on every sharp surface (wood grain).
+  /// Deterministic, so images stay identical for any thread count.
+  bool jitter = false;
+
   /// Leap over transparent macro cells. Off only to show (in tests and benchmarks) that
   /// leaping changes no pixel and what it saves.
   bool leapEmptySpace = true;

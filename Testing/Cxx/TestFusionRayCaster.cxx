@@ -327,6 +327,27 @@ TEST(FusionRayCaster, WeightSelectsTheModel)
   }
 }
 
+// Jitter moves each ray's samples by a pixel-hashed fraction of a step: a different
+// image of the same coverage, still identical for any thread count and with leaping.
+TEST(FusionRayCaster, JitterIsDeterministic)
+{
+  Scene scene;
+  const auto view = ObliqueView(scene.dims[0], scene.dims[1], scene.dims[2]);
+  render::RayCastSettings settings;
+  settings.sampleDistance = 0.8;
+  const auto regular = scene.Render(view, settings);
+  settings.jitter = true;
+  settings.threads = 1;
+  const auto jittered = scene.Render(view, settings);
+  EXPECT_NE(regular, jittered);
+  settings.threads = 3;
+  EXPECT_EQ(scene.Render(view, settings), jittered);
+  settings.leapEmptySpace = false;
+  EXPECT_EQ(scene.Render(view, settings), jittered);
+  const int64_t a = CountOpaquePixels(regular), b = CountOpaquePixels(jittered);
+  EXPECT_NEAR(double(a), double(b), 0.02 * a);
+}
+
 TEST(FusionRayCaster, ShadingDarkensAndBrightensButKeepsCoverage)
 {
   Scene scene;

@@ -192,6 +192,7 @@ void ExpectCloseToFixedPoint(unsigned char weight)
 {
   vtkSmartPointer<vtkImageData> fused = WithConstantWeight(PhantomFusion(), weight);
   Scene scene(fused);
+  scene.mapper->JitteringOff(); // VTK's mapper samples on the regular lattice
   const auto ours = scene.Shot();
   const std::string shown = Scene::FieldName(fused, weight ? "ArrayB" : "ArrayA");
   const std::string hidden = Scene::FieldName(fused, weight ? "ArrayA" : "ArrayB");
