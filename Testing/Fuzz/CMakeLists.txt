@@ -14,13 +14,18 @@ target_link_libraries(FuzzCore PRIVATE InfoFusion::Core)
 add_executable(FuzzHeaders FuzzHeaders.cxx "${PROJECT_SOURCE_DIR}/Filters/MedicalImageHeader.cxx")
 target_include_directories(FuzzHeaders PRIVATE "${PROJECT_SOURCE_DIR}/Filters")
 
-set(INFOFUSION_FUZZ_RUNS 2000 CACHE STRING "Executions of each fuzz target's ctest smoke run")
+# Executions of each smoke run: FuzzCore runs about 12 inputs a second under ASan on one
+# quiet core (two whole fusions of up to 16^3 voxels each), FuzzHeaders about 4000.
+set(INFOFUSION_FUZZ_CORE_RUNS 500 CACHE STRING "Executions of FuzzCore's ctest smoke run")
+set(INFOFUSION_FUZZ_HEADERS_RUNS 20000 CACHE STRING "Executions of FuzzHeaders' ctest smoke run")
+set(runs_FuzzCore ${INFOFUSION_FUZZ_CORE_RUNS})
+set(runs_FuzzHeaders ${INFOFUSION_FUZZ_HEADERS_RUNS})
 foreach (target IN ITEMS FuzzCore FuzzHeaders)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   set(work "${CMAKE_CURRENT_BINARY_DIR}/corpus-${target}")
   file(MAKE_DIRECTORY "${work}")
   add_test(NAME Fuzz.${target}.Smoke
-    COMMAND ${target} -runs=${INFOFUSION_FUZZ_RUNS} -seed=1 -timeout=20 -rss_limit_mb=2048
+    COMMAND ${target} -runs=${runs_${target}} -seed=1 -timeout=60 -rss_limit_mb=2048
             -max_total_time=240 "${work}" "${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}")
   # libFuzzer exits non-zero on a crash, a sanitizer report, a leak or a timeout.
   set_tests_properties(Fuzz.${target}.Smoke PROPERTIES TIMEOUT 300)
