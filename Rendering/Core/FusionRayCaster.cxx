@@ -10,6 +10,10 @@
 
 #include "ParallelFor.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace infofusion
 {
 namespace render
@@ -153,7 +157,7 @@ struct Context
   bool generalCropping;
 };
 
-inline bool insideCropping(const RayCastSettings& s, const double p[3])
+inline bool insideCropping(const RayCastSettings& s, const float p[3])
 {
   int region = 0;
   int weight = 1;
@@ -165,6 +169,52 @@ inline bool insideCropping(const RayCastSettings& s, const double p[3])
     weight *= 3;
   }
   return (s.croppingFlags >> region) & 1;
+}
+
+/// Trilinear a, b and w at fractions (fx, fy, fz) of the cell whose first corner is c000:
+/// lerps along x, then y, then z, on all channels at once. The scalar path does the same
+/// operations in the same order, so both give the same floats.
+inline void interpolate(const uint16_t* c000, int64_t sy, int64_t sz, float fx, float fy,
+  float fz, float& qa, float& qb, float& qw)
+{
+#if defined(__SSE2__)
+  const __m128i zero = _mm_setzero_si128();
+  const __m128 vx = _mm_set1_ps(fx);
+  // One 16-byte load holds both x corners: a0 b0 w0 pad a1 b1 w1 pad.
+  auto alongX = [&](const uint16_t* p) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+    const __m128 lo = _mm_cvtepi32_ps(_mm_unpacklo_epi16(v, zero));
+    const __m128 hi = _mm_cvtepi32_ps(_mm_unpackhi_epi16(v, zero));
+    return _mm_add_ps(lo, _mm_mul_ps(vx, _mm_sub_ps(hi, lo)));
+  };
+  const __m128 v00 = alongX(c000), v10 = alongX(c000 + sy);
+  const __m128 v01 = alongX(c000 + sz), v11 = alongX(c000 + sz + sy);
+  const __m128 vy = _mm_set1_ps(fy), vz = _mm_set1_ps(fz);
+  const __m128 v0 = _mm_add_ps(v00, _mm_mul_ps(vy, _mm_sub_ps(v10, v00)));
+  const __m128 v1 = _mm_add_ps(v01, _mm_mul_ps(vy, _mm_sub_ps(v11, v01)));
+  const __m128 v = _mm_add_ps(v0, _mm_mul_ps(vz, _mm_sub_ps(v1, v0)));
+  alignas(16) float out[4];
+  _mm_store_ps(out, v);
+  qa = out[0];
+  qb = out[1];
+  qw = out[2];
+#else
+  float q[3];
+  for (int c = 0; c < 3; ++c)
+  {
+    auto alongX = [&](const uint16_t* p) {
+      const float lo = float(p[c]), hi = float(p[c + FusionVolume::kStride]);
+      return lo + fx * (hi - lo);
+    };
+    const float v00 = alongX(c000), v10 = alongX(c000 + sy);
+    const float v01 = alongX(c000 + sz), v11 = alongX(c000 + sz + sy);
+    const float v0 = v00 + fy * (v10 - v00), v1 = v01 + fy * (v11 - v01);
+    q[c] = v0 + fz * (v1 - v0);
+  }
+  qa = q[0];
+  qb = q[1];
+  qw = q[2];
+#endif
 }
 
 struct RayResult
@@ -225,30 +275,34 @@ RayResult castOneRay(const Context& ctx, int px, int py)
     float(-wd[2] / worldLength) };
 
   const int nxv = dims[0], nyv = dims[1];
-  const int64_t sy = int64_t(nxv) * 3, sz = int64_t(nxv) * nyv * 3;
+  constexpr int kStride = FusionVolume::kStride;
+  const int64_t sy = int64_t(nxv) * kStride, sz = int64_t(nxv) * nyv * kStride;
   const uint16_t* voxels = volume.voxels();
   const auto& md = volume.macroDimensions();
   const uint8_t* transparent = ctx.transparentMacroCell.data();
   const int cellMax[3] = { dims[0] - 2, dims[1] - 2, dims[2] - 2 };
   float accR = 0, accG = 0, accB = 0, accA = 0;
 
-  for (int64_t k = 0;; )
+  // Sample k sits at start + k * step (index space, float: a sample's position is the
+  // same whether or not samples before it were leaped over).
+  const float start[3] = { float(p0[0] + tEnter * d[0]), float(p0[1] + tEnter * d[1]),
+    float(p0[2] + tEnter * d[2]) };
+  const float step[3] = { float(d[0] * dt), float(d[1] * dt), float(d[2] * dt) };
+  const int64_t lastSample = static_cast<int64_t>(std::floor((tExit - tEnter) / dt));
+  const float cellLimit[3] = { float(cellMax[0] + 1), float(cellMax[1] + 1), float(cellMax[2] + 1) };
+  for (int64_t k = 0; k <= lastSample;)
   {
-    const double t = tEnter + double(k) * dt;
-    if (t > tExit)
-    {
-      break;
-    }
-    const double p[3] = { p0[0] + t * d[0], p0[1] + t * d[1], p0[2] + t * d[2] };
+    const float kf = static_cast<float>(k);
+    const float p[3] = { start[0] + kf * step[0], start[1] + kf * step[1], start[2] + kf * step[2] };
     int cell[3];
     float f[3];
     for (int axis = 0; axis < 3; ++axis)
     {
-      const double q = std::min(std::max(p[axis], 0.0), double(cellMax[axis] + 1));
+      const float q = std::min(std::max(p[axis], 0.0f), cellLimit[axis]);
       int c = static_cast<int>(q);
       c = c > cellMax[axis] ? cellMax[axis] : c;
       cell[axis] = c;
-      f[axis] = static_cast<float>(q - c);
+      f[axis] = q - float(c);
     }
     const int mi = cell[0] / FusionVolume::kMacroCell, mj = cell[1] / FusionVolume::kMacroCell,
               mk = cell[2] / FusionVolume::kMacroCell;
@@ -268,8 +322,11 @@ RayResult castOneRay(const Context& ctx, int px, int py)
           tOut = std::min(tOut, (double(mc[axis] * FusionVolume::kMacroCell) - p0[axis]) / d[axis]);
         }
       }
+      // The first sample past the exit is `next`; land one before it, whose position is
+      // tested like any other: rounding near the boundary can never skip a sample that
+      // lies (in float) in a neighbouring, visible cell.
       const int64_t next = static_cast<int64_t>(std::ceil((tOut - tEnter) / dt));
-      k = std::max(k + 1, next);
+      k = std::max(k + 1, next - 1);
       ++result.leaps;
       continue;
     }
@@ -278,20 +335,10 @@ RayResult castOneRay(const Context& ctx, int px, int py)
     {
       continue;
     }
-    const uint16_t* c000 = voxels + cell[2] * sz + cell[1] * sy + int64_t(cell[0]) * 3;
-    const uint16_t* corner[8] = { c000, c000 + 3, c000 + sy, c000 + sy + 3, c000 + sz,
-      c000 + sz + 3, c000 + sz + sy, c000 + sz + sy + 3 };
+    const uint16_t* c000 = voxels + cell[2] * sz + cell[1] * sy + int64_t(cell[0]) * kStride;
     const float fx = f[0], fy = f[1], fz = f[2];
-    const float wgt[8] = { (1 - fx) * (1 - fy) * (1 - fz), fx * (1 - fy) * (1 - fz),
-      (1 - fx) * fy * (1 - fz), fx * fy * (1 - fz), (1 - fx) * (1 - fy) * fz, fx * (1 - fy) * fz,
-      (1 - fx) * fy * fz, fx * fy * fz };
-    float qa = 0, qb = 0, qw = 0;
-    for (int c = 0; c < 8; ++c)
-    {
-      qa += wgt[c] * corner[c][0];
-      qb += wgt[c] * corner[c][1];
-      qw += wgt[c] * corner[c][2];
-    }
+    float qa, qb, qw;
+    interpolate(c000, sy, sz, fx, fy, fz, qa, qb, qw);
     const float w = std::min(1.0f, std::max(0.0f, qw * kInvCode));
     ++result.samples;
     const Classified ca = w < 1.0f ? classify(*ctx.classA, qa) : Classified{ 0, 0, 0, 0 };
@@ -301,13 +348,30 @@ RayResult castOneRay(const Context& ctx, int px, int py)
     {
       continue;
     }
-    const float alphaC = (1 - w) * (*ctx.correctA)(alpha) + w * (*ctx.correctB)(alpha);
-    float cr = (1 - w) * ca.r + w * cb.r;
-    float cg = (1 - w) * ca.g + w * cb.g;
-    float cbl = (1 - w) * ca.b + w * cb.b;
+    // Most samples lie where every corner has one source (w = 0 or 1): no mixing then.
+    float alphaC, cr, cg, cbl;
+    if (w == 0.0f)
+    {
+      alphaC = (*ctx.correctA)(alpha);
+      cr = ca.r, cg = ca.g, cbl = ca.b;
+    }
+    else if (w == 1.0f)
+    {
+      alphaC = (*ctx.correctB)(alpha);
+      cr = cb.r, cg = cb.g, cbl = cb.b;
+    }
+    else
+    {
+      alphaC = (1 - w) * (*ctx.correctA)(alpha) + w * (*ctx.correctB)(alpha);
+      cr = (1 - w) * ca.r + w * cb.r;
+      cg = (1 - w) * ca.g + w * cb.g;
+      cbl = (1 - w) * ca.b + w * cb.b;
+    }
     if (s.shade)
     {
       // Analytic gradient of the trilinear mixed intensity inside this cell.
+      const uint16_t* corner[8] = { c000, c000 + kStride, c000 + sy, c000 + sy + kStride,
+        c000 + sz, c000 + sz + kStride, c000 + sz + sy, c000 + sz + sy + kStride };
       float sv[8];
       for (int c = 0; c < 8; ++c)
       {

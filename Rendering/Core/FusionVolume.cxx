@@ -20,7 +20,7 @@ void FusionVolume::reset(const int dims[3])
   this->RangeA = Range{};
   this->RangeB = Range{};
   // resize, not assign: every channel is overwritten, and re-touching memory is free.
-  this->Voxels.resize(size_t(dims[0]) * dims[1] * dims[2] * kChannels);
+  this->Voxels.resize(size_t(dims[0]) * dims[1] * dims[2] * kStride);
   this->MacroRanges.clear();
 }
 
@@ -55,12 +55,12 @@ void FusionVolume::buildMacroCells()
             {
               for (int y = mj * kMacroCell; y <= y1; ++y)
               {
-                const uint16_t* row = voxels + 3 * (int64_t(z) * ny * nx + int64_t(y) * nx);
+                const uint16_t* row = voxels + kStride * (int64_t(z) * ny * nx + int64_t(y) * nx);
                 for (int x = mi * kMacroCell; x <= x1; ++x)
                 {
                   for (int c = 0; c < kChannels; ++c)
                   {
-                    const uint16_t v = row[3 * x + c];
+                    const uint16_t v = row[kStride * x + c];
                     lo[c] = v < lo[c] ? v : lo[c];
                     hi[c] = v > hi[c] ? v : hi[c];
                   }

@@ -2,8 +2,9 @@
 #pragma once
 /// \file FusionVolume.h
 /// The ray caster's copy of model A, model B and the weight w on one grid. The three
-/// channels are interleaved as 16-bit samples (6 bytes a voxel), so the eight corners
-/// of a trilinear sample fetch all three from the same cache lines; a 16-bit step of
+/// channels are interleaved as 16-bit samples padded to 8 bytes a voxel, so two x-adjacent
+/// corners of a trilinear sample are one 16-byte load of all three channels (interpolated
+/// as one SIMD vector) from the same cache line; a 16-bit step of
 /// each model's own range is finer than any transfer function table. Beside them, the
 /// min/max of each channel per macro cell of kMacroCell^3 cells lets the caster leap
 /// over space that every transfer function makes transparent.
@@ -27,6 +28,7 @@ class FusionVolume
 public:
   static constexpr int kMacroCell = 8;
   static constexpr int kChannels = 3; // a, b, w
+  static constexpr int kStride = 4;   // uint16 per voxel: a, b, w, padding
   static constexpr double kMaxCode = 65535.0;
 
   /// Physical value range each model's 16-bit codes span (code 0 = lo, 65535 = hi).
@@ -56,6 +58,7 @@ public:
   const std::array<int, 3>& dimensions() const { return this->Dims; }
   const Range& rangeA() const { return this->RangeA; }
   const Range& rangeB() const { return this->RangeB; }
+  /// kStride codes per voxel: a, b, w, then padding.
   const uint16_t* voxels() const { return this->Voxels.data(); }
   bool empty() const { return this->MacroRanges.empty(); }
 
@@ -154,7 +157,7 @@ void FusionVolume::setChannel(Channel channel, const T* values)
     [&](int64_t begin, int64_t end, int) {
       for (int64_t i = begin; i < end; ++i)
       {
-        out[kChannels * i] = code(values[i], range, scale);
+        out[kStride * i] = code(values[i], range, scale);
       }
     },
     1 << 16);

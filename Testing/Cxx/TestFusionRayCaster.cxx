@@ -407,11 +407,12 @@ TEST(FusionVolume, CodesRangesAndNaN)
   EXPECT_EQ(v.rangeA().lo, -10);
   EXPECT_EQ(v.rangeA().hi, 10);
   const uint16_t* voxels = v.voxels();
-  EXPECT_EQ(voxels[0], 0);          // minimum
-  EXPECT_EQ(voxels[3], 32768);      // 0 is half way: round(0.5 * 65535)
-  EXPECT_EQ(voxels[6], 65535);      // maximum
-  EXPECT_EQ(voxels[9], 0);          // NaN codes as the minimum
-  EXPECT_EQ(voxels[4 * 3 + 2], 65535); // w = 2 clamps to 1
+  const int k = render::FusionVolume::kStride; // codes per voxel
+  EXPECT_EQ(voxels[0 * k], 0);      // minimum
+  EXPECT_EQ(voxels[1 * k], 32768);  // 0 is half way: round(0.5 * 65535)
+  EXPECT_EQ(voxels[2 * k], 65535);  // maximum
+  EXPECT_EQ(voxels[3 * k], 0);      // NaN codes as the minimum
+  EXPECT_EQ(voxels[4 * k + 2], 65535); // w = 2 clamps to 1
   EXPECT_EQ(v.macroDimensions()[0], 1);
   EXPECT_EQ(v.macroRanges()[1], 65535);
 }
