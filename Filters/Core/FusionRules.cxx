@@ -140,7 +140,9 @@ struct UnitScale
   double operator()(double v) const
   {
     const double t = (v * factor - lo) * inverse;
-    return t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+    // NaN (0 * inf, when hi - lo is a denormal whose inverse overflows) is v = lo: 0. It
+    // must not reach the uint8 cast of FusedRedGreen (undefined; found by FuzzCore).
+    return t > 0.0 ? (t > 1.0 ? 1.0 : t) : 0.0;
   }
 };
 

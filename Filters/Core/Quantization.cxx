@@ -513,7 +513,9 @@ int64_t binPassThresholds(const T* values,
         ++n;
         const double v = static_cast<double>(raw);
         double t = (v * factor - lo) * scale;
-        t = t < 0.0 ? 0.0 : (t > top ? top : t);
+        // NaN (0 * inf, when hi - lo is so small that scale overflows) goes to 0 as in the
+        // SSE2 path (maxpd): casting NaN to int is undefined (found by FuzzCore).
+        t = t > 0.0 ? (t > top ? top : t) : 0.0;
         // The estimate t differs from the formula's value by a few ulps (< 1e-11 for
         // t <= 4096), so its floor is the formula's bin unless t lies within 1e-9 of an
         // integer; there one step each way against the thresholds settles it exactly

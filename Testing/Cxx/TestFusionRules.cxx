@@ -297,6 +297,27 @@ TEST(FusionRules, ComposeFusedHugeMagnitudes)
   EXPECT_FLOAT_EQ(fused[2], 0.2f);
 }
 
+TEST(FusionRules, ComposeFusedDenormalRange)
+{
+  // A's range is the smallest denormal: 1 / (hi - lo) overflows to inf and v = lo gave
+  // Fused = NaN (0 * inf) and an undefined NaN -> uint8 cast (found by FuzzCore). The
+  // definition: lo -> 0, hi -> 1, and red levels 0 and 255.
+  const double tiny = std::numeric_limits<double>::denorm_min();
+  const std::vector<double> va = { 0.0, tiny, 0.0 };
+  const std::vector<unsigned char> vb = { 0, 255, 51 };
+  QuantizedModel a, b;
+  quantize(va.data(), nullptr, 3, 4, a);
+  quantize(vb.data(), nullptr, 3, 4, b);
+  std::vector<float> fused(3);
+  std::vector<uint8_t> rgb(9);
+  const std::vector<uint8_t> allA = { A, A, A };
+  composeFused(va.data(), vb.data(), a, b, allA.data(), 3, fused.data(), rgb.data());
+  EXPECT_EQ(fused[0], 0.0f);
+  EXPECT_EQ(fused[1], 1.0f);
+  EXPECT_EQ(fused[2], 0.0f);
+  EXPECT_EQ(rgb, (std::vector<uint8_t>{ 0, 0, 0, 255, 0, 0, 0, 0, 0 }));
+}
+
 TEST(FusionRules, ThreadCountDoesNotChangeTheResult)
 {
   std::mt19937 rng(4);

@@ -190,6 +190,29 @@ TEST(Quantization, VoxelsOutsideTheOverlapAndItsRangeAreNeverLookedUp)
   }
 }
 
+TEST(Quantization, DenormalRangeGivesNoNaNEstimate)
+{
+  // hi - lo is the smallest denormal: N / (hi - lo) overflows to inf, and v = lo gives
+  // 0 * inf = NaN in the bin estimate, which must not be cast to int (undefined; found by
+  // FuzzCore under UBSan). The formula: lo -> bin 0, hi -> N - 1. Three voxels (the scalar
+  // path) and seven (the SSE2 block and its tail), float and double.
+  const double tiny = std::numeric_limits<double>::denorm_min();
+  for (const int64_t n : { 3, 7 })
+  {
+    std::vector<double> v(static_cast<size_t>(n), 0.0);
+    v[1] = tiny;
+    QuantizedModel m;
+    quantize(v.data(), nullptr, n, 4, m);
+    std::vector<uint16_t> expected(static_cast<size_t>(n), 0);
+    expected[1] = 3;
+    EXPECT_EQ(m.bins, expected) << n << " doubles";
+    std::vector<float> f(static_cast<size_t>(n), 0.0f);
+    f[1] = std::numeric_limits<float>::denorm_min();
+    quantize(f.data(), nullptr, n, 4, m);
+    EXPECT_EQ(m.bins, expected) << n << " floats";
+  }
+}
+
 TEST(Quantization, BinCountOutsideTwoTo4096Throws)
 {
   const std::vector<float> v = { 0, 1, 2 };
