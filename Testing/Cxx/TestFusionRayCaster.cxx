@@ -47,6 +47,17 @@ render::RayCastView ObliqueView(int nx, int ny, int nz)
   return view;
 }
 
+/// A fused volume of A, B and w (any arithmetic types) on a dims[0] x dims[1] x dims[2] grid.
+template <typename TA, typename TB, typename TW>
+void Fill(render::FusionVolume& volume, const int dims[3], const TA* a, const TB* b, const TW* w)
+{
+  volume.reset(dims);
+  volume.setChannel(render::FusionVolume::ModelA, a);
+  volume.setChannel(render::FusionVolume::ModelB, b);
+  volume.setChannel(render::FusionVolume::Weight, w);
+  volume.finish();
+}
+
 std::vector<float> ConstantTable(float r, float g, float b, float a)
 {
   return { r, g, b, a, r, g, b, a };
@@ -103,11 +114,7 @@ struct Scene
         }
       }
     }
-    volume.reset(dims);
-    volume.setChannel(render::FusionVolume::ModelA, a.data());
-    volume.setChannel(render::FusionVolume::ModelB, b.data());
-    volume.setChannel(render::FusionVolume::Weight, w.data());
-    volume.finish();
+    Fill(volume, dims, a.data(), b.data(), w.data());
     classA.assign(RampTable(256, 0.2f, 0.3, 0), 0.0, 1000.0, volume.rangeA());
     classB.assign(RampTable(256, 0.15f, 0.5, 1), 0.0, 90.0, volume.rangeB());
   }
@@ -144,11 +151,7 @@ TEST(FusionRayCaster, ConstantSlabMatchesClosedForm)
   {
     std::vector<float> w(n, static_cast<float>(weight));
     render::FusionVolume volume;
-    volume.reset(dims);
-    volume.setChannel(render::FusionVolume::ModelA, a.data());
-    volume.setChannel(render::FusionVolume::ModelB, b.data());
-    volume.setChannel(render::FusionVolume::Weight, w.data());
-    volume.finish();
+    Fill(volume, dims, a.data(), b.data(), w.data());
     render::ModelClassification classA, classB;
     classA.assign(ConstantTable(0.2f, 0.4f, 0.6f, 0.1f), 0.0, 200.0, volume.rangeA());
     classB.assign(ConstantTable(0.9f, 0.1f, 0.0f, 0.3f), 0.0, 20.0, volume.rangeB());
@@ -182,11 +185,7 @@ TEST(FusionRayCaster, EarlyTerminationStopsAtThreshold)
   const int dims[3] = { 2, 2, 50 };
   std::vector<float> a(200, 1.0f), w(200, 0.0f);
   render::FusionVolume volume;
-  volume.reset(dims);
-  volume.setChannel(render::FusionVolume::ModelA, a.data());
-  volume.setChannel(render::FusionVolume::ModelB, a.data());
-  volume.setChannel(render::FusionVolume::Weight, w.data());
-  volume.finish();
+  Fill(volume, dims, a.data(), a.data(), w.data());
   render::ModelClassification classA, classB;
   classA.assign(ConstantTable(1, 1, 1, 0.5f), 0.0, 2.0, volume.rangeA());
   classB.assign(ConstantTable(1, 1, 1, 0.5f), 0.0, 2.0, volume.rangeB());
@@ -303,11 +302,7 @@ TEST(FusionRayCaster, WeightSelectsTheModel)
   {
     std::vector<float> w(scene.w.size(), weight);
     render::FusionVolume volume;
-    volume.reset(scene.dims);
-    volume.setChannel(render::FusionVolume::ModelA, scene.a.data());
-    volume.setChannel(render::FusionVolume::ModelB, scene.b.data());
-    volume.setChannel(render::FusionVolume::Weight, w.data());
-    volume.finish();
+    Fill(volume, scene.dims, scene.a.data(), scene.b.data(), w.data());
     render::ModelClassification other;
     other.assign(ConstantTable(1, 0, 1, 0.9f), 0.0, 1.0, weight == 0 ? volume.rangeB() : volume.rangeA());
     render::RayCastSettings settings;
@@ -399,11 +394,7 @@ TEST(FusionVolume, CodesRangesAndNaN)
   const double a[8] = { -10, 0, 10, std::numeric_limits<double>::quiet_NaN(), 5, 5, 5, 5 };
   const uint8_t w[8] = { 0, 1, 1, 0, 2, 0, 0, 0 };
   render::FusionVolume v;
-  v.reset(dims);
-  v.setChannel(render::FusionVolume::ModelA, a);
-  v.setChannel(render::FusionVolume::ModelB, a);
-  v.setChannel(render::FusionVolume::Weight, w);
-  v.finish();
+  Fill(v, dims, a, a, w);
   EXPECT_EQ(v.rangeA().lo, -10);
   EXPECT_EQ(v.rangeA().hi, 10);
   const uint16_t* voxels = v.voxels();
