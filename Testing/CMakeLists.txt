@@ -18,6 +18,7 @@ add_test(NAME Core.RenderingIsVtkAndItkFree
 
 # Rendering tests run under a private Xvfb each (see the script for why not xvfb-run -a).
 find_program(XVFB_EXECUTABLE NAMES Xvfb REQUIRED)
+find_program(XDPYINFO_EXECUTABLE NAMES xdpyinfo REQUIRED) # run-with-xvfb.sh waits for a client to connect
 set(INFOFUSION_XVFB_RUN "${CMAKE_CURRENT_SOURCE_DIR}/run-with-xvfb.sh")
 
 add_subdirectory(Cxx)
