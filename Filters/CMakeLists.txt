@@ -10,6 +10,7 @@ set(classes
 
 # Shared plumbing of the two-input filters; not wrapped.
 set(private_classes
+  vtkFusionDistribution
   vtkFusionInputs
   vtkFusionMeasureCache
   vtkFusionOutput)

@@ -136,10 +136,49 @@ bool vtkFusionInputs::Gather(vtkInformationVector** inputVector, const char* arr
   return true;
 }
 
-bool vtkFusionInputs::ResampleB(std::string& error)
+bool vtkFusionInputs::Use(vtkImageData* imageA, vtkDataArray* arrayA, vtkImageData* imageB,
+  vtkDataArray* arrayB, bool allowEmpty, std::string& error)
+{
+  this->ImageA = imageA;
+  this->ImageB = imageB;
+  auto placeholder = [](const char* name)
+  {
+    vtkSmartPointer<vtkFloatArray> empty = vtkSmartPointer<vtkFloatArray>::New();
+    empty->SetName(name);
+    return vtkSmartPointer<vtkDataArray>(empty);
+  };
+  if (allowEmpty && imageA && imageA->GetNumberOfPoints() == 0)
+  {
+    if (!arrayA)
+    {
+      this->PlaceholderA = placeholder("A");
+      arrayA = this->PlaceholderA;
+    }
+    if (!arrayB)
+    {
+      this->PlaceholderB = placeholder("B");
+      arrayB = this->PlaceholderB;
+    }
+  }
+  else if (!CheckScalarArray(arrayA, imageA, "A", error) ||
+    !CheckScalarArray(arrayB, imageB, "B", error))
+  {
+    return false;
+  }
+  this->ArrayA = arrayA;
+  this->GridA = GeometryOf(this->ImageA);
+  this->GridB = GeometryOf(this->ImageB);
+  this->ArrayBOnGridA = arrayB;
+  this->Resampled = false;
+  this->Overlap.clear();
+  this->OverlapCount = this->GridA.shape.voxelCount();
+  return true;
+}
+
+bool vtkFusionInputs::ResampleB(std::string& error, bool allowNoOverlap)
 {
   vtkDataArray* arrayB = this->ArrayBOnGridA;
-  if (this->GridA.sameGrid(this->GridB))
+  if (this->GridA.sameGrid(this->GridB) || this->GridA.shape.voxelCount() == 0)
   {
     this->Resampled = false;
     this->Overlap.clear();
@@ -164,7 +203,7 @@ bool vtkFusionInputs::ResampleB(std::string& error)
     error = std::string("Cannot resample B onto A's grid: ") + e.what();
     return false;
   }
-  if (result.overlapCount == 0)
+  if (result.overlapCount == 0 && !allowNoOverlap)
   {
     error = "Inputs A and B do not overlap: no voxel of A lies inside B's physical extent "
             "(check their origin, spacing and direction, or register them first).";

@@ -37,6 +37,8 @@ public:
   int64_t OverlapCount = 0;
   infofusion::GridGeometry GridA;
   infofusion::GridGeometry GridB;
+  /// Keep the empty placeholder arrays of a rank that owns no voxel alive.
+  vtkSmartPointer<vtkDataArray> PlaceholderA, PlaceholderB;
 
   /// Fetches both inputs (port 0 = A, port 1 = B) and their arrays, by name when a
   /// name is given, else the active point scalars, else the first point array, and
@@ -45,13 +47,21 @@ public:
   bool Gather(vtkInformationVector** inputVector, const char* arrayNameA,
     const char* arrayNameB, std::string& error);
 
+  /// The same from images already in hand (a distributed rank's working sub-extents).
+  /// With `allowEmpty` (a rank owning no voxel), empty images pass and get empty float
+  /// placeholder arrays.
+  bool Use(vtkImageData* imageA, vtkDataArray* arrayA, vtkImageData* imageB,
+    vtkDataArray* arrayB, bool allowEmpty, std::string& error);
+
   /// The named point array (or the default choice above); nullptr if there is none.
   static vtkDataArray* PickArray(vtkImageData* image, const char* name);
 
   /// Puts B on A's grid (after Gather): B's own array when the grids agree, else a
   /// trilinear float copy and the overlap mask. False with a message when nothing
   /// overlaps.
-  bool ResampleB(std::string& error);
+  /// With `allowNoOverlap` (a distributed rank: the overlap is checked over all ranks)
+  /// a rank's own sub-extent may miss B.
+  bool ResampleB(std::string& error, bool allowNoOverlap = false);
 
   /// Array name for B on the output: B's own name, or "<name>_B" when A has it too.
   std::string OutputNameB() const;

@@ -3,6 +3,7 @@
 
 #include "BlockHistogram.h"
 #include "JointHistogram.h"
+#include "vtkFusionDistribution.h"
 
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
@@ -33,6 +34,53 @@ bool QuantizeArray(vtkDataArray* array, const uint8_t* overlap, int bins,
   {
     vtkTemplateMacro(
       QuantizeTyped(static_cast<const VTK_TT*>(array->GetVoidPointer(0)), overlap, count, bins, out));
+    default:
+      error = std::string("Input ") + which + "'s array type " + array->GetDataTypeAsString() +
+        " is not numeric.";
+      return false;
+  }
+  return true;
+}
+
+template <typename T>
+void QuantizeTypedWithRange(const T* values, const uint8_t* overlap, int64_t count, int bins,
+  double lo, double hi, infofusion::QuantizedModel& out)
+{
+  infofusion::quantizeWithRange(values, overlap, count, bins, lo, hi, out);
+}
+
+template <typename T>
+void RangeTyped(const T* values, const uint8_t* overlap, int64_t count, double& lo, double& hi)
+{
+  if (!infofusion::validRange(values, overlap, count, lo, hi))
+  {
+    lo = std::numeric_limits<double>::infinity();
+    hi = -std::numeric_limits<double>::infinity();
+  }
+}
+
+/// The range of an array's valid voxels; (+inf, -inf) when it has none.
+bool ArrayRange(vtkDataArray* array, const uint8_t* overlap, double& lo, double& hi)
+{
+  const int64_t count = array->GetNumberOfTuples();
+  switch (array->GetDataType())
+  {
+    vtkTemplateMacro(RangeTyped(static_cast<const VTK_TT*>(array->GetVoidPointer(0)), overlap,
+      count, lo, hi));
+    default:
+      return false;
+  }
+  return true;
+}
+
+bool QuantizeArrayWithRange(vtkDataArray* array, const uint8_t* overlap, int bins, double lo,
+  double hi, infofusion::QuantizedModel& out, const char* which, std::string& error)
+{
+  const int64_t count = array->GetNumberOfTuples();
+  switch (array->GetDataType())
+  {
+    vtkTemplateMacro(QuantizeTypedWithRange(static_cast<const VTK_TT*>(array->GetVoidPointer(0)),
+      overlap, count, bins, lo, hi, out));
     default:
       error = std::string("Input ") + which + "'s array type " + array->GetDataTypeAsString() +
         " is not numeric.";
@@ -79,7 +127,18 @@ bool vtkFusionMeasureCache::Prepare(
     key.imageB == this->Current.imageB && key.arrayA == this->Current.arrayA &&
     key.arrayB == this->Current.arrayB && key.timeA == this->Current.timeA &&
     key.timeB == this->Current.timeB;
-  if (sameInputs && key.bins == this->Current.bins)
+  bool miss = !(sameInputs && key.bins == this->Current.bins);
+  bool changed = !sameInputs;
+  vtkFusionDistribution* dist = this->Distribution;
+  if (dist)
+  {
+    // Every rank must take the same path: one rank's miss makes all recompute.
+    uint64_t flags[2] = { miss ? 1u : 0u, changed ? 1u : 0u };
+    dist->sum(flags, 2);
+    miss = flags[0] > 0;
+    changed = flags[1] > 0;
+  }
+  if (!miss)
   {
     this->LastHit = true;
   }
@@ -88,9 +147,21 @@ bool vtkFusionMeasureCache::Prepare(
     this->LastHit = false;
     this->HasChannel = false;
     this->HasHigherOrder = false;
-    if (!sameInputs)
+    if (changed)
     {
-      if (!inputs.ResampleB(error))
+      bool resampled = inputs.ResampleB(error, dist != nullptr);
+      if (dist && !dist->Agree(resampled))
+      {
+        error = resampled ? "Another MPI rank could not resample B (see its error)." : error;
+        resampled = false;
+      }
+      if (resampled && dist && this->GlobalOverlapCountOf(inputs) == 0)
+      {
+        error = "Inputs A and B do not overlap: no voxel of A lies inside B's physical extent "
+                "(check their origin, spacing and direction, or register them first).";
+        resampled = false;
+      }
+      if (!resampled)
       {
         this->Current = Key();
         this->CachedBOnGridA = nullptr;
@@ -105,21 +176,9 @@ bool vtkFusionMeasureCache::Prepare(
     {
       progress(0.1);
     }
-    const uint8_t* overlap = this->CachedOverlap.empty() ? nullptr : this->CachedOverlap.data();
-    try
-    {
-      infofusion::checkBinCount(bins);
-      if (!QuantizeArray(inputs.ArrayA, overlap, bins, this->ModelA, "A", error) ||
-        !QuantizeArray(this->CachedBOnGridA, overlap, bins, this->ModelB, "B", error))
-      {
-        this->Current = Key();
-        return false;
-      }
-    }
-    catch (const std::exception& e)
+    if (!this->QuantizeModels(inputs, bins, error))
     {
       this->Current = Key();
-      error = e.what();
       return false;
     }
     this->Shape = inputs.GridA.shape;
@@ -133,6 +192,116 @@ bool vtkFusionMeasureCache::Prepare(
   return true;
 }
 
+/// The part of a model inside a box (x0 x1 y0 y1 z0 z1, half-open) of its grid.
+infofusion::QuantizedModel vtkFusionMeasureCache::CropModel(
+  const infofusion::QuantizedModel& model, const infofusion::GridShape& shape, const int64_t box[6])
+{
+  infofusion::QuantizedModel out;
+  out.binCount = model.binCount;
+  out.lo = model.lo;
+  out.hi = model.hi;
+  const int64_t width = box[1] - box[0];
+  const int64_t count = width * (box[3] - box[2]) * (box[5] - box[4]);
+  out.bins.resize(static_cast<size_t>(std::max<int64_t>(count, 0)));
+  uint16_t* dst = out.bins.data();
+  for (int64_t z = box[4]; count > 0 && z < box[5]; ++z)
+  {
+    for (int64_t y = box[2]; y < box[3]; ++y)
+    {
+      const uint16_t* src = model.bins.data() + shape.index(box[0], y, z);
+      std::copy(src, src + width, dst);
+      dst += width;
+    }
+  }
+  out.validCount = static_cast<int64_t>(
+    out.bins.size() - std::count(out.bins.begin(), out.bins.end(), infofusion::kInvalidBin));
+  return out;
+}
+
+void vtkFusionMeasureCache::SetDistribution(
+  vtkFusionDistribution* distribution, const int64_t ownedBox[6])
+{
+  this->Distribution = distribution;
+  std::fill(this->OwnedBox, this->OwnedBox + 6, 0);
+  if (distribution && ownedBox)
+  {
+    std::copy(ownedBox, ownedBox + 6, this->OwnedBox);
+  }
+}
+
+int64_t vtkFusionMeasureCache::GlobalOverlapCountOf(const vtkFusionInputs& inputs)
+{
+  const infofusion::GridShape shape = inputs.GridA.shape;
+  const int64_t* box = this->OwnedBox;
+  uint64_t count = 0;
+  if (!this->Distribution)
+  {
+    return inputs.OverlapCount;
+  }
+  const bool empty = box[1] <= box[0] || box[3] <= box[2] || box[5] <= box[4];
+  if (!empty && inputs.Overlap.empty())
+  {
+    count = static_cast<uint64_t>((box[1] - box[0]) * (box[3] - box[2]) * (box[5] - box[4]));
+  }
+  else if (!empty)
+  {
+    for (int64_t z = box[4]; z < box[5]; ++z)
+    {
+      for (int64_t y = box[2]; y < box[3]; ++y)
+      {
+        const uint8_t* row = inputs.Overlap.data() + shape.index(box[0], y, z);
+        count += static_cast<uint64_t>(std::count(row, row + (box[1] - box[0]), uint8_t(1)));
+      }
+    }
+  }
+  this->Distribution->sum(&count, 1);
+  return static_cast<int64_t>(count);
+}
+
+bool vtkFusionMeasureCache::QuantizeModels(vtkFusionInputs& inputs, int bins, std::string& error)
+{
+  const uint8_t* overlap = this->CachedOverlap.empty() ? nullptr : this->CachedOverlap.data();
+  try
+  {
+    infofusion::checkBinCount(bins);
+    if (!this->Distribution)
+    {
+      return QuantizeArray(inputs.ArrayA, overlap, bins, this->ModelA, "A", error) &&
+        QuantizeArray(this->CachedBOnGridA, overlap, bins, this->ModelB, "B", error);
+    }
+    // Distributed: every rank bins over the global range of the valid voxels.
+    double lo[2], hi[2];
+    const bool typed = ArrayRange(inputs.ArrayA, overlap, lo[0], hi[0]) &&
+      ArrayRange(this->CachedBOnGridA, overlap, lo[1], hi[1]);
+    if (!this->Distribution->Agree(typed))
+    {
+      error = "The inputs' array types are not numeric (on this or another MPI rank).";
+      return false;
+    }
+    this->Distribution->minimum(lo, 2);
+    this->Distribution->maximum(hi, 2);
+    for (int m = 0; m < 2; ++m)
+    {
+      if (!(lo[m] <= hi[m]))
+      {
+        error = std::string("InfoFusion: model ") + (m == 0 ? "A" : "B") +
+          " has no valid voxel on any MPI rank (every value is NaN or infinite, or outside "
+          "the overlap); nothing to quantize.";
+        return false;
+      }
+    }
+    return QuantizeArrayWithRange(
+             inputs.ArrayA, overlap, bins, lo[0], hi[0], this->ModelA, "A", error) &&
+      QuantizeArrayWithRange(
+        this->CachedBOnGridA, overlap, bins, lo[1], hi[1], this->ModelB, "B", error);
+  }
+  catch (const std::exception& e)
+  {
+    error = e.what();
+    return false;
+  }
+}
+
 bool vtkFusionMeasureCache::EnsureChannelMeasures(const Progress& progress, std::string& error)
 {
   if (this->HasChannel)
@@ -142,7 +311,19 @@ bool vtkFusionMeasureCache::EnsureChannelMeasures(const Progress& progress, std:
   try
   {
     infofusion::JointHistogram joint;
-    infofusion::computeJointHistogram(this->ModelA, this->ModelB, joint);
+    if (!this->Distribution)
+    {
+      infofusion::computeJointHistogram(this->ModelA, this->ModelB, joint);
+    }
+    else
+    {
+      // Each rank counts the voxels it owns; the integer counts add up to the serial ones.
+      infofusion::computeJointHistogram(CropModel(this->ModelA, this->Shape, this->OwnedBox),
+        CropModel(this->ModelB, this->Shape, this->OwnedBox), joint);
+      joint.counts.resize(static_cast<size_t>(joint.binsA) * joint.binsB, 0);
+      this->Distribution->sum(joint.counts.data(), static_cast<int64_t>(joint.counts.size()));
+      this->Distribution->sum(&joint.total, 1);
+    }
     infofusion::computeChannelMeasures(joint, this->Channel);
     const vtkIdType n = static_cast<vtkIdType>(this->ModelA.bins.size());
     // One pass writes all four maps (each voxel's two bins are read once).
@@ -177,7 +358,7 @@ bool vtkFusionMeasureCache::EnsureHigherOrderMeasures(const Progress& progress, 
     const vtkIdType n = static_cast<vtkIdType>(this->ModelA.bins.size());
     {
       infofusion::BlockHistogram histogram;
-      histogram.build(this->ModelA, this->Shape);
+      histogram.build(this->ModelA, this->Shape, this->Region(), this->Distribution);
       infofusion::computeHigherOrderMaps(this->ModelA, this->Shape, histogram,
         MapArray(this->EntropyRateA, "ER_A", n)->GetPointer(0),
         MapArray(this->ErasureEntropyA, "EE_A", n)->GetPointer(0), &this->HigherOrderA);
@@ -188,7 +369,7 @@ bool vtkFusionMeasureCache::EnsureHigherOrderMeasures(const Progress& progress, 
     }
     {
       infofusion::BlockHistogram histogram;
-      histogram.build(this->ModelB, this->Shape);
+      histogram.build(this->ModelB, this->Shape, this->Region(), this->Distribution);
       infofusion::computeHigherOrderMaps(this->ModelB, this->Shape, histogram,
         MapArray(this->EntropyRateB, "ER_B", n)->GetPointer(0),
         MapArray(this->ErasureEntropyB, "EE_B", n)->GetPointer(0), &this->HigherOrderB);

@@ -12,6 +12,7 @@
 #ifndef vtkFusionMeasureCache_h
 #define vtkFusionMeasureCache_h
 
+#include "BlockHistogram.h"
 #include "ChannelMeasures.h"
 #include "HigherOrderMeasures.h"
 #include "Quantization.h"
@@ -23,6 +24,8 @@
 
 #include <functional>
 #include <string>
+
+class vtkFusionDistribution;
 
 class vtkFusionMeasureCache
 {
@@ -37,6 +40,18 @@ public:
   bool EnsureChannelMeasures(const Progress& progress, std::string& error);
   /// ER_A, ER_B, EE_A, EE_B and the higher-order globals.
   bool EnsureHigherOrderMeasures(const Progress& progress, std::string& error);
+
+  /// A distributed run (nullptr: serial): the models then cover a rank's working extent,
+  /// `ownedBox` (x0 x1 y0 y1 z0 z1, half-open, in the working extent's indices) is what
+  /// this rank counts, and every histogram and range is combined over the ranks. The
+  /// stages' collective calls are then made by every rank in the same order.
+  void SetDistribution(vtkFusionDistribution* distribution, const int64_t ownedBox[6]);
+  /// The part of a model inside a box (x0 x1 y0 y1 z0 z1, half-open) of its grid.
+  static infofusion::QuantizedModel CropModel(const infofusion::QuantizedModel& model,
+    const infofusion::GridShape& shape, const int64_t box[6]);
+
+  /// Voxels of the owned box that overlap B, over every rank (collective when distributed).
+  int64_t GlobalOverlapCountOf(const vtkFusionInputs& inputs);
 
   /// True when the last Prepare reused the models (nothing recomputed).
   bool LastPrepareWasHit() const { return this->LastHit; }
@@ -60,6 +75,21 @@ public:
   int HigherOrderRuns = 0;
 
 private:
+  bool QuantizeModels(vtkFusionInputs& inputs, int bins, std::string& error);
+  /// The blocks this process counts: the owned box when distributed, else the grid.
+  infofusion::CountRegion Region() const
+  {
+    if (!this->Distribution)
+    {
+      return infofusion::CountRegion::whole(this->Shape);
+    }
+    const int64_t* b = this->OwnedBox;
+    return infofusion::CountRegion{ b[0], b[1], b[2], b[3], b[4], b[5] };
+  }
+
+  vtkFusionDistribution* Distribution = nullptr;
+  int64_t OwnedBox[6] = { 0, 0, 0, 0, 0, 0 };
+
   struct Key
   {
     const void* imageA = nullptr;

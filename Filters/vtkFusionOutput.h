@@ -10,8 +10,10 @@
 #ifndef vtkFusionOutput_h
 #define vtkFusionOutput_h
 
+#include "vtkSmartPointer.h"
 #include "vtkType.h"
 
+class vtkDataArray;
 class vtkFieldData;
 class vtkImageData;
 class vtkInformation;
@@ -25,6 +27,19 @@ void FillTwoImageInputs(int port, vtkInformation* info);
 int CopyInformationFromA(vtkInformationVector** inputVector, vtkInformationVector* outputVector);
 /// Both inputs are requested whole: the measures are global.
 int RequestWholeInputs(vtkInformationVector** inputVector);
+/// Asks each input for piece 0 of 1 without ghosts: the fusion filters say themselves
+/// which extent they need (RequestWholeInputs, or a rank's working extent), and an input
+/// that can produce sub-extents must not split that request again.
+void RequestSinglePieces(vtkInformationVector** inputVector);
+/// True when the two inputs' pipeline information gives the same grid (whole extent,
+/// spacing, origin, direction): then B can be read on A's sub-extent.
+bool SameGridInformation(vtkInformationVector** inputVector);
+/// The values of `array` (on an image of extent `from`) inside the sub-extent `to`, which
+/// must lie in `from`: a new array of the same type, name and components.
+vtkSmartPointer<vtkDataArray> CropArray(vtkDataArray* array, const int from[6], const int to[6]);
+/// A new image on the sub-extent `to` of `image` (same spacing, origin, direction) whose
+/// only point array is `array` cropped (set as scalars); `to` may be empty.
+vtkSmartPointer<vtkImageData> CropImage(vtkImageData* image, vtkDataArray* array, const int to[6]);
 /// Replaces (or adds) a one-value double array in field data.
 void SetFieldValue(vtkFieldData* fieldData, const char* name, double value);
 void SetFieldString(vtkFieldData* fieldData, const char* name, const char* value);

@@ -3,6 +3,7 @@
 
 #include "FusionRules.h"
 #include "Normalization.h"
+#include "vtkFusionDistribution.h"
 #include "vtkFusionInputs.h"
 #include "vtkFusionMeasureCache.h"
 #include "vtkFusionOutput.h"
@@ -26,20 +27,22 @@ vtkStandardNewMacro(vtkInformationFusion);
 namespace
 {
 template <typename TA, typename TB>
-void ComposeTyped(const TA* a, const TB* b, const vtkFusionMeasureCache& cache,
-  const uint8_t* source, int64_t n, float* fused, uint8_t* redGreen)
+void ComposeTyped(const TA* a, const TB* b, const infofusion::QuantizedModel& modelA,
+  const infofusion::QuantizedModel& modelB, const uint8_t* source, int64_t n, float* fused,
+  uint8_t* redGreen)
 {
-  infofusion::composeFused(a, b, cache.ModelA, cache.ModelB, source, n, fused, redGreen);
+  infofusion::composeFused(a, b, modelA, modelB, source, n, fused, redGreen);
 }
 
 template <typename TA>
-bool ComposeWithB(const TA* a, vtkDataArray* b, const vtkFusionMeasureCache& cache,
-  const uint8_t* source, int64_t n, float* fused, uint8_t* redGreen)
+bool ComposeWithB(const TA* a, vtkDataArray* b, const infofusion::QuantizedModel& modelA,
+  const infofusion::QuantizedModel& modelB, const uint8_t* source, int64_t n, float* fused,
+  uint8_t* redGreen)
 {
   switch (b->GetDataType())
   {
-    vtkTemplateMacro(ComposeTyped(
-      a, static_cast<const VTK_TT*>(b->GetVoidPointer(0)), cache, source, n, fused, redGreen));
+    vtkTemplateMacro(ComposeTyped(a, static_cast<const VTK_TT*>(b->GetVoidPointer(0)), modelA,
+      modelB, source, n, fused, redGreen));
     default:
       return false;
   }
@@ -103,6 +106,19 @@ double vtkInformationFusion::GlobalMeasureOf(int measure, bool referenceIsA) con
   return this->Threshold;
 }
 
+int vtkInformationFusion::GhostRadius() const
+{
+  if (this->Strategy < 0 || this->Strategy >= infofusion::kStrategyCount)
+  {
+    return 0; // refused in RequestData
+  }
+  const infofusion::Measure measure =
+    infofusion::measureOf(infofusion::strategyFromIndex(this->Strategy));
+  const bool higherOrder = measure == infofusion::Measure::EntropyRate ||
+    measure == infofusion::Measure::ErasureEntropy;
+  return higherOrder ? 2 : 0; // CE and MI are per-voxel lookups: no neighbour is read
+}
+
 bool vtkInformationFusion::CheckParameters()
 {
   if (this->Strategy < 0 || this->Strategy >= infofusion::kStrategyCount)
@@ -151,11 +167,13 @@ int vtkInformationFusion::RequestData(
     measure == infofusion::Measure::ErasureEntropy;
 
   vtkFusionInputs inputs;
-  if (!this->UpdateMeasures(inputVector, !higherOrder, higherOrder, inputs))
+  if (!this->UpdateMeasures(inputVector, outputVector, !higherOrder, higherOrder, inputs))
   {
     return 0;
   }
   vtkFusionMeasureCache& cache = *this->Cache;
+  vtkFusionDistribution* dist = this->Distribution();
+  const bool distributed = dist->IsDistributed();
 
   vtkFloatArray* rawA = nullptr;
   vtkFloatArray* rawB = nullptr;
@@ -184,7 +202,24 @@ int vtkInformationFusion::RequestData(
       break;
   }
 
-  const vtkIdType n = static_cast<vtkIdType>(cache.ModelA.bins.size());
+  // A distributed rank's models cover its piece and ghosts; the decision is made on its
+  // output piece, with the normalization's statistics taken over all ranks' owned voxels.
+  const bool cropped = this->OutputIsCropped();
+  int64_t outputBox[6];
+  this->OutputBox(outputBox);
+  infofusion::QuantizedModel croppedA, croppedB;
+  if (cropped)
+  {
+    croppedA = vtkFusionMeasureCache::CropModel(cache.ModelA, cache.Shape, outputBox);
+    croppedB = vtkFusionMeasureCache::CropModel(cache.ModelB, cache.Shape, outputBox);
+  }
+  const infofusion::QuantizedModel& modelA = cropped ? croppedA : cache.ModelA;
+  const infofusion::QuantizedModel& modelB = cropped ? croppedB : cache.ModelB;
+  vtkSmartPointer<vtkFloatArray> outRawA = vtkFloatArray::SafeDownCast(this->ToOutput(rawA));
+  vtkSmartPointer<vtkFloatArray> outRawB = vtkFloatArray::SafeDownCast(this->ToOutput(rawB));
+  vtkSmartPointer<vtkDataArray> outA = this->ToOutput(inputs.ArrayA);
+  vtkSmartPointer<vtkDataArray> outB = this->ToOutput(inputs.ArrayBOnGridA);
+  const vtkIdType n = static_cast<vtkIdType>(modelA.bins.size());
   const std::string nameA = std::string(measureName) + "_A_Normalized";
   const std::string nameB = std::string(measureName) + "_B_Normalized";
   float* normalizedA = Reuse(this->NormalizedA, nameA.c_str(), 1, n)->GetPointer(0);
@@ -195,10 +230,26 @@ int vtkInformationFusion::RequestData(
   double thresholdUsed = this->Threshold;
   try
   {
-    infofusion::normalizeAndCollapse(
-      rawA->GetPointer(0), n, this->CollapseMinA, this->CollapseMaxA, normalizedA);
-    infofusion::normalizeAndCollapse(
-      rawB->GetPointer(0), n, this->CollapseMinB, this->CollapseMaxB, normalizedB);
+    if (!distributed)
+    {
+      infofusion::normalizeAndCollapse(
+        rawA->GetPointer(0), n, this->CollapseMinA, this->CollapseMaxA, normalizedA);
+      infofusion::normalizeAndCollapse(
+        rawB->GetPointer(0), n, this->CollapseMinB, this->CollapseMaxB, normalizedB);
+    }
+    else
+    {
+      vtkSmartPointer<vtkDataArray> ownedA = this->ToOwned(rawA);
+      vtkSmartPointer<vtkDataArray> ownedB = this->ToOwned(rawB);
+      const auto summaryA = infofusion::summarizeMap(
+        static_cast<const float*>(ownedA->GetVoidPointer(0)), ownedA->GetNumberOfTuples(),
+        this->CollapseMinA, this->CollapseMaxA, dist);
+      const auto summaryB = infofusion::summarizeMap(
+        static_cast<const float*>(ownedB->GetVoidPointer(0)), ownedB->GetNumberOfTuples(),
+        this->CollapseMinB, this->CollapseMaxB, dist);
+      infofusion::applyNormalization(outRawA->GetPointer(0), n, summaryA, normalizedA);
+      infofusion::applyNormalization(outRawB->GetPointer(0), n, summaryB, normalizedB);
+    }
     this->UpdateProgress(0.9);
     infofusion::FusionParameters parameters;
     parameters.strategy = strategy;
@@ -208,15 +259,15 @@ int vtkInformationFusion::RequestData(
       : this->Threshold;
     thresholdUsed = parameters.threshold;
     const bool normalized = infofusion::isNormalized(strategy);
-    infofusion::decideSource(parameters, normalized ? normalizedA : rawA->GetPointer(0),
-      normalized ? normalizedB : rawB->GetPointer(0), cache.ModelA, cache.ModelB, source);
-    vtkDataArray* a = inputs.ArrayA;
-    vtkDataArray* b = inputs.ArrayBOnGridA;
+    infofusion::decideSource(parameters, normalized ? normalizedA : outRawA->GetPointer(0),
+      normalized ? normalizedB : outRawB->GetPointer(0), modelA, modelB, source);
+    vtkDataArray* a = outA;
+    vtkDataArray* b = outB;
     bool typed = false;
     switch (a->GetDataType())
     {
       vtkTemplateMacro(typed = ComposeWithB(static_cast<const VTK_TT*>(a->GetVoidPointer(0)), b,
-                         cache, source, n, fused, redGreen));
+                         modelA, modelB, source, n, fused, redGreen));
     }
     if (!typed)
     {
@@ -236,8 +287,8 @@ int vtkInformationFusion::RequestData(
   pd->SetActiveScalars("Fused");
   pd->AddArray(this->Source);
   pd->AddArray(this->FusedRedGreen);
-  pd->AddArray(rawA);
-  pd->AddArray(rawB);
+  pd->AddArray(outRawA);
+  pd->AddArray(outRawB);
   pd->AddArray(this->NormalizedA);
   pd->AddArray(this->NormalizedB);
 

@@ -90,6 +90,8 @@ protected:
   ~vtkInformationFusion() override = default;
 
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /// CE and MI strategies read no neighbour; ER and EE read 2 voxels around.
+  int GhostRadius() const override;
 
   // The best of the 16 on the phantom's objective quality table (README).
   int Strategy = MILTT;

@@ -19,7 +19,7 @@ int vtkInformationMeasures::RequestData(
   vtkImageData* output = vtkImageData::GetData(outputVector, 0);
   vtkFusionOutput::ThreadScope threads(this->NumberOfThreads);
   vtkFusionInputs inputs;
-  if (!this->UpdateMeasures(inputVector, true, this->HigherOrder, inputs))
+  if (!this->UpdateMeasures(inputVector, outputVector, true, this->HigherOrder, inputs))
   {
     return 0;
   }
@@ -27,16 +27,17 @@ int vtkInformationMeasures::RequestData(
   const vtkFusionMeasureCache& cache = *this->Cache;
   vtkPointData* pd = output->GetPointData();
   pd->SetActiveScalars(inputs.ArrayA->GetName());
-  pd->AddArray(cache.ConditionalEntropyA);
-  pd->AddArray(cache.ConditionalEntropyB);
-  pd->AddArray(cache.MutualInformationA);
-  pd->AddArray(cache.MutualInformationB);
+  // ToOutput: a distributed rank's piece of each map (the same arrays serially).
+  pd->AddArray(this->ToOutput(cache.ConditionalEntropyA));
+  pd->AddArray(this->ToOutput(cache.ConditionalEntropyB));
+  pd->AddArray(this->ToOutput(cache.MutualInformationA));
+  pd->AddArray(this->ToOutput(cache.MutualInformationB));
   if (this->HigherOrder)
   {
-    pd->AddArray(cache.EntropyRateA);
-    pd->AddArray(cache.EntropyRateB);
-    pd->AddArray(cache.ErasureEntropyA);
-    pd->AddArray(cache.ErasureEntropyB);
+    pd->AddArray(this->ToOutput(cache.EntropyRateA));
+    pd->AddArray(this->ToOutput(cache.EntropyRateB));
+    pd->AddArray(this->ToOutput(cache.ErasureEntropyA));
+    pd->AddArray(this->ToOutput(cache.ErasureEntropyB));
   }
   this->UpdateProgress(1.0);
   return 1;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkTwoModelAlgorithm.h"
 
+#include "vtkFusionDistribution.h"
 #include "vtkFusionInputs.h"
 #include "vtkFusionMeasureCache.h"
 #include "vtkFusionOutput.h"
@@ -9,12 +10,48 @@
 #include "vtkFieldData.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
+#include "vtkInformationVector.h"
 #include "vtkPointData.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 
+#include <algorithm>
 #include <string>
+
+struct vtkTwoModelAlgorithm::WorkingInputs
+{
+  /// The extent the models cover (this rank's output piece grown by the ghost radius).
+  int Extent[6] = { 0, -1, 0, -1, 0, -1 };
+  struct Crop
+  {
+    vtkSmartPointer<vtkImageData> Image;
+    vtkImageData* From = nullptr;
+    vtkDataArray* FromArray = nullptr;
+    vtkMTimeType FromTime = 0;
+    int Extent[6] = { 0, -1, 0, -1, 0, -1 };
+
+    /// Re-crops only when the source, its array or the extent changed.
+    vtkImageData* Update(vtkImageData* from, vtkDataArray* array, const int extent[6])
+    {
+      const vtkMTimeType time = std::max(from->GetMTime(), array ? array->GetMTime() : 0);
+      if (!this->Image || from != this->From || array != this->FromArray ||
+        time != this->FromTime || !std::equal(extent, extent + 6, this->Extent))
+      {
+        this->Image = vtkFusionOutput::CropImage(from, array, extent);
+        this->From = from;
+        this->FromArray = array;
+        this->FromTime = time;
+        std::copy(extent, extent + 6, this->Extent);
+      }
+      return this->Image;
+    }
+  };
+  Crop A, B;
+};
 
 vtkTwoModelAlgorithm::vtkTwoModelAlgorithm()
   : Cache(new vtkFusionMeasureCache)
+  , Distributed(new vtkFusionDistribution)
+  , Working(new WorkingInputs)
 {
   this->SetNumberOfInputPorts(2);
   this->SetNumberOfOutputPorts(1);
@@ -50,32 +87,124 @@ int vtkTwoModelAlgorithm::FillInputPortInformation(int port, vtkInformation* inf
 int vtkTwoModelAlgorithm::RequestInformation(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  return vtkFusionOutput::CopyInformationFromA(inputVector, outputVector);
+  if (!vtkFusionOutput::CopyInformationFromA(inputVector, outputVector))
+  {
+    return 0;
+  }
+  outputVector->GetInformationObject(0)->Set(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT(), 1);
+  return 1;
 }
 
 int vtkTwoModelAlgorithm::RequestUpdateExtent(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  return vtkFusionOutput::RequestWholeInputs(inputVector);
+  vtkFusionOutput::RequestSinglePieces(inputVector);
+  vtkFusionDistribution& dist = *this->Distributed;
+  dist.Configure(outputVector->GetInformationObject(0));
+  if (!dist.IsDistributed())
+  {
+    return vtkFusionOutput::RequestWholeInputs(inputVector);
+  }
+  int working[6];
+  dist.WorkingExtent(this->GhostRadius(), working);
+  const bool sameGrid = vtkFusionOutput::SameGridInformation(inputVector);
+  const auto update = vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT();
+  const auto whole = vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT();
+  inputVector[0]->GetInformationObject(0)->Set(update, working, 6);
+  if (vtkInformation* inB = inputVector[1]->GetInformationObject(0))
+  {
+    // B on another grid is resampled onto A's piece: read it whole.
+    if (sameGrid)
+    {
+      inB->Set(update, working, 6);
+    }
+    else if (inB->Has(whole))
+    {
+      inB->Set(update, inB->Get(whole), 6);
+    }
+  }
+  return 1;
 }
 
-bool vtkTwoModelAlgorithm::UpdateMeasures(
-  vtkInformationVector** inputVector, bool channel, bool higherOrder, vtkFusionInputs& inputs)
+bool vtkTwoModelAlgorithm::OutputIsCropped() const
+{
+  const vtkFusionDistribution& dist = *this->Distributed;
+  return dist.IsDistributed() && !std::equal(dist.Output, dist.Output + 6, this->Working->Extent);
+}
+
+void vtkTwoModelAlgorithm::OutputBox(int64_t box[6]) const
+{
+  vtkFusionDistribution::LocalBox(this->Working->Extent, this->Distributed->Output, box);
+}
+
+void vtkTwoModelAlgorithm::OwnedBox(int64_t box[6]) const
+{
+  vtkFusionDistribution::LocalBox(this->Working->Extent, this->Distributed->Owned, box);
+}
+
+vtkSmartPointer<vtkDataArray> vtkTwoModelAlgorithm::ToOutput(vtkDataArray* array) const
+{
+  if (!this->OutputIsCropped())
+  {
+    return array;
+  }
+  return vtkFusionOutput::CropArray(array, this->Working->Extent, this->Distributed->Output);
+}
+
+vtkSmartPointer<vtkDataArray> vtkTwoModelAlgorithm::ToOwned(vtkDataArray* array) const
+{
+  return vtkFusionOutput::CropArray(array, this->Working->Extent, this->Distributed->Owned);
+}
+
+bool vtkTwoModelAlgorithm::UpdateMeasures(vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector, bool channel, bool higherOrder, vtkFusionInputs& inputs)
 {
   std::string error;
-  if (!inputs.Gather(inputVector, this->ArrayNameA, this->ArrayNameB, error))
-  {
-    vtkErrorMacro(<< error);
-    return false;
-  }
+  vtkFusionDistribution& dist = *this->Distributed;
+  dist.Configure(outputVector->GetInformationObject(0));
   vtkFusionMeasureCache& cache = *this->Cache;
+  if (!dist.IsDistributed())
+  {
+    cache.SetDistribution(nullptr, nullptr);
+    if (!inputs.Gather(inputVector, this->ArrayNameA, this->ArrayNameB, error))
+    {
+      vtkErrorMacro(<< error);
+      return false;
+    }
+  }
+  else
+  {
+    bool ok = dist.CheckOwnedTiling(error) && this->GatherWorkingInputs(inputVector, inputs, error);
+    if (!dist.Agree(ok))
+    {
+      vtkErrorMacro(<< (ok ? std::string("Another MPI rank refused its inputs (see its error).")
+                           : error));
+      return false;
+    }
+    int64_t owned[6];
+    this->OwnedBox(owned);
+    cache.SetDistribution(&dist, owned);
+  }
   auto progress = [this](double p) { this->UpdateProgress(p); };
   this->RunsBeforeUpdate = cache.QuantizationRuns + cache.ChannelRuns + cache.HigherOrderRuns;
-  if (!cache.Prepare(inputs, this->Bins, progress, error) ||
-    (channel && !cache.EnsureChannelMeasures(progress, error)) ||
-    (higherOrder && !cache.EnsureHigherOrderMeasures(progress, error)))
+  // Distributed, a stage's failure on one rank must stop every rank before the next
+  // stage's collective calls: each stage is followed by an agreement.
+  bool ok = cache.Prepare(inputs, this->Bins, progress, error);
+  ok = dist.Agree(ok) && ok;
+  if (ok && channel)
   {
-    vtkErrorMacro(<< error);
+    ok = cache.EnsureChannelMeasures(progress, error);
+    ok = dist.Agree(ok) && ok;
+  }
+  if (ok && higherOrder)
+  {
+    ok = cache.EnsureHigherOrderMeasures(progress, error);
+    ok = dist.Agree(ok) && ok;
+  }
+  if (!ok)
+  {
+    vtkErrorMacro(<< (error.empty() ? std::string("Another MPI rank failed (see its error).")
+                                    : error));
     return false;
   }
   if (cache.ModelA.isConstant() || cache.ModelB.isConstant())
@@ -87,15 +216,76 @@ bool vtkTwoModelAlgorithm::UpdateMeasures(
   return true;
 }
 
+bool vtkTwoModelAlgorithm::GatherWorkingInputs(
+  vtkInformationVector** inputVector, vtkFusionInputs& inputs, std::string& error)
+{
+  const vtkFusionDistribution& dist = *this->Distributed;
+  WorkingInputs& working = *this->Working;
+  dist.WorkingExtent(this->GhostRadius(), working.Extent);
+  vtkImageData* a = vtkImageData::GetData(inputVector[0], 0);
+  vtkImageData* b = vtkImageData::GetData(inputVector[1], 0);
+  if (!a || !b)
+  {
+    error = std::string("Input ") + (a ? "B" : "A") +
+      " is missing: the fusion needs two image inputs, InputA and InputB.";
+    return false;
+  }
+  const bool empty = vtkFusionDistribution::IsEmpty(working.Extent);
+  vtkDataArray* arrayA = empty ? nullptr : vtkFusionInputs::PickArray(a, this->ArrayNameA);
+  vtkDataArray* arrayB = empty ? nullptr : vtkFusionInputs::PickArray(b, this->ArrayNameB);
+  if (!empty)
+  {
+    if (this->ArrayNameA && *this->ArrayNameA && !arrayA)
+    {
+      error = std::string("Input A has no point array named '") + this->ArrayNameA + "'.";
+      return false;
+    }
+    if (this->ArrayNameB && *this->ArrayNameB && !arrayB)
+    {
+      error = std::string("Input B has no point array named '") + this->ArrayNameB + "'.";
+      return false;
+    }
+    if (!vtkFusionInputs::CheckScalarArray(arrayA, a, "A", error) ||
+      !vtkFusionInputs::CheckScalarArray(arrayB, b, "B", error))
+    {
+      return false;
+    }
+  }
+  // A (and B on the same grid) cropped to the working extent, which the input must hold.
+  auto holds = [](vtkImageData* image, const int extent[6])
+  {
+    const int* e = image->GetExtent();
+    return e[0] <= extent[0] && e[1] >= extent[1] && e[2] <= extent[2] && e[3] >= extent[3] &&
+      e[4] <= extent[4] && e[5] >= extent[5];
+  };
+  if (!empty && !holds(a, working.Extent))
+  {
+    error = "Input A does not hold this MPI rank's working extent (its source ignored the "
+            "requested sub-extent).";
+    return false;
+  }
+  const bool sameGrid = !empty && holds(b, working.Extent) &&
+    vtkFusionOutput::SameGridInformation(inputVector);
+  vtkImageData* workingA = working.A.Update(a, arrayA, working.Extent);
+  vtkImageData* workingB = sameGrid || empty ? working.B.Update(b, arrayB, working.Extent) : b;
+  return inputs.Use(workingA, empty ? nullptr : workingA->GetPointData()->GetScalars(), workingB,
+    sameGrid || empty ? (empty ? nullptr : workingB->GetPointData()->GetScalars()) : arrayB, true,
+    error);
+}
+
 void vtkTwoModelAlgorithm::WriteModels(
   vtkImageData* output, const vtkFusionInputs& inputs, bool channel, bool higherOrder)
 {
   const vtkFusionMeasureCache& cache = *this->Cache;
   output->CopyStructure(inputs.ImageA);
+  if (this->OutputIsCropped())
+  {
+    output->SetExtent(this->Distributed->Output);
+  }
   vtkPointData* pd = output->GetPointData();
   pd->Initialize();
-  pd->AddArray(inputs.ArrayA);
-  pd->AddArray(inputs.OutputArrayB());
+  pd->AddArray(this->ToOutput(inputs.ArrayA));
+  pd->AddArray(this->ToOutput(inputs.OutputArrayB()));
 
   vtkFieldData* fd = output->GetFieldData();
   fd->Initialize();
@@ -121,9 +311,12 @@ void vtkTwoModelAlgorithm::WriteModels(
     fd, "ArrayA", inputs.ArrayA->GetName() ? inputs.ArrayA->GetName() : "");
   vtkFusionOutput::SetFieldString(fd, "ArrayB", inputs.OutputNameB().c_str());
   vtkFusionOutput::SetFieldValue(fd, "ResampledB", inputs.Resampled ? 1.0 : 0.0);
+  const vtkFusionDistribution& dist = *this->Distributed;
+  const double voxels = static_cast<double>(dist.IsDistributed()
+      ? vtkFusionDistribution::VoxelCount(dist.Whole)
+      : inputs.GridA.shape.voxelCount());
   vtkFusionOutput::SetFieldValue(fd, "OverlapFraction",
-    static_cast<double>(inputs.OverlapCount) /
-      static_cast<double>(inputs.GridA.shape.voxelCount()));
+    static_cast<double>(this->Cache->GlobalOverlapCountOf(inputs)) / voxels);
   const int runs = cache.QuantizationRuns + cache.ChannelRuns + cache.HigherOrderRuns;
   vtkFusionOutput::SetFieldValue(fd, "MeasureCacheHit", runs == this->RunsBeforeUpdate ? 1 : 0);
 }

@@ -15,10 +15,15 @@
 #include "InfoFusionFiltersModule.h"
 #include "vtkImageAlgorithm.h"
 
-#include <memory>
+#include "vtkSmartPointer.h"
 
+#include <memory>
+#include <string>
+
+class vtkFusionDistribution;
 class vtkFusionInputs;
 class vtkFusionMeasureCache;
+class vtkDataArray;
 
 class INFOFUSIONFILTERS_EXPORT vtkTwoModelAlgorithm : public vtkImageAlgorithm
 {
@@ -64,15 +69,34 @@ protected:
   ~vtkTwoModelAlgorithm() override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
-  /// The output's whole extent, spacing, origin and direction are A's.
+  /// The output's whole extent, spacing, origin and direction are A's; the output can
+  /// produce sub-extents (one per MPI rank).
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
-  /// Both inputs are requested whole: the measures are global.
+  /// Serial: both inputs are requested whole, as the measures are global. On several MPI
+  /// ranks: this rank's piece grown by GhostRadius() (B whole when its grid differs).
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
+  /// How far the measures reach around a voxel: 2 for the block measures (ER, EE).
+  virtual int GhostRadius() const { return 2; }
+
   /// Gathers both inputs and brings the cached models and the requested measures up to
-  /// date. Returns false after reporting the error with vtkErrorMacro.
-  bool UpdateMeasures(vtkInformationVector** inputVector, bool channel, bool higherOrder,
-    vtkFusionInputs& inputs);
+  /// date. Returns false after reporting the error with vtkErrorMacro. Collective on
+  /// several MPI ranks (every rank fails when one does).
+  bool UpdateMeasures(vtkInformationVector** inputVector, vtkInformationVector* outputVector,
+    bool channel, bool higherOrder, vtkFusionInputs& inputs);
+
+  /// The array of a measure on the models' extent, as it goes on the output: the same
+  /// array serially, this rank's output piece of it when distributed.
+  vtkSmartPointer<vtkDataArray> ToOutput(vtkDataArray* array) const;
+  /// The voxels of a models'-extent array that this rank counts (distributed only).
+  vtkSmartPointer<vtkDataArray> ToOwned(vtkDataArray* array) const;
+  /// True when the models cover more than the output (a distributed rank's ghosts).
+  bool OutputIsCropped() const;
+  /// The output piece inside the models' extent (x0 x1 y0 y1 z0 z1, half-open).
+  void OutputBox(int64_t box[6]) const;
+  /// The voxels this rank counts, inside the models' extent (the whole grid serially).
+  void OwnedBox(int64_t box[6]) const;
+  vtkFusionDistribution* Distribution() const { return this->Distributed.get(); }
 
   /// Puts A's grid and both models on the output, and in field data the global
   /// measures computed, Bins, ArrayA, ArrayB, ResampledB, OverlapFraction and
@@ -85,10 +109,19 @@ protected:
   char* ArrayNameA = nullptr;
   char* ArrayNameB = nullptr;
   std::unique_ptr<vtkFusionMeasureCache> Cache;
+  std::unique_ptr<vtkFusionDistribution> Distributed;
+  /// A distributed rank's inputs cropped to its working extent, kept while unchanged (so
+  /// the measure cache sees the same images).
+  struct WorkingInputs;
+  std::unique_ptr<WorkingInputs> Working;
 
 private:
   vtkTwoModelAlgorithm(const vtkTwoModelAlgorithm&) = delete;
   void operator=(const vtkTwoModelAlgorithm&) = delete;
+
+  /// A distributed rank's inputs on its working extent; false with a message.
+  bool GatherWorkingInputs(
+    vtkInformationVector** inputVector, vtkFusionInputs& inputs, std::string& error);
 
   int RunsBeforeUpdate = 0;
 };

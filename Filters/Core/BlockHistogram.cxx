@@ -3,6 +3,7 @@
 
 #include "BlockHistogramTables.h"
 #include "ParallelFor.h"
+#include "Reduction.h"
 
 #include <atomic>
 #include <cmath>
@@ -142,31 +143,64 @@ private:
 /// Every block whose first voxel (lowest index) lies in the box, along x, y and z.
 void countBox(const uint16_t* bins,
   const GridShape& shape,
-  const Box& box,
+  const CountRegion& box,
   std::vector<TripleTable>& parts)
 {
   const int64_t nx = shape.nx, ny = shape.ny, nz = shape.nz;
   const int64_t plane = nx * ny;
+  const int64_t width = box.x1 - box.x0;
+  const int64_t widthX = std::min(box.x1, nx - 2) - box.x0; // blocks along x that fit
   RunCounter alongX(parts), alongY(parts), alongZ(parts);
   for (int64_t z = box.z0; z < box.z1; ++z)
   {
     for (int64_t y = box.y0; y < box.y1; ++y)
     {
-      const uint16_t* row = bins + shape.index(0, y, z);
-      if (nx >= 3)
+      const uint16_t* row = bins + shape.index(box.x0, y, z);
+      if (widthX > 0)
       {
-        alongX.row(row, row + 1, row + 2, nx - 2);
+        alongX.row(row, row + 1, row + 2, widthX);
       }
-      if (y + 2 < ny)
+      if (y + 2 < ny && width > 0)
       {
-        alongY.row(row, row + nx, row + 2 * nx, nx);
+        alongY.row(row, row + nx, row + 2 * nx, width);
       }
-      if (z + 2 < nz)
+      if (z + 2 < nz && width > 0)
       {
-        alongZ.row(row, row + plane, row + 2 * plane, nx);
+        alongZ.row(row, row + plane, row + 2 * plane, width);
       }
     }
   }
+}
+
+/// Splits a region along the longer of its y and z sides, as detail::splitBoxes splits
+/// the grid (the counts do not depend on the split).
+std::vector<CountRegion> splitRegion(const CountRegion& r, int threads)
+{
+  const int64_t ny = r.y1 - r.y0, nz = r.z1 - r.z0;
+  const int64_t voxels = (r.x1 - r.x0) * ny * nz;
+  int64_t chunks = std::min<int64_t>(std::max(threads, 1), std::max<int64_t>(1, voxels / 32768));
+  const bool alongZ = nz >= ny;
+  const int64_t extent = alongZ ? nz : ny;
+  chunks = std::max<int64_t>(1, std::min<int64_t>(chunks, extent / 2));
+  std::vector<CountRegion> boxes;
+  for (int64_t c = 0; c < chunks; ++c)
+  {
+    const int64_t b = extent * c / chunks;
+    const int64_t e = extent * (c + 1) / chunks;
+    CountRegion box = r;
+    if (alongZ)
+    {
+      box.z0 = r.z0 + b;
+      box.z1 = r.z0 + e;
+    }
+    else
+    {
+      box.y0 = r.y0 + b;
+      box.y1 = r.y0 + e;
+    }
+    boxes.push_back(box);
+  }
+  return boxes;
 }
 
 void checkInputs(const QuantizedModel& model, const GridShape& shape)
@@ -379,7 +413,23 @@ BlockHistogram& BlockHistogram::operator=(BlockHistogram&&) noexcept = default;
 
 void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape)
 {
+  this->build(model, shape, CountRegion::whole(shape), nullptr);
+}
+
+void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape,
+  const CountRegion& region, Reduction* reduction)
+{
   checkInputs(model, shape);
+  if (region.x0 < 0 || region.y0 < 0 || region.z0 < 0 || region.x1 > shape.nx ||
+    region.y1 > shape.ny || region.z1 > shape.nz || region.x0 > region.x1 ||
+    region.y0 > region.y1 || region.z0 > region.z1)
+  {
+    throw std::invalid_argument("InfoFusion: the block-counting region [" +
+      std::to_string(region.x0) + "," + std::to_string(region.x1) + ")x[" +
+      std::to_string(region.y0) + "," + std::to_string(region.y1) + ")x[" +
+      std::to_string(region.z0) + "," + std::to_string(region.z1) + ") does not lie in the " +
+      shapeText(shape) + " grid.");
+  }
   tables_.reset();
   auto t = std::make_unique<Tables>();
   t->bins = model.binCount;
@@ -389,7 +439,7 @@ void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape)
   const int n = model.binCount;
 
   // 1. Each thread counts the blocks starting in its box into its own partitioned table.
-  const std::vector<Box> boxes = detail::splitBoxes(shape, threadCount());
+  const std::vector<CountRegion> boxes = splitRegion(region, threadCount());
   const uint32_t partitions = static_cast<uint32_t>(boxes.size());
   t->partitions = partitions;
   std::vector<std::vector<TripleTable>> local(boxes.size());
@@ -453,6 +503,44 @@ void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape)
     },
     1);
   local.clear();
+
+  // 2b. Distributed: add every other process's (key, count) pairs. Counts are integers, so
+  // the merged tables hold exactly the whole grid's counts, whatever the order.
+  if (isDistributed(reduction))
+  {
+    std::vector<uint64_t> mine;
+    for (const TripleTable& part : counts)
+    {
+      mine.reserve(mine.size() + 2 * part.size());
+      for (size_t i = 0; i < part.capacity(); ++i)
+      {
+        if (part.occupied(i))
+        {
+          mine.push_back(part.keyAt(i));
+          mine.push_back(part.countAt(i));
+        }
+      }
+    }
+    const std::vector<uint64_t> sizes = reduction->gather(std::vector<uint64_t>{ mine.size() });
+    const std::vector<uint64_t> all = reduction->gather(mine);
+    mine.clear();
+    mine.shrink_to_fit();
+    {
+      PrefetchedAdder into(counts.data(), partitions);
+      uint64_t offset = 0;
+      for (size_t p = 0; p < sizes.size(); ++p)
+      {
+        if (static_cast<int>(p) != reduction->processIndex()) // its own pairs are counted
+        {
+          for (uint64_t i = offset; i + 1 < offset + sizes[p]; i += 2)
+          {
+            into.push(all[i], all[i + 1]);
+          }
+        }
+        offset += sizes[p];
+      }
+    }
+  }
 
   uint64_t total = 0, distinct = 0;
   for (const TripleTable& part : counts)

@@ -28,6 +28,21 @@ constexpr uint64_t kRetainedMemoryLimit = uint64_t(1) << 30;
 void releaseRetainedMemory();
 uint64_t retainedMemoryBytes();
 
+class Reduction;
+
+/// The voxels of `shape` whose blocks one process counts, [x0, x1) x [y0, y1) x [z0, z1):
+/// a block is counted where its first voxel (lowest index) lies. In a distributed run the
+/// processes' regions tile the grid, and each process's shape also holds the ghost voxels
+/// its blocks reach into, so every block of the whole grid is counted exactly once.
+struct CountRegion
+{
+  int64_t x0 = 0, x1 = 0, y0 = 0, y1 = 0, z0 = 0, z1 = 0;
+  static CountRegion whole(const GridShape& shape)
+  {
+    return CountRegion{ 0, shape.nx, 0, shape.ny, 0, shape.nz };
+  }
+};
+
 class BlockHistogram
 {
 public:
@@ -42,6 +57,11 @@ public:
   /// Throws std::invalid_argument if the model's size does not match the shape, if its bin
   /// count is outside [kMinBins, kMaxBins], or if a bin is >= N and not kInvalidBin.
   void build(const QuantizedModel& model, const GridShape& shape);
+  /// The same over the blocks starting in `region` only, then, when `reduction` stands for
+  /// several processes, merged with every other process's counts (collective): the tables
+  /// are then those of the whole grid, bit for bit, on every process.
+  void build(const QuantizedModel& model, const GridShape& shape, const CountRegion& region,
+    Reduction* reduction);
 
   int binCount() const;
   /// Sum of P3 over all triples: twice the number of blocks (both directions).

@@ -2,6 +2,7 @@
 #include "Normalization.h"
 
 #include "ParallelFor.h"
+#include "Reduction.h"
 
 #include <algorithm>
 #include <cmath>
@@ -81,20 +82,21 @@ struct Pass1
 
 } // namespace
 
-NormalizationSummary normalizeAndCollapse(const float* map,
+NormalizationSummary summarizeMap(const float* map,
   int64_t count,
   double collapseMinPercent,
   double collapseMaxPercent,
-  float* out)
+  Reduction* reduction)
 {
   checkPercent(collapseMinPercent, "CollapseMin");
   checkPercent(collapseMaxPercent, "CollapseMax");
   NormalizationSummary summary;
-  if (count <= 0)
+  const bool distributed = isDistributed(reduction);
+  if (count < 0 || (count <= 0 && !distributed))
   {
     return summary;
   }
-  if (!map || !out)
+  if (count > 0 && !map)
   {
     throw std::invalid_argument("InfoFusion: normalizeAndCollapse needs input and output maps.");
   }
@@ -189,18 +191,33 @@ NormalizationSummary normalizeAndCollapse(const float* map,
     all.maximum = std::max(all.maximum, p.maximum);
     all.finite += p.finite;
   }
+  std::vector<uint64_t> merged(wantCollapse ? kRadix : 0, 0);
+  for (const auto& h : high)
+  {
+    for (int b = 0; b < kRadix; ++b)
+    {
+      merged[b] += h[b];
+    }
+  }
+  high.clear();
+  if (distributed)
+  {
+    double lo = all.minimum, hi = all.maximum;
+    uint64_t finite = static_cast<uint64_t>(all.finite);
+    reduction->minimum(&lo, 1);
+    reduction->maximum(&hi, 1);
+    reduction->sum(&finite, 1);
+    if (wantCollapse)
+    {
+      reduction->sum(merged.data(), kRadix);
+    }
+    all.minimum = static_cast<float>(lo);
+    all.maximum = static_cast<float>(hi);
+    all.finite = static_cast<int64_t>(finite);
+  }
   summary.finiteCount = all.finite;
   if (all.finite == 0)
   {
-    parallelFor(0,
-      count,
-      [&](int64_t begin, int64_t end, int)
-      {
-        for (int64_t i = begin; i < end; ++i)
-        {
-          out[i] = std::numeric_limits<float>::quiet_NaN();
-        }
-      });
     return summary;
   }
   summary.minimum = all.minimum;
@@ -217,14 +234,6 @@ NormalizationSummary normalizeAndCollapse(const float* map,
   float lowCut = 0.0f, highCut = 0.0f;
   if (doLow || doHigh)
   {
-    std::vector<uint64_t> merged(kRadix, 0);
-    for (const auto& h : high)
-    {
-      for (int b = 0; b < kRadix; ++b)
-      {
-        merged[b] += h[b];
-      }
-    }
     uint64_t rankLow = doLow ? static_cast<uint64_t>(kLow - 1) : 0;
     uint64_t rankHigh = doHigh ? static_cast<uint64_t>(kHigh - 1) : 0;
     const int bucketLow = doLow ? findBucket(merged, rankLow) : -1;
@@ -268,6 +277,10 @@ NormalizationSummary normalizeAndCollapse(const float* map,
           sum[b] += h[b];
         }
       }
+      if (distributed)
+      {
+        reduction->sum(sum.data(), kRadix);
+      }
       const int lowBits = findBucket(sum, rank);
       return fromOrderedKey((static_cast<uint32_t>(bucket) << 16) | static_cast<uint32_t>(lowBits));
     };
@@ -283,9 +296,42 @@ NormalizationSummary normalizeAndCollapse(const float* map,
     }
   }
 
+  summary.lowCollapse = doLow;
+  summary.highCollapse = doHigh;
+  return summary;
+}
+
+void applyNormalization(
+  const float* map, int64_t count, const NormalizationSummary& summary, float* out)
+{
+  if (count <= 0)
+  {
+    return;
+  }
+  if (!map || !out)
+  {
+    throw std::invalid_argument("InfoFusion: normalizeAndCollapse needs input and output maps.");
+  }
+  if (summary.finiteCount == 0)
+  {
+    parallelFor(0,
+      count,
+      [&](int64_t begin, int64_t end, int)
+      {
+        for (int64_t i = begin; i < end; ++i)
+        {
+          out[i] = std::numeric_limits<float>::quiet_NaN();
+        }
+      });
+    return;
+  }
+  const bool doLow = summary.lowCollapse;
+  const bool doHigh = summary.highCollapse;
+  const float lowCut = static_cast<float>(summary.lowCut);
+  const float highCut = static_cast<float>(summary.highCut);
   // Pass 3: M^ = (M - min) / (max - min), 0 where max = min; then the collapse (max last).
-  const double minimum = all.minimum;
-  const double range = static_cast<double>(all.maximum) - minimum;
+  const double minimum = summary.minimum;
+  const double range = summary.maximum - minimum;
   const double inverse = range > 0.0 ? 1.0 / range : 0.0;
   parallelFor(
     0,
@@ -308,6 +354,22 @@ NormalizationSummary normalizeAndCollapse(const float* map,
       }
     },
     kChunk);
+}
+
+NormalizationSummary normalizeAndCollapse(const float* map,
+  int64_t count,
+  double collapseMinPercent,
+  double collapseMaxPercent,
+  float* out,
+  Reduction* reduction)
+{
+  if (count > 0 && (!map || !out))
+  {
+    throw std::invalid_argument("InfoFusion: normalizeAndCollapse needs input and output maps.");
+  }
+  const NormalizationSummary summary =
+    summarizeMap(map, count, collapseMinPercent, collapseMaxPercent, reduction);
+  applyNormalization(map, count, summary, out);
   return summary;
 }
 

@@ -18,7 +18,11 @@ struct NormalizationSummary
   double lowCut = 0.0;  // M at the CollapseMin quantile (if any collapse)
   double highCut = 0.0; // M at the (100 - CollapseMax) quantile (if any collapse)
   int64_t finiteCount = 0;
+  bool lowCollapse = false;  // lowCut applies (a CollapseMin > 0 picked k >= 1)
+  bool highCollapse = false; // highCut applies
 };
+
+class Reduction;
 
 /// `out` may alias `map`. NaN stays NaN (and +-inf, not being finite, becomes NaN).
 /// Percentages outside [0, 100] (or NaN) throw std::invalid_argument. The quantile of
@@ -29,7 +33,20 @@ struct NormalizationSummary
 /// gives q = 0, whose k is taken as 1 (the smallest value): every voxel becomes 1.
 /// No finite voxel: every output is NaN and the summary is all zeros. Bit-identical
 /// for any thread count (the cuts come from an exact two-pass radix selection).
+/// With a distributed `reduction` (collective), the range and the cuts are those of every
+/// process's `map` together, computed exactly (integer histograms), so each process's part
+/// is bit for bit the serial result on that part; `count` may then be 0.
 NormalizationSummary normalizeAndCollapse(const float* map, int64_t count,
-  double collapseMinPercent, double collapseMaxPercent, float* out);
+  double collapseMinPercent, double collapseMaxPercent, float* out,
+  Reduction* reduction = nullptr);
+
+/// The two halves of normalizeAndCollapse: the statistics of `map` (collective when
+/// `reduction` is distributed), and their application to a map, which may be another
+/// one: a distributed run takes the statistics over the voxels a process owns and applies
+/// them to its ghost voxels too.
+NormalizationSummary summarizeMap(const float* map, int64_t count, double collapseMinPercent,
+  double collapseMaxPercent, Reduction* reduction = nullptr);
+void applyNormalization(
+  const float* map, int64_t count, const NormalizationSummary& summary, float* out);
 
 } // namespace infofusion

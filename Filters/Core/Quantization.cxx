@@ -586,26 +586,23 @@ bool validRange(const T* values, const uint8_t* overlap, int64_t count, double& 
   return true;
 }
 
-template <typename T>
-void quantize(const T* values, const uint8_t* overlap, int64_t count, int bins, QuantizedModel& out)
+namespace
 {
-  checkBinCount(bins);
-  if (count < 0 || (count > 0 && !values))
-  {
-    throw std::invalid_argument("InfoFusion: quantize needs a non-negative voxel count and "
-                                "a value array.");
-  }
-  T nlo{}, nhi{};
-  if (count == 0 || !nativeRange(values, overlap, count, nlo, nhi))
-  {
-    throw std::invalid_argument("InfoFusion: the model has no valid voxel (every value is "
-                                "NaN or infinite, or outside the overlap); nothing to quantize.");
-  }
+/// Bins every voxel over [nlo, nhi], which must hold every valid value.
+template <typename T>
+void quantizeInRange(
+  const T* values, const uint8_t* overlap, int64_t count, int bins, T nlo, T nhi, QuantizedModel& out)
+{
   out.binCount = bins;
   out.lo = static_cast<double>(nlo);
   out.hi = static_cast<double>(nhi);
   out.bins.resize(static_cast<size_t>(count)); // keeps the storage when the size is unchanged
   uint16_t* dst = out.bins.data();
+  if (count == 0)
+  {
+    out.validCount = 0;
+    return;
+  }
 
   if (out.lo == out.hi)
   {
@@ -640,9 +637,54 @@ void quantize(const T* values, const uint8_t* overlap, int64_t count, int bins, 
   }
 }
 
+void checkValues(const void* values, int64_t count)
+{
+  if (count < 0 || (count > 0 && !values))
+  {
+    throw std::invalid_argument("InfoFusion: quantize needs a non-negative voxel count and "
+                                "a value array.");
+  }
+}
+} // namespace
+
+template <typename T>
+void quantize(const T* values, const uint8_t* overlap, int64_t count, int bins, QuantizedModel& out)
+{
+  checkBinCount(bins);
+  checkValues(values, count);
+  T nlo{}, nhi{};
+  if (count == 0 || !nativeRange(values, overlap, count, nlo, nhi))
+  {
+    throw std::invalid_argument("InfoFusion: the model has no valid voxel (every value is "
+                                "NaN or infinite, or outside the overlap); nothing to quantize.");
+  }
+  quantizeInRange(values, overlap, count, bins, nlo, nhi, out);
+}
+
+template <typename T>
+void quantizeWithRange(const T* values, const uint8_t* overlap, int64_t count, int bins,
+  double lo, double hi, QuantizedModel& out)
+{
+  checkBinCount(bins);
+  checkValues(values, count);
+  const bool inType = std::isfinite(lo) && std::isfinite(hi) && lo <= hi &&
+    lo >= static_cast<double>(std::numeric_limits<T>::lowest()) &&
+    hi <= static_cast<double>(std::numeric_limits<T>::max());
+  const T nlo = inType ? static_cast<T>(lo) : T{};
+  const T nhi = inType ? static_cast<T>(hi) : T{};
+  if (!inType || static_cast<double>(nlo) != lo || static_cast<double>(nhi) != hi)
+  {
+    throw std::invalid_argument("InfoFusion: quantizeWithRange needs lo <= hi, both values "
+                                "of the array's type.");
+  }
+  quantizeInRange(values, overlap, count, bins, nlo, nhi, out);
+}
+
 #define INFOFUSION_INSTANTIATE_QUANTIZE(T)                                                         \
   template void quantize<T>(const T*, const uint8_t*, int64_t, int, QuantizedModel&);              \
-  template bool validRange<T>(const T*, const uint8_t*, int64_t, double&, double&);
+  template bool validRange<T>(const T*, const uint8_t*, int64_t, double&, double&);          \
+  template void quantizeWithRange<T>(                                                            \
+    const T*, const uint8_t*, int64_t, int, double, double, QuantizedModel&);
 INFOFUSION_INSTANTIATE_QUANTIZE(char)
 INFOFUSION_INSTANTIATE_QUANTIZE(signed char)
 INFOFUSION_INSTANTIATE_QUANTIZE(unsigned char)

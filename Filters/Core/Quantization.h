@@ -42,6 +42,15 @@ void checkBinCount(int bins);
 template <typename T>
 void quantize(const T* values, const uint8_t* overlap, int64_t count, int bins, QuantizedModel& out);
 
+/// quantize() over a given range [lo, hi] instead of the values' own: a distributed run
+/// passes the global range of the valid voxels, so that every process bins alike. Every
+/// valid value must lie in it (a value outside gets a wrong bin, not an error); lo and hi
+/// must be values of T (the range of some process's values). `count` may be 0 (a process
+/// owning no voxel). Throws std::invalid_argument for a bad bin count or range.
+template <typename T>
+void quantizeWithRange(const T* values, const uint8_t* overlap, int64_t count, int bins,
+  double lo, double hi, QuantizedModel& out);
+
 /// Min and max over the finite, overlapping values; returns false when there is none.
 template <typename T>
 bool validRange(const T* values, const uint8_t* overlap, int64_t count, double& lo, double& hi);

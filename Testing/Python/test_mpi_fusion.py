@@ -1,0 +1,164 @@
+"""Distributed execution on ParaView's MPI engine (issue 6, part 5).
+
+`mpiexec -n N pvbatch` runs the fusion with each of the 16 strategies, each rank computing
+its own piece (histograms, ranges and collapse quantiles reduced over the ranks, the block
+measures reading 2 ghost voxels), and writes the pieces as one parallel .pvti. This
+driver, in serial pvpython, computes the same fusions in one process and checks that the
+gathered output equals the serial one exactly: every point array byte for byte, and the
+global measures in field data.
+
+Configurations: the stroke T1/FLAIR pair and a large phantom on 2 ranks; on 3 ranks a
+phantom with fewer slices than ranks, and one so small that a rank owns no voxel.
+
+    pvpython test_mpi_fusion.py --plugin InfoFusion.so --data ../shared/data --output out/
+The same file is the worker: pvbatch test_mpi_fusion.py --worker <config> ...
+"""
+import hashlib
+import os
+import subprocess
+import sys
+import time
+
+from infofusion_testing import Checker, fetch_image, parse_args
+import infofusion_rules as rules
+
+# (label, ranks, dataset): dataset is "stroke" or phantom dimensions.
+CONFIGS = [
+    ("stroke", 2, "stroke"),
+    ("phantom", 2, [128, 128, 96]),
+    ("slab", 3, [24, 24, 2]),      # 2 slices, 3 ranks
+    ("tiny", 3, [2, 2, 3]),        # 2 cells: one rank owns no voxel
+]
+SETTINGS = {"Bins": 64, "CollapseMinA": 5.0, "CollapseMaxA": 2.0, "CollapseMinB": 1.0,
+            "CollapseMaxB": 10.0, "AutomaticThreshold": 1}
+FIELDS = ["H_A", "H_B", "H_AB", "MI_AB", "H_B_given_A", "H_A_given_B", "EntropyRate_A",
+          "EntropyRate_B", "ErasureEntropy_A", "ErasureEntropy_B", "ThresholdUsed",
+          "OverlapFraction"]
+
+
+def extra(parser):
+    parser.add_argument("--worker", help="run as the pvbatch worker of this configuration")
+    parser.add_argument("--mpiexec", default="mpiexec")
+    parser.add_argument("--pvbatch", default="pvbatch")
+    parser.add_argument("--only", help="run only this configuration")
+    parser.add_argument("--reuse", action="store_true",
+                        help="compare the .pvti files already written (no mpiexec)")
+
+
+def pipeline(simple, ns, args, dataset):
+    if dataset == "stroke":
+        a = simple.OpenDataFile(os.path.join(args.data, "stroke_T1.nii.gz"))
+        b = simple.OpenDataFile(os.path.join(args.data, "stroke_FLAIR.nii.gz"))
+        return a, b
+    phantom = ns["MultimodalHeadPhantom"](Dimensions=dataset)
+    return simple.OutputPort(phantom, 0), simple.OutputPort(phantom, 1)
+
+
+def configure(fusion, strategy):
+    fusion.Strategy = strategy
+    fusion.ReferenceModel = "B" if strategy.endswith("LTT") else "A"
+
+
+def worker(args, label):
+    from paraview import simple
+
+    simple.LoadPlugin(args.plugin, ns=globals())
+    dataset = {c[0]: c[2] for c in CONFIGS}[label]
+    a, b = pipeline(simple, globals(), args, dataset)
+    fusion = InformationFusion(InputA=a, InputB=b, **SETTINGS)  # noqa: F821 (plugin)
+    for strategy in rules.STRATEGIES:
+        configure(fusion, strategy)
+        start = time.perf_counter()
+        simple.SaveData(os.path.join(args.output, f"{label}_{strategy}.pvti"), proxy=fusion,
+                        DataMode="Binary")
+        print(f"[mpi] {label} {strategy}: {time.perf_counter() - start:.3f} s", flush=True)
+
+
+def hashes(image):
+    out = {}
+    pd = image.GetPointData()
+    for i in range(pd.GetNumberOfArrays()):
+        array = pd.GetArray(i)
+        from vtkmodules.util import numpy_support
+        values = numpy_support.vtk_to_numpy(array)
+        out[array.GetName()] = (str(values.dtype), values.shape,
+                                hashlib.sha256(values.tobytes()).hexdigest())
+    out["extent"] = tuple(image.GetExtent())
+    return out
+
+
+def fields(image):
+    fd = image.GetFieldData()
+    values = {}
+    for name in FIELDS:
+        array = fd.GetArray(name)
+        if array is not None:
+            values[name] = array.GetTuple1(0)
+    return values
+
+
+def main():
+    args = parse_args(extra)
+    if args.worker:
+        worker(args, args.worker)
+        return
+    from paraview import simple
+
+    simple.LoadPlugin(args.plugin, ns=globals())
+    check = Checker()
+    compared = 0
+    for label, ranks, dataset in CONFIGS:
+        if args.only and label != args.only:
+            continue
+        command = [args.mpiexec, "--allow-run-as-root", "--oversubscribe", "-n", str(ranks),
+                   args.pvbatch, "--force-offscreen-rendering", os.path.abspath(__file__),
+                   "--plugin", args.plugin, "--data", args.data, "--output", args.output,
+                   "--worker", label]
+        start = time.perf_counter()
+        run = subprocess.CompletedProcess(command, 0, "") if args.reuse else subprocess.run(
+            command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                             text=True, timeout=900,
+                             env=dict(os.environ, INFOFUSION_NUM_THREADS="1"))
+        seconds = time.perf_counter() - start
+        log = run.stdout
+        with open(os.path.join(args.output, f"{label}.log"), "w") as f:
+            f.write(log)
+        print(f"[mpi] {label}: mpiexec -n {ranks} pvbatch, 16 strategies, {seconds:.1f} s")
+        check.check(run.returncode == 0, f"{label}: mpiexec exited with {run.returncode}:\n"
+                    + log[-3000:])
+        check.check("ERR|" not in log and "ERROR" not in log,
+                    f"{label}: the MPI run reported an error:\n" + log[-3000:])
+
+        a, b = pipeline(simple, globals(), args, dataset)
+        fusion = InformationFusion(InputA=a, InputB=b, **SETTINGS)  # noqa: F821
+        for strategy in rules.STRATEGIES:
+            configure(fusion, strategy)
+            serial = fetch_image(fusion)
+            path = os.path.join(args.output, f"{label}_{strategy}.pvti")
+            if not os.path.exists(path):
+                check.check(False, f"{label} {strategy}: {path} was not written")
+                continue
+            reader = simple.OpenDataFile(path)
+            gathered = fetch_image(reader)
+            mine, theirs = hashes(serial), hashes(gathered)
+            check.check(sorted(mine) == sorted(theirs),
+                        f"{label} {strategy}: arrays {sorted(theirs)} instead of {sorted(mine)}")
+            for name in sorted(mine):
+                compared += 1
+                check.check(theirs.get(name) == mine[name],
+                            f"{label} {strategy} {name}: the {ranks}-rank output differs from "
+                            f"the serial one ({theirs.get(name)} vs {mine[name]})")
+            serial_fields, gathered_fields = fields(serial), fields(gathered)
+            for name, value in serial_fields.items():
+                compared += 1
+                check.check(gathered_fields.get(name) == value,
+                            f"{label} {strategy} field {name}: {gathered_fields.get(name)} on "
+                            f"{ranks} ranks, {value} serially")
+            simple.Delete(reader)
+        simple.Delete(fusion)
+    print(f"[mpi] {compared} arrays and global values compared, serial against distributed")
+    check.close()
+
+
+if __name__ == "__main__":
+    main()
