@@ -2,6 +2,7 @@
 #include "vtkIntensityQuantization.h"
 
 #include "Quantization.h"
+#include "vtkFusionDistribution.h"
 #include "vtkFusionInputs.h"
 #include "vtkFusionOutput.h"
 
@@ -15,9 +16,108 @@
 #include "vtkShortArray.h"
 
 #include <exception>
+#include <limits>
 #include <string>
 
 vtkStandardNewMacro(vtkIntensityQuantization);
+
+namespace
+{
+void WriteBins(
+  vtkImageData* output, vtkDataArray* array, const infofusion::QuantizedModel& model, int binCount)
+{
+  const int64_t n = array->GetNumberOfTuples();
+  const std::string name = std::string(array->GetName() ? array->GetName() : "Scalars") + "_Bins";
+  vtkNew<vtkShortArray> bins;
+  bins->SetName(name.c_str());
+  bins->SetNumberOfValues(n);
+  short* out = bins->GetPointer(0);
+  for (int64_t i = 0; i < n; ++i)
+  {
+    const uint16_t b = model.bins[i];
+    out[i] = b == infofusion::kInvalidBin ? static_cast<short>(-1) : static_cast<short>(b);
+  }
+  output->GetPointData()->AddArray(bins);
+  output->GetPointData()->SetActiveScalars(name.c_str());
+  vtkFieldData* fd = output->GetFieldData();
+  vtkFusionOutput::SetFieldValue(fd, "Bins", binCount);
+  vtkFusionOutput::SetFieldValue(fd, "BinsLow", model.lo);
+  vtkFusionOutput::SetFieldValue(fd, "BinsHigh", model.hi);
+}
+
+/// One MPI rank's piece, binned over the range of every rank's voxels.
+bool QuantizeDistributed(vtkIntensityQuantization* self, vtkImageData* input,
+  vtkImageData* output, vtkDataArray* array, vtkFusionDistribution& dist)
+{
+  const int bins = self->GetBins();
+  const char* arrayName = self->GetArrayName();
+  std::string error;
+  const bool empty = !input || input->GetNumberOfPoints() == 0;
+  bool ok = empty || vtkFusionInputs::CheckScalarArray(array, input, "", error);
+  if (ok && !empty && arrayName && *arrayName && !array)
+  {
+    error = std::string("The input has no point array named '") + arrayName + "'.";
+    ok = false;
+  }
+  double range[2] = { std::numeric_limits<double>::infinity(),
+    -std::numeric_limits<double>::infinity() };
+  if (ok && !empty)
+  {
+    switch (array->GetDataType())
+    {
+      vtkTemplateMacro(infofusion::validRange(static_cast<const VTK_TT*>(array->GetVoidPointer(0)),
+        nullptr, array->GetNumberOfTuples(), range[0], range[1]));
+      default:
+        error = std::string("Array type ") + array->GetDataTypeAsString() + " is not numeric.";
+        ok = false;
+    }
+  }
+  if (ok)
+  {
+    try
+    {
+      infofusion::checkBinCount(bins);
+    }
+    catch (const std::exception& e)
+    {
+      error = e.what();
+      ok = false;
+    }
+  }
+  if (!dist.Agree(ok))
+  {
+    vtkErrorWithObjectMacro(self, << (ok ? std::string("Another MPI rank refused its input "
+                                                       "(see its error).")
+                                          : error));
+    return false;
+  }
+  dist.minimum(&range[0], 1);
+  dist.maximum(&range[1], 1);
+  if (!(range[0] <= range[1]))
+  {
+    vtkErrorWithObjectMacro(
+      self, << "The input has no finite voxel on any MPI rank; nothing to quantize.");
+    return false;
+  }
+  if (input)
+  {
+    output->ShallowCopy(input);
+  }
+  if (empty)
+  {
+    return true;
+  }
+  infofusion::QuantizedModel model;
+  switch (array->GetDataType())
+  {
+    vtkTemplateMacro(infofusion::quantizeWithRange(static_cast<const VTK_TT*>(array->GetVoidPointer(0)),
+      nullptr, array->GetNumberOfTuples(), bins, range[0], range[1], model));
+  }
+  WriteBins(output, array, model, bins);
+  return true;
+}
+} // namespace
+
 
 vtkIntensityQuantization::vtkIntensityQuantization() = default;
 
@@ -33,6 +133,13 @@ int vtkIntensityQuantization::RequestData(
   vtkImageData* output = vtkImageData::GetData(outputVector, 0);
   vtkDataArray* array = vtkFusionInputs::PickArray(input, this->ArrayName);
   std::string error;
+  // On several MPI ranks each rank bins its piece over the global range.
+  vtkFusionDistribution distribution;
+  distribution.Configure(outputVector->GetInformationObject(0));
+  if (distribution.IsDistributed())
+  {
+    return QuantizeDistributed(this, input, output, array, distribution) ? 1 : 0;
+  }
   if (input && this->ArrayName && *this->ArrayName && !array)
   {
     vtkErrorMacro(<< "The input has no point array named '" << this->ArrayName << "'.");
@@ -69,26 +176,12 @@ int vtkIntensityQuantization::RequestData(
     vtkWarningMacro(<< "The input is constant over its finite voxels: every voxel is in bin 0.");
   }
 
-  const std::string name = std::string(array->GetName() ? array->GetName() : "Scalars") + "_Bins";
-  vtkNew<vtkShortArray> bins;
-  bins->SetName(name.c_str());
-  bins->SetNumberOfValues(n);
-  short* out = bins->GetPointer(0);
-  for (int64_t i = 0; i < n; ++i)
-  {
-    const uint16_t b = model.bins[i];
-    out[i] = b == infofusion::kInvalidBin ? static_cast<short>(-1) : static_cast<short>(b);
-  }
   output->ShallowCopy(input);
-  output->GetPointData()->AddArray(bins);
-  output->GetPointData()->SetActiveScalars(name.c_str());
-  vtkFieldData* fd = output->GetFieldData();
-  vtkFusionOutput::SetFieldValue(fd, "Bins", this->Bins);
-  vtkFusionOutput::SetFieldValue(fd, "BinsLow", model.lo);
-  vtkFusionOutput::SetFieldValue(fd, "BinsHigh", model.hi);
+  WriteBins(output, array, model, this->Bins);
   this->UpdateProgress(1.0);
   return 1;
 }
+
 
 void vtkIntensityQuantization::PrintSelf(ostream& os, vtkIndent indent)
 {

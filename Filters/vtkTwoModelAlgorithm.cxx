@@ -36,7 +36,12 @@ struct vtkTwoModelAlgorithm::WorkingInputs
       if (!this->Image || from != this->From || array != this->FromArray ||
         time != this->FromTime || !std::equal(extent, extent + 6, this->Extent))
       {
-        this->Image = vtkFusionOutput::CropImage(from, array, extent);
+        // An input already on the working extent is used as it is (no copy).
+        const int* has = from->GetExtent();
+        const bool exact = std::equal(extent, extent + 6, has) && array &&
+          from->GetPointData()->GetScalars() == array;
+        this->Image = exact ? vtkSmartPointer<vtkImageData>(from)
+                            : vtkFusionOutput::CropImage(from, array, extent);
         this->From = from;
         this->FromArray = array;
         this->FromTime = time;

@@ -16,7 +16,7 @@ packages=(
   libexpat1-dev libfreetype-dev libjpeg-dev libpng-dev libtiff-dev libxml2-dev liblzma-dev
   libdouble-conversion-dev libgl2ps-dev libgdal-dev libeigen3-dev libjsoncpp-dev
   libpugixml-dev libcgns-dev python3-dev libgl-dev libxt-dev libtbb-dev libsdl2-dev
-  zlib1g-dev xvfb xauth x11-utils libgl1-mesa-dri
+  zlib1g-dev xvfb xauth x11-utils libgl1-mesa-dri openmpi-bin
   clang libclang-rt-14-dev
 )
 missing=()

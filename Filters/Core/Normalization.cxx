@@ -194,7 +194,7 @@ NormalizationSummary summarizeMap(const float* map,
   std::vector<uint64_t> merged(wantCollapse ? kRadix : 0, 0);
   for (const auto& h : high)
   {
-    for (int b = 0; b < kRadix; ++b)
+    for (size_t b = 0; b < h.size(); ++b)
     {
       merged[b] += h[b];
     }
@@ -272,7 +272,8 @@ NormalizationSummary summarizeMap(const float* map,
       std::vector<uint64_t> sum(kRadix, 0);
       for (const auto& h : hists)
       {
-        for (int b = 0; b < kRadix; ++b)
+        // (A chunk never run, as for a process owning no voxel, has no histogram.)
+        for (size_t b = 0; b < h.size(); ++b)
         {
           sum[b] += h[b];
         }

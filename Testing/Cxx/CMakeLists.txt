@@ -22,7 +22,7 @@ endfunction ()
 
 foreach (t IN ITEMS TestParallelFor TestQuantization TestJointHistogram TestChannelMeasures
     TestNormalization TestFusionRules TestTrilinearResampler TestBlockHistogram
-    TestHigherOrderMeasures TestHeadPhantom)
+    TestHigherOrderMeasures TestHeadPhantom TestDistributedMeasures)
   infofusion_add_core_test(${t})
 endforeach ()
 infofusion_add_core_test(TestFusionRayCaster)

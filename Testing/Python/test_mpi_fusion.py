@@ -26,8 +26,8 @@ import infofusion_rules as rules
 CONFIGS = [
     ("stroke", 2, "stroke"),
     ("phantom", 2, [128, 128, 96]),
-    ("slab", 3, [24, 24, 2]),      # 2 slices, 3 ranks
-    ("tiny", 3, [2, 2, 3]),        # 2 cells: one rank owns no voxel
+    ("slab", 4, [24, 24, 3]),      # 3 slices, 4 ranks
+    ("tiny", 3, "wavelet"),        # 2 x 2 x 3 voxels, 2 cells: a rank owns no voxel
 ]
 SETTINGS = {"Bins": 64, "CollapseMinA": 5.0, "CollapseMaxA": 2.0, "CollapseMinB": 1.0,
             "CollapseMaxB": 10.0, "AutomaticThreshold": 1}
@@ -50,6 +50,11 @@ def pipeline(simple, ns, args, dataset):
         a = simple.OpenDataFile(os.path.join(args.data, "stroke_T1.nii.gz"))
         b = simple.OpenDataFile(os.path.join(args.data, "stroke_FLAIR.nii.gz"))
         return a, b
+    if dataset == "wavelet":
+        # ParaView's own source (the phantom needs 3 voxels a side), and a function of it.
+        a = simple.Wavelet(WholeExtent=[0, 1, 0, 1, 0, 2])
+        b = simple.Calculator(Input=a, ResultArrayName="B", Function="sin(RTData/10)")
+        return a, b
     phantom = ns["MultimodalHeadPhantom"](Dimensions=dataset)
     return simple.OutputPort(phantom, 0), simple.OutputPort(phantom, 1)
 
@@ -63,6 +68,15 @@ def worker(args, label):
     from paraview import simple
 
     simple.LoadPlugin(args.plugin, ns=globals())
+    if label == "bad":
+        # A refusal under MPI: every rank reports it and the job ends (no rank hangs in a
+        # reduction the others never reach).
+        phantom = MultimodalHeadPhantom(Dimensions=[32, 32, 24])  # noqa: F821
+        fusion = InformationFusion(InputA=simple.OutputPort(phantom, 0),  # noqa: F821
+                                   InputB=simple.OutputPort(phantom, 1), Bins=1)
+        simple.SaveData(os.path.join(args.output, "bad.pvti"), proxy=fusion, DataMode="Binary")
+        print("[mpi] bad: finished", flush=True)
+        return
     dataset = {c[0]: c[2] for c in CONFIGS}[label]
     a, b = pipeline(simple, globals(), args, dataset)
     fusion = InformationFusion(InputA=a, InputB=b, **SETTINGS)  # noqa: F821 (plugin)
@@ -72,6 +86,19 @@ def worker(args, label):
         simple.SaveData(os.path.join(args.output, f"{label}_{strategy}.pvti"), proxy=fusion,
                         DataMode="Binary")
         print(f"[mpi] {label} {strategy}: {time.perf_counter() - start:.3f} s", flush=True)
+    if label == "phantom":
+        quantized = IntensityQuantization(Input=a, Bins=64)  # noqa: F821
+        simple.SaveData(os.path.join(args.output, f"{label}_quantized.pvti"), proxy=quantized,
+                        DataMode="Binary")
+
+
+def mpi_environment():
+    """This pvpython initialized MPI as a singleton, which put Open MPI's variables in its
+    environment; an mpiexec started with them thinks it runs inside a job and exits 1."""
+    env = {k: v for k, v in os.environ.items()
+           if not k.startswith(("OMPI_", "PMIX_", "OPAL_", "ORTE_", "HYDRA_", "PMI_"))}
+    env["INFOFUSION_NUM_THREADS"] = "1"
+    return env
 
 
 def hashes(image):
@@ -102,11 +129,25 @@ def main():
     if args.worker:
         worker(args, args.worker)
         return
+    if args.only == "bad":
+        args.only = "none"  # the refusal check alone
     from paraview import simple
 
     simple.LoadPlugin(args.plugin, ns=globals())
     check = Checker()
     compared = 0
+    if not args.only or args.only == "bad":
+        command = [args.mpiexec, "--allow-run-as-root", "--oversubscribe", "-n", "2",
+                   args.pvbatch, "--force-offscreen-rendering", os.path.abspath(__file__),
+                   "--plugin", args.plugin, "--data", args.data, "--output", args.output,
+                   "--worker", "bad"]
+        run = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                             text=True, timeout=300, env=mpi_environment())
+        refusals = run.stdout.count("the number of bins must be from 2 to 4096, got 1")
+        check.check(refusals >= 2, f"bad: both ranks report the bin count ({refusals} seen):\n"
+                    + run.stdout[-2000:])
+        check.check("[mpi] bad: finished" in run.stdout,
+                    "bad: the script went on after the refusal (no rank hung)")
     for label, ranks, dataset in CONFIGS:
         if args.only and label != args.only:
             continue
@@ -118,7 +159,7 @@ def main():
         run = subprocess.CompletedProcess(command, 0, "") if args.reuse else subprocess.run(
             command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                              text=True, timeout=900,
-                             env=dict(os.environ, INFOFUSION_NUM_THREADS="1"))
+                             env=mpi_environment())
         seconds = time.perf_counter() - start
         log = run.stdout
         with open(os.path.join(args.output, f"{label}.log"), "w") as f:
@@ -156,6 +197,14 @@ def main():
                             f"{ranks} ranks, {value} serially")
             simple.Delete(reader)
         simple.Delete(fusion)
+        if label == "phantom":
+            quantized = IntensityQuantization(Input=a, Bins=64)  # noqa: F821
+            reader = simple.OpenDataFile(os.path.join(args.output, f"{label}_quantized.pvti"))
+            mine, theirs = hashes(fetch_image(quantized)), hashes(fetch_image(reader))
+            compared += len(mine)
+            check.check(mine == theirs, f"{label} IntensityQuantization: the {ranks}-rank "
+                        f"bins differ from the serial ones ({theirs} vs {mine})")
+            simple.Delete(reader)
     print(f"[mpi] {compared} arrays and global values compared, serial against distributed")
     check.close()
 
