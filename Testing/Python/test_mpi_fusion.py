@@ -129,8 +129,6 @@ def main():
     if args.worker:
         worker(args, args.worker)
         return
-    if args.only == "bad":
-        args.only = "none"  # the refusal check alone
     from paraview import simple
 
     simple.LoadPlugin(args.plugin, ns=globals())
