@@ -458,9 +458,19 @@ struct vtkMedicalImageReader::Internals
   void ReadDicomHeader(const fs::path& folder, const fs::path& chosenFile);
   vtkSmartPointer<vtkDataArray> ReadVoxels(const std::function<void(double)>& progress,
     const std::function<bool()>& aborted);
-  void ReadDicomSlices(vtkDataArray* voxels,
+  /// The voxels of `extent` (inside the whole extent, not empty), x fastest: the whole
+  /// read for the whole extent; otherwise only the slices k0..k1 where the format allows
+  /// it (a DICOM series, an uncompressed MetaImage), else the whole volume, cut to the box.
+  vtkSmartPointer<vtkDataArray> ReadExtent(const int extent[6],
     const std::function<void(double)>& progress,
     const std::function<bool()>& aborted);
+  void ReadDicomSlices(vtkDataArray* voxels,
+    const std::function<void(double)>& progress,
+    const std::function<bool()>& aborted,
+    int firstSlice = 0,
+    int lastSlice = -1);
+  void CheckCompressedStream(const std::function<void(double)>& progress);
+  vtkSmartPointer<vtkDataArray> NewVoxelArray(std::uint64_t count);
 };
 
 void vtkMedicalImageReader::Internals::ReadHeader(const std::string& fileName)
@@ -759,9 +769,8 @@ void vtkMedicalImageReader::Internals::ReadDicomHeader(const fs::path& folder,
   CheckedVoxelBytes(this->ItkSizes, this->ComponentBytes);
 }
 
-vtkSmartPointer<vtkDataArray> vtkMedicalImageReader::Internals::ReadVoxels(
-  const std::function<void(double)>& progress,
-  const std::function<bool()>& aborted)
+void vtkMedicalImageReader::Internals::CheckCompressedStream(
+  const std::function<void(double)>& progress)
 {
   const DataCheck& check = this->Check;
   if (check.kind == DataCheck::Kind::GzipStream)
@@ -797,21 +806,33 @@ vtkSmartPointer<vtkDataArray> vtkMedicalImageReader::Internals::ReadVoxels(
     }
   }
   progress(0.3);
+}
 
+vtkSmartPointer<vtkDataArray> vtkMedicalImageReader::Internals::NewVoxelArray(std::uint64_t count)
+{
   vtkSmartPointer<vtkDataArray> voxels;
   try
   {
     voxels.TakeReference(vtkDataArray::CreateDataArray(this->VtkType));
-    voxels->SetNumberOfTuples(static_cast<vtkIdType>(this->VolumeVoxels));
+    voxels->SetNumberOfTuples(static_cast<vtkIdType>(count));
   }
   catch (const std::bad_alloc&)
   {
-    Fail("there is not enough memory for ", this->VolumeVoxels, " voxels");
+    Fail("there is not enough memory for ", count, " voxels");
   }
-  if (!voxels || voxels->GetNumberOfTuples() != static_cast<vtkIdType>(this->VolumeVoxels))
+  if (!voxels || voxels->GetNumberOfTuples() != static_cast<vtkIdType>(count))
   {
-    Fail("there is not enough memory for ", this->VolumeVoxels, " voxels");
+    Fail("there is not enough memory for ", count, " voxels");
   }
+  return voxels;
+}
+
+vtkSmartPointer<vtkDataArray> vtkMedicalImageReader::Internals::ReadVoxels(
+  const std::function<void(double)>& progress,
+  const std::function<bool()>& aborted)
+{
+  this->CheckCompressedStream(progress);
+  vtkSmartPointer<vtkDataArray> voxels = this->NewVoxelArray(this->VolumeVoxels);
   if (aborted())
   {
     return nullptr;
@@ -869,7 +890,9 @@ vtkSmartPointer<vtkDataArray> vtkMedicalImageReader::Internals::ReadVoxels(
 
 void vtkMedicalImageReader::Internals::ReadDicomSlices(vtkDataArray* voxels,
   const std::function<void(double)>& progress,
-  const std::function<bool()>& aborted)
+  const std::function<bool()>& aborted,
+  int firstSlice,
+  int lastSlice)
 {
   const std::size_t sliceVoxels =
     static_cast<std::size_t>(this->Dimensions[0]) * static_cast<std::size_t>(this->Dimensions[1]);
@@ -877,8 +900,12 @@ void vtkMedicalImageReader::Internals::ReadDicomSlices(vtkDataArray* voxels,
   auto* target = static_cast<unsigned char*>(voxels->GetVoidPointer(0));
   double worstOffset = 0.0;
   std::size_t worstSlice = 0;
-  const std::size_t count = this->SliceFiles.size();
-  for (std::size_t k = 0; k < count; ++k)
+  // Slices firstSlice..lastSlice (all by default) go to `voxels` from its start.
+  const std::size_t begin = static_cast<std::size_t>(std::max(0, firstSlice));
+  const std::size_t count = lastSlice < 0
+    ? this->SliceFiles.size()
+    : std::min(this->SliceFiles.size(), static_cast<std::size_t>(lastSlice) + 1);
+  for (std::size_t k = begin; k < count; ++k)
   {
     if (aborted())
     {
@@ -930,7 +957,7 @@ void vtkMedicalImageReader::Internals::ReadDicomSlices(vtkDataArray* voxels,
         " bytes, not ",
         sliceBytes);
     }
-    ItkCall("reading a slice", [&] { io->Read(target + k * sliceBytes); });
+    ItkCall("reading a slice", [&] { io->Read(target + (k - begin) * sliceBytes); });
 
     const std::array<double, 3> position = OriginOf(*io);
     double offset = 0.0;
@@ -946,7 +973,8 @@ void vtkMedicalImageReader::Internals::ReadDicomSlices(vtkDataArray* voxels,
       worstOffset = offset;
       worstSlice = k;
     }
-    progress(0.3 + 0.65 * static_cast<double>(k + 1) / static_cast<double>(count));
+    progress(0.3 +
+      0.65 * static_cast<double>(k + 1 - begin) / static_cast<double>(count - begin));
   }
   if (worstOffset > 0.1 * this->Spacing[2])
   {
@@ -956,6 +984,123 @@ void vtkMedicalImageReader::Internals::ReadDicomSlices(vtkDataArray* voxels,
          << " mm spacing; missing slices?); the volume assumes even spacing";
     this->Warnings.push_back(text.str());
   }
+}
+
+namespace
+{
+/// Copies the box `extent` out of `source`, which holds the slab of full
+/// nx x ny slices k0..k1 (its first slice is slice k0 = extent[4]).
+template <typename T>
+void CropSlab(const T* source, T* target, const int dims[2], const int extent[6])
+{
+  const std::size_t nx = static_cast<std::size_t>(dims[0]);
+  const std::size_t ny = static_cast<std::size_t>(dims[1]);
+  const std::size_t rowLength = static_cast<std::size_t>(extent[1] - extent[0] + 1);
+  for (int k = extent[4]; k <= extent[5]; ++k)
+  {
+    for (int j = extent[2]; j <= extent[3]; ++j)
+    {
+      const T* row = source + (static_cast<std::size_t>(k - extent[4]) * ny + j) * nx + extent[0];
+      target = std::copy(row, row + rowLength, target);
+    }
+  }
+}
+} // namespace
+
+vtkSmartPointer<vtkDataArray> vtkMedicalImageReader::Internals::ReadExtent(const int extent[6],
+  const std::function<void(double)>& progress,
+  const std::function<bool()>& aborted)
+{
+  if (extent[0] == 0 && extent[1] == this->Dimensions[0] - 1 && extent[2] == 0 &&
+    extent[3] == this->Dimensions[1] - 1 && extent[4] == 0 &&
+    extent[5] == this->Dimensions[2] - 1)
+  {
+    return this->ReadVoxels(progress, aborted);
+  }
+  const std::uint64_t sliceVoxels =
+    static_cast<std::uint64_t>(this->Dimensions[0]) * static_cast<std::uint64_t>(this->Dimensions[1]);
+  const int slabSlices = extent[5] - extent[4] + 1;
+  vtkSmartPointer<vtkDataArray> slab; // full slices extent[4]..extent[5]
+  const unsigned rank = static_cast<unsigned>(this->ItkSizes.size());
+  if (!this->IO)
+  {
+    // A DICOM series: only the slices of the box are read.
+    slab = this->NewVoxelArray(sliceVoxels * static_cast<std::uint64_t>(slabSlices));
+    if (aborted())
+    {
+      return nullptr;
+    }
+    this->ReadDicomSlices(slab, progress, aborted, extent[4], extent[5]);
+  }
+  else if (rank == 3 && this->IO->CanStreamRead())
+  {
+    // ITK streams the slab (an uncompressed MetaImage); the voxel data was checked to be
+    // all there in RequestInformation (VerifyRawSize).
+    this->CheckCompressedStream(progress);
+    slab = this->NewVoxelArray(sliceVoxels * static_cast<std::uint64_t>(slabSlices));
+    if (aborted())
+    {
+      return nullptr;
+    }
+    itk::ImageIORegion region(rank);
+    for (unsigned axis = 0; axis < 2; ++axis)
+    {
+      region.SetIndex(axis, 0);
+      region.SetSize(axis, this->ItkSizes[axis]);
+    }
+    region.SetIndex(2, extent[4]);
+    region.SetSize(2, static_cast<itk::SizeValueType>(slabSlices));
+    this->IO->SetIORegion(region);
+    const std::uint64_t itkBytes = this->IO->GetImageSizeInBytes();
+    const std::uint64_t expected =
+      sliceVoxels * static_cast<std::uint64_t>(slabSlices) * this->ComponentBytes;
+    if (itkBytes != expected)
+    {
+      Fail("ITK's reader would write ", itkBytes, " bytes where ", expected, " were expected");
+    }
+    ItkCall("reading the voxels", [&] { this->IO->Read(slab->GetVoidPointer(0)); });
+    progress(0.95);
+  }
+  else
+  {
+    // NIfTI, NRRD, compressed MetaImage, 4-D: ITK 5.2 reads these whole.
+    slab = this->ReadVoxels(progress, aborted);
+    if (!slab)
+    {
+      return nullptr;
+    }
+    // The whole volume is the slab of every slice: point past the slices before k0.
+    if (extent[4] > 0)
+    {
+      vtkSmartPointer<vtkDataArray> tail =
+        this->NewVoxelArray(sliceVoxels * static_cast<std::uint64_t>(slabSlices));
+      std::memcpy(tail->GetVoidPointer(0),
+        static_cast<const unsigned char*>(slab->GetVoidPointer(0)) +
+          static_cast<std::size_t>(sliceVoxels * extent[4] * this->ComponentBytes),
+        static_cast<std::size_t>(sliceVoxels * slabSlices * this->ComponentBytes));
+      slab = tail;
+    }
+  }
+  if (!slab || aborted())
+  {
+    return nullptr;
+  }
+  if (extent[0] == 0 && extent[1] == this->Dimensions[0] - 1 && extent[2] == 0 &&
+    extent[3] == this->Dimensions[1] - 1)
+  {
+    return slab;
+  }
+  const std::uint64_t boxVoxels = static_cast<std::uint64_t>(extent[1] - extent[0] + 1) *
+    static_cast<std::uint64_t>(extent[3] - extent[2] + 1) * static_cast<std::uint64_t>(slabSlices);
+  vtkSmartPointer<vtkDataArray> box = this->NewVoxelArray(boxVoxels);
+  switch (box->GetDataType())
+  {
+    vtkTemplateMacro(CropSlab(static_cast<const VTK_TT*>(slab->GetVoidPointer(0)),
+      static_cast<VTK_TT*>(box->GetVoidPointer(0)), this->Dimensions, extent));
+    default:
+      Fail("has an unsupported VTK type ", box->GetDataType());
+  }
+  return box;
 }
 
 //-----------------------------------------------------------------------------------------
@@ -1055,6 +1200,8 @@ int vtkMedicalImageReader::RequestInformation(vtkInformation*,
   outInfo->Set(vtkDataObject::ORIGIN(), impl.Origin, 3);
   outInfo->Set(vtkDataObject::DIRECTION(), impl.Direction, 9);
   vtkDataObject::SetPointDataActiveScalarInfo(outInfo, impl.VtkType, 1);
+  // RequestData makes any sub-extent asked (a piece of a distributed run, a crop).
+  outInfo->Set(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT(), 1);
   return 1;
 }
 
@@ -1063,6 +1210,7 @@ int vtkMedicalImageReader::RequestData(vtkInformation*,
   vtkInformationVector* outputVector)
 {
   vtkImageData* output = vtkImageData::GetData(outputVector, 0);
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
   Internals& impl = *this->Impl;
   const std::string fileName = this->FileName ? this->FileName : "";
   output->Initialize();
@@ -1070,11 +1218,49 @@ int vtkMedicalImageReader::RequestData(vtkInformation*,
   {
     return 1; // RequestInformation has reported why; the output stays empty
   }
+  // The extent asked (the whole one when nobody asked): a piece of a distributed run
+  // arrives as a sub-extent (CAN_PRODUCE_SUB_EXTENT), possibly empty.
+  int extent[6] = { 0, impl.Dimensions[0] - 1, 0, impl.Dimensions[1] - 1, 0,
+    impl.Dimensions[2] - 1 };
+  if (outInfo && outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT()))
+  {
+    outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), extent);
+  }
+  bool empty = false;
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    empty = empty || extent[2 * axis + 1] < extent[2 * axis];
+    if (!empty &&
+      (extent[2 * axis] < 0 || extent[2 * axis + 1] > impl.Dimensions[axis] - 1))
+    {
+      vtkErrorMacro(<< "Cannot read '" << fileName << "': the requested extent " << extent[0]
+                    << " " << extent[1] << " " << extent[2] << " " << extent[3] << " "
+                    << extent[4] << " " << extent[5] << " is outside the whole extent 0 "
+                    << impl.Dimensions[0] - 1 << " 0 " << impl.Dimensions[1] - 1 << " 0 "
+                    << impl.Dimensions[2] - 1 << ".");
+      return 0;
+    }
+  }
+  if (empty)
+  {
+    // A piece that owns no voxel: the grid and an empty array of the usual name and type.
+    vtkSmartPointer<vtkDataArray> none;
+    none.TakeReference(vtkDataArray::CreateDataArray(impl.VtkType));
+    none->SetName(impl.ArrayName.c_str());
+    output->SetExtent(0, -1, 0, -1, 0, -1);
+    output->SetSpacing(impl.Spacing);
+    output->SetOrigin(impl.Origin);
+    output->SetDirectionMatrix(impl.Direction);
+    output->GetPointData()->SetScalars(none);
+    this->UpdateProgress(1.0);
+    return 1;
+  }
   this->UpdateProgress(0.0);
   vtkSmartPointer<vtkDataArray> voxels;
   try
   {
-    voxels = impl.ReadVoxels([this](double fraction) { this->UpdateProgress(fraction); },
+    voxels = impl.ReadExtent(extent,
+      [this](double fraction) { this->UpdateProgress(fraction); },
       [this]() { return this->GetAbortExecute() != 0; });
   }
   catch (const ReadError& error)
@@ -1100,8 +1286,7 @@ int vtkMedicalImageReader::RequestData(vtkInformation*,
     return 1;
   }
 
-  output->SetExtent(
-    0, impl.Dimensions[0] - 1, 0, impl.Dimensions[1] - 1, 0, impl.Dimensions[2] - 1);
+  output->SetExtent(extent);
   output->SetSpacing(impl.Spacing);
   output->SetOrigin(impl.Origin);
   output->SetDirectionMatrix(impl.Direction);

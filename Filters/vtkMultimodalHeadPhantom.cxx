@@ -12,11 +12,14 @@
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
+#include "vtkSmartPointer.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkUnsignedCharArray.h"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
+#include <functional>
 
 vtkStandardNewMacro(vtkMultimodalHeadPhantom);
 
@@ -92,6 +95,9 @@ int vtkMultimodalHeadPhantom::RequestInformation(vtkInformation*,
     info->Set(vtkDataObject::SPACING(), this->Spacing, 3);
     info->Set(vtkDataObject::ORIGIN(), origin, 3);
     vtkDataObject::SetPointDataActiveScalarInfo(info, VTK_FLOAT, 1);
+    // Any sub-extent (a piece of a distributed run, a downstream crop) is made directly,
+    // voxel for voxel equal to the whole grid's.
+    info->Set(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT(), 1);
   }
   return 1;
 }
@@ -114,35 +120,126 @@ int vtkMultimodalHeadPhantom::RequestData(vtkInformation*,
   parameters.ctNoise = this->CTNoise;
   parameters.mrNoise = this->MRNoise;
   parameters.partialVolume = this->PartialVolume != 0;
-  const vtkIdType n = static_cast<vtkIdType>(parameters.nx * parameters.ny * parameters.nz);
 
-  vtkNew<vtkFloatArray> ct;
-  ct->SetName("CT");
-  ct->SetNumberOfValues(n);
-  vtkNew<vtkFloatArray> mr;
-  mr->SetName("MR_T1");
-  mr->SetNumberOfValues(n);
-  vtkNew<vtkUnsignedCharArray> label;
-  label->SetName("Label");
-  label->SetNumberOfValues(n);
-  vtkNew<vtkFloatArray> fraction;
-  fraction->SetName("LabelFraction");
-  fraction->SetNumberOfValues(n);
-
-  infofusion::HeadPhantomBuffers buffers;
-  buffers.ct = ct->GetPointer(0);
-  buffers.mr = mr->GetPointer(0);
-  buffers.label = label->GetPointer(0);
-  buffers.labelFraction = fraction->GetPointer(0);
-  vtkFusionOutput::ThreadScope threads(this->NumberOfThreads);
-  try
+  // Each port makes the extent asked of it (CAN_PRODUCE_SUB_EXTENT: a piece request
+  // arrives here as a sub-extent, possibly empty); a port with no request gets the
+  // whole grid. Both ports share their Label and LabelFraction arrays when their
+  // extents agree (the usual case).
+  const int whole[6] = {
+    0, this->Dimensions[0] - 1, 0, this->Dimensions[1] - 1, 0, this->Dimensions[2] - 1
+  };
+  int extents[2][6];
+  for (int port : { kCTPort, kMRPort })
   {
-    infofusion::makeHeadPhantom(
-      parameters, buffers, [this](double done) { this->UpdateProgress(done); });
+    vtkInformation* info = outputVector->GetInformationObject(port);
+    int* wanted = info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT())
+      ? info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT())
+      : nullptr;
+    bool empty = false;
+    for (int axis = 0; axis < 3 && wanted; ++axis)
+    {
+      empty = empty || wanted[2 * axis + 1] < wanted[2 * axis];
+    }
+    for (int i = 0; i < 6; ++i)
+    {
+      extents[port][i] = wanted ? wanted[i] : whole[i];
+    }
+    if (empty)
+    {
+      const int none[6] = { 0, -1, 0, -1, 0, -1 };
+      std::copy(none, none + 6, extents[port]);
+      continue;
+    }
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      if (extents[port][2 * axis] < whole[2 * axis] ||
+        extents[port][2 * axis + 1] > whole[2 * axis + 1])
+      {
+        vtkErrorMacro(<< "Requested extent " << extents[port][0] << " " << extents[port][1]
+                      << " " << extents[port][2] << " " << extents[port][3] << " "
+                      << extents[port][4] << " " << extents[port][5] << " of port " << port
+                      << " is outside the whole extent 0 " << whole[1] << " 0 " << whole[3]
+                      << " 0 " << whole[5] << ".");
+        ctImage->Initialize();
+        mrImage->Initialize();
+        return 0;
+      }
+    }
   }
-  catch (const std::exception& e)
+  const bool shared = std::equal(extents[0], extents[0] + 6, extents[1]);
+
+  struct Generated
   {
-    vtkErrorMacro(<< e.what());
+    vtkSmartPointer<vtkFloatArray> ct, mr, fraction;
+    vtkSmartPointer<vtkUnsignedCharArray> label;
+  };
+  auto boxOf = [](const int extent[6])
+  {
+    infofusion::HeadPhantomBox box;
+    std::copy(extent, extent + 6, box.extent);
+    return box;
+  };
+  vtkFusionOutput::ThreadScope threads(this->NumberOfThreads);
+  // Makes the arrays of `extent`; `wantCT`/`wantMR` choose the scalars.
+  auto generate = [&](const int extent[6], bool wantCT, bool wantMR,
+                    const std::function<void(double)>& progress, Generated& out) -> bool
+  {
+    const infofusion::HeadPhantomBox box = boxOf(extent);
+    const vtkIdType n = static_cast<vtkIdType>(box.voxelCount());
+    out.label = vtkSmartPointer<vtkUnsignedCharArray>::New();
+    out.label->SetName("Label");
+    out.label->SetNumberOfValues(n);
+    out.fraction = vtkSmartPointer<vtkFloatArray>::New();
+    out.fraction->SetName("LabelFraction");
+    out.fraction->SetNumberOfValues(n);
+    infofusion::HeadPhantomBuffers buffers;
+    buffers.label = out.label->GetPointer(0);
+    buffers.labelFraction = out.fraction->GetPointer(0);
+    if (wantCT)
+    {
+      out.ct = vtkSmartPointer<vtkFloatArray>::New();
+      out.ct->SetName("CT");
+      out.ct->SetNumberOfValues(n);
+      buffers.ct = out.ct->GetPointer(0);
+    }
+    if (wantMR)
+    {
+      out.mr = vtkSmartPointer<vtkFloatArray>::New();
+      out.mr->SetName("MR_T1");
+      out.mr->SetNumberOfValues(n);
+      buffers.mr = out.mr->GetPointer(0);
+    }
+    if (n == 0)
+    {
+      return true;
+    }
+    try
+    {
+      infofusion::makeHeadPhantom(parameters, box, buffers, progress);
+    }
+    catch (const std::exception& e)
+    {
+      vtkErrorMacro(<< e.what());
+      return false;
+    }
+    return true;
+  };
+
+  Generated forCT, forMR;
+  if (shared)
+  {
+    if (!generate(extents[0], true, true, [this](double done) { this->UpdateProgress(done); },
+          forCT))
+    {
+      return 0;
+    }
+    forMR = forCT;
+  }
+  else if (!generate(extents[0], true, false,
+             [this](double done) { this->UpdateProgress(0.5 * done); }, forCT) ||
+    !generate(extents[1], false, true,
+      [this](double done) { this->UpdateProgress(0.5 + 0.5 * done); }, forMR))
+  {
     return 0;
   }
 
@@ -155,18 +252,20 @@ int vtkMultimodalHeadPhantom::RequestData(vtkInformation*,
   {
     vtkImageData* image;
     vtkFloatArray* scalars;
-  } outputs[2] = { { ctImage, ct }, { mrImage, mr } };
+    const Generated* arrays;
+    const int* extent;
+  } outputs[2] = { { ctImage, forCT.ct, &forCT, extents[0] },
+    { mrImage, forMR.mr, &forMR, extents[1] } };
   for (const auto& output : outputs)
   {
     output.image->Initialize();
-    output.image->SetExtent(
-      0, this->Dimensions[0] - 1, 0, this->Dimensions[1] - 1, 0, this->Dimensions[2] - 1);
+    output.image->SetExtent(const_cast<int*>(output.extent));
     output.image->SetSpacing(this->Spacing);
     output.image->SetOrigin(origin);
     vtkPointData* pd = output.image->GetPointData();
     pd->SetScalars(output.scalars);
-    pd->AddArray(label);
-    pd->AddArray(fraction);
+    pd->AddArray(output.arrays->label);
+    pd->AddArray(output.arrays->fraction);
   }
   return 1;
 }

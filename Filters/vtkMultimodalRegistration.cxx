@@ -11,9 +11,11 @@
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkMatrix3x3.h"
+#include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 
 // ITK stays in this file: ParaView's client-server wrapping parses the header.
 #include <itkAffineTransform.h>
@@ -32,6 +34,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <vector>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -370,7 +374,6 @@ struct Result
   bool aborted = false;
   std::string iterationsPerLevel;
   std::string stopCondition;
-  ImageType::Pointer resampled;
 };
 
 /// Fixed voxels (on a coarse lattice) that map inside the moving image's extent.
@@ -404,7 +407,7 @@ bool Overlaps(const ImageType* fixed, const ImageType* moving, const TransformT*
 template <typename TransformT>
 void RunRegistration(const ImageType* fixed,
   const ImageType* moving,
-  float outside,
+  float /*outside*/,
   const Settings& settings,
   Result& result)
 {
@@ -531,20 +534,98 @@ void RunRegistration(const ImageType* fixed,
   }
   result.matrix[12] = result.matrix[13] = result.matrix[14] = 0.0;
   result.matrix[15] = 1.0;
+}
+
+/// The moving image resampled onto `fixed`'s grid through the affine map of `matrix`
+/// (row-major 4x4, fixed to moving), only over `region` of the fixed grid. The transform
+/// is rebuilt from its matrix and offset, which is what MatrixOffsetTransformBase's
+/// TransformPoint uses for Euler3D and affine transforms alike, and ITK's linear
+/// resampler interpolates along whole scan lines of the largest region, so a voxel does
+/// not depend on the region it is resampled in.
+ImageType::Pointer Resample(const ImageType* fixed,
+  const ImageType* moving,
+  float outside,
+  const double matrix[16],
+  const ImageType::RegionType& region)
+{
+  using AffineType = itk::AffineTransform<double, 3>;
+  auto transform = AffineType::New();
+  AffineType::MatrixType m;
+  AffineType::OutputVectorType offset;
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      m(r, c) = matrix[4 * r + c];
+    }
+    offset[r] = matrix[4 * r + 3];
+  }
+  transform->SetMatrix(m);
+  transform->SetOffset(offset);
 
   using ResampleType = itk::ResampleImageFilter<ImageType, ImageType>;
   auto resample = ResampleType::New();
   resample->SetInput(moving);
-  resample->SetTransform(solved);
+  resample->SetTransform(transform);
   resample->SetInterpolator(itk::LinearInterpolateImageFunction<ImageType, double>::New());
   resample->SetOutputParametersFromImage(fixed);
   resample->SetDefaultPixelValue(outside);
+  resample->GetOutput()->SetRequestedRegion(region);
   resample->Update();
-  result.resampled = resample->GetOutput();
+  return resample->GetOutput();
+}
+} // namespace
+
+/// What a solved registration needs to be reused or sent to the other ranks.
+struct vtkMultimodalRegistration::Solution
+{
+  bool ok = false;
+  std::string error; // the message when not ok
+  double matrix[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
+  double metricValue = 0.0;
+  bool aborted = false;
+  std::string iterationsPerLevel;
+  std::string stopCondition;
+  // What it was solved from (rank 0 only): reused while all of these are unchanged.
+  vtkMTimeType filterTime = 0, fixedTime = 0, movingTime = 0;
+  vtkDataArray* fixedArray = nullptr;
+  vtkDataArray* movingArray = nullptr;
+};
+
+namespace
+{
+/// Rank 0's solution to every rank: numbers, then the three strings.
+void BroadcastSolution(vtkMultiProcessController* controller,
+  bool& ok,
+  double matrix[16],
+  double& metricValue,
+  bool& aborted,
+  std::string* strings[3])
+{
+  double numbers[19];
+  numbers[0] = ok ? 1.0 : 0.0;
+  numbers[1] = aborted ? 1.0 : 0.0;
+  numbers[2] = metricValue;
+  std::copy(matrix, matrix + 16, numbers + 3);
+  controller->Broadcast(numbers, 19, 0);
+  ok = numbers[0] != 0.0;
+  aborted = numbers[1] != 0.0;
+  metricValue = numbers[2];
+  std::copy(numbers + 3, numbers + 19, matrix);
+  for (int i = 0; i < 3; ++i)
+  {
+    vtkIdType length = static_cast<vtkIdType>(strings[i]->size());
+    controller->Broadcast(&length, 1, 0);
+    std::vector<char> text(strings[i]->begin(), strings[i]->end());
+    text.resize(static_cast<std::size_t>(length) + 1, '\0');
+    controller->Broadcast(text.data(), length + 1, 0);
+    strings[i]->assign(text.data(), static_cast<std::size_t>(length));
+  }
 }
 } // namespace
 
 vtkMultimodalRegistration::vtkMultimodalRegistration()
+  : LastSolution(new Solution)
 {
   this->SetNumberOfInputPorts(2);
   this->SetNumberOfOutputPorts(1);
@@ -567,13 +648,30 @@ int vtkMultimodalRegistration::RequestInformation(vtkInformation*,
   vtkInformationVector* outputVector)
 {
   // The output lies on the fixed image's grid.
-  return vtkFusionOutput::CopyInformationFromA(inputVector, outputVector);
+  if (!vtkFusionOutput::CopyInformationFromA(inputVector, outputVector))
+  {
+    return 0;
+  }
+  // Any sub-extent of it is resampled directly (a piece of a distributed run, a crop).
+  outputVector->GetInformationObject(0)->Set(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT(), 1);
+  return 1;
 }
 
 int vtkMultimodalRegistration::RequestUpdateExtent(vtkInformation*,
   vtkInformationVector** inputVector,
   vtkInformationVector*)
 {
+  // Registration needs both whole images on every rank: the whole extent as one piece,
+  // or a source that makes sub-extents would cut the whole extent into this rank's piece.
+  for (int port = 0; port < 2; ++port)
+  {
+    if (vtkInformation* in = inputVector[port]->GetInformationObject(0))
+    {
+      in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
+      in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
+      in->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
+    }
+  }
   return vtkFusionOutput::RequestWholeInputs(inputVector);
 }
 
@@ -582,24 +680,205 @@ int vtkMultimodalRegistration::RequestData(vtkInformation*,
   vtkInformationVector* outputVector)
 {
   vtkImageData* output = vtkImageData::GetData(outputVector, 0);
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
   vtkImageData* fixedImage = vtkImageData::GetData(inputVector[0], 0);
   vtkImageData* movingImage = vtkImageData::GetData(inputVector[1], 0);
-  if (!(this->SamplingPercentage > 0.0 && this->SamplingPercentage <= 100.0))
-  {
-    vtkErrorMacro(<< "SamplingPercentage = " << this->SamplingPercentage
-                  << " is outside (0, 100] percent.");
-    return 0;
-  }
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  const bool distributed = controller && controller->GetNumberOfProcesses() > 1;
+  const bool solver = !distributed || controller->GetLocalProcessId() == 0;
   vtkDataArray* fixedArray = fixedImage ? PickArray(fixedImage, this->FixedArrayName) : nullptr;
   vtkDataArray* movingArray = movingImage ? PickArray(movingImage, this->MovingArrayName) : nullptr;
+
+  // Rank 0 (or the only process) registers, or reuses its last solution; every rank
+  // reaches the broadcast, whatever happened on rank 0.
+  Solution& solution = *this->LastSolution;
+  if (solver)
+  {
+    this->Solve(fixedImage, movingImage, fixedArray, movingArray);
+  }
+  if (distributed)
+  {
+    std::string* strings[3] = { &solution.error, &solution.iterationsPerLevel,
+      &solution.stopCondition };
+    BroadcastSolution(
+      controller, solution.ok, solution.matrix, solution.metricValue, solution.aborted, strings);
+    if (!solver)
+    {
+      solution.filterTime = 0; // never reused off rank 0
+    }
+  }
+  if (!solution.ok)
+  {
+    if (solver)
+    {
+      vtkErrorMacro(<< solution.error);
+    }
+    else
+    {
+      vtkErrorMacro(<< "Registration failed on rank 0: " << solution.error);
+    }
+    return 0;
+  }
+  if (solution.aborted && solver)
+  {
+    vtkWarningMacro(<< "Registration aborted; the output holds the transform reached so far.");
+  }
+  std::copy(solution.matrix, solution.matrix + 16, this->TransformMatrix);
+  this->FinalMetricValue = solution.metricValue;
+
+  // This rank's extent of the output: the one asked, the whole fixed grid if none was.
+  int whole[6];
+  fixedImage->GetExtent(whole);
+  int extent[6];
+  std::copy(whole, whole + 6, extent);
+  if (outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT()))
+  {
+    outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), extent);
+  }
+  bool empty = false;
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    empty = empty || extent[2 * axis + 1] < extent[2 * axis];
+  }
+  for (int axis = 0; axis < 3 && !empty; ++axis)
+  {
+    if (extent[2 * axis] < whole[2 * axis] || extent[2 * axis + 1] > whole[2 * axis + 1])
+    {
+      vtkErrorMacro(<< "The requested extent " << extent[0] << " " << extent[1] << " "
+                    << extent[2] << " " << extent[3] << " " << extent[4] << " " << extent[5]
+                    << " is outside the fixed image's extent " << whole[0] << " " << whole[1]
+                    << " " << whole[2] << " " << whole[3] << " " << whole[4] << " "
+                    << whole[5] << ".");
+      return 0;
+    }
+  }
+
+  vtkNew<vtkFloatArray> values;
+  values->SetName(movingArray && movingArray->GetName() ? movingArray->GetName() : "Registered");
+  if (!empty)
+  {
+    try
+    {
+      ItkThreadScope threads(this->NumberOfThreads);
+      // Every rank checks its own inputs again: off rank 0 they were not looked at.
+      for (const std::string& problem :
+        { CheckImage(fixedImage, fixedArray, "fixed", this->FixedArrayName),
+          CheckImage(movingImage, movingArray, "moving", this->MovingArrayName) })
+      {
+        if (!problem.empty())
+        {
+          vtkErrorMacro(<< problem);
+          return 0;
+        }
+      }
+      std::string error;
+      double fixedMin = 0.0, fixedMax = 0.0, movingMin = 0.0, movingMax = 0.0;
+      // Only the fixed image's grid is used: a one-voxel copy of its geometry would do,
+      // but ToItkImage also checks it.
+      ImageType::Pointer fixed = ToItkImage(fixedImage, fixedArray, fixedMin, fixedMax, error);
+      if (!fixed)
+      {
+        vtkErrorMacro(<< "The fixed image " << error);
+        return 0;
+      }
+      ImageType::Pointer moving =
+        ToItkImage(movingImage, movingArray, movingMin, movingMax, error);
+      if (!moving)
+      {
+        vtkErrorMacro(<< "The moving image " << error);
+        return 0;
+      }
+      ImageType::RegionType region;
+      for (int axis = 0; axis < 3; ++axis)
+      {
+        region.SetIndex(axis, extent[2 * axis] - whole[2 * axis]);
+        region.SetSize(axis, static_cast<itk::SizeValueType>(extent[2 * axis + 1] - extent[2 * axis] + 1));
+      }
+      ImageType::Pointer resampled =
+        Resample(fixed, moving, static_cast<float>(movingMin), solution.matrix, region);
+      const vtkIdType n = static_cast<vtkIdType>(region.GetNumberOfPixels());
+      if (resampled->GetBufferedRegion() != region)
+      {
+        vtkErrorMacro(<< "Resampling produced another region than the one asked.");
+        return 0;
+      }
+      values->SetNumberOfValues(n);
+      std::copy(resampled->GetBufferPointer(), resampled->GetBufferPointer() + n,
+        values->GetPointer(0));
+    }
+    catch (const itk::ExceptionObject& e)
+    {
+      vtkErrorMacro(<< "Resampling failed: " << e.GetDescription());
+      return 0;
+    }
+    catch (const std::exception& e)
+    {
+      vtkErrorMacro(<< "Resampling failed: " << e.what());
+      return 0;
+    }
+  }
+  else
+  {
+    const int none[6] = { 0, -1, 0, -1, 0, -1 };
+    std::copy(none, none + 6, extent);
+  }
+
+  output->SetExtent(extent);
+  output->SetSpacing(fixedImage->GetSpacing());
+  output->SetOrigin(fixedImage->GetOrigin());
+  output->SetDirectionMatrix(fixedImage->GetDirectionMatrix());
+  output->GetPointData()->SetScalars(values);
+
+  vtkFieldData* fieldData = output->GetFieldData();
+  vtkNew<vtkDoubleArray> transform;
+  transform->SetName("Transform");
+  transform->SetNumberOfComponents(16);
+  transform->SetNumberOfTuples(1);
+  transform->SetTypedTuple(0, solution.matrix);
+  fieldData->AddArray(transform);
+  vtkFusionOutput::SetFieldValue(fieldData, "MetricValue", solution.metricValue);
+  vtkFusionOutput::SetFieldString(
+    fieldData, "TransformType", this->TransformType == Affine ? "Affine" : "Rigid");
+  const char* initializations[3] = { "Geometry", "Moments", "None" };
+  vtkFusionOutput::SetFieldString(
+    fieldData, "Initialization", initializations[this->Initialization]);
+  vtkFusionOutput::SetFieldString(
+    fieldData, "IterationsPerLevel", solution.iterationsPerLevel.c_str());
+  vtkFusionOutput::SetFieldString(fieldData, "StopCondition", solution.stopCondition.c_str());
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+void vtkMultimodalRegistration::Solve(vtkImageData* fixedImage,
+  vtkImageData* movingImage,
+  vtkDataArray* fixedArray,
+  vtkDataArray* movingArray)
+{
+  Solution& solution = *this->LastSolution;
+  if (solution.ok && !solution.aborted && solution.filterTime == this->GetMTime() &&
+    fixedImage && movingImage && solution.fixedTime == fixedImage->GetMTime() &&
+    solution.movingTime == movingImage->GetMTime() && solution.fixedArray == fixedArray &&
+    solution.movingArray == movingArray && fixedArray && movingArray &&
+    solution.fixedTime >= fixedArray->GetMTime() && solution.movingTime >= movingArray->GetMTime())
+  {
+    return; // the same inputs and parameters: only the extent changed
+  }
+  solution = Solution();
+  auto fail = [&solution](const std::string& message) { solution.error = message; };
+  if (!(this->SamplingPercentage > 0.0 && this->SamplingPercentage <= 100.0))
+  {
+    std::ostringstream message;
+    message << "SamplingPercentage = " << this->SamplingPercentage
+            << " is outside (0, 100] percent.";
+    return fail(message.str());
+  }
   for (const std::string& problem :
     { CheckImage(fixedImage, fixedArray, "fixed", this->FixedArrayName),
       CheckImage(movingImage, movingArray, "moving", this->MovingArrayName) })
   {
     if (!problem.empty())
     {
-      vtkErrorMacro(<< problem);
-      return 0;
+      return fail(problem);
     }
   }
 
@@ -612,22 +891,21 @@ int vtkMultimodalRegistration::RequestData(vtkInformation*,
     ImageType::Pointer fixed = ToItkImage(fixedImage, fixedArray, fixedMin, fixedMax, error);
     if (!fixed)
     {
-      vtkErrorMacro(<< "The fixed image " << error);
-      return 0;
+      return fail("The fixed image " + error);
     }
     ImageType::Pointer moving = ToItkImage(movingImage, movingArray, movingMin, movingMax, error);
     if (!moving)
     {
-      vtkErrorMacro(<< "The moving image " << error);
-      return 0;
+      return fail("The moving image " + error);
     }
     if (fixedMin == fixedMax || movingMin == movingMax)
     {
-      vtkErrorMacro(<< "The " << (fixedMin == fixedMax ? "fixed" : "moving")
-                    << " image is constant (every voxel is "
-                    << (fixedMin == fixedMax ? fixedMin : movingMin)
-                    << "): mutual information has nothing to align.");
-      return 0;
+      std::ostringstream message;
+      message << "The " << (fixedMin == fixedMax ? "fixed" : "moving")
+              << " image is constant (every voxel is "
+              << (fixedMin == fixedMax ? fixedMin : movingMin)
+              << "): mutual information has nothing to align.";
+      return fail(message.str());
     }
 
     Settings settings;
@@ -660,60 +938,30 @@ int vtkMultimodalRegistration::RequestData(vtkInformation*,
     {
       description.erase(0, prefix.size());
     }
-    vtkErrorMacro(<< "Registration failed: " << description);
-    return 0;
+    return fail("Registration failed: " + description);
   }
   catch (const std::exception& e)
   {
-    vtkErrorMacro(<< "Registration failed: " << e.what());
-    return 0;
-  }
-  if (result.aborted)
-  {
-    vtkWarningMacro(<< "Registration aborted; the output holds the transform reached so far.");
+    return fail(std::string("Registration failed: ") + e.what());
   }
   for (int i = 0; i < 16; ++i)
   {
     if (!std::isfinite(result.matrix[i]))
     {
-      vtkErrorMacro(<< "Registration diverged: the transform is not finite.");
-      return 0;
+      return fail("Registration diverged: the transform is not finite.");
     }
   }
-  std::copy(result.matrix, result.matrix + 16, this->TransformMatrix);
-  this->FinalMetricValue = result.metricValue;
-
-  output->SetExtent(fixedImage->GetExtent());
-  output->SetSpacing(fixedImage->GetSpacing());
-  output->SetOrigin(fixedImage->GetOrigin());
-  output->SetDirectionMatrix(fixedImage->GetDirectionMatrix());
-  vtkNew<vtkFloatArray> values;
-  values->SetName(movingArray->GetName() ? movingArray->GetName() : "Registered");
-  const vtkIdType n = fixedImage->GetNumberOfPoints();
-  values->SetNumberOfValues(n);
-  std::copy(result.resampled->GetBufferPointer(),
-    result.resampled->GetBufferPointer() + n,
-    values->GetPointer(0));
-  output->GetPointData()->SetScalars(values);
-
-  vtkFieldData* fieldData = output->GetFieldData();
-  vtkNew<vtkDoubleArray> transform;
-  transform->SetName("Transform");
-  transform->SetNumberOfComponents(16);
-  transform->SetNumberOfTuples(1);
-  transform->SetTypedTuple(0, result.matrix);
-  fieldData->AddArray(transform);
-  vtkFusionOutput::SetFieldValue(fieldData, "MetricValue", result.metricValue);
-  vtkFusionOutput::SetFieldString(
-    fieldData, "TransformType", this->TransformType == Affine ? "Affine" : "Rigid");
-  const char* initializations[3] = { "Geometry", "Moments", "None" };
-  vtkFusionOutput::SetFieldString(
-    fieldData, "Initialization", initializations[this->Initialization]);
-  vtkFusionOutput::SetFieldString(
-    fieldData, "IterationsPerLevel", result.iterationsPerLevel.c_str());
-  vtkFusionOutput::SetFieldString(fieldData, "StopCondition", result.stopCondition.c_str());
-  this->UpdateProgress(1.0);
-  return 1;
+  solution.ok = true;
+  std::copy(result.matrix, result.matrix + 16, solution.matrix);
+  solution.metricValue = result.metricValue;
+  solution.aborted = result.aborted;
+  solution.iterationsPerLevel = result.iterationsPerLevel;
+  solution.stopCondition = result.stopCondition;
+  solution.filterTime = this->GetMTime();
+  solution.fixedTime = fixedImage->GetMTime();
+  solution.movingTime = movingImage->GetMTime();
+  solution.fixedArray = fixedArray;
+  solution.movingArray = movingArray;
 }
 
 void vtkMultimodalRegistration::PrintSelf(ostream& os, vtkIndent indent)

@@ -19,12 +19,25 @@
  * The samples come from a fixed seed and, with Deterministic on (default), the metric
  * runs as one work unit: the result does not depend on NumberOfThreads and is the same
  * to the last digit on every run.
+ *
+ * Distributed (a global vtkMultiProcessController with several processes, as under
+ * pvbatch or an MPI pvserver): every rank asks its inputs for their whole extent
+ * (piece 0 of 1), rank 0 alone registers, and broadcasts the transform, the metric and
+ * the status; every rank then resamples only the extent asked of its output (a piece
+ * arrives as a sub-extent, CAN_PRODUCE_SUB_EXTENT). Every rank must therefore execute
+ * the filter together. Any requested sub-extent equals the same voxels of the whole
+ * output, bit for bit.
  */
 #ifndef vtkMultimodalRegistration_h
 #define vtkMultimodalRegistration_h
 
 #include "InfoFusionFiltersModule.h"
 #include "vtkImageAlgorithm.h"
+
+#include <memory> // for std::unique_ptr
+
+class vtkDataArray;
+class vtkImageData;
 
 class INFOFUSIONFILTERS_EXPORT vtkMultimodalRegistration : public vtkImageAlgorithm
 {
@@ -166,6 +179,16 @@ protected:
 private:
   vtkMultimodalRegistration(const vtkMultimodalRegistration&) = delete;
   void operator=(const vtkMultimodalRegistration&) = delete;
+
+  /// The last solved transform and what it was solved from: while the inputs and the
+  /// parameters are unchanged, a new update extent only resamples.
+  struct Solution;
+  std::unique_ptr<Solution> LastSolution;
+  /// Fills LastSolution (registers, or keeps it when nothing changed); on rank 0 only.
+  void Solve(vtkImageData* fixedImage,
+    vtkImageData* movingImage,
+    vtkDataArray* fixedArray,
+    vtkDataArray* movingArray);
 };
 
 #endif

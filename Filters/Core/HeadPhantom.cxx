@@ -348,11 +348,53 @@ void checkHeadPhantomParameters(const HeadPhantomParameters& p)
   checkRange("supersamples", p.supersamples, 1, 8);
 }
 
+HeadPhantomBox wholeHeadPhantomBox(const HeadPhantomParameters& p)
+{
+  HeadPhantomBox box;
+  box.extent[0] = 0;
+  box.extent[1] = p.nx - 1;
+  box.extent[2] = 0;
+  box.extent[3] = p.ny - 1;
+  box.extent[4] = 0;
+  box.extent[5] = p.nz - 1;
+  return box;
+}
+
 void makeHeadPhantom(const HeadPhantomParameters& p,
   const HeadPhantomBuffers& out,
   const std::function<void(double)>& progress)
 {
+  makeHeadPhantom(p, wholeHeadPhantomBox(p), out, progress);
+}
+
+void makeHeadPhantom(const HeadPhantomParameters& p,
+  const HeadPhantomBox& box,
+  const HeadPhantomBuffers& out,
+  const std::function<void(double)>& progress)
+{
   checkHeadPhantomParameters(p);
+  if (box.empty())
+  {
+    if (progress)
+    {
+      progress(1.0);
+    }
+    return;
+  }
+  const int64_t dims[3] = { p.nx, p.ny, p.nz };
+  for (int a = 0; a < 3; ++a)
+  {
+    if (box.extent[2 * a] < 0 || box.extent[2 * a + 1] >= dims[a])
+    {
+      throw std::invalid_argument("head phantom box [" + std::to_string(box.extent[2 * a]) +
+        ", " + std::to_string(box.extent[2 * a + 1]) + "] along axis " + std::to_string(a) +
+        " is outside the grid [0, " + std::to_string(dims[a] - 1) + "]");
+    }
+  }
+  // The box's own sizes; `local` indexes the buffers, (i, j, k) the whole grid.
+  const int64_t bx = box.extent[1] - box.extent[0] + 1;
+  const int64_t by = box.extent[3] - box.extent[2] + 1;
+  const int64_t bz = box.extent[5] - box.extent[4] + 1;
   const std::vector<PreparedEllipsoid>& list = ellipsoids();
   const int samples = p.partialVolume ? p.supersamples : 1;
   // Normalized units per voxel along each axis.
@@ -367,11 +409,14 @@ void makeHeadPhantom(const HeadPhantomParameters& p,
     offsets.back() * step[0], offsets.back() * step[1], offsets.back() * step[2]
   };
 
-  auto voxel = [&](int64_t index)
+  auto voxel = [&](int64_t local)
   {
-    const int64_t i = index % p.nx;
-    const int64_t j = (index / p.nx) % p.ny;
-    const int64_t k = index / (p.nx * p.ny);
+    const int64_t i = box.extent[0] + local % bx;
+    const int64_t j = box.extent[2] + (local / bx) % by;
+    const int64_t k = box.extent[4] + local / (bx * by);
+    // The whole grid's index: the noise counter, so a voxel's noise does not depend on
+    // the box it is generated in.
+    const int64_t index = i + p.nx * (j + p.ny * k);
     const double x = -1.0 + i * step[0];
     const double y = -1.0 + j * step[1];
     const double z = -1.0 + k * step[2];
@@ -415,11 +460,11 @@ void makeHeadPhantom(const HeadPhantomParameters& p,
     }
     if (out.label)
     {
-      out.label[index] = static_cast<uint8_t>(chosen);
+      out.label[local] = static_cast<uint8_t>(chosen);
     }
     if (out.labelFraction)
     {
-      out.labelFraction[index] = static_cast<float>(fraction);
+      out.labelFraction[local] = static_cast<float>(fraction);
     }
     const uint64_t counter = static_cast<uint64_t>(index) * 3;
     if (out.ct)
@@ -429,7 +474,7 @@ void makeHeadPhantom(const HeadPhantomParameters& p,
       {
         value += p.ctNoise * hashedNormal(p.seed, counter + kCTStream);
       }
-      out.ct[index] = static_cast<float>(std::min(kMaxHounsfield, std::max(kMinHounsfield, value)));
+      out.ct[local] = static_cast<float>(std::min(kMaxHounsfield, std::max(kMinHounsfield, value)));
     }
     if (out.mr)
     {
@@ -442,16 +487,16 @@ void makeHeadPhantom(const HeadPhantomParameters& p,
         const double im = p.mrNoise * hashedNormal(p.seed, counter + kMRImaginaryStream);
         value = std::sqrt(re * re + im * im);
       }
-      out.mr[index] = static_cast<float>(value);
+      out.mr[local] = static_cast<float>(value);
     }
   };
 
   // Slabs of slices, so progress is reported from the calling thread between them.
-  const int64_t slice = p.nx * p.ny;
-  const int64_t slabSlices = std::max<int64_t>(1, p.nz / 16);
-  for (int64_t k0 = 0; k0 < p.nz; k0 += slabSlices)
+  const int64_t slice = bx * by;
+  const int64_t slabSlices = std::max<int64_t>(1, bz / 16);
+  for (int64_t k0 = 0; k0 < bz; k0 += slabSlices)
   {
-    const int64_t k1 = std::min(p.nz, k0 + slabSlices);
+    const int64_t k1 = std::min(bz, k0 + slabSlices);
     parallelFor(k0 * slice,
       k1 * slice,
       [&](int64_t begin, int64_t end, int)
@@ -463,7 +508,7 @@ void makeHeadPhantom(const HeadPhantomParameters& p,
       });
     if (progress)
     {
-      progress(double(k1) / double(p.nz));
+      progress(double(k1) / double(bz));
     }
   }
 }

@@ -125,6 +125,36 @@ void makeHeadPhantom(const HeadPhantomParameters& parameters,
   const HeadPhantomBuffers& out,
   const std::function<void(double)>& progress = {});
 
+/// An inclusive box of voxel indices of the whole nx x ny x nz grid, as a VTK extent
+/// (i0, i1, j0, j1, k0, k1). A box with hi < lo on any axis is empty.
+struct HeadPhantomBox
+{
+  int64_t extent[6] = { 0, -1, 0, -1, 0, -1 };
+  bool empty() const
+  {
+    return extent[1] < extent[0] || extent[3] < extent[2] || extent[5] < extent[4];
+  }
+  int64_t voxelCount() const
+  {
+    return empty() ? 0
+                   : (extent[1] - extent[0] + 1) * (extent[3] - extent[2] + 1) *
+        (extent[5] - extent[4] + 1);
+  }
+};
+
+/// The box of the whole grid.
+HeadPhantomBox wholeHeadPhantomBox(const HeadPhantomParameters& parameters);
+
+/// Only the voxels of `box`: each buffer is box.voxelCount() long (x fastest within the
+/// box). Every voxel is bit-identical to the same voxel of the whole phantom (its
+/// geometry and noise depend only on its global index and the parameters). An empty box
+/// writes nothing. Throws as checkHeadPhantomParameters, and std::invalid_argument for a
+/// non-empty box that does not lie inside the grid.
+void makeHeadPhantom(const HeadPhantomParameters& parameters,
+  const HeadPhantomBox& box,
+  const HeadPhantomBuffers& out,
+  const std::function<void(double)>& progress = {});
+
 struct HeadPhantom
 {
   GridShape shape;
