@@ -1051,12 +1051,11 @@ vtkSmartPointer<vtkDataArray> vtkMedicalImageReader::Internals::ReadExtent(const
     region.SetIndex(2, extent[4]);
     region.SetSize(2, static_cast<itk::SizeValueType>(slabSlices));
     this->IO->SetIORegion(region);
-    const std::uint64_t itkBytes = this->IO->GetImageSizeInBytes();
-    const std::uint64_t expected =
-      sliceVoxels * static_cast<std::uint64_t>(slabSlices) * this->ComponentBytes;
-    if (itkBytes != expected)
+    // (GetImageSizeInBytes is the whole image's, not the region's: ITK reads the region.)
+    if (region.GetNumberOfPixels() != sliceVoxels * static_cast<std::uint64_t>(slabSlices))
     {
-      Fail("ITK's reader would write ", itkBytes, " bytes where ", expected, " were expected");
+      Fail("ITK's region of ", region.GetNumberOfPixels(), " voxels is not the ",
+        sliceVoxels * static_cast<std::uint64_t>(slabSlices), " asked");
     }
     ItkCall("reading the voxels", [&] { this->IO->Read(slab->GetVoidPointer(0)); });
     progress(0.95);
@@ -1069,8 +1068,8 @@ vtkSmartPointer<vtkDataArray> vtkMedicalImageReader::Internals::ReadExtent(const
     {
       return nullptr;
     }
-    // The whole volume is the slab of every slice: point past the slices before k0.
-    if (extent[4] > 0)
+    // The whole volume is the slab of every slice: keep slices k0..k1 only.
+    if (slabSlices != this->Dimensions[2])
     {
       vtkSmartPointer<vtkDataArray> tail =
         this->NewVoxelArray(sliceVoxels * static_cast<std::uint64_t>(slabSlices));

@@ -93,3 +93,25 @@ def piece_extent(piece, pieces, whole_extent, ghost=0):
     translator.PieceToExtentThreadSafe(piece, pieces, ghost, list(whole_extent), out,
                                        vtkExtentTranslator.BLOCK_MODE, 0)
     return out
+
+
+def request(alg, port, extent, piece=0, pieces=1, ghost=0):
+    """Updates output `port` of `alg` for `extent` as piece `piece` of `pieces`. The
+    port's data is released first, so that the source runs even when its current output
+    holds the extent (the pipeline would otherwise keep the larger one; EXACT_EXTENT does
+    not force it). The port's output data object."""
+    from vtkmodules.vtkCommonCore import vtkInformation, vtkInformationVector
+    from vtkmodules.vtkCommonExecutionModel import vtkStreamingDemandDrivenPipeline as sddp
+
+    requests = vtkInformationVector()
+    for p in range(alg.GetNumberOfOutputPorts()):
+        info = vtkInformation()
+        if p == port:
+            info.Set(sddp.UPDATE_PIECE_NUMBER(), piece)
+            info.Set(sddp.UPDATE_NUMBER_OF_PIECES(), pieces)
+            info.Set(sddp.UPDATE_NUMBER_OF_GHOST_LEVELS(), ghost)
+            info.Set(sddp.UPDATE_EXTENT(), list(extent), 6)
+        requests.Append(info)
+    alg.GetOutputDataObject(port).ReleaseData()
+    alg.Update(port, requests)
+    return alg.GetOutputDataObject(port)
