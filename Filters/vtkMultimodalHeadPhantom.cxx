@@ -5,6 +5,7 @@
 #include "vtkFusionOutput.h"
 
 #include "vtkDataObject.h"
+#include "vtkExecutive.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
@@ -102,7 +103,7 @@ int vtkMultimodalHeadPhantom::RequestInformation(vtkInformation*,
   return 1;
 }
 
-int vtkMultimodalHeadPhantom::RequestData(vtkInformation*,
+int vtkMultimodalHeadPhantom::RequestData(vtkInformation* request,
   vtkInformationVector**,
   vtkInformationVector* outputVector)
 {
@@ -121,16 +122,26 @@ int vtkMultimodalHeadPhantom::RequestData(vtkInformation*,
   parameters.mrNoise = this->MRNoise;
   parameters.partialVolume = this->PartialVolume != 0;
 
-  // Each port makes the extent asked of it (CAN_PRODUCE_SUB_EXTENT: a piece request
-  // arrives here as a sub-extent, possibly empty); a port with no request gets the
-  // whole grid. Both ports share their Label and LabelFraction arrays when their
-  // extents agree (the usual case).
+  // The port asked makes the extent asked of it (CAN_PRODUCE_SUB_EXTENT: a piece request
+  // arrives here as a sub-extent, possibly empty), and the other port the same extent:
+  // its own UPDATE_EXTENT may be stale or the whole grid, and making that would cost a
+  // distributed run the whole volume on every rank. A consumer of the other port that
+  // wants another extent makes the source run again. When the request names no port,
+  // each port makes its own UPDATE_EXTENT (the whole grid where it has none). Ports with
+  // equal extents share their Label and LabelFraction arrays.
   const int whole[6] = {
     0, this->Dimensions[0] - 1, 0, this->Dimensions[1] - 1, 0, this->Dimensions[2] - 1
   };
+  const int asked = request && request->Has(vtkExecutive::FROM_OUTPUT_PORT())
+    ? request->Get(vtkExecutive::FROM_OUTPUT_PORT())
+    : -1;
   int extents[2][6];
   for (int port : { kCTPort, kMRPort })
   {
+    if ((asked == kCTPort || asked == kMRPort) && port != asked)
+    {
+      continue; // copied from the port asked below
+    }
     vtkInformation* info = outputVector->GetInformationObject(port);
     int* wanted = info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT())
       ? info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT())
@@ -165,6 +176,11 @@ int vtkMultimodalHeadPhantom::RequestData(vtkInformation*,
         return 0;
       }
     }
+  }
+  if (asked == kCTPort || asked == kMRPort)
+  {
+    const int other = asked == kCTPort ? kMRPort : kCTPort;
+    std::copy(extents[asked], extents[asked] + 6, extents[other]);
   }
   const bool shared = std::equal(extents[0], extents[0] + 6, extents[1]);
 

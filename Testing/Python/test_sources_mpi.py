@@ -58,8 +58,13 @@ if args.source == "reader" and path == "tiny":
 command = ["timeout", str(args.timeout), args.mpiexec, "--allow-run-as-root", "--oversubscribe",
            "-n", str(args.ranks), args.pvbatch, os.path.join(here, "sources_mpi_write.py"),
            "--source", args.source, "--output", out,
-           "--dimensions", *[str(d) for d in args.dimensions], "--file", path]
-env = dict(os.environ)
+           "--dimensions", *[str(d) for d in args.dimensions]]
+if path:  # (pvbatch cannot take an empty argument)
+    command += ["--file", path]
+# pvpython is itself an MPI singleton here: its Open MPI/PMIx variables would make the
+# child mpiexec join this process's job instead of starting its own.
+env = {k: v for k, v in os.environ.items()
+       if not k.startswith(("OMPI_", "PMIX_", "OPAL_", "PMI_", "ORTE_"))}
 env["PV_PLUGIN_PATH"] = os.path.dirname(args.plugin)
 env["OMPI_MCA_rmaps_base_oversubscribe"] = "1"
 print("running:", " ".join(command), flush=True)
@@ -80,7 +85,7 @@ if args.source == "phantom":
     serial = MultimodalHeadPhantom(Dimensions=args.dimensions)  # noqa: F821
     serial_ports = {"CT": 0, "MR_T1": 1}
 else:
-    serial = OpenDataFile(path)  # noqa: F821
+    serial = simple.OpenDataFile(path)
     serial_ports = {"image": 0}
 alg = serial.GetClientSideObject()
 
