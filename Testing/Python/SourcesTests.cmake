@@ -28,3 +28,10 @@ if (INFOFUSION_MPIEXEC AND INFOFUSION_PVBATCH)
   set_tests_properties(Python.SourcesMpiPhantom2 Python.SourcesMpiReader2
     Python.SourcesMpiPhantomThin3 Python.SourcesMpiReaderTiny3 PROPERTIES PROCESSORS 2)
 endif ()
+if (INFOFUSION_MPIEXEC AND INFOFUSION_PVBATCH)
+  # Registration solved on rank 0, the transform broadcast, each rank resampling its piece.
+  infofusion_add_pvpython_test(SourcesMpiRegistration2 test_sources_mpi.py TIMEOUT 360
+    ${_mpi} --ranks 2 --source registration --file "${INFOFUSION_DATA_DIR}/spm_avg152T1.nii.gz"
+    --moving "${INFOFUSION_DATA_DIR}/spm_PET.nii.gz")
+  set_tests_properties(Python.SourcesMpiRegistration2 PROPERTIES PROCESSORS 2)
+endif ()

@@ -20,9 +20,11 @@ def extra(parser):
     parser.add_argument("--mpiexec", required=True)
     parser.add_argument("--pvbatch", required=True)
     parser.add_argument("--ranks", type=int, default=2)
-    parser.add_argument("--source", choices=["phantom", "reader"], required=True)
+    parser.add_argument("--source", choices=["phantom", "reader", "registration"], required=True)
     parser.add_argument("--dimensions", type=int, nargs=3, default=[64, 48, 40])
-    parser.add_argument("--file", default="", help="for --source reader; 'tiny' writes a 2x2x2 .mha")
+    parser.add_argument("--file", default="", help="for --source reader (or the fixed image of "
+                        "registration); 'tiny' writes a 2x2x2 .mha")
+    parser.add_argument("--moving", default="", help="for --source registration")
     parser.add_argument("--timeout", type=int, default=300)
 
 
@@ -61,6 +63,8 @@ command = ["timeout", str(args.timeout), args.mpiexec, "--allow-run-as-root", "-
            "--dimensions", *[str(d) for d in args.dimensions]]
 if path:  # (pvbatch cannot take an empty argument)
     command += ["--file", path]
+if args.moving:
+    command += ["--moving", args.moving]
 # pvpython is itself an MPI singleton here: its Open MPI/PMIx variables would make the
 # child mpiexec join this process's job instead of starting its own.
 env = {k: v for k, v in os.environ.items()
@@ -84,8 +88,13 @@ check.check(written["ranks"] == args.ranks, f"{written['ranks']} ranks, asked {a
 if args.source == "phantom":
     serial = MultimodalHeadPhantom(Dimensions=args.dimensions)  # noqa: F821
     serial_ports = {"CT": 0, "MR_T1": 1}
-else:
+elif args.source == "reader":
     serial = simple.OpenDataFile(path)
+    serial_ports = {"image": 0}
+else:
+    serial = MultimodalRegistration(FixedImage=simple.OpenDataFile(path),  # noqa: F821
+                                    MovingImage=simple.OpenDataFile(args.moving),
+                                    Levels=2, Iterations=30)
     serial_ports = {"image": 0}
 alg = serial.GetClientSideObject()
 
@@ -131,6 +140,18 @@ for name, port in serial_ports.items():
             r.Update()
             compare_to_crop(check, f"{name}: rank {rank}'s piece", r.GetOutput(), whole_arrays,
                             whole, expected)
+            # The field data (the registration's transform, metric, ...) of every rank is
+            # the serial run's.
+            for f in range(whole_image.GetFieldData().GetNumberOfArrays()):
+                ref = whole_image.GetFieldData().GetAbstractArray(f)
+                got = r.GetOutput().GetFieldData().GetAbstractArray(ref.GetName())
+                same = got is not None and got.GetNumberOfValues() == ref.GetNumberOfValues() and all(
+                    got.GetVariantValue(v) == ref.GetVariantValue(v)
+                    for v in range(ref.GetNumberOfValues()))
+                check.check(same, f"{name}: rank {rank}'s field data '{ref.GetName()}' is the serial "
+                            f"run's")
+                if ref.GetName() == "Transform" and got is not None:
+                    print(f"rank {rank} Transform {got.GetTuple(0)}")
     print(f"{name}: whole {whole}, pieces by rank {extents}")
 
 check.close()
