@@ -4,6 +4,7 @@
 #include "BlockHistogram.h"
 #include "JointHistogram.h"
 #include "vtkFusionDistribution.h"
+#include "vtkFusionOutput.h"
 
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
@@ -146,7 +147,8 @@ bool vtkFusionMeasureCache::Prepare(
   {
     this->LastHit = false;
     this->HasChannel = false;
-    this->HasHigherOrder = false;
+    this->HasEntropyRate = false;
+    this->HasErasureEntropy = false;
     if (changed)
     {
       bool resampled = inputs.ResampleB(error, dist != nullptr);
@@ -218,14 +220,30 @@ infofusion::QuantizedModel vtkFusionMeasureCache::CropModel(
   return out;
 }
 
-void vtkFusionMeasureCache::SetDistribution(
-  vtkFusionDistribution* distribution, const int64_t ownedBox[6])
+void vtkFusionMeasureCache::SetDistribution(vtkFusionDistribution* distribution,
+  const int64_t ownedBox[6], const int working[6], const int output[6])
 {
   this->Distribution = distribution;
   std::fill(this->OwnedBox, this->OwnedBox + 6, 0);
+  this->CropMaps = false;
   if (distribution && ownedBox)
   {
     std::copy(ownedBox, ownedBox + 6, this->OwnedBox);
+  }
+  if (distribution && working && output)
+  {
+    std::copy(working, working + 6, this->WorkingExtent);
+    std::copy(output, output + 6, this->OutputExtent);
+    this->CropMaps = !std::equal(working, working + 6, output);
+  }
+}
+
+void vtkFusionMeasureCache::CropToOutput(vtkSmartPointer<vtkFloatArray>& map) const
+{
+  if (this->CropMaps && map)
+  {
+    map = vtkFloatArray::SafeDownCast(
+      vtkFusionOutput::CropArray(map, this->WorkingExtent, this->OutputExtent));
   }
 }
 
@@ -332,6 +350,10 @@ bool vtkFusionMeasureCache::EnsureChannelMeasures(const Progress& progress, std:
       MapArray(this->ConditionalEntropyB, "CE_B", n)->GetPointer(0),
       MapArray(this->MutualInformationA, "MI_A", n)->GetPointer(0),
       MapArray(this->MutualInformationB, "MI_B", n)->GetPointer(0));
+    this->CropToOutput(this->ConditionalEntropyA);
+    this->CropToOutput(this->ConditionalEntropyB);
+    this->CropToOutput(this->MutualInformationA);
+    this->CropToOutput(this->MutualInformationB);
   }
   catch (const std::exception& e)
   {
@@ -347,32 +369,61 @@ bool vtkFusionMeasureCache::EnsureChannelMeasures(const Progress& progress, std:
   return true;
 }
 
-bool vtkFusionMeasureCache::EnsureHigherOrderMeasures(const Progress& progress, std::string& error)
+bool vtkFusionMeasureCache::EnsureHigherOrderMeasures(
+  const Progress& progress, std::string& error, bool entropyRate, bool erasureEntropy)
 {
-  if (this->HasHigherOrder)
+  // Serially both maps are made together (a later ER <-> EE switch then costs nothing);
+  // a distributed rank may ask one only, to hold less memory at scale.
+  const bool needER = entropyRate && !this->HasEntropyRate;
+  const bool needEE = erasureEntropy && !this->HasErasureEntropy;
+  if (!needER && !needEE)
   {
     return true;
   }
   try
   {
     const vtkIdType n = static_cast<vtkIdType>(this->ModelA.bins.size());
+    struct Side
     {
+      const infofusion::QuantizedModel& model;
+      vtkSmartPointer<vtkFloatArray>& er;
+      vtkSmartPointer<vtkFloatArray>& ee;
+      const char* erName;
+      const char* eeName;
+      infofusion::HigherOrderGlobals& globals;
+    };
+    Side sides[2] = { { this->ModelA, this->EntropyRateA, this->ErasureEntropyA, "ER_A", "EE_A",
+                        this->HigherOrderA },
+      { this->ModelB, this->EntropyRateB, this->ErasureEntropyB, "ER_B", "EE_B",
+        this->HigherOrderB } };
+    for (int side = 0; side < 2; ++side)
+    {
+      Side& s = sides[side];
       infofusion::BlockHistogram histogram;
-      histogram.build(this->ModelA, this->Shape, this->Region(), this->Distribution);
-      infofusion::computeHigherOrderMaps(this->ModelA, this->Shape, histogram,
-        MapArray(this->EntropyRateA, "ER_A", n)->GetPointer(0),
-        MapArray(this->ErasureEntropyA, "EE_A", n)->GetPointer(0), &this->HigherOrderA);
-    }
-    if (progress)
-    {
-      progress(0.6);
-    }
-    {
-      infofusion::BlockHistogram histogram;
-      histogram.build(this->ModelB, this->Shape, this->Region(), this->Distribution);
-      infofusion::computeHigherOrderMaps(this->ModelB, this->Shape, histogram,
-        MapArray(this->EntropyRateB, "ER_B", n)->GetPointer(0),
-        MapArray(this->ErasureEntropyB, "EE_B", n)->GetPointer(0), &this->HigherOrderB);
+      histogram.build(s.model, this->Shape, this->Region(), this->Distribution);
+      if (!needER && s.er)
+      {
+        s.er->SetName(s.erName);
+      }
+      if (!needEE && s.ee)
+      {
+        s.ee->SetName(s.eeName);
+      }
+      infofusion::computeHigherOrderMaps(s.model, this->Shape, histogram,
+        needER ? MapArray(s.er, s.erName, n)->GetPointer(0) : nullptr,
+        needEE ? MapArray(s.ee, s.eeName, n)->GetPointer(0) : nullptr, &s.globals);
+      if (needER)
+      {
+        this->CropToOutput(s.er);
+      }
+      if (needEE)
+      {
+        this->CropToOutput(s.ee);
+      }
+      if (progress)
+      {
+        progress(side == 0 ? 0.6 : 0.8);
+      }
     }
   }
   catch (const std::exception& e)
@@ -380,11 +431,8 @@ bool vtkFusionMeasureCache::EnsureHigherOrderMeasures(const Progress& progress, 
     error = std::string("Cannot compute the higher-order measures: ") + e.what();
     return false;
   }
-  if (progress)
-  {
-    progress(0.8);
-  }
   ++this->HigherOrderRuns;
-  this->HasHigherOrder = true;
+  this->HasEntropyRate = this->HasEntropyRate || needER;
+  this->HasErasureEntropy = this->HasErasureEntropy || needEE;
   return true;
 }

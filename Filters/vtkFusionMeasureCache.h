@@ -39,13 +39,18 @@ public:
   /// CE_A, CE_B, MI_A, MI_B and the global entropies.
   bool EnsureChannelMeasures(const Progress& progress, std::string& error);
   /// ER_A, ER_B, EE_A, EE_B and the higher-order globals.
-  bool EnsureHigherOrderMeasures(const Progress& progress, std::string& error);
+  /// (A distributed rank may ask only one kind of map, to hold less memory.)
+  bool EnsureHigherOrderMeasures(const Progress& progress, std::string& error,
+    bool entropyRate = true, bool erasureEntropy = true);
 
   /// A distributed run (nullptr: serial): the models then cover a rank's working extent,
   /// `ownedBox` (x0 x1 y0 y1 z0 z1, half-open, in the working extent's indices) is what
   /// this rank counts, and every histogram and range is combined over the ranks. The
   /// stages' collective calls are then made by every rank in the same order.
-  void SetDistribution(vtkFusionDistribution* distribution, const int64_t ownedBox[6]);
+  /// The maps are then kept on this rank's output piece only (`working`, `output` are
+  /// the extents of the models and of the output), so no map is held twice.
+  void SetDistribution(vtkFusionDistribution* distribution, const int64_t ownedBox[6],
+    const int working[6] = nullptr, const int output[6] = nullptr);
   /// The part of a model inside a box (x0 x1 y0 y1 z0 z1, half-open) of its grid.
   static infofusion::QuantizedModel CropModel(const infofusion::QuantizedModel& model,
     const infofusion::GridShape& shape, const int64_t box[6]);
@@ -67,7 +72,8 @@ public:
   vtkSmartPointer<vtkFloatArray> EntropyRateA, EntropyRateB;
   vtkSmartPointer<vtkFloatArray> ErasureEntropyA, ErasureEntropyB;
   bool HasChannel = false;
-  bool HasHigherOrder = false;
+  bool HasEntropyRate = false;
+  bool HasErasureEntropy = false;
 
   /// How often each stage actually ran (tests and benchmarks read these).
   int QuantizationRuns = 0;
@@ -87,8 +93,14 @@ private:
     return infofusion::CountRegion{ b[0], b[1], b[2], b[3], b[4], b[5] };
   }
 
+  /// A map computed on the models' extent, cut to the output piece (distributed only).
+  void CropToOutput(vtkSmartPointer<vtkFloatArray>& map) const;
+
   vtkFusionDistribution* Distribution = nullptr;
   int64_t OwnedBox[6] = { 0, 0, 0, 0, 0, 0 };
+  bool CropMaps = false;
+  int WorkingExtent[6] = { 0, -1, 0, -1, 0, -1 };
+  int OutputExtent[6] = { 0, -1, 0, -1, 0, -1 };
 
   struct Key
   {

@@ -167,6 +167,7 @@ int vtkInformationFusion::RequestData(
     measure == infofusion::Measure::ErasureEntropy;
 
   vtkFusionInputs inputs;
+  this->HigherOrderMapsWanted = measure == infofusion::Measure::ErasureEntropy ? 2 : 1;
   if (!this->UpdateMeasures(inputVector, outputVector, !higherOrder, higherOrder, inputs))
   {
     return 0;
@@ -215,8 +216,8 @@ int vtkInformationFusion::RequestData(
   }
   const infofusion::QuantizedModel& modelA = cropped ? croppedA : cache.ModelA;
   const infofusion::QuantizedModel& modelB = cropped ? croppedB : cache.ModelB;
-  vtkSmartPointer<vtkFloatArray> outRawA = vtkFloatArray::SafeDownCast(this->ToOutput(rawA));
-  vtkSmartPointer<vtkFloatArray> outRawB = vtkFloatArray::SafeDownCast(this->ToOutput(rawB));
+  vtkFloatArray* outRawA = rawA; // the cache keeps the maps on the output piece
+  vtkFloatArray* outRawB = rawB;
   vtkSmartPointer<vtkDataArray> outA = this->ToOutput(inputs.ArrayA);
   vtkSmartPointer<vtkDataArray> outB = this->ToOutput(inputs.ArrayBOnGridA);
   const vtkIdType n = static_cast<vtkIdType>(modelA.bins.size());
@@ -239,14 +240,15 @@ int vtkInformationFusion::RequestData(
     }
     else
     {
-      vtkSmartPointer<vtkDataArray> ownedA = this->ToOwned(rawA);
-      vtkSmartPointer<vtkDataArray> ownedB = this->ToOwned(rawB);
-      const auto summaryA = infofusion::summarizeMap(
-        static_cast<const float*>(ownedA->GetVoidPointer(0)), ownedA->GetNumberOfTuples(),
-        this->CollapseMinA, this->CollapseMaxA, dist);
-      const auto summaryB = infofusion::summarizeMap(
-        static_cast<const float*>(ownedB->GetVoidPointer(0)), ownedB->GetNumberOfTuples(),
-        this->CollapseMinB, this->CollapseMaxB, dist);
+      // The statistics over the owned voxels, one map at a time (a copy each).
+      auto summarize = [&](vtkFloatArray* raw, double collapseMin, double collapseMax)
+      {
+        vtkSmartPointer<vtkDataArray> owned = this->ToOwned(raw);
+        return infofusion::summarizeMap(static_cast<const float*>(owned->GetVoidPointer(0)),
+          owned->GetNumberOfTuples(), collapseMin, collapseMax, dist);
+      };
+      const auto summaryA = summarize(rawA, this->CollapseMinA, this->CollapseMaxA);
+      const auto summaryB = summarize(rawB, this->CollapseMinB, this->CollapseMaxB);
       infofusion::applyNormalization(outRawA->GetPointer(0), n, summaryA, normalizedA);
       infofusion::applyNormalization(outRawB->GetPointer(0), n, summaryB, normalizedB);
     }

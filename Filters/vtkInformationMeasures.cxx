@@ -27,17 +27,16 @@ int vtkInformationMeasures::RequestData(
   const vtkFusionMeasureCache& cache = *this->Cache;
   vtkPointData* pd = output->GetPointData();
   pd->SetActiveScalars(inputs.ArrayA->GetName());
-  // ToOutput: a distributed rank's piece of each map (the same arrays serially).
-  pd->AddArray(this->ToOutput(cache.ConditionalEntropyA));
-  pd->AddArray(this->ToOutput(cache.ConditionalEntropyB));
-  pd->AddArray(this->ToOutput(cache.MutualInformationA));
-  pd->AddArray(this->ToOutput(cache.MutualInformationB));
+  pd->AddArray(cache.ConditionalEntropyA);
+  pd->AddArray(cache.ConditionalEntropyB);
+  pd->AddArray(cache.MutualInformationA);
+  pd->AddArray(cache.MutualInformationB);
   if (this->HigherOrder)
   {
-    pd->AddArray(this->ToOutput(cache.EntropyRateA));
-    pd->AddArray(this->ToOutput(cache.EntropyRateB));
-    pd->AddArray(this->ToOutput(cache.ErasureEntropyA));
-    pd->AddArray(this->ToOutput(cache.ErasureEntropyB));
+    pd->AddArray(cache.EntropyRateA);
+    pd->AddArray(cache.EntropyRateB);
+    pd->AddArray(cache.ErasureEntropyA);
+    pd->AddArray(cache.ErasureEntropyB);
   }
   this->UpdateProgress(1.0);
   return 1;

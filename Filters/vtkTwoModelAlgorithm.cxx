@@ -158,7 +158,8 @@ vtkSmartPointer<vtkDataArray> vtkTwoModelAlgorithm::ToOutput(vtkDataArray* array
 
 vtkSmartPointer<vtkDataArray> vtkTwoModelAlgorithm::ToOwned(vtkDataArray* array) const
 {
-  return vtkFusionOutput::CropArray(array, this->Working->Extent, this->Distributed->Owned);
+  // The measure cache keeps a distributed rank's maps on its output piece.
+  return vtkFusionOutput::CropArray(array, this->Distributed->Output, this->Distributed->Owned);
 }
 
 bool vtkTwoModelAlgorithm::UpdateMeasures(vtkInformationVector** inputVector,
@@ -188,7 +189,7 @@ bool vtkTwoModelAlgorithm::UpdateMeasures(vtkInformationVector** inputVector,
     }
     int64_t owned[6];
     this->OwnedBox(owned);
-    cache.SetDistribution(&dist, owned);
+    cache.SetDistribution(&dist, owned, this->Working->Extent, dist.Output);
   }
   auto progress = [this](double p) { this->UpdateProgress(p); };
   this->RunsBeforeUpdate = cache.QuantizationRuns + cache.ChannelRuns + cache.HigherOrderRuns;
@@ -203,7 +204,11 @@ bool vtkTwoModelAlgorithm::UpdateMeasures(vtkInformationVector** inputVector,
   }
   if (ok && higherOrder)
   {
-    ok = cache.EnsureHigherOrderMeasures(progress, error);
+    // Serially both maps (the cache serves a later ER <-> EE switch); a distributed rank
+    // makes only the kind asked, as at scale each map is a large share of its memory.
+    const bool both = !dist.IsDistributed();
+    ok = cache.EnsureHigherOrderMeasures(progress, error,
+      both || (this->HigherOrderMapsWanted & 1), both || (this->HigherOrderMapsWanted & 2));
     ok = dist.Agree(ok) && ok;
   }
   if (!ok)

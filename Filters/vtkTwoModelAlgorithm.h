@@ -85,10 +85,12 @@ protected:
   bool UpdateMeasures(vtkInformationVector** inputVector, vtkInformationVector* outputVector,
     bool channel, bool higherOrder, vtkFusionInputs& inputs);
 
-  /// The array of a measure on the models' extent, as it goes on the output: the same
-  /// array serially, this rank's output piece of it when distributed.
+  /// An input array on the models' extent, as it goes on the output: the same array
+  /// serially, this rank's output piece of it when distributed. (The measure maps are
+  /// already on the output piece.)
   vtkSmartPointer<vtkDataArray> ToOutput(vtkDataArray* array) const;
-  /// The voxels of a models'-extent array that this rank counts (distributed only).
+  /// The voxels of a measure map (on the output piece) that this rank counts
+  /// (distributed only).
   vtkSmartPointer<vtkDataArray> ToOwned(vtkDataArray* array) const;
   /// True when the models cover more than the output (a distributed rank's ghosts).
   bool OutputIsCropped() const;
@@ -124,6 +126,10 @@ private:
     vtkInformationVector** inputVector, vtkFusionInputs& inputs, std::string& error);
 
   int RunsBeforeUpdate = 0;
+
+protected:
+  /// Which higher-order maps a distributed rank needs: 1 ER, 2 EE, 3 both (the default).
+  int HigherOrderMapsWanted = 3;
 };
 
 #endif
