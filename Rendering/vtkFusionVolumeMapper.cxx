@@ -133,6 +133,7 @@ struct vtkFusionVolumeMapper::Internals
   vtkImageData* Source = nullptr;
   vtkDataArray* Arrays[3] = { nullptr, nullptr, nullptr };
   vtkMTimeType Times[4] = { 0, 0, 0, 0 };
+  double Ranges[4] = { 1.0, 0.0, 1.0, 0.0 };
   render::ModelClassification ClassA, ClassB;
   std::vector<uint8_t> Image;
   vtkSmartPointer<vtkRayCastImageDisplayHelper> Display;
@@ -170,6 +171,7 @@ void vtkFusionVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
 void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   this->LastRayCount = 0;
+  this->LastHitRayCount = 0;
   this->LastRayCastSeconds = 0.0;
   if (vtkAlgorithm* producer = this->GetInputAlgorithm())
   {
@@ -180,6 +182,10 @@ void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     vtkErrorMacro("Fusion volume: no input image.");
     return;
+  }
+  if (input->GetNumberOfPoints() == 0)
+  {
+    return; // an empty piece (a rank without data in distributed rendering): nothing to draw
   }
   int dims[3];
   input->GetDimensions(dims);
@@ -238,17 +244,23 @@ void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     const vtkMTimeType times[4] = { input->GetMTime(), arrays[0]->GetMTime(),
       arrays[1]->GetMTime(), arrays[2]->GetMTime() };
+    const double ranges[4] = { this->DataRangeA[0], this->DataRangeA[1], this->DataRangeB[0],
+      this->DataRangeB[1] };
     if (impl.Volume.empty() || impl.Source != input || !std::equal(arrays, arrays + 3, impl.Arrays) ||
-      !std::equal(times, times + 4, impl.Times))
+      !std::equal(times, times + 4, impl.Times) || !std::equal(ranges, ranges + 4, impl.Ranges))
     {
       impl.Volume.reset(dims);
       for (int c = 0; c < 3; ++c)
       {
         const auto channel = static_cast<render::FusionVolume::Channel>(c);
+        const render::FusionVolume::Range range =
+          c < 2 ? render::FusionVolume::Range{ ranges[2 * c], ranges[2 * c + 1] }
+                : render::FusionVolume::Range{ 1.0, 0.0 };
         void* values = arrays[c]->GetVoidPointer(0);
         switch (arrays[c]->GetDataType())
         {
-          vtkTemplateMacro(impl.Volume.setChannel(channel, static_cast<const VTK_TT*>(values)));
+          vtkTemplateMacro(
+            impl.Volume.setChannel(channel, static_cast<const VTK_TT*>(values), range));
           default:
             vtkErrorMacro("Fusion volume: array '" << names[c] << "' has an unsupported type "
                                                    << arrays[c]->GetDataTypeAsString() << ".");
@@ -260,6 +272,7 @@ void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       impl.Source = input;
       std::copy(arrays, arrays + 3, impl.Arrays);
       std::copy(times, times + 4, impl.Times);
+      std::copy(ranges, ranges + 4, impl.Ranges);
     }
 
     // (The table is sampled before its range is read: argument order is unspecified.)
@@ -269,15 +282,22 @@ void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     const std::vector<float> tableB = SampleTransferFunction(property, 1, this->ColorMode, lo, hi);
     impl.ClassB.assign(tableB, lo, hi, impl.Volume.rangeB());
 
-    // Index space (0 .. dims-1) to world, then to NDC.
+    // Index space (0 .. dims-1, or the whole image's for a piece) to world, then to NDC.
     int extent[6];
     input->GetExtent(extent);
+    const int* whole = this->WholeExtent;
+    const bool piece = whole[0] <= extent[0] && extent[1] <= whole[1] && whole[2] <= extent[2] &&
+      extent[3] <= whole[3] && whole[4] <= extent[4] && extent[5] <= whole[5] &&
+      !std::equal(extent, extent + 6, whole);
+    // The first point of index space: the input's, or the whole image's.
+    const int first[3] = { piece ? whole[0] : extent[0], piece ? whole[2] : extent[2],
+      piece ? whole[4] : extent[4] };
     vtkNew<vtkMatrix4x4> indexToWorld;
     {
       vtkNew<vtkMatrix4x4> shift;
-      shift->SetElement(0, 3, extent[0]);
-      shift->SetElement(1, 3, extent[2]);
-      shift->SetElement(2, 3, extent[4]);
+      shift->SetElement(0, 3, first[0]);
+      shift->SetElement(1, 3, first[1]);
+      shift->SetElement(2, 3, first[2]);
       vtkNew<vtkMatrix4x4> indexToData;
       vtkMatrix4x4::Multiply4x4(input->GetIndexToPhysicalMatrix(), shift, indexToData);
       vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), indexToData, indexToWorld);
@@ -296,6 +316,14 @@ void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
     render::RayCastView view;
     ToArray(ndcToIndex, view.ndcToIndex);
+    if (piece)
+    {
+      for (int axis = 0; axis < 3; ++axis)
+      {
+        view.offset[axis] = extent[2 * axis] - whole[2 * axis];
+        view.wholeDims[axis] = whole[2 * axis + 1] - whole[2 * axis] + 1;
+      }
+    }
     double minSpacing = VTK_DOUBLE_MAX;
     for (int r = 0; r < 3; ++r)
     {
@@ -328,7 +356,22 @@ void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     settings.jitter = this->Jittering;
 
     // The box the rays may meet, in index space: the volume, or the cropped sub-volume.
-    double box[6] = { 0, double(dims[0] - 1), 0, double(dims[1] - 1), 0, double(dims[2] - 1) };
+    // A piece casts the rays of the whole image's screen rectangle (those that miss the
+    // piece stop at once): vtkRayCastImageDisplayHelper stretches an image of n pixels over
+    // n - 1 texels, so a piece's picture must have the whole image's size and place to be
+    // resampled as the whole image's is.
+    double box[6], screenBox[6];
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      box[2 * axis] = double(view.offset[axis]);
+      box[2 * axis + 1] = double(view.offset[axis] + dims[axis] - 1);
+      screenBox[2 * axis] = 0.0;
+      screenBox[2 * axis + 1] = piece ? double(view.wholeDims[axis] - 1) : box[2 * axis + 1];
+      if (!piece)
+      {
+        screenBox[2 * axis] = box[2 * axis];
+      }
+    }
     if (this->Cropping)
     {
       settings.cropping = true;
@@ -337,15 +380,18 @@ void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       const double* spacing = input->GetSpacing();
       for (int axis = 0; axis < 3; ++axis)
       {
-        double a = (this->CroppingRegionPlanes[2 * axis] - origin[axis]) / spacing[axis] - extent[2 * axis];
+        double a = (this->CroppingRegionPlanes[2 * axis] - origin[axis]) / spacing[axis] - first[axis];
         double b =
-          (this->CroppingRegionPlanes[2 * axis + 1] - origin[axis]) / spacing[axis] - extent[2 * axis];
+          (this->CroppingRegionPlanes[2 * axis + 1] - origin[axis]) / spacing[axis] - first[axis];
         settings.croppingPlanes[2 * axis] = std::min(a, b);
         settings.croppingPlanes[2 * axis + 1] = std::max(a, b);
         if (settings.croppingFlags == 0x2000)
         {
           box[2 * axis] = std::max(box[2 * axis], settings.croppingPlanes[2 * axis]);
           box[2 * axis + 1] = std::min(box[2 * axis + 1], settings.croppingPlanes[2 * axis + 1]);
+          screenBox[2 * axis] = std::max(screenBox[2 * axis], settings.croppingPlanes[2 * axis]);
+          screenBox[2 * axis + 1] =
+            std::min(screenBox[2 * axis + 1], settings.croppingPlanes[2 * axis + 1]);
         }
       }
       if (box[0] > box[1] || box[2] > box[3] || box[4] > box[5])
@@ -360,7 +406,8 @@ void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     double xmin = VTK_DOUBLE_MAX, xmax = -VTK_DOUBLE_MAX, ymin = VTK_DOUBLE_MAX, ymax = -VTK_DOUBLE_MAX;
     for (int corner = 0; corner < 8; ++corner)
     {
-      const double p[4] = { box[corner & 1], box[2 + ((corner >> 1) & 1)], box[4 + ((corner >> 2) & 1)], 1.0 };
+      const double p[4] = { screenBox[corner & 1], screenBox[2 + ((corner >> 1) & 1)],
+        screenBox[4 + ((corner >> 2) & 1)], 1.0 };
       double q[4];
       indexToNdc->MultiplyPoint(p, q);
       if (q[3] <= 0.0)
@@ -397,6 +444,7 @@ void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     this->LastRayCastSeconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     this->LastRayCount = static_cast<vtkIdType>(rect[2]) * rect[3];
+    this->LastHitRayCount = static_cast<vtkIdType>(statistics.rays);
     std::copy(rect, rect + 4, drawn);
     viewport[0] = view.viewport[0];
     viewport[1] = view.viewport[1];
@@ -438,4 +486,9 @@ void vtkFusionVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "InteractiveSampleDistanceFactor: " << this->InteractiveSampleDistanceFactor << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "Jittering: " << this->Jittering << "\n";
+  os << indent << "WholeExtent: " << this->WholeExtent[0] << " " << this->WholeExtent[1] << " "
+     << this->WholeExtent[2] << " " << this->WholeExtent[3] << " " << this->WholeExtent[4] << " "
+     << this->WholeExtent[5] << "\n";
+  os << indent << "DataRangeA: " << this->DataRangeA[0] << " " << this->DataRangeA[1] << "\n";
+  os << indent << "DataRangeB: " << this->DataRangeB[0] << " " << this->DataRangeB[1] << "\n";
 }

@@ -107,10 +107,34 @@ public:
   vtkGetMacro(NumberOfThreads, int);
   ///@}
 
+  ///@{
+  /// Distributed rendering: the extent of the whole image of which the input is a piece
+  /// (ParaView's representation sets the pipeline's whole extent). The rays then sample
+  /// the whole image's lattice, cropping planes apply to the whole image, and a face
+  /// shared with a neighbouring piece (pieces share their boundary layer of points)
+  /// leaves the samples on it to the piece above. Unset (empty, the default) or not
+  /// containing the input's extent: the input is the whole image.
+  vtkSetVector6Macro(WholeExtent, int);
+  vtkGetVector6Macro(WholeExtent, int);
+  ///@}
+
+  ///@{
+  /// The value ranges over which A and B are coded (16 bits) for the ray caster; a piece
+  /// of a distributed image needs the whole image's, so that every piece codes a value
+  /// alike. Unset (lo > hi, the default): the input's own finite range.
+  vtkSetVector2Macro(DataRangeA, double);
+  vtkGetVector2Macro(DataRangeA, double);
+  vtkSetVector2Macro(DataRangeB, double);
+  vtkGetVector2Macro(DataRangeB, double);
+  ///@}
+
   /// Seconds the last Render() spent casting rays (not drawing the texture).
   vtkGetMacro(LastRayCastSeconds, double);
   /// Rays cast by the last Render() (pixels of the screen rectangle the volume covers).
   vtkGetMacro(LastRayCount, vtkIdType);
+  /// Of those, the rays that met this input's (cropped) box: a piece's share in
+  /// distributed rendering.
+  vtkGetMacro(LastHitRayCount, vtkIdType);
 
   /// Renders the volume into the current framebuffer.
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
@@ -133,8 +157,12 @@ protected:
   bool ForceInteractive = false;
   int NumberOfThreads = 0;
   bool Jittering = true;
+  int WholeExtent[6] = { 0, -1, 0, -1, 0, -1 };
+  double DataRangeA[2] = { 1.0, 0.0 };
+  double DataRangeB[2] = { 1.0, 0.0 };
   double LastRayCastSeconds = 0.0;
   vtkIdType LastRayCount = 0;
+  vtkIdType LastHitRayCount = 0;
 
 private:
   vtkFusionVolumeMapper(const vtkFusionVolumeMapper&) = delete;

@@ -144,6 +144,11 @@
         <Documentation>Rays the last render cast (the screen pixels the volume covers,
           divided by the image sample distance squared).</Documentation>
       </IdTypeVectorProperty>
+      <IdTypeVectorProperty name="FusionLastHitRayCount" command="GetLastHitRayCount"
+        information_only="1">
+        <Documentation>Of the last render's rays, those that met this process's (cropped)
+          data: in distributed rendering, this rank's piece.</Documentation>
+      </IdTypeVectorProperty>
       <DoubleVectorProperty name="FusionLastRayCastSeconds" command="GetLastRayCastSeconds"
         information_only="1">
         <Documentation>Seconds the last render spent casting rays.</Documentation>
@@ -180,6 +185,7 @@
             <Property name="FusionForceInteractive"/>
             <Property name="FusionNumberOfThreads"/>
             <Property name="FusionLastRayCount"/>
+            <Property name="FusionLastHitRayCount"/>
             <Property name="FusionLastRayCastSeconds"/>
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"

@@ -11,6 +11,8 @@
 #include "vtkInformationVector.h"
 #include "vtkMath.h"
 #include "vtkMatrix3x3.h"
+#include "vtkMultiProcessController.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPVLODVolume.h"
 #include "vtkPartitionedDataSet.h"
@@ -61,13 +63,23 @@ vtkFusionVolumeRepresentation::~vtkFusionVolumeRepresentation() = default;
 //----------------------------------------------------------------------------
 void vtkFusionVolumeRepresentation::SetArrayNameA(const char* name)
 {
+  const vtkMTimeType before = this->FusionMapper->GetMTime();
   this->FusionMapper->SetArrayNameA(IsSet(name) ? name : nullptr);
+  if (this->FusionMapper->GetMTime() != before)
+  {
+    this->MarkModified(); // A's range over all ranks is computed in RequestData
+  }
 }
 
 //----------------------------------------------------------------------------
 void vtkFusionVolumeRepresentation::SetArrayNameB(const char* name)
 {
+  const vtkMTimeType before = this->FusionMapper->GetMTime();
   this->FusionMapper->SetArrayNameB(IsSet(name) ? name : nullptr);
+  if (this->FusionMapper->GetMTime() != before)
+  {
+    this->MarkModified();
+  }
 }
 
 //----------------------------------------------------------------------------
@@ -155,6 +167,12 @@ vtkIdType vtkFusionVolumeRepresentation::GetLastRayCount()
 }
 
 //----------------------------------------------------------------------------
+vtkIdType vtkFusionVolumeRepresentation::GetLastHitRayCount()
+{
+  return this->FusionMapper->GetLastHitRayCount();
+}
+
+//----------------------------------------------------------------------------
 double vtkFusionVolumeRepresentation::GetLastRayCastSeconds()
 {
   return this->FusionMapper->GetLastRayCastSeconds();
@@ -166,6 +184,11 @@ int vtkFusionVolumeRepresentation::RequestData(vtkInformation* request,
   vtkInformationVector* outputVector)
 {
   this->InputIsImage = true;
+  vtkImageData* image = inputVector[0]->GetNumberOfInformationObjects() == 1
+    ? vtkImageData::GetData(inputVector[0], 0)
+    : nullptr;
+  // Collective: every rank comes here, also those without data or with a wrong input.
+  this->ComputeGlobalRanges(image);
   if (inputVector[0]->GetNumberOfInformationObjects() == 1)
   {
     vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
@@ -186,6 +209,54 @@ int vtkFusionVolumeRepresentation::RequestData(vtkInformation* request,
     }
   }
   return this->Superclass::RequestData(request, inputVector, outputVector);
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::ComputeGlobalRanges(vtkImageData* image)
+{
+  this->GlobalRangeA[0] = this->GlobalRangeB[0] = 1.0;
+  this->GlobalRangeA[1] = this->GlobalRangeB[1] = 0.0;
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  if (!controller || controller->GetNumberOfProcesses() < 2)
+  {
+    return; // one process: the mapper's own ranges are the whole image's
+  }
+  // min A, min B, -max A, -max B; +inf where a rank has no such array (or no points).
+  double local[4] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  if (image && image->GetNumberOfPoints() > 0)
+  {
+    const char* mapperNames[2] = { this->FusionMapper->GetArrayNameA(),
+      this->FusionMapper->GetArrayNameB() };
+    const char* keys[2] = { "ArrayA", "ArrayB" };
+    for (int c = 0; c < 2; ++c)
+    {
+      const std::string name = IsSet(mapperNames[c]) ? std::string(mapperNames[c])
+                                                     : FieldString(image, keys[c]);
+      vtkDataArray* array = name.empty() ? nullptr : image->GetPointData()->GetArray(name.c_str());
+      double range[2];
+      if (array && array->GetNumberOfComponents() == 1 && array->GetNumberOfTuples() > 0)
+      {
+        array->GetFiniteRange(range, 0);
+        if (range[0] <= range[1])
+        {
+          local[c] = range[0];
+          local[2 + c] = -range[1];
+        }
+      }
+    }
+  }
+  double global[4];
+  controller->AllReduce(local, global, 4, vtkCommunicator::MIN_OP);
+  if (global[0] <= -global[2])
+  {
+    this->GlobalRangeA[0] = global[0];
+    this->GlobalRangeA[1] = -global[2];
+  }
+  if (global[1] <= -global[3])
+  {
+    this->GlobalRangeB[0] = global[1];
+    this->GlobalRangeB[1] = -global[3];
+  }
 }
 
 //----------------------------------------------------------------------------
@@ -210,7 +281,12 @@ void vtkFusionVolumeRepresentation::UpdateTransferFunctionsB()
     const std::string nameB = this->ResolveArrayNameB();
     vtkDataArray* arrayB =
       image && !nameB.empty() ? image->GetPointData()->GetArray(nameB.c_str()) : nullptr;
-    if (arrayB)
+    if (this->GlobalRangeB[0] <= this->GlobalRangeB[1])
+    {
+      range[0] = this->GlobalRangeB[0]; // distributed: B's range over all ranks
+      range[1] = this->GlobalRangeB[1];
+    }
+    else if (arrayB)
     {
       arrayB->GetRange(range, 0);
     }
@@ -300,6 +376,29 @@ void vtkFusionVolumeRepresentation::UpdateMapperParameters()
   {
     this->Actor->SetVisibility(false);
     return;
+  }
+  // Distributed rendering: the whole image's extent and ranges; cropping planes from the
+  // whole image's bounds (the superclass takes this piece's).
+  auto image = vtkImageData::SafeDownCast(this->FusionMapper->GetInputDataObject(0, 0));
+  this->FusionMapper->SetWholeExtent(this->WholeExtent);
+  this->FusionMapper->SetDataRangeA(this->GlobalRangeA);
+  this->FusionMapper->SetDataRangeB(this->GlobalRangeB);
+  const int* extent = image ? image->GetExtent() : nullptr;
+  if (extent && this->FusionMapper->GetCropping() && this->WholeExtent[0] <= this->WholeExtent[1] &&
+    !std::equal(this->WholeExtent, this->WholeExtent + 6, extent))
+  {
+    vtkNew<vtkImageData> whole;
+    whole->SetOrigin(image->GetOrigin());
+    whole->SetSpacing(image->GetSpacing());
+    whole->SetDirectionMatrix(image->GetDirectionMatrix());
+    whole->SetExtent(this->WholeExtent);
+    double bounds[6], planes[6];
+    whole->GetBounds(bounds);
+    for (int i = 0; i < 6; ++i)
+    {
+      planes[i] = this->CroppingOrigin[i / 2] + bounds[i] * this->CroppingScale[i / 2];
+    }
+    this->FusionMapper->SetCroppingRegionPlanes(planes);
   }
   this->UpdateTransferFunctionsB();
   this->UpdateCroppingPlanes();

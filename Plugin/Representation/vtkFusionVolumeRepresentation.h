@@ -13,6 +13,15 @@
  * component 1, set here through SetLookupTableB / SetScalarOpacityFunctionB; where either is unset,
  * a grey ramp and a linear opacity ramp over B's data range stand in.
  *
+ * Distributed rendering (mpiexec pvbatch, or a pvserver on several ranks): each rank draws its
+ * piece of the image and ParaView's ordered compositing (IceT) blends the ranks' pictures in
+ * visibility order, as for "Volume". The pieces must share their boundary layer of points
+ * (vtkExtentTranslator's split; ghost cells marked in vtkGhostType are cropped away by the
+ * superclass); the mapper gets the pipeline's whole extent, so the rays sample the whole
+ * image's lattice and cropping applies to the whole image, and A's and B's ranges over all
+ * ranks, so every piece codes and classifies values alike (and B's default transfer
+ * functions span B's whole range). No ghost levels are requested.
+ *
  * Still and interactive renders reach the mapper through the render window's desired
  * update rate (vtkPVRenderView sets 0.002 for still and 5 for interactive renders), which
  * the mapper compares with its InteractiveUpdateRateThreshold.
@@ -29,6 +38,7 @@
 
 class vtkColorTransferFunction;
 class vtkFusionVolumeMapper;
+class vtkImageData;
 class vtkPiecewiseFunction;
 
 class INFOFUSIONREPRESENTATION_EXPORT vtkFusionVolumeRepresentation
@@ -74,6 +84,7 @@ public:
   ///@{
   /// What the mapper reported for its last render, for tests and the GUI's information.
   vtkIdType GetLastRayCount();
+  vtkIdType GetLastHitRayCount();
   double GetLastRayCastSeconds();
   ///@}
 
@@ -94,6 +105,12 @@ private:
   void UpdateTransferFunctionsB();
   /// Turns the superclass's physical cropping box into the mapper's pre-direction planes.
   void UpdateCroppingPlanes();
+  /// Distributed rendering: the finite ranges of A and B over all ranks (a collective call,
+  /// made by every rank's RequestData); unset (lo > hi) on one process.
+  void ComputeGlobalRanges(vtkImageData* image);
+
+  double GlobalRangeA[2] = { 1.0, 0.0 };
+  double GlobalRangeB[2] = { 1.0, 0.0 };
 
   vtkFusionVolumeMapper* FusionMapper; // owned by the superclass's VolumeMapper
   bool InputIsImage = true;

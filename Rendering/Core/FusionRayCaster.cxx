@@ -249,14 +249,32 @@ RayResult castOneRay(const Context& ctx, int px, int py)
   {
     return result;
   }
-  double lo[3] = { 0.0, 0.0, 0.0 };
-  double hi[3] = { double(dims[0] - 1), double(dims[1] - 1), double(dims[2] - 1) };
+  // This volume's box in index space, and the whole volume's (the same unless a piece).
+  const auto& offset = view.offset;
+  const bool piece = view.wholeDims[0] > 0;
+  double lo[3], hi[3], wholeLo[3], wholeHi[3];
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    lo[axis] = double(offset[axis]);
+    hi[axis] = double(offset[axis] + dims[axis] - 1);
+    wholeLo[axis] = piece ? 0.0 : lo[axis];
+    wholeHi[axis] = piece ? double(view.wholeDims[axis] - 1) : hi[axis];
+  }
+  // A max face shared with the next piece: that piece owns the samples on it.
+  bool sharedMax[3];
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    sharedMax[axis] = piece && hi[axis] < wholeHi[axis];
+  }
   if (s.cropping && !ctx.generalCropping)
   {
     for (int axis = 0; axis < 3; ++axis)
     {
       lo[axis] = std::max(lo[axis], s.croppingPlanes[2 * axis]);
+      sharedMax[axis] = sharedMax[axis] && s.croppingPlanes[2 * axis + 1] >= hi[axis];
       hi[axis] = std::min(hi[axis], s.croppingPlanes[2 * axis + 1]);
+      wholeLo[axis] = std::max(wholeLo[axis], s.croppingPlanes[2 * axis]);
+      wholeHi[axis] = std::min(wholeHi[axis], s.croppingPlanes[2 * axis + 1]);
     }
   }
   double tEnter = 0.0, tExit = 1.0;
@@ -264,11 +282,47 @@ RayResult castOneRay(const Context& ctx, int px, int py)
   {
     return result;
   }
+  // Samples sit at tRef + k dt: from where the ray enters the whole (cropped) box, so that
+  // a piece takes the whole volume's samples.
+  double tRef = tEnter;
+  if (piece)
+  {
+    double tWholeExit = 1.0;
+    tRef = 0.0;
+    if (!clipToBox(p0, d, wholeLo, wholeHi, tRef, tWholeExit))
+    {
+      return result;
+    }
+  }
   result.hit = true;
   const double dt = s.sampleDistance / worldLength;
   if (s.jitter)
   {
-    tEnter += pixelFraction(px, py) * dt;
+    tRef += pixelFraction(px, py) * dt;
+  }
+  int64_t firstSample = 0;
+  int64_t lastSample = static_cast<int64_t>(std::floor((tExit - tRef) / dt));
+  if (piece)
+  {
+    firstSample = static_cast<int64_t>(std::ceil((tEnter - tRef) / dt));
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      if (!sharedMax[axis] || d[axis] == 0.0)
+      {
+        continue;
+      }
+      // The same expression as the neighbour's entry or exit through its min face, so the
+      // two pieces split the ray's samples exactly.
+      const double x = ((hi[axis] - p0[axis]) / d[axis] - tRef) / dt;
+      if (d[axis] > 0.0)
+      {
+        lastSample = std::min(lastSample, static_cast<int64_t>(std::ceil(x)) - 1);
+      }
+      else
+      {
+        firstSample = std::max(firstSample, static_cast<int64_t>(std::floor(x)) + 1);
+      }
+    }
   }
   // Headlight: light and view directions both point back along the ray.
   const float light[3] = { float(-wd[0] / worldLength), float(-wd[1] / worldLength),
@@ -284,13 +338,14 @@ RayResult castOneRay(const Context& ctx, int px, int py)
   float accR = 0, accG = 0, accB = 0, accA = 0;
 
   // Sample k sits at start + k * step (index space, float: a sample's position is the
-  // same whether or not samples before it were leaped over).
-  const float start[3] = { float(p0[0] + tEnter * d[0]), float(p0[1] + tEnter * d[1]),
-    float(p0[2] + tEnter * d[2]) };
+  // same whether or not samples before it were leaped over, and in a piece the same as in
+  // the whole volume; a piece's voxels are at that position less its offset, exactly).
+  const float start[3] = { float(p0[0] + tRef * d[0]), float(p0[1] + tRef * d[1]),
+    float(p0[2] + tRef * d[2]) };
   const float step[3] = { float(d[0] * dt), float(d[1] * dt), float(d[2] * dt) };
-  const int64_t lastSample = static_cast<int64_t>(std::floor((tExit - tEnter) / dt));
+  const float shift[3] = { float(offset[0]), float(offset[1]), float(offset[2]) };
   const float cellLimit[3] = { float(cellMax[0] + 1), float(cellMax[1] + 1), float(cellMax[2] + 1) };
-  for (int64_t k = 0; k <= lastSample;)
+  for (int64_t k = firstSample; k <= lastSample;)
   {
     const float kf = static_cast<float>(k);
     const float p[3] = { start[0] + kf * step[0], start[1] + kf * step[1], start[2] + kf * step[2] };
@@ -298,7 +353,7 @@ RayResult castOneRay(const Context& ctx, int px, int py)
     float f[3];
     for (int axis = 0; axis < 3; ++axis)
     {
-      const float q = std::min(std::max(p[axis], 0.0f), cellLimit[axis]);
+      const float q = std::min(std::max(p[axis] - shift[axis], 0.0f), cellLimit[axis]);
       int c = static_cast<int>(q);
       c = c > cellMax[axis] ? cellMax[axis] : c;
       cell[axis] = c;
@@ -315,17 +370,19 @@ RayResult castOneRay(const Context& ctx, int px, int py)
       {
         if (d[axis] > 0.0)
         {
-          tOut = std::min(tOut, (double((mc[axis] + 1) * FusionVolume::kMacroCell) - p0[axis]) / d[axis]);
+          tOut = std::min(tOut,
+            (double(offset[axis] + (mc[axis] + 1) * FusionVolume::kMacroCell) - p0[axis]) / d[axis]);
         }
         else if (d[axis] < 0.0)
         {
-          tOut = std::min(tOut, (double(mc[axis] * FusionVolume::kMacroCell) - p0[axis]) / d[axis]);
+          tOut = std::min(
+            tOut, (double(offset[axis] + mc[axis] * FusionVolume::kMacroCell) - p0[axis]) / d[axis]);
         }
       }
       // The first sample past the exit is `next`; land one before it, whose position is
       // tested like any other: rounding near the boundary can never skip a sample that
       // lies (in float) in a neighbouring, visible cell.
-      const int64_t next = static_cast<int64_t>(std::ceil((tOut - tEnter) / dt));
+      const int64_t next = static_cast<int64_t>(std::ceil((tOut - tRef) / dt));
       k = std::max(k + 1, next - 1);
       ++result.leaps;
       continue;

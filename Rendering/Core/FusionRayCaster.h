@@ -36,6 +36,16 @@ struct RayCastView
   std::array<int, 2> viewport{ { 0, 0 } };
   /// The rays to cast: x0, y0, width, height within the viewport (rows bottom-up).
   std::array<int, 4> rect{ { 0, 0, 0, 0 } };
+
+  /// A piece of a larger volume (distributed rendering): index space is then the whole
+  /// volume's, whose points run 0 .. wholeDims-1 per axis, and the piece's first point sits
+  /// at `offset`. Neighbouring pieces share their boundary layer of points; the samples on
+  /// a shared face belong to the piece above it. Every ray's samples lie on the whole
+  /// volume's lattice (they start where the ray enters the whole, cropped box), so the
+  /// pieces together take exactly the samples of the whole volume. wholeDims 0 (default):
+  /// the volume is whole.
+  std::array<int, 3> offset{ { 0, 0, 0 } };
+  std::array<int, 3> wholeDims{ { 0, 0, 0 } };
 };
 
 struct RayCastSettings
@@ -54,6 +64,7 @@ struct RayCastSettings
   float specularPower = 10.0f;
 
   /// vtkVolumeMapper's cropping: planes xmin, xmax, ymin, ymax, zmin, zmax in index space
+  /// (the whole volume's, for a piece)
   /// and a 27-bit mask of the regions kept (bit x + 3y + 9z, 0 below the min plane, 1
   /// between, 2 above the max plane; 0x2000 keeps only the sub-volume).
   bool cropping = false;

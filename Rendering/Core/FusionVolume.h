@@ -52,6 +52,11 @@ public:
   /// over their finite min..max, NaN counting as the minimum; w is clamped to [0, 1].
   template <typename T>
   void setChannel(Channel channel, const T* values);
+  /// The same, A or B coded over the given range instead of the values' own (a piece of a
+  /// distributed volume passes the whole volume's range, so that every piece codes a value
+  /// as the whole volume would); values outside it clamp. Ignored for w and when not lo <= hi.
+  template <typename T>
+  void setChannel(Channel channel, const T* values, const Range& range);
   /// After all three channels: builds the macro cells.
   void finish() { this->buildMacroCells(); }
 
@@ -139,6 +144,12 @@ uint16_t FusionVolume::code(T value, const Range& range, double scale)
 template <typename T>
 void FusionVolume::setChannel(Channel channel, const T* values)
 {
+  this->setChannel(channel, values, Range{ 1.0, 0.0 });
+}
+
+template <typename T>
+void FusionVolume::setChannel(Channel channel, const T* values, const Range& given)
+{
   if (!values || this->Voxels.empty())
   {
     throw std::invalid_argument("FusionVolume::setChannel: no values, or reset() not called");
@@ -147,7 +158,9 @@ void FusionVolume::setChannel(Channel channel, const T* values)
   Range range{ 0.0, 1.0 };
   if (channel != Weight)
   {
-    range = finiteRange(values, count);
+    range = given.lo <= given.hi && std::isfinite(given.lo) && std::isfinite(given.hi)
+      ? given
+      : finiteRange(values, count);
     (channel == ModelA ? this->RangeA : this->RangeB) = range;
   }
   const double scale = range.hi > range.lo ? kMaxCode / (range.hi - range.lo) : 0.0;

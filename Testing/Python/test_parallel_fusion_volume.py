@@ -1,0 +1,223 @@
+"""Distributed Fusion Volume rendering (issue 6): `mpiexec -n N pvbatch` renders the fused
+phantom split into per-rank pieces, ParaView's ordered compositing (IceT, ranks blended in
+visibility order) puts the pieces together, and the picture must match the serial one.
+
+Run by ctest under a private Xvfb as
+    pvpython test_parallel_fusion_volume.py --plugin ... --data ... --output DIR [--ranks 2 3]
+The driver (this process, serial):
+  1. fuses the phantom (MultimodalHeadPhantom -> InformationFusion) and writes the fused
+     image to DIR/fused.vti (XMLImageDataWriter, binary: Debian 12's expat cannot read
+     appended raw data);
+  2. renders that file, read by XMLImageDataReader, in every view of VIEWS (serial.*.png);
+  3. runs `mpiexec -n N pvbatch` of this script with --render-only for each N, where the
+     reader hands each rank its own sub-extent, and renders the same views (nN.*.png);
+  4. compares each parallel picture with the serial one.
+The input is built serially and read back because the fusion filter itself does not yet
+produce per-rank pieces: the reader does (vtkExtentTranslator's split, in which
+neighbouring pieces share their boundary layer of points).
+"""
+import json
+import os
+import subprocess
+import sys
+
+SIZE = [360, 360]
+
+
+def points(pairs):
+    """ParaView's opacity points (x, y, midpoint, sharpness) from (x, y) pairs."""
+    return [v for i in range(0, len(pairs), 2) for v in (pairs[i], pairs[i + 1], 0.5, 0.0)]
+
+
+def make_input(simple, path):
+    phantom = MultimodalHeadPhantom(Dimensions=[96, 96, 72], Spacing=[2.0, 2.0, 2.0])  # noqa: F821
+    fusion = InformationFusion(InputA=simple.OutputPort(phantom, 0),  # noqa: F821
+                               InputB=simple.OutputPort(phantom, 1))
+    fusion.UpdatePipeline()
+    writer = simple.XMLImageDataWriter(Input=fusion, FileName=path)
+    writer.DataMode = "Binary"
+    writer.UpdatePipeline()
+    simple.Delete(writer)
+    simple.Delete(fusion)
+    simple.Delete(phantom)
+
+
+def render_views(simple, vti, output, prefix):
+    """Renders every view of the fused file; returns {view name: figures}."""
+    reader = simple.XMLImageDataReader(FileName=[vti])
+    reader.PointArrayStatus = ["CT", "MR_T1", "Source"]
+    reader.UpdatePipeline()
+    bounds = reader.GetDataInformation().GetBounds()
+
+    view = simple.CreateView("RenderView")
+    view.ViewSize = SIZE
+    view.OrientationAxesVisibility = 0
+    view.UseColorPaletteForBackground = 0
+    view.Background = [0.0, 0.0, 0.0]
+    rep = simple.Show(reader, view)
+    rep.SetRepresentationType("Fusion Volume")
+    simple.ColorBy(rep, ("POINTS", "CT"))
+    rep.ScalarOpacityUnitDistance = 2.0
+
+    # The transfer functions of test_fusion_volume_representation.py.
+    lut_a = simple.GetColorTransferFunction("CT")
+    lut_a.AutomaticRescaleRangeMode = "Never"
+    lut_a.RGBPoints = [-1000.0, 0.0, 0.0, 0.0, 200.0, 0.55, 0.45, 0.35, 1100.0, 1.0, 0.97, 0.88,
+                       3071.0, 1.0, 1.0, 1.0]
+    opacity_a = simple.GetOpacityTransferFunction("CT")
+    opacity_a.Points = points([-1024.0, 0.0, 250.0, 0.0, 700.0, 0.2, 1100.0, 0.8, 3071.0, 0.8])
+    lut_b = simple.GetColorTransferFunction("MR_T1")
+    lut_b.AutomaticRescaleRangeMode = "Never"
+    lut_b.RGBPoints = [0.0, 0.0, 0.0, 0.0, 0.2, 0.15, 0.35, 1.0, 0.4, 1.0, 0.85, 0.1, 0.6, 0.75,
+                       0.45, 0.4, 0.8, 0.95, 0.85, 0.75, 1.0, 1.0, 0.9, 0.7]
+    opacity_b = simple.GetOpacityTransferFunction("MR_T1")
+    opacity_b.Points = points([0.0, 0.0, 0.13, 0.0, 0.2, 0.25, 0.27, 0.0, 0.36, 0.0, 0.4, 0.5,
+                               0.44, 0.0, 0.5, 0.002, 0.85, 0.002, 0.92, 0.006, 1.0, 0.006])
+    simple.Render(view)
+    view.CameraPosition = [-208.0, 264.0, 136.0]
+    view.CameraFocalPoint = [0.0, 0.0, 0.0]
+    view.CameraViewUp = [0.0, 0.0, 1.0]
+    view.CameraViewAngle = 30.0
+    view.CameraParallelProjection = 0
+
+    def setup_transfer_functions():
+        rep.LookupTableB = lut_b
+        rep.ScalarOpacityFunctionB = opacity_b
+        rep.FusionColorMode = "Transfer Functions"
+        rep.Shade = 0
+        rep.UseCropping = 0
+
+    def setup_cropped_z():  # the top half cropped away, as in the serial baseline
+        setup_transfer_functions()
+        rep.UseCropping = 1
+        rep.CroppingOrigin = [0.0, 0.0, 0.5 * bounds[4]]
+        rep.CroppingScale = [1.0, 1.0, 0.5]
+
+    def setup_cropped_x():  # x below the middle: a plane across the pieces' split
+        setup_transfer_functions()
+        rep.UseCropping = 1
+        rep.CroppingOrigin = [0.5 * bounds[0], 0.0, 0.0]
+        rep.CroppingScale = [0.5, 1.0, 1.0]
+
+    def setup_red_green():
+        setup_transfer_functions()
+        rep.FusionColorMode = "Red-Green"
+
+    def setup_defaults_shaded():  # B's default transfer functions span B's (global) range
+        setup_transfer_functions()
+        rep.LookupTableB = None
+        rep.ScalarOpacityFunctionB = None
+        rep.FusionColorMode = "Red-Green"
+        rep.Shade = 1
+
+    views = [("transfer_functions", setup_transfer_functions), ("cropped_z", setup_cropped_z),
+             ("cropped_x", setup_cropped_x), ("red_green", setup_red_green),
+             ("defaults_shaded", setup_defaults_shaded)]
+    figures = {}
+    for name, setup in views:
+        setup()
+        path = os.path.join(output, f"{prefix}.{name}.png")
+        simple.Render(view)
+        simple.SaveScreenshot(path, view, ImageResolution=SIZE, TransparentBackground=0)
+        rep.SMProxy.UpdatePropertyInformation()
+        figures[name] = {"png": path, "rays": int(rep.GetPropertyValue("FusionLastRayCount")),
+                         "hits": int(rep.GetPropertyValue("FusionLastHitRayCount"))}
+    simple.Delete(rep)
+    simple.Delete(view)
+    simple.Delete(reader)
+    return figures
+
+
+def parse(argv=None):
+    import argparse
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--plugin", required=True)
+    parser.add_argument("--data", required=True)
+    parser.add_argument("--output", required=True)
+    parser.add_argument("--ranks", type=int, nargs="+", default=[2, 3])
+    parser.add_argument("--render-only", metavar="VTI", help="(pvbatch) render VTI and stop")
+    parser.add_argument("--prefix", default="serial")
+    parser.add_argument("--mpiexec", default="mpiexec")
+    parser.add_argument("--pvbatch", default="pvbatch")
+    return parser.parse_args(argv)
+
+
+def render_only(args):
+    """Under mpiexec pvbatch: this runs on rank 0; the pipeline runs on every rank."""
+    from paraview import servermanager, simple
+    simple.LoadPlugin(args.plugin, ns=globals())
+    ranks = servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
+    figures = render_views(simple, args.render_only, args.output, args.prefix)
+    with open(os.path.join(args.output, f"{args.prefix}.json"), "w") as f:
+        json.dump({"ranks": ranks, "views": figures}, f, indent=1)
+
+
+def main():
+    args = parse()
+    if args.render_only:
+        render_only(args)
+        return
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from infofusion_images import compare, difference, read_png
+    from infofusion_testing import Checker
+    from paraview import simple
+    check = Checker()
+    os.makedirs(args.output, exist_ok=True)
+    simple.LoadPlugin(args.plugin, ns=globals())
+    vti = os.path.join(args.output, "fused.vti")
+    make_input(simple, vti)
+    serial = render_views(simple, vti, args.output, "serial")
+
+    # The parallel runs get a clean environment: no MPI variables of this process.
+    env = {k: v for k, v in os.environ.items()
+           if not k.startswith(("OMPI_", "PMIX_", "PMI_", "HYDRA_", "MPI_LOCALNRANKS"))}
+    env.setdefault("INFOFUSION_NUM_THREADS", "1")
+    for n in args.ranks:
+        prefix = f"n{n}"
+        command = [args.mpiexec, "--allow-run-as-root", "--oversubscribe", "-n", str(n), args.pvbatch,
+                   "--force-offscreen-rendering", os.path.abspath(__file__), "--plugin", args.plugin,
+                   "--data", args.data, "--output", args.output, "--render-only", vti,
+                   "--prefix", prefix]
+        log_path = os.path.join(args.output, f"{prefix}.log")
+        with open(log_path, "w") as log:
+            try:
+                rc = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT, env=env,
+                                    timeout=300).returncode
+            except subprocess.TimeoutExpired:
+                rc = "timeout"
+        with open(log_path) as log:
+            text = log.read()
+        errors = [line for line in text.splitlines() if "ERROR" in line or "Error" in line]
+        check.check(rc == 0, f"mpiexec -n {n} pvbatch exits with 0 (got {rc}; see {log_path})")
+        check.check(not errors, f"-n {n}: no errors in {log_path}: {errors[:3]}")
+        try:
+            with open(os.path.join(args.output, f"{prefix}.json")) as f:
+                result = json.load(f)
+        except OSError:
+            check.check(False, f"-n {n} wrote its figures")
+            continue
+        check.check(result["ranks"] == n, f"pvbatch ran on {n} ranks (it says {result['ranks']})")
+        for name, figures in serial.items():
+            a = read_png(figures["png"])
+            b = read_png(result["views"][name]["png"])
+            # The serial baseline tolerance (24 levels on at most 0.5 % of the pixels, a mean
+            # under 1 level): compositing 8-bit pieces and the pieces' early termination move
+            # pixels by a few levels, a seam or a misplaced piece by far more.
+            comparison = compare(a, b)
+            diff = difference(a, b)
+            foreground = (a.max(axis=-1) > 8)
+            print(f"-n {n} {name}: {comparison}; mean on the head "
+                  f"{diff[foreground].mean():.3f}, 99.9th percentile {sorted(diff.ravel())[int(0.999 * diff.size)]}; "
+                  f"rank 0's rays met {result['views'][name]['hits']} times, serial {figures['hits']}")
+            check.check(foreground.mean() > 0.05, f"{name}: the serial picture shows the head")
+            check.check(comparison.ok, f"-n {n} {name} matches the serial picture: {comparison}")
+            if name in ("transfer_functions", "red_green"):  # uncropped: rank 0 has a part
+                check.check(0 < result["views"][name]["hits"] < figures["hits"],
+                            f"-n {n} {name}: rank 0 renders only its piece (its rays met it "
+                            f"{result['views'][name]['hits']} times, the whole image's "
+                            f"{figures['hits']})")
+    check.close()
+
+
+if __name__ == "__main__":
+    main()
