@@ -191,6 +191,13 @@ void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   input->GetDimensions(dims);
   if (dims[0] < 2 || dims[1] < 2 || dims[2] < 2)
   {
+    const int* e = input->GetExtent();
+    const int* w = this->WholeExtent;
+    if (w[0] <= e[0] && e[1] <= w[1] && w[2] <= e[2] && e[3] <= w[3] && w[4] <= e[4] &&
+      e[5] <= w[5] && w[0] < w[1] && w[2] < w[3] && w[4] < w[5])
+    {
+      return; // a piece of no cells (one layer of points) of a volume that has some
+    }
     vtkErrorMacro("Fusion volume: the image must have at least 2 points along each axis, it has "
       << dims[0] << " x " << dims[1] << " x " << dims[2] << ".");
     return;

@@ -183,6 +183,7 @@
             <Property name="FusionInteractiveSampleDistanceFactor"/>
             <Property name="FusionInteractiveUpdateRateThreshold"/>
             <Property name="FusionForceInteractive"/>
+            <Property name="FusionJittering"/>
             <Property name="FusionNumberOfThreads"/>
             <Property name="FusionLastRayCount"/>
             <Property name="FusionLastHitRayCount"/>

@@ -307,8 +307,16 @@ RayResult castOneRay(const Context& ctx, int px, int py)
     firstSample = static_cast<int64_t>(std::ceil((tEnter - tRef) / dt));
     for (int axis = 0; axis < 3; ++axis)
     {
-      if (!sharedMax[axis] || d[axis] == 0.0)
+      if (!sharedMax[axis])
       {
+        continue;
+      }
+      if (d[axis] == 0.0)
+      {
+        if (p0[axis] >= hi[axis])
+        {
+          return result; // the ray runs in the shared face: the neighbour's
+        }
         continue;
       }
       // The same expression as the neighbour's entry or exit through its min face, so the

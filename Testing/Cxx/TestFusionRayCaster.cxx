@@ -427,3 +427,87 @@ TEST(FusionRayCaster, BadInputThrows)
                  ObliqueView(40, 36, 30), settings, big.data()),
     std::invalid_argument);
 }
+
+namespace
+{
+/// The scene's points lo..hi (inclusive) along `axis` as a volume of its own, A and B coded
+/// over the whole scene's ranges (as the VTK mapper codes a piece of a distributed image).
+render::FusionVolume MakePiece(const Scene& scene, int axis, int lo, int hi)
+{
+  int dims[3] = { scene.dims[0], scene.dims[1], scene.dims[2] };
+  dims[axis] = hi - lo + 1;
+  const int64_t n = int64_t(dims[0]) * dims[1] * dims[2];
+  std::vector<float> a(n), b(n), w(n);
+  for (int z = 0; z < dims[2]; ++z)
+  {
+    for (int y = 0; y < dims[1]; ++y)
+    {
+      for (int x = 0; x < dims[0]; ++x)
+      {
+        int q[3] = { x, y, z };
+        q[axis] += lo;
+        const int64_t from = (int64_t(q[2]) * scene.dims[1] + q[1]) * scene.dims[0] + q[0];
+        const int64_t to = (int64_t(z) * dims[1] + y) * dims[0] + x;
+        a[to] = scene.a[from];
+        b[to] = scene.b[from];
+        w[to] = scene.w[from];
+      }
+    }
+  }
+  render::FusionVolume piece;
+  piece.reset(dims);
+  piece.setChannel(render::FusionVolume::ModelA, a.data(), scene.volume.rangeA());
+  piece.setChannel(render::FusionVolume::ModelB, b.data(), scene.volume.rangeB());
+  piece.setChannel(render::FusionVolume::Weight, w.data());
+  piece.finish();
+  return piece;
+}
+} // namespace
+
+// Distributed rendering: two pieces sharing a layer of points, each cast on the whole
+// volume's lattice, take exactly the whole volume's samples between them (none twice, none
+// lost, also for rays that run inside the shared face), and their pictures composited front
+// to back (premultiplied "over", as IceT's ordered compositing does) give the whole picture
+// up to the rounding of the two 8-bit pictures.
+TEST(FusionRayCaster, PiecesCompositeToTheWholeImage)
+{
+  Scene scene;
+  for (int axis : { 2, 0 }) // across the rays (+z), and along them (some rays in the face)
+  {
+    for (bool jitter : { false, true })
+    {
+      const render::RayCastView view = AxialView(scene.dims[0], scene.dims[1], scene.dims[2]);
+      render::RayCastSettings settings;
+      settings.sampleDistance = 0.5;
+      settings.jitter = jitter;
+      settings.leapEmptySpace = false;  // so that sample counts add up
+      settings.terminationOpacity = 2.0f; // no early termination either
+      render::RayCastStatistics wholeStats;
+      const std::vector<uint8_t> whole = scene.Render(view, settings, &wholeStats);
+
+      const int split = 15;
+      const render::FusionVolume front = MakePiece(scene, axis, 0, split);
+      const render::FusionVolume back = MakePiece(scene, axis, split, scene.dims[axis] - 1);
+      render::RayCastView frontView = view, backView = view;
+      frontView.wholeDims = backView.wholeDims = { { scene.dims[0], scene.dims[1], scene.dims[2] } };
+      backView.offset[axis] = split;
+      std::vector<uint8_t> f(whole.size()), b(whole.size());
+      render::RayCastStatistics fs, bs;
+      render::castRays(front, scene.classA, scene.classB, frontView, settings, f.data(), &fs);
+      render::castRays(back, scene.classA, scene.classB, backView, settings, b.data(), &bs);
+      EXPECT_EQ(fs.samples + bs.samples, wholeStats.samples)
+        << "axis " << axis << ", jitter " << jitter;
+      int largest = 0;
+      for (size_t i = 0; i < whole.size(); i += 4)
+      {
+        const double keep = 1.0 - f[i + 3] / 255.0;
+        for (int c = 0; c < 4; ++c)
+        {
+          const double over = f[i + c] + keep * b[i + c];
+          largest = std::max(largest, int(std::lround(std::abs(over - whole[i + c]))));
+        }
+      }
+      EXPECT_LE(largest, 1) << "axis " << axis << ", jitter " << jitter;
+    }
+  }
+}

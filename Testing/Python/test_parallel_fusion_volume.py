@@ -38,12 +38,31 @@ def make_input(simple, path):
     writer.DataMode = "Binary"
     writer.UpdatePipeline()
     simple.Delete(writer)
+    # 3 x 3 x 3 points around the top of the skull: 2 cells an axis, so that of 3 ranks
+    # one gets an empty piece.
+    tiny = simple.ExtractSubset(Input=fusion, VOI=[46, 48, 46, 48, 66, 68])
+    writer = simple.XMLImageDataWriter(Input=tiny, FileName=tiny_path(path))
+    writer.DataMode = "Binary"
+    writer.UpdatePipeline()
+    simple.Delete(writer)
+    simple.Delete(tiny)
     simple.Delete(fusion)
     simple.Delete(phantom)
 
 
-def render_views(simple, vti, output, prefix):
-    """Renders every view of the fused file; returns {view name: figures}."""
+def tiny_path(vti):
+    return os.path.splitext(vti)[0] + "_tiny.vti"
+
+
+def render_views(simple, vti, output, prefix, jitter=1):
+    """Renders every view of the fused file (and "tiny", its 3 x 3 x 3 points at the
+    skull); returns {view name: figures}."""
+    figures = render_fused(simple, vti, output, prefix, jitter)
+    figures.update(render_fused(simple, tiny_path(vti), output, prefix, jitter, tiny=True))
+    return figures
+
+
+def render_fused(simple, vti, output, prefix, jitter, tiny=False):
     reader = simple.XMLImageDataReader(FileName=[vti])
     reader.PointArrayStatus = ["CT", "MR_T1", "Source"]
     reader.UpdatePipeline()
@@ -58,6 +77,7 @@ def render_views(simple, vti, output, prefix):
     rep.SetRepresentationType("Fusion Volume")
     simple.ColorBy(rep, ("POINTS", "CT"))
     rep.ScalarOpacityUnitDistance = 2.0
+    rep.FusionJittering = jitter
 
     # The transfer functions of test_fusion_volume_representation.py.
     lut_a = simple.GetColorTransferFunction("CT")
@@ -74,8 +94,9 @@ def render_views(simple, vti, output, prefix):
     opacity_b.Points = points([0.0, 0.0, 0.13, 0.0, 0.2, 0.25, 0.27, 0.0, 0.36, 0.0, 0.4, 0.5,
                                0.44, 0.0, 0.5, 0.002, 0.85, 0.002, 0.92, 0.006, 1.0, 0.006])
     simple.Render(view)
-    view.CameraPosition = [-208.0, 264.0, 136.0]
-    view.CameraFocalPoint = [0.0, 0.0, 0.0]
+    centre = [0.5 * (bounds[2 * i] + bounds[2 * i + 1]) for i in range(3)]
+    view.CameraPosition = [-208.0, 264.0, 136.0] if not tiny else [centre[0] - 8.0, centre[1] + 10.0, centre[2] + 5.0]
+    view.CameraFocalPoint = [0.0, 0.0, 0.0] if not tiny else centre
     view.CameraViewUp = [0.0, 0.0, 1.0]
     view.CameraViewAngle = 30.0
     view.CameraParallelProjection = 0
@@ -113,6 +134,8 @@ def render_views(simple, vti, output, prefix):
     views = [("transfer_functions", setup_transfer_functions), ("cropped_z", setup_cropped_z),
              ("cropped_x", setup_cropped_x), ("red_green", setup_red_green),
              ("defaults_shaded", setup_defaults_shaded)]
+    if tiny:
+        views = [("tiny", setup_red_green)]
     figures = {}
     for name, setup in views:
         setup()
@@ -137,6 +160,7 @@ def parse(argv=None):
     parser.add_argument("--ranks", type=int, nargs="+", default=[2, 3])
     parser.add_argument("--render-only", metavar="VTI", help="(pvbatch) render VTI and stop")
     parser.add_argument("--prefix", default="serial")
+    parser.add_argument("--jitter", type=int, default=1, help="FusionJittering (diagnosis)")
     parser.add_argument("--mpiexec", default="mpiexec")
     parser.add_argument("--pvbatch", default="pvbatch")
     return parser.parse_args(argv)
@@ -147,7 +171,7 @@ def render_only(args):
     from paraview import servermanager, simple
     simple.LoadPlugin(args.plugin, ns=globals())
     ranks = servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
-    figures = render_views(simple, args.render_only, args.output, args.prefix)
+    figures = render_views(simple, args.render_only, args.output, args.prefix, args.jitter)
     with open(os.path.join(args.output, f"{args.prefix}.json"), "w") as f:
         json.dump({"ranks": ranks, "views": figures}, f, indent=1)
 
@@ -166,7 +190,7 @@ def main():
     simple.LoadPlugin(args.plugin, ns=globals())
     vti = os.path.join(args.output, "fused.vti")
     make_input(simple, vti)
-    serial = render_views(simple, vti, args.output, "serial")
+    serial = render_views(simple, vti, args.output, "serial", args.jitter)
 
     # The parallel runs get a clean environment: no MPI variables of this process.
     env = {k: v for k, v in os.environ.items()
@@ -177,7 +201,7 @@ def main():
         command = [args.mpiexec, "--allow-run-as-root", "--oversubscribe", "-n", str(n), args.pvbatch,
                    "--force-offscreen-rendering", os.path.abspath(__file__), "--plugin", args.plugin,
                    "--data", args.data, "--output", args.output, "--render-only", vti,
-                   "--prefix", prefix]
+                   "--prefix", prefix, "--jitter", str(args.jitter)]
         log_path = os.path.join(args.output, f"{prefix}.log")
         with open(log_path, "w") as log:
             try:
@@ -187,7 +211,8 @@ def main():
                 rc = "timeout"
         with open(log_path) as log:
             text = log.read()
-        errors = [line for line in text.splitlines() if "ERROR" in line or "Error" in line]
+        errors = [line for line in text.splitlines()
+                  if any(word in line for word in ("ERR|", "ERROR", "Error", "WARN|", "Warning"))]
         check.check(rc == 0, f"mpiexec -n {n} pvbatch exits with 0 (got {rc}; see {log_path})")
         check.check(not errors, f"-n {n}: no errors in {log_path}: {errors[:3]}")
         try:
@@ -209,7 +234,8 @@ def main():
             print(f"-n {n} {name}: {comparison}; mean on the head "
                   f"{diff[foreground].mean():.3f}, 99.9th percentile {sorted(diff.ravel())[int(0.999 * diff.size)]}; "
                   f"rank 0's rays met {result['views'][name]['hits']} times, serial {figures['hits']}")
-            check.check(foreground.mean() > 0.05, f"{name}: the serial picture shows the head")
+            check.check(foreground.mean() > 0.05, f"{name}: the serial picture shows the volume "
+                        f"({100 * foreground.mean():.1f}% of the pixels)")
             check.check(comparison.ok, f"-n {n} {name} matches the serial picture: {comparison}")
             if name in ("transfer_functions", "red_green"):  # uncropped: rank 0 has a part
                 check.check(0 < result["views"][name]["hits"] < figures["hits"],
