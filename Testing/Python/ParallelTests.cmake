@@ -5,6 +5,7 @@ infofusion_add_pvpython_test(ClientServer test_client_server.py RENDERING TIMEOU
 # pvbatch on several MPI ranks (mpiexec -n 2 and 3): the gathered outputs of all 16
 # strategies equal the serial ones exactly. The ranks run one thread each.
 find_program(INFOFUSION_MPIEXEC NAMES mpiexec mpirun REQUIRED)
-find_program(PVBATCH_EXECUTABLE NAMES pvbatch pvbatch-5.11 REQUIRED)
+find_program(INFOFUSION_PVBATCH NAMES pvbatch pvbatch-5.11 REQUIRED)
 infofusion_add_pvpython_test(MpiFusion test_mpi_fusion.py TIMEOUT 1500
-  ARGS --mpiexec "${INFOFUSION_MPIEXEC}" --pvbatch "${PVBATCH_EXECUTABLE}")
+  ARGS --mpiexec "${INFOFUSION_MPIEXEC}" --pvbatch "${INFOFUSION_PVBATCH}")
+set_tests_properties(Python.MpiFusion PROPERTIES PROCESSORS 2) # ranks share the two cores
