@@ -22,6 +22,12 @@
  * all there (ITK 5.2 fills a truncated .nii, .nii.gz or .mhd with zeros without an error);
  * every failure is a vtkErrorMacro naming the file, and leaves the output empty.
  * RequestInformation reads the header once; RequestData reads the voxels.
+ *
+ * Sub-extents (CAN_PRODUCE_SUB_EXTENT): RequestData makes exactly the UPDATE_EXTENT asked
+ * (a piece of a distributed run, a downstream crop; an empty one gives an empty image
+ * with the usual array), equal voxel for voxel to the whole read. A DICOM series reads
+ * only the slices of the extent and an uncompressed MetaImage streams them through ITK;
+ * NIfTI, NRRD and compressed MetaImage are read whole (ITK 5.2 cannot stream them) and cut.
  */
 #ifndef vtkMedicalImageReader_h
 #define vtkMedicalImageReader_h

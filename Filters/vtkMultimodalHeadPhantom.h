@@ -14,6 +14,12 @@
  * 5 ventricles, 6 grey matter, 7 white matter, 8 lesion); "LabelFraction" (float32) is
  * the part of the voxel in that tissue, 1 where there is no partial volume. The two
  * ports feed InformationFusion's InputA and InputB directly.
+ *
+ * Sub-extents (CAN_PRODUCE_SUB_EXTENT): the port asked makes exactly its UPDATE_EXTENT
+ * (a piece of a distributed run arrives as vtkExtentTranslator's block of the whole
+ * extent; it may be empty), and the other port the same extent. Every voxel depends only
+ * on its index, the parameters and the seed, so a sub-extent equals the same voxels of
+ * the whole grid bit for bit, and memory scales with the extent made.
  */
 #ifndef vtkMultimodalHeadPhantom_h
 #define vtkMultimodalHeadPhantom_h

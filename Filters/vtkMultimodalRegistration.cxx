@@ -586,7 +586,8 @@ struct vtkMultimodalRegistration::Solution
   bool aborted = false;
   std::string iterationsPerLevel;
   std::string stopCondition;
-  // What it was solved from (rank 0 only): reused while all of these are unchanged.
+  // What it was solved from (on every rank, with its own inputs): reused while all of
+  // these are unchanged.
   vtkMTimeType filterTime = 0, fixedTime = 0, movingTime = 0;
   vtkDataArray* fixedArray = nullptr;
   vtkDataArray* movingArray = nullptr;
@@ -689,22 +690,40 @@ int vtkMultimodalRegistration::RequestData(vtkInformation*,
   vtkDataArray* fixedArray = fixedImage ? PickArray(fixedImage, this->FixedArrayName) : nullptr;
   vtkDataArray* movingArray = movingImage ? PickArray(movingImage, this->MovingArrayName) : nullptr;
 
-  // Rank 0 (or the only process) registers, or reuses its last solution; every rank
-  // reaches the broadcast, whatever happened on rank 0.
+  // Every rank keeps the last solution with what it was solved from. While the
+  // parameters and the inputs are unchanged (a new update extent only), it is reused
+  // without any communication. Otherwise rank 0 (or the only process) registers and
+  // every rank reaches the broadcast, whatever happened on rank 0. The inputs are asked
+  // whole on every rank, so they change on every rank together, and the ranks agree on
+  // whether to reuse: a rank whose new extent needs no execution (an empty piece) does
+  // not leave rank 0 waiting for it in a broadcast.
   Solution& solution = *this->LastSolution;
-  if (solver)
+  const bool reuse = solution.ok && !solution.aborted && fixedImage && movingImage &&
+    fixedArray && movingArray && solution.filterTime == this->GetMTime() &&
+    solution.fixedTime == fixedImage->GetMTime() &&
+    solution.movingTime == movingImage->GetMTime() && solution.fixedArray == fixedArray &&
+    solution.movingArray == movingArray;
+  if (!reuse)
   {
-    this->Solve(fixedImage, movingImage, fixedArray, movingArray);
-  }
-  if (distributed)
-  {
-    std::string* strings[3] = { &solution.error, &solution.iterationsPerLevel,
-      &solution.stopCondition };
-    BroadcastSolution(
-      controller, solution.ok, solution.matrix, solution.metricValue, solution.aborted, strings);
-    if (!solver)
+    solution = Solution();
+    if (solver)
     {
-      solution.filterTime = 0; // never reused off rank 0
+      this->Solve(fixedImage, movingImage, fixedArray, movingArray);
+    }
+    if (distributed)
+    {
+      std::string* strings[3] = { &solution.error, &solution.iterationsPerLevel,
+        &solution.stopCondition };
+      BroadcastSolution(
+        controller, solution.ok, solution.matrix, solution.metricValue, solution.aborted, strings);
+    }
+    if (solution.ok && fixedImage && movingImage)
+    {
+      solution.filterTime = this->GetMTime();
+      solution.fixedTime = fixedImage->GetMTime();
+      solution.movingTime = movingImage->GetMTime();
+      solution.fixedArray = fixedArray;
+      solution.movingArray = movingArray;
     }
   }
   if (!solution.ok)
@@ -855,14 +874,6 @@ void vtkMultimodalRegistration::Solve(vtkImageData* fixedImage,
   vtkDataArray* movingArray)
 {
   Solution& solution = *this->LastSolution;
-  if (solution.ok && !solution.aborted && solution.filterTime == this->GetMTime() &&
-    fixedImage && movingImage && solution.fixedTime == fixedImage->GetMTime() &&
-    solution.movingTime == movingImage->GetMTime() && solution.fixedArray == fixedArray &&
-    solution.movingArray == movingArray && fixedArray && movingArray &&
-    solution.fixedTime >= fixedArray->GetMTime() && solution.movingTime >= movingArray->GetMTime())
-  {
-    return; // the same inputs and parameters: only the extent changed
-  }
   solution = Solution();
   auto fail = [&solution](const std::string& message) { solution.error = message; };
   if (!(this->SamplingPercentage > 0.0 && this->SamplingPercentage <= 100.0))
@@ -957,11 +968,6 @@ void vtkMultimodalRegistration::Solve(vtkImageData* fixedImage,
   solution.aborted = result.aborted;
   solution.iterationsPerLevel = result.iterationsPerLevel;
   solution.stopCondition = result.stopCondition;
-  solution.filterTime = this->GetMTime();
-  solution.fixedTime = fixedImage->GetMTime();
-  solution.movingTime = movingImage->GetMTime();
-  solution.fixedArray = fixedArray;
-  solution.movingArray = movingArray;
 }
 
 void vtkMultimodalRegistration::PrintSelf(ostream& os, vtkIndent indent)

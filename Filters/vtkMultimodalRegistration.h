@@ -24,9 +24,10 @@
  * pvbatch or an MPI pvserver): every rank asks its inputs for their whole extent
  * (piece 0 of 1), rank 0 alone registers, and broadcasts the transform, the metric and
  * the status; every rank then resamples only the extent asked of its output (a piece
- * arrives as a sub-extent, CAN_PRODUCE_SUB_EXTENT). Every rank must therefore execute
- * the filter together. Any requested sub-extent equals the same voxels of the whole
- * output, bit for bit.
+ * arrives as a sub-extent, CAN_PRODUCE_SUB_EXTENT). A new registration (changed
+ * parameters or inputs) therefore needs every rank to execute the filter together; a
+ * new extent alone reuses the last transform without communication. Any requested
+ * sub-extent equals the same voxels of the whole output, bit for bit.
  */
 #ifndef vtkMultimodalRegistration_h
 #define vtkMultimodalRegistration_h
@@ -184,7 +185,7 @@ private:
   /// parameters are unchanged, a new update extent only resamples.
   struct Solution;
   std::unique_ptr<Solution> LastSolution;
-  /// Fills LastSolution (registers, or keeps it when nothing changed); on rank 0 only.
+  /// Registers into LastSolution (its status, transform and metric); on rank 0 only.
   void Solve(vtkImageData* fixedImage,
     vtkImageData* movingImage,
     vtkDataArray* fixedArray,

@@ -95,7 +95,7 @@ def piece_extent(piece, pieces, whole_extent, ghost=0):
     return out
 
 
-def request(alg, port, extent, piece=0, pieces=1, ghost=0):
+def request(alg, port, extent, piece=0, pieces=1, ghost=0, unrestricted=False):
     """Updates output `port` of `alg` for `extent` as piece `piece` of `pieces`. The
     port's data is released first, so that the source runs even when its current output
     holds the extent (the pipeline would otherwise keep the larger one; EXACT_EXTENT does
@@ -111,6 +111,8 @@ def request(alg, port, extent, piece=0, pieces=1, ghost=0):
             info.Set(sddp.UPDATE_NUMBER_OF_PIECES(), pieces)
             info.Set(sddp.UPDATE_NUMBER_OF_GHOST_LEVELS(), ghost)
             info.Set(sddp.UPDATE_EXTENT(), list(extent), 6)
+            if unrestricted:  # lets an extent beyond the whole one reach the algorithm
+                info.Set(sddp.UNRESTRICTED_UPDATE_EXTENT(), 1)
         requests.Append(info)
     alg.GetOutputDataObject(port).ReleaseData()
     alg.Update(port, requests)

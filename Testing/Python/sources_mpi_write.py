@@ -12,6 +12,7 @@ parser.add_argument("--source", choices=["phantom", "reader", "registration"], r
 parser.add_argument("--dimensions", type=int, nargs=3, default=[64, 48, 40])
 parser.add_argument("--file", default="")
 parser.add_argument("--moving", default="")
+parser.add_argument("--sampling", type=float, default=10.0, help="registration's SamplingPercentage")
 parser.add_argument("--output", required=True)
 args = parser.parse_args()
 
@@ -32,7 +33,8 @@ else:
     moving = OpenDataFile(args.moving)  # noqa: F405
     # Parameters as test_sources_mpi.py's serial run.
     source = MultimodalRegistration(FixedImage=fixed, MovingImage=moving,  # noqa: F405
-                                    Levels=2, Iterations=30)
+                                    Levels=2, Iterations=30,
+                                    SamplingPercentage=args.sampling)
     ports = [("image", source)]
 written = {}
 for name, port in ports:

@@ -26,6 +26,10 @@ def extra(parser):
                         "registration); 'tiny' writes a 2x2x2 .mha")
     parser.add_argument("--moving", default="", help="for --source registration")
     parser.add_argument("--timeout", type=int, default=300)
+    parser.add_argument("--sampling", type=float, default=10.0,
+                        help="registration's SamplingPercentage (0: a refused input)")
+    parser.add_argument("--expect-error", action="append", default=[],
+                        help="the run must print this (and finish); nothing is compared")
 
 
 args = parse_args(extra)
@@ -64,7 +68,7 @@ command = ["timeout", str(args.timeout), args.mpiexec, "--allow-run-as-root", "-
 if path:  # (pvbatch cannot take an empty argument)
     command += ["--file", path]
 if args.moving:
-    command += ["--moving", args.moving]
+    command += ["--moving", args.moving, "--sampling", str(args.sampling)]
 # pvpython is itself an MPI singleton here: its Open MPI/PMIx variables would make the
 # child mpiexec join this process's job instead of starting its own.
 env = {k: v for k, v in os.environ.items()
@@ -75,6 +79,14 @@ print("running:", " ".join(command), flush=True)
 run = subprocess.run(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                      text=True)
 print(run.stdout)
+if args.expect_error:
+    # A refused input: every rank reports, none hangs or crashes.
+    check.check(run.returncode != 124, "the distributed run with a bad input finished (no hang)")
+    check.check("Segmentation" not in run.stdout and "SIGSEGV" not in run.stdout,
+                "no crash with a bad input")
+    for text in args.expect_error:
+        check.check(text in run.stdout, f"the run printed '{text}'")
+    check.close()
 check.check(run.returncode == 0, f"mpiexec pvbatch exited with {run.returncode}"
             + (" (timed out: a hang?)" if run.returncode == 124 else ""))
 check.check("ERROR" not in run.stdout, "no ERROR in the distributed run's output")

@@ -188,4 +188,31 @@ f.UpdateExtent([10, 70, 5, 100, 40, 60])  # a fresh filter: plain UpdateExtent
 compare_to_crop(check, "fresh registration, sub-extent first", f.GetOutputDataObject(0),
                 reg_arrays, whole_reg, [10, 70, 5, 100, 40, 60])
 
+# An empty extent of the registration: no voxels, no error, the transform still there.
+with MessageCapture() as messages:
+    empty = request(reg, 0, [0, -1, 0, -1, 0, -1])
+print(messages.output)
+check.check(empty.GetNumberOfPoints() == 0 and empty.GetFieldData().GetArray("Transform") is not None,
+            "registration: an empty extent gives no voxels and keeps the transform")
+check.check("ERROR" not in messages.output, "registration: no error for an empty extent")
+
+# Extents beyond the whole extent (only reachable with UNRESTRICTED_UPDATE_EXTENT: the
+# pipeline refuses them otherwise) are refused with an error, without a crash.
+for label, alg, expected in (
+        ("phantom", ph, "Requested extent 0 40 0 28 0 22 of port 0 is outside the whole extent 0 36 0 28 0 22."),
+        ("registration", reg, "The requested extent 0 95 0 108 0 90 is outside the fixed image's extent 0 90 0 108 0 90."),
+):
+    ext = [0, 40, 0, 28, 0, 22] if label == "phantom" else [0, 95, 0, 108, 0, 90]
+    with MessageCapture() as messages:
+        request(alg, 0, ext, unrestricted=True)
+    check.check(expected in messages.output, f"{label}: refuses an extent beyond the whole one "
+                f"with '{expected}', got:\n{messages.output[:600]}")
+reader = simple.OpenDataFile(os.path.join(args.data, "stroke_T1.nii.gz"))
+with MessageCapture() as messages:
+    request(reader.GetClientSideObject(), 0, [0, 130, 0, 159, 0, 139], unrestricted=True)
+expected = ("stroke_T1.nii.gz': the requested extent 0 130 0 159 0 139 is outside the whole extent "
+            "0 123 0 159 0 139.")
+check.check(expected in messages.output, f"reader: refuses an extent beyond the whole one, got:\n"
+            f"{messages.output[:600]}")
+
 check.close()
