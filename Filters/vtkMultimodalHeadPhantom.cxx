@@ -9,6 +9,8 @@
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
+#include "vtkInformationIntegerKey.h"
+#include "vtkInformationIntegerVectorKey.h"
 #include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
@@ -181,6 +183,30 @@ int vtkMultimodalHeadPhantom::RequestData(vtkInformation* request,
   {
     const int other = asked == kCTPort ? kMRPort : kCTPort;
     std::copy(extents[asked], extents[asked] + 6, extents[other]);
+    // The other port's data then answers the same request: give its information the
+    // asked port's piece request, so that the executive records it with that port's data
+    // (MarkOutputsGenerated, ExecuteDataEnd) and a consumer asking the other port for the
+    // same piece (the fusion filter asks both) finds it made instead of running the
+    // phantom again.
+    vtkInformation* from = outputVector->GetInformationObject(asked);
+    vtkInformation* to = outputVector->GetInformationObject(other);
+    using SDDP = vtkStreamingDemandDrivenPipeline;
+    for (vtkInformationIntegerKey* key : { SDDP::UPDATE_PIECE_NUMBER(),
+           SDDP::UPDATE_NUMBER_OF_PIECES(), SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS() })
+    {
+      if (from->Has(key))
+      {
+        to->CopyEntry(from, key);
+      }
+    }
+    if (from->Has(vtkDataObject::ALL_PIECES_EXTENT()))
+    {
+      to->CopyEntry(from, vtkDataObject::ALL_PIECES_EXTENT());
+    }
+    else
+    {
+      to->Remove(vtkDataObject::ALL_PIECES_EXTENT());
+    }
   }
   const bool shared = std::equal(extents[0], extents[0] + 6, extents[1]);
 
@@ -241,6 +267,9 @@ int vtkMultimodalHeadPhantom::RequestData(vtkInformation* request,
     return true;
   };
 
+  // The previous volumes go first, so a re-execution does not hold two of them.
+  ctImage->Initialize();
+  mrImage->Initialize();
   Generated forCT, forMR;
   if (shared)
   {
