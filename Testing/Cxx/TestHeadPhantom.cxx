@@ -517,3 +517,65 @@ TEST(HeadPhantom, ReportsProgressOnTheCallingThread)
   EXPECT_EQ(reported.back(), 1.0);
   EXPECT_TRUE(sameThread);
 }
+
+// Issue 6: a box of the grid (one rank's piece, a downstream crop) is made directly, and
+// each of its voxels is bit-identical to the same voxel of the whole phantom.
+TEST(HeadPhantom, ABoxIsBitIdenticalToTheCropOfTheWholeGrid)
+{
+  HeadPhantomParameters p;
+  p.nx = 23;
+  p.ny = 17;
+  p.nz = 11;
+  p.partialVolume = true;
+  const HeadPhantom whole = makeHeadPhantom(p);
+  const std::vector<std::array<int64_t, 6>> boxes = { { 0, 22, 0, 16, 0, 10 },
+    { 0, 0, 0, 0, 0, 0 }, { 22, 22, 16, 16, 10, 10 }, { 3, 19, 2, 9, 4, 7 },
+    { 0, 22, 0, 16, 5, 5 }, { 11, 11, 0, 16, 0, 10 }, { 0, 22, 8, 16, 0, 10 } };
+  for (const auto& e : boxes)
+  {
+    HeadPhantomBox box;
+    std::copy(e.begin(), e.end(), box.extent);
+    const auto n = static_cast<size_t>(box.voxelCount());
+    std::vector<uint8_t> label(n);
+    std::vector<float> ct(n), mr(n), fraction(n);
+    makeHeadPhantom(p, box, HeadPhantomBuffers{ label.data(), ct.data(), mr.data(), fraction.data() });
+    size_t local = 0;
+    size_t mismatches = 0;
+    for (int64_t k = e[4]; k <= e[5]; ++k)
+    {
+      for (int64_t j = e[2]; j <= e[3]; ++j)
+      {
+        for (int64_t i = e[0]; i <= e[1]; ++i, ++local)
+        {
+          const auto g = static_cast<size_t>(i + p.nx * (j + p.ny * k));
+          mismatches += label[local] != whole.label[g] ||
+            std::memcmp(&ct[local], &whole.ct[g], sizeof(float)) != 0 ||
+            std::memcmp(&mr[local], &whole.mr[g], sizeof(float)) != 0 ||
+            std::memcmp(&fraction[local], &whole.labelFraction[g], sizeof(float)) != 0;
+        }
+      }
+    }
+    EXPECT_EQ(local, n);
+    EXPECT_EQ(mismatches, 0u) << "box " << e[0] << " " << e[1] << " " << e[2] << " " << e[3]
+                              << " " << e[4] << " " << e[5];
+  }
+}
+
+TEST(HeadPhantom, AnEmptyBoxWritesNothingAndABoxOutsideTheGridIsRefused)
+{
+  HeadPhantomParameters p;
+  p.nx = 8;
+  p.ny = 8;
+  p.nz = 3;
+  HeadPhantomBox empty; // 0 -1 0 -1 0 -1
+  EXPECT_TRUE(empty.empty());
+  EXPECT_EQ(empty.voxelCount(), 0);
+  EXPECT_NO_THROW(makeHeadPhantom(p, empty, HeadPhantomBuffers{}));
+  HeadPhantomBox outside;
+  const int64_t e[6] = { 0, 7, 0, 7, 0, 3 };
+  std::copy(e, e + 6, outside.extent);
+  float value = 0.0f;
+  EXPECT_THROW(
+    makeHeadPhantom(p, outside, HeadPhantomBuffers{ nullptr, &value, nullptr, nullptr }),
+    std::invalid_argument);
+}
