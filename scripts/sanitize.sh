@@ -41,7 +41,8 @@ cmake --build "$fuzz" -j "$jobs" --target FuzzCore FuzzHeaders
 configure "$asan" gcc g++
 cmake --build "$asan" -j "$jobs" --target TestParallelFor TestQuantization TestJointHistogram \
   TestChannelMeasures TestNormalization TestFusionRules TestTrilinearResampler TestBlockHistogram \
-  TestHigherOrderMeasures TestHeadPhantom TestFusionRayCaster TestChannelIdentitiesRealData \
+  TestHigherOrderMeasures TestHeadPhantom TestDistributedMeasures TestFusionRayCaster \
+  TestChannelIdentitiesRealData \
   TestHigherOrderRealData TestFusionFilters
 built=$(date +%s)
 
