@@ -12,9 +12,11 @@
 /// int16 for Benchmarks/numpy_peer.py.
 #include "BlockHistogram.h"
 #include "ChannelMeasures.h"
+#include "FusionRules.h"
 #include "GridGeometry.h"
 #include "HigherOrderMeasures.h"
 #include "JointHistogram.h"
+#include "Normalization.h"
 #include "ParallelFor.h"
 #include "Quantization.h"
 #include "TrilinearResampler.h"
@@ -329,6 +331,81 @@ void BM_ItkMattesGetValue(benchmark::State& state)
   setLabel(state, w);
 }
 
+/// The stages of a decision-only re-execution, each alone, on the thesis-size pair at 256
+/// bins with the real CE maps (built once, untimed). Args: threads, stage (0: decideSource
+/// MCE on the raw CE maps, 1: decideSource NMER's rule (A when M_A > M_B) on the normalized
+/// maps, 2: decideSource CEMTT (reference A, T = 1 bit), 3: composeFused on the int16
+/// values with both outputs, 4: normalizeAndCollapse of CE_A without collapse, 5: the
+/// same with CollapseMin 10 %, 6: the same with CollapseMax 10 %). The filter runs stage 4
+/// (or 5/6) twice, one decideSource and one composeFused per execution.
+void BM_FusionStage(benchmark::State& state)
+{
+  const Workload& w = workload(0);
+  setThreadCount(static_cast<int>(state.range(0)));
+  const int stage = static_cast<int>(state.range(1));
+  const int64_t n = w.shape.voxelCount();
+  static QuantizedModel qa, qb;
+  static std::vector<float> ceA, ceB, nA, nB;
+  static std::vector<uint8_t> source;
+  if (ceA.empty())
+  {
+    JointHistogram joint;
+    ChannelMeasures measures;
+    quantize(w.a.data(), w.overlap.data(), n, 256, qa);
+    quantize(w.b.data(), w.overlap.data(), n, 256, qb);
+    computeJointHistogram(qa, qb, joint);
+    computeChannelMeasures(joint, measures);
+    ceA.resize(n);
+    ceB.resize(n);
+    nA.resize(n);
+    nB.resize(n);
+    source.resize(n);
+    mapChannelMeasuresToVoxels(qa, qb, measures, ceA.data(), ceB.data(), nullptr, nullptr);
+    normalizeAndCollapse(ceA.data(), n, 0.0, 0.0, nA.data());
+    normalizeAndCollapse(ceB.data(), n, 0.0, 0.0, nB.data());
+    FusionParameters p;
+    p.strategy = FusionStrategy::MCE;
+    decideSource(p, ceA.data(), ceB.data(), qa, qb, source.data());
+  }
+  std::vector<float> fused(n), out(n);
+  std::vector<uint8_t> decided(n), redGreen(3 * static_cast<size_t>(n));
+  FusionParameters p;
+  p.strategy = stage == 0 ? FusionStrategy::MCE
+    : stage == 1          ? FusionStrategy::NMER
+                          : FusionStrategy::CEMTT;
+  p.threshold = 1.0;
+  auto body = [&]
+  {
+    switch (stage)
+    {
+      case 0:
+        decideSource(p, ceA.data(), ceB.data(), qa, qb, decided.data());
+        break;
+      case 1:
+        decideSource(p, nA.data(), nB.data(), qa, qb, decided.data());
+        break;
+      case 2:
+        decideSource(p, ceA.data(), ceB.data(), qa, qb, decided.data());
+        break;
+      case 3:
+        composeFused(w.a.data(), w.b.data(), qa, qb, source.data(), n, fused.data(),
+          redGreen.data());
+        break;
+      default:
+        normalizeAndCollapse(ceA.data(), n, stage == 5 ? 10.0 : 0.0, stage == 6 ? 10.0 : 0.0,
+          out.data());
+        break;
+    }
+    benchmark::ClobberMemory();
+  };
+  body(); // untimed: first touch of the output pages
+  for (auto _ : state)
+  {
+    body();
+  }
+  setLabel(state, w);
+}
+
 /// The workload as two vtkImageData on one grid (A = T1, B = FLAIR), arrays borrowed from
 /// the workload (no copy), each behind a trivial producer as a pipeline source.
 struct FusionInputs
@@ -565,6 +642,11 @@ BENCHMARK(BM_FusionFirstExecution)
 BENCHMARK(BM_FusionReExecution)->Apply(fusionArgs)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FusionDecisionOnly)
   ->Apply(decisionArgs)
+  ->UseRealTime()
+  ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FusionStage)
+  ->ArgNames({ "threads", "stage" })
+  ->ArgsProduct({ { 1, 2 }, { 0, 1, 2, 3, 4, 5, 6 } })
   ->UseRealTime()
   ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ItkMattesGetValue)

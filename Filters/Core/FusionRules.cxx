@@ -4,8 +4,11 @@
 #include "ParallelFor.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
+#include <vector>
 
 namespace infofusion
 {
@@ -42,22 +45,28 @@ std::string knownNames()
   return s;
 }
 
-/// Source per voxel: `choose(v)` (0 = A, 1 = B) where both models are valid; elsewhere
-/// the valid model, or A where neither is (SPEC 1).
-template <typename Choose>
-void decideWhereBothValid(
-  const uint16_t* binsA, const uint16_t* binsB, int64_t count, uint8_t* source, Choose&& choose)
+/// Source per voxel, branch-free so that the loop vectorizes: `chooseB(v)` (true = B)
+/// where both models are valid; elsewhere the valid model, or A where neither is (SPEC 1).
+/// (validA && validB) ? chooseB : (!validA && validB) is validB && (!validA || chooseB).
+template <typename ChooseB>
+void decideWhereBothValid(const uint16_t* binsA, const uint16_t* binsB, int64_t count,
+  uint8_t* source, const ChooseB& chooseB)
 {
   parallelFor(
     0,
     count,
     [&](int64_t begin, int64_t end, int)
     {
+      // Locals, so that the byte stores cannot alias the pointers (the loop vectorizes).
+      const uint16_t* __restrict ba = binsA;
+      const uint16_t* __restrict bb = binsB;
+      uint8_t* __restrict out = source;
+      const ChooseB choose = chooseB;
       for (int64_t v = begin; v < end; ++v)
       {
-        const bool validA = binsA[v] != kInvalidBin;
-        const bool validB = binsB[v] != kInvalidBin;
-        source[v] = (validA && validB) ? choose(v) : (validA || !validB ? 0 : 1);
+        const bool validA = ba[v] != kInvalidBin;
+        const bool validB = bb[v] != kInvalidBin;
+        out[v] = static_cast<uint8_t>(validB & (!validA | choose(v)));
       }
     },
     kChunk);
@@ -71,6 +80,9 @@ enum class Comparison
   Greater       // MER, NMER, MEE, NMEE: A when M_A > M_B
 };
 
+/// B where the comparison for A fails and M_B is not NaN. The rule (SPEC 6, see
+/// decideSource): both finite, the comparison; M_A NaN and M_B not, B; M_B NaN, A. Every
+/// comparison is false when M_A or M_B is NaN, so !(A wins) & (M_B == M_B) gives all three.
 template <Comparison C>
 void decideSymmetric(const float* mA,
   const float* mB,
@@ -80,22 +92,41 @@ void decideSymmetric(const float* mA,
   uint8_t* source)
 {
   decideWhereBothValid(binsA, binsB, count, source,
-    [&](int64_t v) -> uint8_t
+    [mA, mB](int64_t v) -> bool
     {
       const float a = mA[v];
       const float b = mB[v];
-      if (std::isnan(a) || std::isnan(b))
-      {
-        return std::isnan(a) && !std::isnan(b) ? 1 : 0;
-      }
-      const bool chooseA = C == Comparison::LessEqual ? a <= b
-        : C == Comparison::GreaterEqual              ? a >= b
-                                                     : a > b;
-      return chooseA ? 0 : 1;
+      const bool aWins = C == Comparison::LessEqual ? a <= b
+        : C == Comparison::GreaterEqual             ? a >= b
+                                                    : a > b;
+      return !aWins & (b == b);
     });
 }
 
-/// Asymmetric rules: R when M_R > T (More) or M_R < T (Less), else O.
+/// The largest float <= t (t not NaN): for a float r, r > t exactly when r > floatAtOrBelow(t).
+float floatAtOrBelow(double t)
+{
+  const float inf = std::numeric_limits<float>::infinity();
+  const float top = std::numeric_limits<float>::max();
+  if (t >= static_cast<double>(top))
+  {
+    return t > static_cast<double>(top) && std::isinf(t) ? inf : top;
+  }
+  if (t < -static_cast<double>(top))
+  {
+    return -inf;
+  }
+  float f = static_cast<float>(t); // in range: rounded to nearest
+  if (static_cast<double>(f) > t)
+  {
+    f = std::nextafter(f, -inf);
+  }
+  return f;
+}
+
+/// Asymmetric rules: R when M_R > T (More) or M_R < T (Less), else O; O where M_R is NaN
+/// (both comparisons are false for NaN). The double threshold becomes the float nearest
+/// it on the right side, so the comparison is exact in float (it vectorizes 4 wide).
 template <bool More>
 void decideAsymmetric(const float* mR,
   double threshold,
@@ -105,17 +136,15 @@ void decideAsymmetric(const float* mR,
   int64_t count,
   uint8_t* source)
 {
-  const uint8_t other = reference ? 0 : 1;
+  // r > t <=> r > (largest float <= t); r < t <=> r < (smallest float >= t).
+  const float t = More ? floatAtOrBelow(threshold) : -floatAtOrBelow(-threshold);
+  const bool referenceIsA = reference == 0;
   decideWhereBothValid(binsA, binsB, count, source,
-    [&](int64_t v) -> uint8_t
+    [mR, t, referenceIsA](int64_t v) -> bool
     {
       const float r = mR[v];
-      if (std::isnan(r))
-      {
-        return other;
-      }
-      const bool chooseR = More ? (r > threshold) : (r < threshold);
-      return chooseR ? reference : other;
+      const bool chooseR = More ? (r > t) : (r < t);
+      return chooseR ^ referenceIsA;
     });
 }
 
@@ -306,6 +335,192 @@ void decideSource(const FusionParameters& parameters,
   }
 }
 
+namespace
+{
+
+/// Where a model's values are integers of at most 32 bits, Fused and the red/green level
+/// depend only on the value: one table entry per value of [lo - 1, hi + 1] (values outside
+/// [lo, hi], possible only for a model computed from other values, clamp to the end entries,
+/// which are exactly what UnitScale's clamp gives there: 0 below lo, 1 above hi). Each
+/// entry is made by the same expressions as the per-voxel path, so the outputs are the same
+/// bits. Entries of A are followed by those of B, then one for "not valid" (NaN, black).
+/// The red/green word is the voxel's three bytes (little-endian) and a zero fourth byte.
+constexpr int64_t kMaxTableValues = int64_t(1) << 18;
+
+template <typename T>
+constexpr bool kTabulable = std::is_integral<T>::value && sizeof(T) <= 4;
+
+struct ValueTable
+{
+  std::vector<float> fused;
+  std::vector<uint32_t> redGreen;
+  int64_t loA = 0, loB = 0;
+  int64_t lastA = 0, lastB = 0; // hi - lo + 2: the index of the entry for hi + 1
+  int64_t offsetB = 0;          // B's first entry
+  int64_t invalid = 0;          // the "not valid" entry
+};
+
+/// The level of a unit value (in [0, 1]): round-half-up(255 unit).
+inline uint8_t levelOf(double unit)
+{
+  return static_cast<uint8_t>(std::floor(255.0 * unit + 0.5));
+}
+
+/// True when both models have integer ranges small enough for a table of at most
+/// kMaxTableValues entries and no more than the voxels (else building it costs more).
+bool tableFits(const QuantizedModel& a, const QuantizedModel& b, int64_t count)
+{
+  auto span = [](const QuantizedModel& m) -> int64_t
+  {
+    const double limit = static_cast<double>(kMaxTableValues);
+    if (!(m.hi >= m.lo) || std::floor(m.lo) != m.lo || std::floor(m.hi) != m.hi ||
+      std::fabs(m.lo) > 4294967296.0 || std::fabs(m.hi) > 4294967296.0 || m.hi - m.lo > limit)
+    {
+      return -1;
+    }
+    return static_cast<int64_t>(m.hi - m.lo) + 3;
+  };
+  const int64_t sa = span(a);
+  const int64_t sb = span(b);
+  return sa > 0 && sb > 0 && sa + sb <= kMaxTableValues && sa + sb <= count;
+}
+
+void fillTable(const QuantizedModel& m, bool isB, int64_t first, ValueTable& t, int64_t& lo,
+  int64_t& last)
+{
+  const UnitScale scale(m);
+  lo = static_cast<int64_t>(m.lo);
+  last = static_cast<int64_t>(m.hi) - lo + 2;
+  for (int64_t k = 0; k <= last; ++k)
+  {
+    const double unit = scale(static_cast<double>(lo - 1 + k));
+    const uint32_t level = levelOf(unit);
+    t.fused[first + k] = static_cast<float>(unit);
+    t.redGreen[first + k] = isB ? level << 8 : level;
+  }
+}
+
+ValueTable makeTable(const QuantizedModel& a, const QuantizedModel& b)
+{
+  ValueTable t;
+  const int64_t entries =
+    static_cast<int64_t>(a.hi - a.lo) + 3 + static_cast<int64_t>(b.hi - b.lo) + 3 + 1;
+  t.fused.resize(entries);
+  t.redGreen.resize(entries);
+  fillTable(a, false, 0, t, t.loA, t.lastA);
+  t.offsetB = t.lastA + 1;
+  fillTable(b, true, t.offsetB, t, t.loB, t.lastB);
+  t.invalid = t.offsetB + t.lastB + 1;
+  t.fused[t.invalid] = std::numeric_limits<float>::quiet_NaN();
+  t.redGreen[t.invalid] = 0;
+  return t;
+}
+
+inline int64_t clampIndex(int64_t x, int64_t last)
+{
+  x = x < 0 ? 0 : x;
+  return x > last ? last : x;
+}
+
+/// Writes the voxel's three red/green bytes. Inside a chunk a 4-byte store is used and
+/// its fourth (zero) byte lands on the next voxel's red, which that voxel then writes; the
+/// chunk's last voxel gets exactly three bytes, so no thread writes into another's range.
+inline void storeRedGreen(uint8_t* rgb, uint32_t word, bool last)
+{
+  if (!last)
+  {
+    std::memcpy(rgb, &word, 4);
+  }
+  else
+  {
+    const uint8_t bytes[3] = { static_cast<uint8_t>(word), static_cast<uint8_t>(word >> 8),
+      static_cast<uint8_t>(word >> 16) };
+    std::memcpy(rgb, bytes, 3);
+  }
+}
+
+/// Both outputs from the table: one index per voxel, then a load of each output.
+template <typename TA, typename TB>
+void composeTabulated(const TA* valuesA, const TB* valuesB, const uint16_t* binsA,
+  const uint16_t* binsB, const uint8_t* source, int64_t count, const ValueTable& t, float* fused,
+  uint8_t* redGreen)
+{
+  parallelFor(
+    0,
+    count,
+    [&](int64_t begin, int64_t end, int)
+    {
+      // Locals: the stores cannot alias them, so nothing is reloaded per voxel.
+      const TA* __restrict xa = valuesA;
+      const TB* __restrict xb = valuesB;
+      const uint16_t* __restrict ba = binsA;
+      const uint16_t* __restrict bb = binsB;
+      const uint8_t* __restrict s = source;
+      const float* __restrict tableFused = t.fused.data();
+      const uint32_t* __restrict tableRedGreen = t.redGreen.data();
+      float* __restrict outFused = fused;
+      uint8_t* __restrict outRedGreen = redGreen;
+      const int64_t biasA = 1 - t.loA, biasB = 1 - t.loB;
+      const int64_t lastA = t.lastA, lastB = t.lastB;
+      const int64_t offsetB = t.offsetB, invalid = t.invalid;
+      for (int64_t v = begin; v < end; ++v)
+      {
+        const bool fromB = s[v] != 0;
+        const bool valid = fromB ? bb[v] != kInvalidBin : ba[v] != kInvalidBin;
+        const int64_t ia = clampIndex(static_cast<int64_t>(xa[v]) + biasA, lastA);
+        const int64_t ib = offsetB + clampIndex(static_cast<int64_t>(xb[v]) + biasB, lastB);
+        const int64_t j = valid ? (fromB ? ib : ia) : invalid;
+        outFused[v] = tableFused[j];
+        storeRedGreen(outRedGreen + 3 * v, tableRedGreen[j], v + 1 == end);
+      }
+    },
+    kChunk);
+}
+
+/// Any value types, either output: the chosen model's scale applied to its value, both
+/// selected without a branch.
+template <typename TA, typename TB>
+void composeComputed(const TA* valuesA, const TB* valuesB, const uint16_t* binsA,
+  const uint16_t* binsB, const uint8_t* source, int64_t count, const UnitScale& scaleA,
+  const UnitScale& scaleB, float* fused, uint8_t* redGreen)
+{
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  parallelFor(
+    0,
+    count,
+    [&](int64_t begin, int64_t end, int)
+    {
+      const TA* __restrict xa = valuesA;
+      const TB* __restrict xb = valuesB;
+      const uint16_t* __restrict ba = binsA;
+      const uint16_t* __restrict bb = binsB;
+      const uint8_t* __restrict s = source;
+      float* __restrict outFused = fused;
+      uint8_t* __restrict outRedGreen = redGreen;
+      const UnitScale sa = scaleA, sb = scaleB;
+      for (int64_t v = begin; v < end; ++v)
+      {
+        const bool fromB = s[v] != 0;
+        const bool valid = fromB ? bb[v] != kInvalidBin : ba[v] != kInvalidBin;
+        const double x = fromB ? static_cast<double>(xb[v]) : static_cast<double>(xa[v]);
+        const UnitScale& scale = fromB ? sb : sa;
+        const double unit = valid ? scale(x) : 0.0;
+        if (outFused)
+        {
+          outFused[v] = valid ? static_cast<float>(unit) : nan;
+        }
+        if (outRedGreen)
+        {
+          const uint32_t level = valid ? levelOf(unit) : 0;
+          storeRedGreen(outRedGreen + 3 * v, fromB ? level << 8 : level, v + 1 == end);
+        }
+      }
+    },
+    kChunk);
+}
+
+} // namespace
+
 template <typename TA, typename TB>
 void composeFused(const TA* valuesA,
   const TB* valuesB,
@@ -331,41 +546,18 @@ void composeFused(const TA* valuesA,
   {
     throw std::invalid_argument("InfoFusion: composeFused needs both value arrays and Source.");
   }
-  const UnitScale scaleA(a);
-  const UnitScale scaleB(b);
-  const uint16_t* binsA = a.bins.data();
-  const uint16_t* binsB = b.bins.data();
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  parallelFor(
-    0,
-    count,
-    [&](int64_t begin, int64_t end, int)
+  if constexpr (kTabulable<TA> && kTabulable<TB>)
+  {
+    // The filter's case: integer inputs, both outputs.
+    if (fused && redGreen && tableFits(a, b, count))
     {
-      for (int64_t v = begin; v < end; ++v)
-      {
-        const bool fromB = source[v] != 0;
-        const bool valid = fromB ? binsB[v] != kInvalidBin : binsA[v] != kInvalidBin;
-        double unit = 0.0;
-        if (valid)
-        {
-          unit = fromB ? scaleB(static_cast<double>(valuesB[v]))
-                       : scaleA(static_cast<double>(valuesA[v]));
-        }
-        if (fused)
-        {
-          fused[v] = valid ? static_cast<float>(unit) : nan;
-        }
-        if (redGreen)
-        {
-          const uint8_t level = valid ? static_cast<uint8_t>(std::floor(255.0 * unit + 0.5)) : 0;
-          uint8_t* rgb = redGreen + 3 * v;
-          rgb[0] = fromB ? 0 : level;
-          rgb[1] = fromB ? level : 0;
-          rgb[2] = 0;
-        }
-      }
-    },
-    kChunk);
+      composeTabulated(valuesA, valuesB, a.bins.data(), b.bins.data(), source, count,
+        makeTable(a, b), fused, redGreen);
+      return;
+    }
+  }
+  composeComputed(valuesA, valuesB, a.bins.data(), b.bins.data(), source, count, UnitScale(a),
+    UnitScale(b), fused, redGreen);
 }
 
 #define INFOFUSION_COMPOSE_B(TA, TB)                                                               \

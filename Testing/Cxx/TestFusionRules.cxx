@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -353,4 +354,335 @@ TEST(FusionRules, ThreadCountDoesNotChangeTheResult)
     EXPECT_EQ(c1, c2);
   }
   setThreadCount(0);
+}
+
+// ---------------------------------------------------------------------------------------
+// The fast paths (branch-free decisions with a float threshold, the per-value tables of
+// composeFused, the 4-byte red/green stores) against a plain per-voxel reference: the
+// original scalar code, written out from the definitions. Bit for bit, any thread count.
+namespace
+{
+uint8_t referenceChoice(const FusionParameters& p, float ma, float mb)
+{
+  const FusionStrategy s = p.strategy;
+  if (!isAsymmetric(s))
+  {
+    if (std::isnan(ma) || std::isnan(mb))
+    {
+      return std::isnan(ma) && !std::isnan(mb) ? 1 : 0;
+    }
+    bool chooseA = false;
+    switch (measureOf(s))
+    {
+      case Measure::ConditionalEntropy:
+        chooseA = ma <= mb;
+        break;
+      case Measure::MutualInformation:
+        chooseA = ma >= mb;
+        break;
+      default:
+        chooseA = ma > mb;
+        break;
+    }
+    return chooseA ? 0 : 1;
+  }
+  const uint8_t reference = p.reference == Model::A ? 0 : 1;
+  const uint8_t other = 1 - reference;
+  const float r = p.reference == Model::A ? ma : mb;
+  if (std::isnan(r))
+  {
+    return other;
+  }
+  const bool more = s == FusionStrategy::CEMTT || s == FusionStrategy::MIMTT ||
+    s == FusionStrategy::ERMTT || s == FusionStrategy::EEMTT;
+  const bool chooseR = more ? (r > p.threshold) : (r < p.threshold);
+  return chooseR ? reference : other;
+}
+
+std::vector<uint8_t> referenceDecide(const FusionParameters& p, const std::vector<float>& ma,
+  const std::vector<float>& mb, const QuantizedModel& a, const QuantizedModel& b)
+{
+  std::vector<uint8_t> source(ma.size());
+  for (size_t v = 0; v < ma.size(); ++v)
+  {
+    const bool validA = a.bins[v] != kInvalidBin;
+    const bool validB = b.bins[v] != kInvalidBin;
+    source[v] = (validA && validB) ? referenceChoice(p, ma[v], mb[v])
+                                   : (validA || !validB ? 0 : 1);
+  }
+  return source;
+}
+
+double referenceUnit(const QuantizedModel& m, double v)
+{
+  double lo = 0.0, factor = 1.0, inverse = 0.0;
+  if (m.hi > m.lo)
+  {
+    const bool halved = !std::isfinite(m.hi - m.lo);
+    factor = halved ? 0.5 : 1.0;
+    lo = m.lo * factor;
+    inverse = 1.0 / (m.hi * factor - m.lo * factor);
+  }
+  const double t = (v * factor - lo) * inverse;
+  return t > 0.0 ? (t > 1.0 ? 1.0 : t) : 0.0;
+}
+
+template <typename TA, typename TB>
+void referenceCompose(const std::vector<TA>& va, const std::vector<TB>& vb,
+  const QuantizedModel& a, const QuantizedModel& b, const std::vector<uint8_t>& source,
+  std::vector<float>& fused, std::vector<uint8_t>& rgb)
+{
+  const size_t n = va.size();
+  fused.assign(n, 0.0f);
+  rgb.assign(3 * n, 0);
+  for (size_t v = 0; v < n; ++v)
+  {
+    const bool fromB = source[v] != 0;
+    const bool valid = fromB ? b.bins[v] != kInvalidBin : a.bins[v] != kInvalidBin;
+    double unit = 0.0;
+    if (valid)
+    {
+      unit = fromB ? referenceUnit(b, static_cast<double>(vb[v]))
+                   : referenceUnit(a, static_cast<double>(va[v]));
+    }
+    fused[v] = valid ? static_cast<float>(unit) : std::numeric_limits<float>::quiet_NaN();
+    const uint8_t level = valid ? static_cast<uint8_t>(std::floor(255.0 * unit + 0.5)) : 0;
+    rgb[3 * v + 0] = fromB ? 0 : level;
+    rgb[3 * v + 1] = fromB ? level : 0;
+    rgb[3 * v + 2] = 0;
+  }
+}
+
+bool sameBits(const std::vector<float>& x, const std::vector<float>& y)
+{
+  return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(float)) == 0;
+}
+
+/// Maps with ties, NaN, +-inf, -0, denormals and values next to the thresholds below.
+std::vector<float> trickyMap(std::mt19937& rng, int n)
+{
+  const float specials[] = { kNaNf, std::numeric_limits<float>::infinity(),
+    -std::numeric_limits<float>::infinity(), -0.0f, 0.0f,
+    std::numeric_limits<float>::denorm_min(), -std::numeric_limits<float>::denorm_min(),
+    std::numeric_limits<float>::max(), -std::numeric_limits<float>::max(), 0.1f,
+    std::nextafter(0.1f, 1.0f), std::nextafter(0.1f, 0.0f), 1.0f, 1.5f, -1.0f };
+  std::uniform_int_distribution<int> pick(0, 3 * static_cast<int>(std::size(specials)));
+  std::uniform_real_distribution<float> u(-2.0f, 2.0f);
+  std::vector<float> m(n);
+  for (float& x : m)
+  {
+    const int k = pick(rng);
+    x = k < static_cast<int>(std::size(specials)) ? specials[k] : std::round(u(rng) * 4) / 4;
+  }
+  return m;
+}
+
+/// A model with `invalid` marking the voxels left out (as the overlap mask does).
+template <typename T>
+QuantizedModel quantizedWithMask(const std::vector<T>& v, const std::vector<uint8_t>& overlap,
+  int bins)
+{
+  QuantizedModel m;
+  quantize(v.data(), overlap.data(), static_cast<int64_t>(v.size()), bins, m);
+  return m;
+}
+} // namespace
+
+TEST(FusionRules, FastDecisionsAgreeWithTheReference)
+{
+  std::mt19937 rng(11);
+  const int n = 100003; // odd: the vector loops' tails run
+  const std::vector<float> ma = trickyMap(rng, n);
+  const std::vector<float> mb = trickyMap(rng, n);
+  std::vector<float> va(n), vb(n);
+  std::vector<uint8_t> overlap(n);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int v = 0; v < n; ++v)
+  {
+    va[v] = u(rng) < 0.05f ? kNaNf : u(rng);
+    vb[v] = u(rng) < 0.05f ? kNaNf : u(rng);
+    overlap[v] = u(rng) < 0.95f;
+  }
+  const QuantizedModel a = quantizedWithMask(va, overlap, 16);
+  const QuantizedModel b = quantizedWithMask(vb, overlap, 16);
+  // Thresholds on the float grid, between two floats, beyond the float range, infinite.
+  const double thresholds[] = { 0.0, -0.0, 0.1, static_cast<double>(0.1f),
+    std::nextafter(static_cast<double>(0.1f), 1.0), std::nextafter(static_cast<double>(0.1f), 0.0),
+    1.5, -1.0, 1e-300, -1e-300, 1e300, -1e300, static_cast<double>(std::numeric_limits<float>::max()),
+    -static_cast<double>(std::numeric_limits<float>::max()),
+    std::nextafter(static_cast<double>(std::numeric_limits<float>::max()), 1e300),
+    static_cast<double>(std::numeric_limits<float>::denorm_min()) / 2,
+    std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() };
+  for (int s = 0; s < kStrategyCount; ++s)
+  {
+    for (Model reference : { Model::A, Model::B })
+    {
+      for (double t : thresholds)
+      {
+        FusionParameters p;
+        p.strategy = strategyFromIndex(s);
+        p.reference = reference;
+        p.threshold = t;
+        const std::vector<uint8_t> expected = referenceDecide(p, ma, mb, a, b);
+        for (int threads : { 1, 2, 3 })
+        {
+          setThreadCount(threads);
+          std::vector<uint8_t> source(n, 77);
+          decideSource(p, ma.data(), mb.data(), a, b, source.data());
+          ASSERT_EQ(source, expected) << strategyName(p.strategy) << " T = " << t
+                                      << " threads " << threads;
+        }
+        if (!isAsymmetric(p.strategy))
+        {
+          break; // the reference and threshold do not matter
+        }
+      }
+    }
+  }
+  setThreadCount(0);
+}
+
+namespace
+{
+template <typename TA, typename TB>
+void expectComposeMatches(const std::vector<TA>& va, const std::vector<TB>& vb,
+  const QuantizedModel& a, const QuantizedModel& b, const std::vector<uint8_t>& source,
+  const char* what)
+{
+  std::vector<float> expectedFused;
+  std::vector<uint8_t> expectedRgb;
+  referenceCompose(va, vb, a, b, source, expectedFused, expectedRgb);
+  const int64_t n = static_cast<int64_t>(va.size());
+  for (int threads : { 1, 2, 3 })
+  {
+    setThreadCount(threads);
+    std::vector<float> fused(n, -7.0f);
+    std::vector<uint8_t> rgb(3 * n, 99);
+    composeFused(va.data(), vb.data(), a, b, source.data(), n, fused.data(), rgb.data());
+    EXPECT_TRUE(sameBits(fused, expectedFused)) << what << ", threads " << threads;
+    EXPECT_EQ(rgb, expectedRgb) << what << ", threads " << threads;
+    // Each output alone.
+    std::vector<float> fusedOnly(n, -7.0f);
+    std::vector<uint8_t> rgbOnly(3 * n, 99);
+    composeFused(va.data(), vb.data(), a, b, source.data(), n, fusedOnly.data(), nullptr);
+    composeFused(va.data(), vb.data(), a, b, source.data(), n, nullptr, rgbOnly.data());
+    EXPECT_TRUE(sameBits(fusedOnly, expectedFused)) << what << ", Fused only, threads " << threads;
+    EXPECT_EQ(rgbOnly, expectedRgb) << what << ", FusedRedGreen only, threads " << threads;
+  }
+  setThreadCount(0);
+}
+
+template <typename T>
+std::vector<T> randomValues(std::mt19937& rng, int n, double lo, double hi)
+{
+  std::uniform_real_distribution<double> u(lo, hi);
+  std::vector<T> v(n);
+  for (T& x : v)
+  {
+    x = static_cast<T>(std::floor(u(rng)));
+  }
+  return v;
+}
+
+std::vector<uint8_t> randomSource(std::mt19937& rng, int n)
+{
+  // Mostly 0/1; a few 2s and 255s (any nonzero Source means B).
+  std::uniform_int_distribution<int> u(0, 99);
+  std::vector<uint8_t> s(n);
+  for (uint8_t& x : s)
+  {
+    const int k = u(rng);
+    x = k < 48 ? 0 : k < 96 ? 1 : k < 98 ? 2 : 255;
+  }
+  return s;
+}
+
+std::vector<uint8_t> randomOverlap(std::mt19937& rng, int n)
+{
+  std::uniform_int_distribution<int> u(0, 9);
+  std::vector<uint8_t> o(n);
+  for (uint8_t& x : o)
+  {
+    x = u(rng) != 0;
+  }
+  return o;
+}
+} // namespace
+
+TEST(FusionRules, ComposeFusedTablesAgreeWithTheReference)
+{
+  std::mt19937 rng(5);
+  const int n = 70001;
+  const std::vector<uint8_t> source = randomSource(rng, n);
+  const std::vector<uint8_t> overlap = randomOverlap(rng, n);
+  {
+    // int16 as the thesis-size benchmark (12-bit values), with voxels outside the overlap.
+    const auto va = randomValues<int16_t>(rng, n, 0, 3698);
+    const auto vb = randomValues<int16_t>(rng, n, -500, 4081);
+    expectComposeMatches(va, vb, quantizedWithMask(va, overlap, 256),
+      quantizedWithMask(vb, overlap, 256), source, "int16 / int16");
+  }
+  {
+    // Full 8-bit ranges, signed and unsigned char, and a ranges of one value (constant).
+    const auto va = randomValues<unsigned char>(rng, n, 0, 256);
+    const auto vb = randomValues<signed char>(rng, n, -128, 128);
+    const std::vector<short> constant(n, 42);
+    expectComposeMatches(va, vb, quantizedWithMask(va, overlap, 64),
+      quantizedWithMask(vb, overlap, 64), source, "uchar / schar");
+    expectComposeMatches(constant, va, quantizedWithMask(constant, overlap, 64),
+      quantizedWithMask(va, overlap, 64), source, "constant short / uchar");
+  }
+  {
+    // 32-bit values with a small range far from 0, and with a range too big for a table.
+    const auto va = randomValues<int>(rng, n, 2000000000.0, 2000001000.0);
+    const auto vb = randomValues<unsigned int>(rng, n, 0.0, 4294967295.0);
+    expectComposeMatches(va, vb, quantizedWithMask(va, overlap, 256),
+      quantizedWithMask(vb, overlap, 256), source, "int near 2e9 / uint full range");
+    const auto vc = randomValues<unsigned short>(rng, n, 0, 65536);
+    expectComposeMatches(vc, va, quantizedWithMask(vc, overlap, 256),
+      quantizedWithMask(va, overlap, 256), source, "ushort / int");
+  }
+  {
+    // Models computed from other values (values outside [lo, hi], clamped to 0 and 1).
+    const auto va = randomValues<int16_t>(rng, n, -1000, 5000);
+    const auto vb = randomValues<int16_t>(rng, n, -1000, 5000);
+    const auto narrowA = randomValues<int16_t>(rng, n, 100, 200);
+    const auto narrowB = randomValues<int16_t>(rng, n, 1000, 1049);
+    expectComposeMatches(va, vb, quantizedWithMask(narrowA, overlap, 16),
+      quantizedWithMask(narrowB, overlap, 49), source, "int16, models of other values");
+  }
+  {
+    // 64-bit integers and floating point take the computed path; mixed with a table type.
+    const auto va = randomValues<long long>(rng, n, -3e15, 3e15);
+    auto vb = randomValues<float>(rng, n, -10, 10);
+    std::vector<double> vd(n);
+    std::uniform_real_distribution<double> u(-1e3, 1e3);
+    for (int v = 0; v < n; ++v)
+    {
+      vb[v] = vb[v] + 0.37f * static_cast<float>(v % 3);
+      vd[v] = v % 101 == 0 ? std::numeric_limits<double>::quiet_NaN() : u(rng);
+    }
+    const auto vs = randomValues<short>(rng, n, -300, 300);
+    expectComposeMatches(va, vb, quantizedWithMask(va, overlap, 256),
+      quantizedWithMask(vb, overlap, 256), source, "long long / float");
+    expectComposeMatches(vs, vd, quantizedWithMask(vs, overlap, 256),
+      quantizedWithMask(vd, overlap, 256), source, "short / double");
+  }
+}
+
+TEST(FusionRules, ComposeFusedSmallInputsAgreeWithTheReference)
+{
+  // Fewer voxels than table entries (the computed path) and counts around the chunk size,
+  // where the last voxel of each chunk takes the 3-byte store.
+  std::mt19937 rng(9);
+  for (int n : { 1, 2, 3, 5, 17, 1000, 32768, 32769, 65537 })
+  {
+    const std::vector<uint8_t> source = randomSource(rng, n);
+    std::vector<uint8_t> overlap = randomOverlap(rng, n);
+    overlap[0] = 1;
+    const auto va = randomValues<int16_t>(rng, n, -2000, 2000);
+    const auto vb = randomValues<unsigned char>(rng, n, 0, 256);
+    expectComposeMatches(va, vb, quantizedWithMask(va, overlap, 8),
+      quantizedWithMask(vb, overlap, 8), source, ("n = " + std::to_string(n)).c_str());
+  }
 }
