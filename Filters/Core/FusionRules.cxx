@@ -3,6 +3,7 @@
 
 #include "ParallelFor.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -367,14 +368,15 @@ inline uint8_t levelOf(double unit)
 }
 
 /// True when both models have integer ranges small enough for a table of at most
-/// kMaxTableValues entries and no more than the voxels (else building it costs more).
-bool tableFits(const QuantizedModel& a, const QuantizedModel& b, int64_t count)
+/// kMaxTableValues entries and no more than the voxels (else building it costs more), with
+/// |lo| and |hi| at most `magnitude` (2^30 where the indices are computed in int32).
+bool tableFits(const QuantizedModel& a, const QuantizedModel& b, int64_t count, double magnitude)
 {
-  auto span = [](const QuantizedModel& m) -> int64_t
+  auto span = [magnitude](const QuantizedModel& m) -> int64_t
   {
     const double limit = static_cast<double>(kMaxTableValues);
     if (!(m.hi >= m.lo) || std::floor(m.lo) != m.lo || std::floor(m.hi) != m.hi ||
-      std::fabs(m.lo) > 4294967296.0 || std::fabs(m.hi) > 4294967296.0 || m.hi - m.lo > limit)
+      std::fabs(m.lo) > magnitude || std::fabs(m.hi) > magnitude || m.hi - m.lo > limit)
     {
       return -1;
     }
@@ -416,12 +418,6 @@ ValueTable makeTable(const QuantizedModel& a, const QuantizedModel& b)
   return t;
 }
 
-inline int64_t clampIndex(int64_t x, int64_t last)
-{
-  x = x < 0 ? 0 : x;
-  return x > last ? last : x;
-}
-
 /// Writes the voxel's three red/green bytes. Inside a chunk a 4-byte store is used and
 /// its fourth (zero) byte lands on the next voxel's red, which that voxel then writes; the
 /// chunk's last voxel gets exactly three bytes, so no thread writes into another's range.
@@ -439,12 +435,18 @@ inline void storeRedGreen(uint8_t* rgb, uint32_t word, bool last)
   }
 }
 
-/// Both outputs from the table: one index per voxel, then a load of each output.
+/// Both outputs from the table, a block of voxels at a time: first the table index of
+/// each voxel (a branch-free loop that vectorizes for 8- and 16-bit values, in int32),
+/// then one load of each output per voxel.
 template <typename TA, typename TB>
 void composeTabulated(const TA* valuesA, const TB* valuesB, const uint16_t* binsA,
   const uint16_t* binsB, const uint8_t* source, int64_t count, const ValueTable& t, float* fused,
   uint8_t* redGreen)
 {
+  // int32 index arithmetic is exact when both types have at most 16 bits and |lo| <= 2^30.
+  using Wide =
+    typename std::conditional<sizeof(TA) <= 2 && sizeof(TB) <= 2, int32_t, int64_t>::type;
+  constexpr int64_t kBlock = 512;
   parallelFor(
     0,
     count,
@@ -460,18 +462,43 @@ void composeTabulated(const TA* valuesA, const TB* valuesB, const uint16_t* bins
       const uint32_t* __restrict tableRedGreen = t.redGreen.data();
       float* __restrict outFused = fused;
       uint8_t* __restrict outRedGreen = redGreen;
-      const int64_t biasA = 1 - t.loA, biasB = 1 - t.loB;
-      const int64_t lastA = t.lastA, lastB = t.lastB;
-      const int64_t offsetB = t.offsetB, invalid = t.invalid;
-      for (int64_t v = begin; v < end; ++v)
+      const Wide biasA = static_cast<Wide>(1 - t.loA), biasB = static_cast<Wide>(1 - t.loB);
+      const Wide lastA = static_cast<Wide>(t.lastA), lastB = static_cast<Wide>(t.lastB);
+      const Wide offsetB = static_cast<Wide>(t.offsetB), invalid = static_cast<Wide>(t.invalid);
+      alignas(16) int32_t index[kBlock];
+      for (int64_t first = begin; first < end; first += kBlock)
       {
-        const bool fromB = s[v] != 0;
-        const bool valid = fromB ? bb[v] != kInvalidBin : ba[v] != kInvalidBin;
-        const int64_t ia = clampIndex(static_cast<int64_t>(xa[v]) + biasA, lastA);
-        const int64_t ib = offsetB + clampIndex(static_cast<int64_t>(xb[v]) + biasB, lastB);
-        const int64_t j = valid ? (fromB ? ib : ia) : invalid;
-        outFused[v] = tableFused[j];
-        storeRedGreen(outRedGreen + 3 * v, tableRedGreen[j], v + 1 == end);
+        const int64_t n = std::min(kBlock, end - first);
+        for (int64_t k = 0; k < n; ++k)
+        {
+          const int64_t v = first + k;
+          const bool fromB = s[v] != 0;
+          const bool validA = ba[v] != kInvalidBin; // both loaded: no control flow
+          const bool validB = bb[v] != kInvalidBin;
+          const bool valid = (fromB & validB) | (!fromB & validA);
+          Wide ia = static_cast<Wide>(xa[v]) + biasA;
+          ia = ia < 0 ? 0 : ia;
+          ia = ia > lastA ? lastA : ia;
+          Wide ib = static_cast<Wide>(xb[v]) + biasB;
+          ib = ib < 0 ? 0 : ib;
+          ib = (ib > lastB ? lastB : ib) + offsetB;
+          const Wide j = valid ? (fromB ? ib : ia) : invalid;
+          index[k] = static_cast<int32_t>(j);
+        }
+        const bool lastBlock = first + n == end;
+        const int64_t stores = lastBlock ? n - 1 : n;
+        for (int64_t k = 0; k < stores; ++k)
+        {
+          const int32_t j = index[k];
+          outFused[first + k] = tableFused[j];
+          std::memcpy(outRedGreen + 3 * (first + k), &tableRedGreen[j], 4);
+        }
+        if (lastBlock)
+        {
+          const int32_t j = index[n - 1];
+          outFused[end - 1] = tableFused[j];
+          storeRedGreen(outRedGreen + 3 * (end - 1), tableRedGreen[j], true);
+        }
       }
     },
     kChunk);
@@ -549,7 +576,8 @@ void composeFused(const TA* valuesA,
   if constexpr (kTabulable<TA> && kTabulable<TB>)
   {
     // The filter's case: integer inputs, both outputs.
-    if (fused && redGreen && tableFits(a, b, count))
+    constexpr bool narrow = sizeof(TA) <= 2 && sizeof(TB) <= 2;
+    if (fused && redGreen && tableFits(a, b, count, narrow ? 1073741824.0 : 4294967296.0))
     {
       composeTabulated(valuesA, valuesB, a.bins.data(), b.bins.data(), source, count,
         makeTable(a, b), fused, redGreen);

@@ -650,6 +650,14 @@ TEST(FusionRules, ComposeFusedTablesAgreeWithTheReference)
     const auto narrowB = randomValues<int16_t>(rng, n, 1000, 1049);
     expectComposeMatches(va, vb, quantizedWithMask(narrowA, overlap, 16),
       quantizedWithMask(narrowB, overlap, 49), source, "int16, models of other values");
+    // Models far from the values' type: int32 index arithmetic up to |lo| = 2^30, beyond
+    // that the 16-bit inputs take the computed path.
+    const auto farA = randomValues<int>(rng, n, 1000000000.0, 1000003000.0);
+    const auto fartherB = randomValues<int>(rng, n, -2100000000.0, -2099999000.0);
+    expectComposeMatches(va, vb, quantizedWithMask(farA, overlap, 16),
+      quantizedWithMask(narrowB, overlap, 49), source, "int16, a model near 1e9");
+    expectComposeMatches(va, vb, quantizedWithMask(farA, overlap, 16),
+      quantizedWithMask(fartherB, overlap, 49), source, "int16, a model near -2.1e9");
   }
   {
     // 64-bit integers and floating point take the computed path; mixed with a table type.
