@@ -41,6 +41,7 @@
 #include <malloc.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -198,6 +199,21 @@ void setLabel(benchmark::State& state, const Workload& w)
   state.counters["voxels"] = static_cast<double>(w.shape.voxelCount());
 }
 
+long minorFaults()
+{
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_minflt;
+}
+
+/// Minor page faults (first touches of fresh pages) per timed iteration, the process's
+/// faults between `before` and now over the iterations.
+void setFaults(benchmark::State& state, long before)
+{
+  state.counters["minor_faults_per_iter"] = static_cast<double>(minorFaults() - before) /
+    static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+}
+
 /// CE+MI tables: quantize both, joint histogram, per-intensity tables. Args: workload, threads.
 void BM_ChannelTables(benchmark::State& state)
 {
@@ -216,10 +232,49 @@ void BM_ChannelTables(benchmark::State& state)
     benchmark::DoNotOptimize(measures.mutualInformation);
   };
   body(); // untimed: the bin arrays' first-touch page faults belong to a first execution
+  const long faults = minorFaults();
   for (auto _ : state)
   {
     body();
   }
+  setFaults(state, faults);
+  setLabel(state, w);
+}
+
+/// The pieces of BM_ChannelTables alone, for the 8x / thesis ratio. Args: workload, threads,
+/// piece (0: quantize A, 1: the joint histogram of the two bin arrays, 2: the tables from
+/// the joint histogram).
+void BM_ChannelPiece(benchmark::State& state)
+{
+  const Workload& w = workload(static_cast<int>(state.range(0)));
+  setThreadCount(static_cast<int>(state.range(1)));
+  const int piece = static_cast<int>(state.range(2));
+  const int64_t n = w.shape.voxelCount();
+  QuantizedModel qa, qb;
+  JointHistogram joint;
+  ChannelMeasures measures;
+  quantize(w.a.data(), w.overlap.data(), n, 256, qa);
+  quantize(w.b.data(), w.overlap.data(), n, 256, qb);
+  computeJointHistogram(qa, qb, joint);
+  computeChannelMeasures(joint, measures);
+  const long faults = minorFaults();
+  for (auto _ : state)
+  {
+    switch (piece)
+    {
+      case 0:
+        quantize(w.a.data(), w.overlap.data(), n, 256, qa);
+        break;
+      case 1:
+        computeJointHistogram(qa, qb, joint);
+        break;
+      default:
+        computeChannelMeasures(joint, measures);
+        break;
+    }
+    benchmark::ClobberMemory();
+  }
+  setFaults(state, faults);
   setLabel(state, w);
 }
 
@@ -399,10 +454,12 @@ void BM_FusionStage(benchmark::State& state)
     benchmark::ClobberMemory();
   };
   body(); // untimed: first touch of the output pages
+  const long faults = minorFaults();
   for (auto _ : state)
   {
     body();
   }
+  setFaults(state, faults);
   setLabel(state, w);
 }
 
@@ -545,6 +602,7 @@ void BM_FusionDecisionOnly(benchmark::State& state)
                                                             : strategy;
   int64_t i = 0;
   bool allHits = true;
+  const long faults = minorFaults();
   for (auto _ : state)
   {
     const bool odd = (i++ % 2) == 0;
@@ -569,6 +627,7 @@ void BM_FusionDecisionOnly(benchmark::State& state)
   {
     state.SkipWithError("a decision-only change recomputed a measure");
   }
+  setFaults(state, faults);
   state.counters["voxels"] = static_cast<double>(workload(static_cast<int>(state.range(0))).shape.voxelCount());
 }
 
@@ -633,6 +692,11 @@ void higherOrderArgs(benchmark::internal::Benchmark* b)
 } // namespace
 
 BENCHMARK(BM_ChannelTables)->Apply(channelArgs)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ChannelPiece)
+  ->ArgNames({ "size", "threads", "piece" })
+  ->ArgsProduct({ { 0, 1 }, { 1 }, { 0, 1, 2 } })
+  ->UseRealTime()
+  ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ChannelMaps)->Apply(channelArgs)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HigherOrder)->Apply(higherOrderArgs)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FusionFirstExecution)
