@@ -127,13 +127,18 @@ bool vtkFusionInputs::Gather(vtkInformationVector** inputVector, const char* arr
   {
     return false;
   }
+  this->Place(arrayB);
+  return true;
+}
+
+void vtkFusionInputs::Place(vtkDataArray* arrayB)
+{
   this->GridA = GeometryOf(this->ImageA);
   this->GridB = GeometryOf(this->ImageB);
   this->ArrayBOnGridA = arrayB;
   this->Resampled = false;
   this->Overlap.clear();
   this->OverlapCount = this->GridA.shape.voxelCount();
-  return true;
 }
 
 bool vtkFusionInputs::Use(vtkImageData* imageA, vtkDataArray* arrayA, vtkImageData* imageB,
@@ -166,12 +171,7 @@ bool vtkFusionInputs::Use(vtkImageData* imageA, vtkDataArray* arrayA, vtkImageDa
     return false;
   }
   this->ArrayA = arrayA;
-  this->GridA = GeometryOf(this->ImageA);
-  this->GridB = GeometryOf(this->ImageB);
-  this->ArrayBOnGridA = arrayB;
-  this->Resampled = false;
-  this->Overlap.clear();
-  this->OverlapCount = this->GridA.shape.voxelCount();
+  this->Place(arrayB);
   return true;
 }
 

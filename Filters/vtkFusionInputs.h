@@ -74,6 +74,8 @@ public:
   /// Reads an image's placement into the core's geometry (extent start folded into
   /// the origin).
   static infofusion::GridGeometry GeometryOf(vtkImageData* image);
+  /// Reads both grids and takes B's array as it is (before any resampling).
+  void Place(vtkDataArray* arrayB);
   /// Checks that an array is one-component and non-empty; false with a message.
   static bool CheckScalarArray(vtkDataArray* array, vtkImageData* image, const char* which,
     std::string& error);

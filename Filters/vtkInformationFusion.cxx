@@ -231,26 +231,49 @@ int vtkInformationFusion::RequestData(
   double thresholdUsed = this->Threshold;
   try
   {
-    if (!distributed)
+    vtkFloatArray* raws[2] = { outRawA, outRawB };
+    float* normalizedOut[2] = { normalizedA, normalizedB };
+    const void* targets[2] = { this->NormalizedA.GetPointer(), this->NormalizedB.GetPointer() };
+    const double collapse[2][2] = { { this->CollapseMinA, this->CollapseMaxA },
+      { this->CollapseMinB, this->CollapseMaxB } };
+    for (int m = 0; m < 2; ++m)
     {
-      infofusion::normalizeAndCollapse(
-        rawA->GetPointer(0), n, this->CollapseMinA, this->CollapseMaxA, normalizedA);
-      infofusion::normalizeAndCollapse(
-        rawB->GetPointer(0), n, this->CollapseMinB, this->CollapseMaxB, normalizedB);
-    }
-    else
-    {
-      // The statistics over the owned voxels, one map at a time (a copy each).
-      auto summarize = [&](vtkFloatArray* raw, double collapseMin, double collapseMax)
+      uint64_t stale = (raws[m] != this->NormalizedFrom[m] ||
+                         targets[m] != this->NormalizedInto[m] ||
+                         raws[m]->GetMTime() != this->NormalizedTime[m] ||
+                         collapse[m][0] != this->NormalizedCollapse[m][0] ||
+                         collapse[m][1] != this->NormalizedCollapse[m][1])
+        ? 1
+        : 0;
+      if (distributed)
       {
-        vtkSmartPointer<vtkDataArray> owned = this->ToOwned(raw);
-        return infofusion::summarizeMap(static_cast<const float*>(owned->GetVoidPointer(0)),
-          owned->GetNumberOfTuples(), collapseMin, collapseMax, dist);
-      };
-      const auto summaryA = summarize(rawA, this->CollapseMinA, this->CollapseMaxA);
-      const auto summaryB = summarize(rawB, this->CollapseMinB, this->CollapseMaxB);
-      infofusion::applyNormalization(outRawA->GetPointer(0), n, summaryA, normalizedA);
-      infofusion::applyNormalization(outRawB->GetPointer(0), n, summaryB, normalizedB);
+        dist->sum(&stale, 1); // every rank normalizes again when one must (collective)
+      }
+      if (!stale)
+      {
+        continue;
+      }
+      this->NormalizedFrom[m] = nullptr; // until it succeeds
+      if (!distributed)
+      {
+        infofusion::normalizeAndCollapse(
+          raws[m]->GetPointer(0), n, collapse[m][0], collapse[m][1], normalizedOut[m]);
+      }
+      else
+      {
+        // The statistics over the voxels this rank owns (a copy), applied to its piece.
+        vtkSmartPointer<vtkDataArray> owned = this->ToOwned(raws[m]);
+        const auto summary =
+          infofusion::summarizeMap(static_cast<const float*>(owned->GetVoidPointer(0)),
+            owned->GetNumberOfTuples(), collapse[m][0], collapse[m][1], dist);
+        owned = nullptr;
+        infofusion::applyNormalization(raws[m]->GetPointer(0), n, summary, normalizedOut[m]);
+      }
+      this->NormalizedFrom[m] = raws[m];
+      this->NormalizedInto[m] = targets[m];
+      this->NormalizedTime[m] = raws[m]->GetMTime();
+      this->NormalizedCollapse[m][0] = collapse[m][0];
+      this->NormalizedCollapse[m][1] = collapse[m][1];
     }
     this->UpdateProgress(0.9);
     infofusion::FusionParameters parameters;

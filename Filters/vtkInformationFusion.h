@@ -119,6 +119,13 @@ private:
   vtkSmartPointer<vtkUnsignedCharArray> FusedRedGreen;
   vtkSmartPointer<vtkFloatArray> NormalizedA;
   vtkSmartPointer<vtkFloatArray> NormalizedB;
+  // What NormalizedA/B were made from (raw map, its time, the collapse values): a change
+  // of Strategy or Threshold alone normalizes nothing again, a change of one model's
+  // collapse only that model.
+  const void* NormalizedFrom[2] = { nullptr, nullptr };
+  const void* NormalizedInto[2] = { nullptr, nullptr };
+  vtkMTimeType NormalizedTime[2] = { 0, 0 };
+  double NormalizedCollapse[2][2] = { { -1, -1 }, { -1, -1 } };
 };
 
 #endif

@@ -14,6 +14,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <vector>
 #include <string>
 
 namespace
@@ -152,4 +154,62 @@ TEST(MeasuresFilter, NamedArrayMustExist)
   measures->Update();
   EXPECT_NE(messages.text().find("no point array named 'nope'"), std::string::npos)
     << messages.text();
+}
+
+TEST(FusionFilter, ReusedNormalizedMapsEqualAFreshFilter)
+{
+  // The filter keeps each normalized map until its raw map or collapse changes; every
+  // decision-only re-execution must give what a new filter gives.
+  vtkNew<vtkTrivialProducer> a, b;
+  a->SetOutput(MakeVolume(20, 0.0, "a"));
+  b->SetOutput(MakeVolume(20, 1.0, "b"));
+  vtkNew<vtkInformationFusion> kept;
+  kept->SetInputAConnection(a->GetOutputPort());
+  kept->SetInputBConnection(b->GetOutputPort());
+  struct Step
+  {
+    const char* strategy;
+    double collapseMinA, collapseMaxB, threshold;
+  };
+  const Step steps[] = { { "NMCE", 0, 0, 1 }, { "NMMI", 0, 0, 1 }, { "NMCE", 10, 0, 1 },
+    { "NMCE", 10, 5, 1 }, { "CEMTT", 10, 5, 0.4 }, { "NMCE", 0, 5, 0.4 },
+    { "NMER", 0, 5, 0.4 }, { "NMEE", 3, 5, 0.4 }, { "NMER", 3, 0, 0.4 } };
+  const char* arrays[] = { "Fused", "Source", "FusedRedGreen" };
+  for (const Step& step : steps)
+  {
+    SCOPED_TRACE(std::string(step.strategy) + " min A " + std::to_string(step.collapseMinA) +
+      " max B " + std::to_string(step.collapseMaxB));
+    vtkNew<vtkInformationFusion> fresh;
+    fresh->SetInputAConnection(a->GetOutputPort());
+    fresh->SetInputBConnection(b->GetOutputPort());
+    for (vtkInformationFusion* f : { kept.GetPointer(), fresh.GetPointer() })
+    {
+      f->SetStrategyName(step.strategy);
+      f->SetCollapseMinA(step.collapseMinA);
+      f->SetCollapseMaxB(step.collapseMaxB);
+      f->SetThreshold(step.threshold);
+      f->SetAutomaticThreshold(0);
+      f->Update();
+    }
+    vtkPointData* mine = kept->GetOutput()->GetPointData();
+    vtkPointData* theirs = fresh->GetOutput()->GetPointData();
+    const std::string measure = std::string(step.strategy).substr(2, 2) == "ER" ? "ER"
+      : std::string(step.strategy).substr(2, 2) == "EE"                      ? "EE"
+      : std::string(step.strategy).substr(2, 2) == "MI"                      ? "MI"
+                                                                             : "CE";
+    const std::string normalizedA = measure + "_A_Normalized";
+    const std::string normalizedB = measure + "_B_Normalized";
+    std::vector<std::string> names(arrays, arrays + 3);
+    names.push_back(normalizedA);
+    names.push_back(normalizedB);
+    for (const std::string& name : names)
+    {
+      vtkDataArray* x = mine->GetArray(name.c_str());
+      vtkDataArray* y = theirs->GetArray(name.c_str());
+      ASSERT_TRUE(x && y) << name;
+      ASSERT_EQ(x->GetNumberOfValues(), y->GetNumberOfValues()) << name;
+      const size_t bytes = static_cast<size_t>(x->GetNumberOfValues()) * x->GetDataTypeSize();
+      EXPECT_EQ(0, std::memcmp(x->GetVoidPointer(0), y->GetVoidPointer(0), bytes)) << name;
+    }
+  }
 }

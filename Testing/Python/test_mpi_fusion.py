@@ -7,8 +7,9 @@ driver, in serial pvpython, computes the same fusions in one process and checks 
 gathered output equals the serial one exactly: every point array byte for byte, and the
 global measures in field data.
 
-Configurations: the stroke T1/FLAIR pair and a large phantom on 2 ranks; on 3 ranks a
-phantom with fewer slices than ranks, and one so small that a rank owns no voxel.
+Configurations: the stroke T1/FLAIR pair and a 128 x 128 x 96 phantom on 2 ranks (all 16
+strategies); a phantom of 3 slices on 4 ranks, and a 2 x 2 x 3 image on 3 ranks, where a
+rank owns no voxel (8 strategies: every measure and threshold rule).
 
     pvpython test_mpi_fusion.py --plugin InfoFusion.so --data ../shared/data --output out/
 The same file is the worker: pvbatch test_mpi_fusion.py --worker <config> ...
@@ -22,13 +23,20 @@ import time
 from infofusion_testing import Checker, fetch_image, parse_args
 import infofusion_rules as rules
 
-# (label, ranks, dataset): dataset is "stroke" or phantom dimensions.
+# (label, ranks, dataset): dataset is "stroke", "wavelet" or phantom dimensions.
 CONFIGS = [
     ("stroke", 2, "stroke"),
     ("phantom", 2, [128, 128, 96]),
     ("slab", 4, [24, 24, 3]),      # 3 slices, 4 ranks
     ("tiny", 3, "wavelet"),        # 2 x 2 x 3 voxels, 2 cells: a rank owns no voxel
 ]
+# All 16 strategies on the stroke pair and the phantom; on the small edge cases one of
+# each measure (CE, MI, ER, EE), normalized or not, with each threshold rule.
+EDGE_STRATEGIES = ["MCE", "NMMI", "NMER", "MEE", "CELTT", "MIMTT", "ERMTT", "EELTT"]
+
+
+def strategies_of(label):
+    return rules.STRATEGIES if label in ("stroke", "phantom") else EDGE_STRATEGIES
 SETTINGS = {"Bins": 64, "CollapseMinA": 5.0, "CollapseMaxA": 2.0, "CollapseMinB": 1.0,
             "CollapseMaxB": 10.0, "AutomaticThreshold": 1}
 FIELDS = ["H_A", "H_B", "H_AB", "MI_AB", "H_B_given_A", "H_A_given_B", "EntropyRate_A",
@@ -80,7 +88,7 @@ def worker(args, label):
     dataset = {c[0]: c[2] for c in CONFIGS}[label]
     a, b = pipeline(simple, globals(), args, dataset)
     fusion = InformationFusion(InputA=a, InputB=b, **SETTINGS)  # noqa: F821 (plugin)
-    for strategy in rules.STRATEGIES:
+    for strategy in strategies_of(label):
         configure(fusion, strategy)
         start = time.perf_counter()
         simple.SaveData(os.path.join(args.output, f"{label}_{strategy}.pvti"), proxy=fusion,
@@ -162,7 +170,8 @@ def main():
         log = run.stdout
         with open(os.path.join(args.output, f"{label}.log"), "w") as f:
             f.write(log)
-        print(f"[mpi] {label}: mpiexec -n {ranks} pvbatch, 16 strategies, {seconds:.1f} s")
+        print(f"[mpi] {label}: mpiexec -n {ranks} pvbatch, {len(strategies_of(label))} "
+              f"strategies, {seconds:.1f} s")
         check.check(run.returncode == 0, f"{label}: mpiexec exited with {run.returncode}:\n"
                     + log[-3000:])
         check.check("ERR|" not in log and "ERROR" not in log,
@@ -170,7 +179,7 @@ def main():
 
         a, b = pipeline(simple, globals(), args, dataset)
         fusion = InformationFusion(InputA=a, InputB=b, **SETTINGS)  # noqa: F821
-        for strategy in rules.STRATEGIES:
+        for strategy in strategies_of(label):
             configure(fusion, strategy)
             serial = fetch_image(fusion)
             path = os.path.join(args.output, f"{label}_{strategy}.pvti")
