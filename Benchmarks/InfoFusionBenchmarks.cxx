@@ -585,7 +585,10 @@ void BM_FusionReExecution(benchmark::State& state)
 /// from the filter's cache (checked: MeasureCacheHit = 1 and no stage re-ran), and the
 /// normalization, collapse, decision and fused output are recomputed. Args: workload,
 /// threads, strategy, change (0: Strategy toggled within the measure, MCE <-> NMCE or
-/// NMER <-> MER; 1: CollapseMinA and CollapseMaxB toggled 0 <-> 10 %; 2: Threshold).
+/// NMER <-> MER; 1: CollapseMinA and CollapseMaxB toggled 0 <-> 10 %; 2: Threshold;
+/// 3: CollapseMinA and CollapseMaxB set to a new percentage every time, 1 % to 20 % by
+/// 0.5 %, as when a slider is dragged: no normalized map and no cut can be reused, only
+/// the raw maps' statistics).
 void BM_FusionDecisionOnly(benchmark::State& state)
 {
   const FusionInputs& in = fusionInputs(static_cast<int>(state.range(0)));
@@ -615,6 +618,13 @@ void BM_FusionDecisionOnly(benchmark::State& state)
         f->SetCollapseMinA(odd ? 10.0 : 0.0);
         f->SetCollapseMaxB(odd ? 10.0 : 0.0);
         break;
+      case 3:
+      {
+        const double percent = 1.0 + 0.5 * static_cast<double>(i % 39);
+        f->SetCollapseMinA(percent);
+        f->SetCollapseMaxB(percent);
+        break;
+      }
       default:
         f->SetThreshold(odd ? 0.5 : 1.0);
         break;
@@ -650,7 +660,7 @@ void decisionArgs(benchmark::internal::Benchmark* b)
   {
     for (int strategy : { vtkInformationFusion::MCE, vtkInformationFusion::NMER })
     {
-      for (int change : { 0, 1, 2 })
+      for (int change : { 0, 1, 2, 3 })
       {
         b->Args({ 0, t, strategy, change });
       }

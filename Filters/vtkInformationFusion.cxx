@@ -64,7 +64,19 @@ ArrayT* Reuse(vtkSmartPointer<ArrayT>& array, const char* name, int components, 
 }
 } // namespace
 
-vtkInformationFusion::vtkInformationFusion() = default;
+struct vtkInformationFusion::RawMapStatistics
+{
+  infofusion::MapStatistics Of[2];
+  const void* From[2] = { nullptr, nullptr };
+  vtkMTimeType Time[2] = { 0, 0 };
+};
+
+vtkInformationFusion::vtkInformationFusion()
+  : Statistics(new RawMapStatistics)
+{
+}
+
+vtkInformationFusion::~vtkInformationFusion() = default;
 
 void vtkInformationFusion::SetStrategyName(const char* name)
 {
@@ -236,28 +248,48 @@ int vtkInformationFusion::RequestData(
     const void* targets[2] = { this->NormalizedA.GetPointer(), this->NormalizedB.GetPointer() };
     const double collapse[2][2] = { { this->CollapseMinA, this->CollapseMaxA },
       { this->CollapseMinB, this->CollapseMaxB } };
+    RawMapStatistics& statistics = *this->Statistics;
     for (int m = 0; m < 2; ++m)
     {
-      uint64_t stale = (raws[m] != this->NormalizedFrom[m] ||
-                         targets[m] != this->NormalizedInto[m] ||
-                         raws[m]->GetMTime() != this->NormalizedTime[m] ||
-                         collapse[m][0] != this->NormalizedCollapse[m][0] ||
-                         collapse[m][1] != this->NormalizedCollapse[m][1])
-        ? 1
-        : 0;
+      infofusion::MapStatistics& of = statistics.Of[m];
+      const bool rawChanged =
+        raws[m] != statistics.From[m] || raws[m]->GetMTime() != statistics.Time[m];
+      // [0]: the normalized map is stale; [1]: the raw map changed; [2]: no statistics;
+      // [3]: statistics without the key histogram. Summed over ranks, so that every rank
+      // normalizes, and keeps or drops its (global) statistics, together (collective).
+      uint64_t flags[4] = { (rawChanged || targets[m] != this->NormalizedInto[m] ||
+                              collapse[m][0] != this->NormalizedCollapse[m][0] ||
+                              collapse[m][1] != this->NormalizedCollapse[m][1] ||
+                              raws[m] != this->NormalizedFrom[m] ||
+                              raws[m]->GetMTime() != this->NormalizedTime[m])
+          ? 1u
+          : 0u,
+        rawChanged ? 1u : 0u, of.valid ? 0u : 1u, of.valid && of.keyHistogram.empty() ? 1u : 0u };
+      const uint64_t ranks = distributed ? static_cast<uint64_t>(dist->processCount()) : 1;
       if (distributed)
       {
-        dist->sum(&stale, 1); // every rank normalizes again when one must (collective)
+        dist->sum(flags, 4);
       }
-      if (!stale)
+      if (!flags[0])
       {
         continue;
       }
       this->NormalizedFrom[m] = nullptr; // until it succeeds
+      if (flags[1] || flags[2])
+      {
+        of.clear();
+      }
+      else if (flags[3] > 0 && flags[3] < ranks)
+      {
+        of.keyHistogram.clear();
+      }
+      statistics.From[m] = nullptr;
       if (!distributed)
       {
-        infofusion::normalizeAndCollapse(
-          raws[m]->GetPointer(0), n, collapse[m][0], collapse[m][1], normalizedOut[m]);
+        const float* raw = raws[m]->GetPointer(0);
+        const auto summary =
+          infofusion::summarizeMap(raw, n, collapse[m][0], collapse[m][1], nullptr, &of);
+        infofusion::applyNormalization(raw, n, summary, normalizedOut[m]);
       }
       else
       {
@@ -265,10 +297,12 @@ int vtkInformationFusion::RequestData(
         vtkSmartPointer<vtkDataArray> owned = this->ToOwned(raws[m]);
         const auto summary =
           infofusion::summarizeMap(static_cast<const float*>(owned->GetVoidPointer(0)),
-            owned->GetNumberOfTuples(), collapse[m][0], collapse[m][1], dist);
+            owned->GetNumberOfTuples(), collapse[m][0], collapse[m][1], dist, &of);
         owned = nullptr;
         infofusion::applyNormalization(raws[m]->GetPointer(0), n, summary, normalizedOut[m]);
       }
+      statistics.From[m] = raws[m];
+      statistics.Time[m] = raws[m]->GetMTime();
       this->NormalizedFrom[m] = raws[m];
       this->NormalizedInto[m] = targets[m];
       this->NormalizedTime[m] = raws[m]->GetMTime();

@@ -23,6 +23,8 @@
 #include "vtkSmartPointer.h"
 #include "vtkTwoModelAlgorithm.h"
 
+#include <memory> // for std::unique_ptr
+
 class vtkFloatArray;
 class vtkUnsignedCharArray;
 
@@ -87,7 +89,7 @@ public:
 
 protected:
   vtkInformationFusion();
-  ~vtkInformationFusion() override = default;
+  ~vtkInformationFusion() override;
 
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   /// CE and MI strategies read no neighbour; ER and EE read 2 voxels around.
@@ -126,6 +128,10 @@ private:
   const void* NormalizedInto[2] = { nullptr, nullptr };
   vtkMTimeType NormalizedTime[2] = { 0, 0 };
   double NormalizedCollapse[2][2] = { { -1, -1 }, { -1, -1 } };
+  // Each raw map's statistics (range, first radix level), kept while the raw map is
+  // unchanged: a collapse change then skips two full passes. Opaque here, being a core type.
+  struct RawMapStatistics;
+  std::unique_ptr<RawMapStatistics> Statistics;
 };
 
 #endif

@@ -21,13 +21,6 @@ constexpr int64_t kChunk = 1 << 16;
 constexpr int kRadix = 1 << 16;
 
 /// Order-preserving map of (non-NaN) floats onto uint32.
-inline uint32_t orderedKey(float f)
-{
-  uint32_t u;
-  std::memcpy(&u, &f, sizeof u);
-  return (u >> 31) ? ~u : (u | 0x80000000u);
-}
-
 inline float fromOrderedKey(uint32_t k)
 {
   const uint32_t u = (k >> 31) ? (k & 0x7FFFFFFFu) : ~k;
@@ -73,20 +66,285 @@ int findBucket(const std::vector<uint64_t>& histogram, uint64_t& rank)
   return kRadix - 1; // unreachable for rank < total
 }
 
-struct Pass1
+/// Order-preserving keys of `n` floats, branch-free so that it vectorizes.
+inline void orderedKeys(const float* values, int n, uint32_t* keys)
 {
-  float minimum = std::numeric_limits<float>::infinity();
-  float maximum = -std::numeric_limits<float>::infinity();
-  int64_t finite = 0;
-};
+  for (int i = 0; i < n; ++i)
+  {
+    uint32_t u;
+    std::memcpy(&u, values + i, sizeof u);
+    const uint32_t negative = static_cast<uint32_t>(static_cast<int32_t>(u) >> 31);
+    keys[i] = u ^ (negative | 0x80000000u);
+  }
+}
+
+// The top 16 key bits of every finite float lie in [kFirstFiniteBucket, kLastFiniteBucket]
+// (-FLT_MAX and FLT_MAX); -inf, +inf and the NaNs fall outside, so a pass may count every
+// key without a test and drop those buckets afterwards.
+constexpr int kFirstFiniteBucket = 0x0080;
+constexpr int kLastFiniteBucket = 0xFF7F;
+
+constexpr int kKeyBlock = 256;
+// Interleaved copies of the counting table: a map with few distinct values (a CE map has
+// one per intensity bin) would otherwise wait on its own previous increment of one bucket.
+constexpr int kCopies = 4;
+// Each uint32 copy gets at most a quarter of a segment, far below 2^32.
+constexpr int64_t kSegment = int64_t(1) << 32;
+
+/// Range and finite count in independent lanes, branch-free so that it vectorizes
+/// (|v| <= max is false for NaN and +-inf; min and max do not depend on order).
+void rangeOfFinite(const float* map, int64_t count, MapStatistics& statistics,
+  Reduction* reduction)
+{
+  struct Range
+  {
+    float minimum = std::numeric_limits<float>::infinity();
+    float maximum = -std::numeric_limits<float>::infinity();
+    int64_t finite = 0;
+  };
+  const int chunks = parallelChunkCount(count, kChunk);
+  std::vector<Range> partial(chunks);
+  parallelFor(
+    0,
+    count,
+    [&](int64_t begin, int64_t end, int c)
+    {
+      constexpr int kLanes = 16;
+      const float inf = std::numeric_limits<float>::infinity();
+      const float top = std::numeric_limits<float>::max();
+      float lmn[kLanes], lmx[kLanes];
+      int32_t lfinite[kLanes];
+      for (int l = 0; l < kLanes; ++l)
+      {
+        lmn[l] = inf;
+        lmx[l] = -inf;
+        lfinite[l] = 0;
+      }
+      Range r;
+      // Lanes count in int32: flushed every 2^30 voxels.
+      for (int64_t segment = begin; segment < end; segment += int64_t(1) << 30)
+      {
+        const int64_t segmentEnd = std::min(end, segment + (int64_t(1) << 30));
+        int64_t i = segment;
+        for (; i + kLanes <= segmentEnd; i += kLanes)
+        {
+          for (int l = 0; l < kLanes; ++l)
+          {
+            const float v = map[i + l];
+            const bool ok = std::fabs(v) <= top;
+            const float forMin = ok ? v : inf;
+            const float forMax = ok ? v : -inf;
+            lmn[l] = forMin < lmn[l] ? forMin : lmn[l];
+            lmx[l] = forMax > lmx[l] ? forMax : lmx[l];
+            lfinite[l] += ok ? 1 : 0;
+          }
+        }
+        for (; i < segmentEnd; ++i)
+        {
+          const float v = map[i];
+          if (std::fabs(v) <= top)
+          {
+            lmn[0] = v < lmn[0] ? v : lmn[0];
+            lmx[0] = v > lmx[0] ? v : lmx[0];
+            ++lfinite[0];
+          }
+        }
+        for (int l = 0; l < kLanes; ++l)
+        {
+          r.finite += lfinite[l];
+          lfinite[l] = 0;
+        }
+      }
+      for (int l = 0; l < kLanes; ++l)
+      {
+        r.minimum = lmn[l] < r.minimum ? lmn[l] : r.minimum;
+        r.maximum = lmx[l] > r.maximum ? lmx[l] : r.maximum;
+      }
+      partial[c] = r;
+    },
+    kChunk);
+  Range all;
+  for (const Range& r : partial)
+  {
+    all.minimum = std::min(all.minimum, r.minimum);
+    all.maximum = std::max(all.maximum, r.maximum);
+    all.finite += r.finite;
+  }
+  double lo = all.minimum, hi = all.maximum;
+  uint64_t finite = static_cast<uint64_t>(all.finite);
+  if (isDistributed(reduction))
+  {
+    reduction->minimum(&lo, 1);
+    reduction->maximum(&hi, 1);
+    reduction->sum(&finite, 1);
+  }
+  statistics.finiteCount = static_cast<int64_t>(finite);
+  statistics.minimum = statistics.finiteCount > 0 ? lo : 0.0;
+  statistics.maximum = statistics.finiteCount > 0 ? hi : 0.0;
+}
+
+/// The histogram of the top 16 key bits of the finite values (collective when distributed).
+std::vector<uint64_t> topKeyHistogram(const float* map, int64_t count, Reduction* reduction)
+{
+  const int chunks = parallelChunkCount(count, kChunk);
+  std::vector<std::vector<uint64_t>> parts(chunks);
+  parallelFor(
+    0,
+    count,
+    [&](int64_t begin, int64_t end, int c)
+    {
+      std::vector<uint32_t> copies(static_cast<size_t>(kCopies) * kRadix, 0);
+      uint32_t* h[kCopies];
+      for (int k = 0; k < kCopies; ++k)
+      {
+        h[k] = copies.data() + static_cast<size_t>(k) * kRadix;
+      }
+      std::vector<uint64_t>& part = parts[c];
+      part.assign(kRadix, 0);
+      uint32_t keys[kKeyBlock];
+      for (int64_t segment = begin; segment < end; segment += kSegment)
+      {
+        const int64_t segmentEnd = std::min(end, segment + kSegment);
+        for (int64_t i = segment; i < segmentEnd; i += kKeyBlock)
+        {
+          const int m = static_cast<int>(std::min<int64_t>(kKeyBlock, segmentEnd - i));
+          orderedKeys(map + i, m, keys);
+          int j = 0;
+          for (; j + kCopies <= m; j += kCopies)
+          {
+            for (int k = 0; k < kCopies; ++k)
+            {
+              ++h[k][keys[j + k] >> 16];
+            }
+          }
+          for (; j < m; ++j)
+          {
+            ++h[0][keys[j] >> 16];
+          }
+        }
+        for (int b = 0; b < kRadix; ++b)
+        {
+          for (int k = 0; k < kCopies; ++k)
+          {
+            part[b] += h[k][b];
+            h[k][b] = 0;
+          }
+        }
+      }
+    },
+    kChunk);
+  std::vector<uint64_t> merged(kRadix, 0);
+  for (const auto& part : parts)
+  {
+    // (A chunk never run, as for a process owning no voxel, has no histogram.)
+    for (size_t b = 0; b < part.size(); ++b)
+    {
+      merged[b] += part[b];
+    }
+  }
+  std::fill(merged.begin(), merged.begin() + kFirstFiniteBucket, 0);
+  std::fill(merged.begin() + kLastFiniteBucket + 1, merged.end(), 0);
+  if (isDistributed(reduction))
+  {
+    reduction->sum(merged.data(), kRadix);
+  }
+  return merged;
+}
+
+/// The low 16 key bits of the finite values whose top bits are `bucketLow` or
+/// `bucketHigh` (kRadix: none), one histogram for each (collective when distributed).
+void bucketHistograms(const float* map, int64_t count, uint32_t bucketLow, uint32_t bucketHigh,
+  std::vector<uint64_t>& low, std::vector<uint64_t>& high, Reduction* reduction)
+{
+  const bool doLow = bucketLow < static_cast<uint32_t>(kRadix);
+  const bool doHigh = bucketHigh < static_cast<uint32_t>(kRadix);
+  const int chunks = parallelChunkCount(count, kChunk);
+  std::vector<std::vector<uint64_t>> lowParts(chunks), highParts(chunks);
+  parallelFor(
+    0,
+    count,
+    [&](int64_t begin, int64_t end, int c)
+    {
+      lowParts[c].assign(doLow ? kRadix : 0, 0);
+      highParts[c].assign(doHigh ? kRadix : 0, 0);
+      uint64_t* lo = lowParts[c].data();
+      uint64_t* hi = highParts[c].data();
+      uint32_t keys[kKeyBlock];
+      for (int64_t i = begin; i < end; i += kKeyBlock)
+      {
+        const int m = static_cast<int>(std::min<int64_t>(kKeyBlock, end - i));
+        orderedKeys(map + i, m, keys);
+        // Most runs of 32 voxels hold none of either bucket: a vectorized test skips them.
+        for (int first = 0; first < m; first += 32)
+        {
+          const int last = std::min(m, first + 32);
+          uint32_t any = 0;
+          for (int j = first; j < last; ++j)
+          {
+            const uint32_t top = keys[j] >> 16;
+            any |= static_cast<uint32_t>(top == bucketLow) | static_cast<uint32_t>(top == bucketHigh);
+          }
+          if (!any)
+          {
+            continue;
+          }
+          for (int j = first; j < last; ++j)
+          {
+            const uint32_t top = keys[j] >> 16;
+            if (top == bucketLow)
+            {
+              ++lo[keys[j] & 0xFFFFu];
+            }
+            if (top == bucketHigh)
+            {
+              ++hi[keys[j] & 0xFFFFu];
+            }
+          }
+        }
+      }
+    },
+    kChunk);
+  auto merge = [&](std::vector<std::vector<uint64_t>>& parts, std::vector<uint64_t>& sum)
+  {
+    sum.assign(kRadix, 0);
+    for (const auto& part : parts)
+    {
+      for (size_t b = 0; b < part.size(); ++b)
+      {
+        sum[b] += part[b];
+      }
+    }
+    if (isDistributed(reduction))
+    {
+      reduction->sum(sum.data(), kRadix);
+    }
+  };
+  if (doLow)
+  {
+    merge(lowParts, low);
+  }
+  if (doHigh)
+  {
+    merge(highParts, high);
+  }
+}
 
 } // namespace
+
+void MapStatistics::clear()
+{
+  valid = false;
+  minimum = maximum = 0.0;
+  finiteCount = 0;
+  keyHistogram.clear();
+}
 
 NormalizationSummary summarizeMap(const float* map,
   int64_t count,
   double collapseMinPercent,
   double collapseMaxPercent,
-  Reduction* reduction)
+  Reduction* reduction,
+  MapStatistics* statistics)
 {
   checkPercent(collapseMinPercent, "CollapseMin");
   checkPercent(collapseMaxPercent, "CollapseMax");
@@ -102,201 +360,57 @@ NormalizationSummary summarizeMap(const float* map,
   }
   const bool wantLow = collapseMinPercent > 0.0;
   const bool wantHigh = collapseMaxPercent > 0.0;
-  const bool wantCollapse = wantLow || wantHigh;
-
-  // Pass 1: range, finite count and (for a collapse) the histogram of the top 16 key bits.
-  const int chunks = parallelChunkCount(count, kChunk);
-  std::vector<Pass1> partial(chunks);
-  std::vector<std::vector<uint32_t>> high(wantCollapse ? chunks : 0);
-  parallelFor(
-    0,
-    count,
-    [&](int64_t begin, int64_t end, int c)
-    {
-      Pass1 p;
-      uint32_t* h = nullptr;
-      if (wantCollapse)
-      {
-        high[c].assign(kRadix, 0);
-        h = high[c].data();
-      }
-      if (!h)
-      {
-        // No collapse: branch-free in independent lanes, so that it vectorizes
-        // (|v| <= max is false for NaN and +-inf; min and max do not depend on order).
-        constexpr int kLanes = 16;
-        const float inf = std::numeric_limits<float>::infinity();
-        const float top = std::numeric_limits<float>::max();
-        float lmn[kLanes], lmx[kLanes];
-        int32_t lfinite[kLanes];
-        for (int l = 0; l < kLanes; ++l)
-        {
-          lmn[l] = inf;
-          lmx[l] = -inf;
-          lfinite[l] = 0;
-        }
-        int64_t i = begin;
-        for (; i + kLanes <= end; i += kLanes)
-        {
-          for (int l = 0; l < kLanes; ++l)
-          {
-            const float v = map[i + l];
-            const bool ok = std::fabs(v) <= top;
-            const float forMin = ok ? v : inf;
-            const float forMax = ok ? v : -inf;
-            lmn[l] = forMin < lmn[l] ? forMin : lmn[l];
-            lmx[l] = forMax > lmx[l] ? forMax : lmx[l];
-            lfinite[l] += ok ? 1 : 0;
-          }
-        }
-        for (; i < end; ++i)
-        {
-          const float v = map[i];
-          if (std::fabs(v) <= top)
-          {
-            lmn[0] = v < lmn[0] ? v : lmn[0];
-            lmx[0] = v > lmx[0] ? v : lmx[0];
-            ++lfinite[0];
-          }
-        }
-        for (int l = 0; l < kLanes; ++l)
-        {
-          p.minimum = lmn[l] < p.minimum ? lmn[l] : p.minimum;
-          p.maximum = lmx[l] > p.maximum ? lmx[l] : p.maximum;
-          p.finite += lfinite[l];
-        }
-      }
-      else
-      {
-        for (int64_t i = begin; i < end; ++i)
-        {
-          const float v = map[i];
-          if (!std::isfinite(v))
-          {
-            continue;
-          }
-          p.minimum = v < p.minimum ? v : p.minimum;
-          p.maximum = v > p.maximum ? v : p.maximum;
-          ++p.finite;
-          ++h[orderedKey(v) >> 16];
-        }
-      }
-      partial[c] = p;
-    },
-    kChunk);
-  Pass1 all;
-  for (const Pass1& p : partial)
+  MapStatistics local;
+  MapStatistics& s = statistics ? *statistics : local;
+  if (!s.valid)
   {
-    all.minimum = std::min(all.minimum, p.minimum);
-    all.maximum = std::max(all.maximum, p.maximum);
-    all.finite += p.finite;
+    s.clear();
+    rangeOfFinite(map, count, s, reduction);
+    s.valid = true;
   }
-  std::vector<uint64_t> merged(wantCollapse ? kRadix : 0, 0);
-  for (const auto& h : high)
-  {
-    for (size_t b = 0; b < h.size(); ++b)
-    {
-      merged[b] += h[b];
-    }
-  }
-  high.clear();
-  if (distributed)
-  {
-    double lo = all.minimum, hi = all.maximum;
-    uint64_t finite = static_cast<uint64_t>(all.finite);
-    reduction->minimum(&lo, 1);
-    reduction->maximum(&hi, 1);
-    reduction->sum(&finite, 1);
-    if (wantCollapse)
-    {
-      reduction->sum(merged.data(), kRadix);
-    }
-    all.minimum = static_cast<float>(lo);
-    all.maximum = static_cast<float>(hi);
-    all.finite = static_cast<int64_t>(finite);
-  }
-  summary.finiteCount = all.finite;
-  if (all.finite == 0)
+  summary.finiteCount = s.finiteCount;
+  if (s.finiteCount == 0)
   {
     return summary;
   }
-  summary.minimum = all.minimum;
-  summary.maximum = all.maximum;
+  summary.minimum = s.minimum;
+  summary.maximum = s.maximum;
 
   // The cuts: exact k-th smallest values by a two-level radix selection.
-  const int64_t n = all.finite;
+  const int64_t n = s.finiteCount;
   const int64_t kLow = wantLow ? quantileRank(collapseMinPercent, n) : 0;
   // CollapseMax = 100 asks for every voxel: the 0 quantile is taken as the smallest value.
   const int64_t kHigh =
     wantHigh ? std::max<int64_t>(1, quantileRank(100.0 - collapseMaxPercent, n)) : 0;
   const bool doLow = kLow > 0;
   const bool doHigh = kHigh > 0;
-  float lowCut = 0.0f, highCut = 0.0f;
   if (doLow || doHigh)
   {
+    if (s.keyHistogram.empty())
+    {
+      s.keyHistogram = topKeyHistogram(map, count, reduction);
+    }
     uint64_t rankLow = doLow ? static_cast<uint64_t>(kLow - 1) : 0;
     uint64_t rankHigh = doHigh ? static_cast<uint64_t>(kHigh - 1) : 0;
-    const int bucketLow = doLow ? findBucket(merged, rankLow) : -1;
-    const int bucketHigh = doHigh ? findBucket(merged, rankHigh) : -1;
-    // Pass 2: low 16 bits of the values in the (at most two) buckets.
-    std::vector<std::vector<uint32_t>> lowHist(chunks), highHist(chunks);
-    parallelFor(
-      0,
-      count,
-      [&](int64_t begin, int64_t end, int c)
-      {
-        lowHist[c].assign(doLow ? kRadix : 0, 0);
-        highHist[c].assign(doHigh ? kRadix : 0, 0);
-        for (int64_t i = begin; i < end; ++i)
-        {
-          const float v = map[i];
-          if (!std::isfinite(v))
-          {
-            continue;
-          }
-          const uint32_t key = orderedKey(v);
-          const int bucket = static_cast<int>(key >> 16);
-          if (bucket == bucketLow)
-          {
-            ++lowHist[c][key & 0xFFFFu];
-          }
-          if (bucket == bucketHigh)
-          {
-            ++highHist[c][key & 0xFFFFu];
-          }
-        }
-      },
-      kChunk);
-    auto exactValue = [&](std::vector<std::vector<uint32_t>>& hists, int bucket, uint64_t rank)
+    const int bucketLow = doLow ? findBucket(s.keyHistogram, rankLow) : kRadix;
+    const int bucketHigh = doHigh ? findBucket(s.keyHistogram, rankHigh) : kRadix;
+    std::vector<uint64_t> low, high;
+    bucketHistograms(map, count, static_cast<uint32_t>(bucketLow),
+      static_cast<uint32_t>(bucketHigh), low, high, reduction);
+    auto exactValue = [](const std::vector<uint64_t>& histogram, int bucket, uint64_t rank)
     {
-      std::vector<uint64_t> sum(kRadix, 0);
-      for (const auto& h : hists)
-      {
-        // (A chunk never run, as for a process owning no voxel, has no histogram.)
-        for (size_t b = 0; b < h.size(); ++b)
-        {
-          sum[b] += h[b];
-        }
-      }
-      if (distributed)
-      {
-        reduction->sum(sum.data(), kRadix);
-      }
-      const int lowBits = findBucket(sum, rank);
+      const int lowBits = findBucket(histogram, rank);
       return fromOrderedKey((static_cast<uint32_t>(bucket) << 16) | static_cast<uint32_t>(lowBits));
     };
     if (doLow)
     {
-      lowCut = exactValue(lowHist, bucketLow, rankLow);
-      summary.lowCut = lowCut;
+      summary.lowCut = exactValue(low, bucketLow, rankLow);
     }
     if (doHigh)
     {
-      highCut = exactValue(highHist, bucketHigh, rankHigh);
-      summary.highCut = highCut;
+      summary.highCut = exactValue(high, bucketHigh, rankHigh);
     }
   }
-
   summary.lowCollapse = doLow;
   summary.highCollapse = doHigh;
   return summary;

@@ -7,6 +7,7 @@
 /// renormalized (thesis 4.2.2). The max collapse is applied last, so it wins where the
 /// two overlap.
 #include <cstdint>
+#include <vector>
 
 namespace infofusion
 {
@@ -23,6 +24,24 @@ struct NormalizationSummary
 };
 
 class Reduction;
+
+/// What every normalization of one map needs, whatever its collapse: the range and count of
+/// its finite values and, once a collapse has asked for it, the histogram of the top 16 bits
+/// of their order-preserving keys (the first level of the radix selection). Kept by the
+/// caller while the map is unchanged, it makes a change of CollapseMin/Max cost one scan
+/// for the cuts' buckets instead of two full passes, and a change back to no collapse
+/// cost nothing but the final pass. Under a distributed reduction it holds the global
+/// figures, so every process must keep or clear it at the same time.
+struct MapStatistics
+{
+  bool valid = false; // false: summarizeMap computes (and keeps) the figures below
+  double minimum = 0.0;
+  double maximum = 0.0;
+  int64_t finiteCount = 0;
+  std::vector<uint64_t> keyHistogram; // 65536 buckets, or empty until a collapse needs it
+  /// Call when the map changes.
+  void clear();
+};
 
 /// `out` may alias `map`. NaN stays NaN (and +-inf, not being finite, becomes NaN).
 /// Percentages outside [0, 100] (or NaN) throw std::invalid_argument. The quantile of
@@ -43,9 +62,11 @@ NormalizationSummary normalizeAndCollapse(const float* map, int64_t count,
 /// The two halves of normalizeAndCollapse: the statistics of `map` (collective when
 /// `reduction` is distributed), and their application to a map, which may be another
 /// one: a distributed run takes the statistics over the voxels a process owns and applies
-/// them to its ghost voxels too.
+/// them to its ghost voxels too. With `statistics`, the map's figures are taken from it
+/// when valid and stored in it otherwise; the summary is the same either way.
 NormalizationSummary summarizeMap(const float* map, int64_t count, double collapseMinPercent,
-  double collapseMaxPercent, Reduction* reduction = nullptr);
+  double collapseMaxPercent, Reduction* reduction = nullptr,
+  MapStatistics* statistics = nullptr);
 void applyNormalization(
   const float* map, int64_t count, const NormalizationSummary& summary, float* out);
 

@@ -158,10 +158,13 @@ TEST(MeasuresFilter, NamedArrayMustExist)
 
 TEST(FusionFilter, ReusedNormalizedMapsEqualAFreshFilter)
 {
-  // The filter keeps each normalized map until its raw map or collapse changes; every
-  // decision-only re-execution must give what a new filter gives.
+  // The filter keeps each normalized map until its raw map or collapse changes, and each
+  // raw map's statistics until the raw map changes; every re-execution must give what a new
+  // filter gives, including after model A's data changes under an unchanged collapse.
+  vtkSmartPointer<vtkImageData> volumesA[2] = { MakeVolume(20, 0.0, "a"),
+    MakeVolume(20, 0.35, "a") };
   vtkNew<vtkTrivialProducer> a, b;
-  a->SetOutput(MakeVolume(20, 0.0, "a"));
+  a->SetOutput(volumesA[0]);
   b->SetOutput(MakeVolume(20, 1.0, "b"));
   vtkNew<vtkInformationFusion> kept;
   kept->SetInputAConnection(a->GetOutputPort());
@@ -170,15 +173,23 @@ TEST(FusionFilter, ReusedNormalizedMapsEqualAFreshFilter)
   {
     const char* strategy;
     double collapseMinA, collapseMaxB, threshold;
+    int volumeA;
   };
-  const Step steps[] = { { "NMCE", 0, 0, 1 }, { "NMMI", 0, 0, 1 }, { "NMCE", 10, 0, 1 },
-    { "NMCE", 10, 5, 1 }, { "CEMTT", 10, 5, 0.4 }, { "NMCE", 0, 5, 0.4 },
-    { "NMER", 0, 5, 0.4 }, { "NMEE", 3, 5, 0.4 }, { "NMER", 3, 0, 0.4 } };
+  const Step steps[] = { { "NMCE", 0, 0, 1, 0 }, { "NMMI", 0, 0, 1, 0 }, { "NMCE", 10, 0, 1, 0 },
+    { "NMCE", 10, 5, 1, 0 }, { "CEMTT", 10, 5, 0.4, 0 }, { "NMCE", 0, 5, 0.4, 0 },
+    { "NMCE", 10, 5, 0.4, 1 }, { "NMCE", 12, 5, 0.4, 1 }, { "NMER", 0, 5, 0.4, 1 },
+    { "NMEE", 3, 5, 0.4, 1 }, { "NMER", 3, 0, 0.4, 1 }, { "NMER", 3, 0, 0.4, 0 },
+    { "NMER", 7, 0, 0.4, 0 } };
   const char* arrays[] = { "Fused", "Source", "FusedRedGreen" };
   for (const Step& step : steps)
   {
     SCOPED_TRACE(std::string(step.strategy) + " min A " + std::to_string(step.collapseMinA) +
-      " max B " + std::to_string(step.collapseMaxB));
+      " max B " + std::to_string(step.collapseMaxB) + " volume A " +
+      std::to_string(step.volumeA));
+    if (a->GetOutputDataObject(0) != volumesA[step.volumeA])
+    {
+      a->SetOutput(volumesA[step.volumeA]);
+    }
     vtkNew<vtkInformationFusion> fresh;
     fresh->SetInputAConnection(a->GetOutputPort());
     fresh->SetInputBConnection(b->GetOutputPort());

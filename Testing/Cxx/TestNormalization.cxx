@@ -275,3 +275,97 @@ TEST(Normalization, CutsMatchNthElementAndAreThreadIndependent)
   }
   setThreadCount(0);
 }
+
+TEST(Normalization, EveryNonFiniteKindBesideTheExtremeFiniteValues)
+{
+  // The first radix level counts every key without a test and then drops the buckets of
+  // -inf, +inf and the NaNs of either sign, which lie just outside those of -FLT_MAX and
+  // FLT_MAX. Negative NaNs sort below -inf: counted, they would become the low cut.
+  const float big = std::numeric_limits<float>::max();
+  const float tiny = std::numeric_limits<float>::denorm_min();
+  const float negativeNaN = -std::numeric_limits<float>::quiet_NaN();
+  ASSERT_TRUE(std::signbit(negativeNaN));
+  std::vector<float> m;
+  for (int i = 0; i < 50; ++i)
+  {
+    m.insert(m.end(), { negativeNaN, -kInff, kInff, kNaNf });
+  }
+  m.insert(m.end(), { -big, big, -0.0f, 0.0f, tiny, -tiny, 1.0f, -1.0f, 3.0f });
+  std::vector<float> finite;
+  for (float v : m)
+  {
+    if (std::isfinite(v))
+    {
+      finite.push_back(v);
+    }
+  }
+  std::sort(finite.begin(), finite.end());
+  const int64_t n = static_cast<int64_t>(finite.size());
+  for (int threads : { 1, 3 })
+  {
+    setThreadCount(threads);
+    for (int k = 1; k <= n; ++k)
+    {
+      // A percentage whose ceil(q n / 100) is k, from both sides.
+      const double q = (k - 0.5) * 100.0 / static_cast<double>(n);
+      const NormalizationSummary low = summarizeMap(m.data(), m.size(), q, 0.0);
+      EXPECT_EQ(low.finiteCount, n);
+      EXPECT_EQ(low.minimum, -big);
+      EXPECT_EQ(low.maximum, big);
+      ASSERT_TRUE(low.lowCollapse);
+      EXPECT_EQ(low.lowCut, finite[k - 1]) << "k " << k;
+      const NormalizationSummary high = summarizeMap(m.data(), m.size(), 0.0, 100.0 - q);
+      ASSERT_TRUE(high.highCollapse);
+      EXPECT_EQ(high.highCut, finite[k - 1]) << "k " << k;
+    }
+    const NormalizationSummary all = summarizeMap(m.data(), m.size(), 0.0, 100.0);
+    EXPECT_EQ(all.highCut, -big); // CollapseMax 100: the smallest value
+  }
+  setThreadCount(0);
+}
+
+TEST(Normalization, KeptStatisticsGiveTheSameSummaryForAnyCollapseSequence)
+{
+  std::mt19937 rng(5);
+  std::gamma_distribution<float> gamma(2.0f, 1.5f);
+  std::vector<float> m(300007);
+  for (auto& v : m)
+  {
+    v = gamma(rng);
+  }
+  for (size_t i = 0; i < m.size(); i += 97)
+  {
+    m[i] = kNaNf;
+  }
+  const int64_t n = static_cast<int64_t>(m.size());
+  MapStatistics kept;
+  const double sequence[][2] = { { 0, 0 }, { 0, 0 }, { 10, 0 }, { 0, 0 }, { 10, 0 }, { 2.5, 7 },
+    { 0, 100 }, { 50, 50 }, { 0, 0.001 }, { 99.9, 0 } };
+  for (const auto& c : sequence)
+  {
+    SCOPED_TRACE(std::to_string(c[0]) + " / " + std::to_string(c[1]));
+    const bool hadHistogram = !kept.keyHistogram.empty();
+    const NormalizationSummary fresh = summarizeMap(m.data(), n, c[0], c[1]);
+    const NormalizationSummary reused = summarizeMap(m.data(), n, c[0], c[1], nullptr, &kept);
+    EXPECT_TRUE(kept.valid);
+    // The histogram is made once, by the first collapse, and kept.
+    EXPECT_EQ(!kept.keyHistogram.empty(), hadHistogram || c[0] > 0 || c[1] > 0);
+    EXPECT_EQ(fresh.minimum, reused.minimum);
+    EXPECT_EQ(fresh.maximum, reused.maximum);
+    EXPECT_EQ(fresh.finiteCount, reused.finiteCount);
+    EXPECT_EQ(fresh.lowCollapse, reused.lowCollapse);
+    EXPECT_EQ(fresh.highCollapse, reused.highCollapse);
+    EXPECT_EQ(fresh.lowCut, reused.lowCut);
+    EXPECT_EQ(fresh.highCut, reused.highCut);
+  }
+  // The statistics are what is reused: a changed map without clear() keeps the old range
+  // (the caller's contract), and clear() takes the new one.
+  std::vector<float> changed = m;
+  changed[1] = -5.0f;
+  EXPECT_GT(summarizeMap(changed.data(), n, 10, 0, nullptr, &kept).minimum, -5.0);
+  kept.clear();
+  EXPECT_FALSE(kept.valid);
+  const NormalizationSummary after = summarizeMap(changed.data(), n, 10, 0, nullptr, &kept);
+  EXPECT_EQ(after.minimum, -5.0);
+  EXPECT_EQ(after.lowCut, summarizeMap(changed.data(), n, 10, 0).lowCut);
+}

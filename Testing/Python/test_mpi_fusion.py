@@ -37,8 +37,7 @@ EDGE_STRATEGIES = ["MCE", "NMMI", "NMER", "MEE", "CELTT", "MIMTT", "ERMTT", "EEL
 
 def strategies_of(label):
     return rules.STRATEGIES if label in ("stroke", "phantom") else EDGE_STRATEGIES
-SETTINGS = {"Bins": 64, "CollapseMinA": 5.0, "CollapseMaxA": 2.0, "CollapseMinB": 1.0,
-            "CollapseMaxB": 10.0, "AutomaticThreshold": 1}
+SETTINGS = {"Bins": 64, "AutomaticThreshold": 1}
 FIELDS = ["H_A", "H_B", "H_AB", "MI_AB", "H_B_given_A", "H_A_given_B", "EntropyRate_A",
           "EntropyRate_B", "ErasureEntropy_A", "ErasureEntropy_B", "ThresholdUsed",
           "OverlapFraction"]
@@ -67,9 +66,17 @@ def pipeline(simple, ns, args, dataset):
     return simple.OutputPort(phantom, 0), simple.OutputPort(phantom, 1)
 
 
+# (CollapseMinA, CollapseMaxA, CollapseMinB, CollapseMaxB), by strategy: consecutive
+# strategies of one measure (MCE then NMCE, ...) change only the collapse, which reuses the
+# raw maps' kept statistics (range and radix histogram, global over the ranks).
+COLLAPSES = [(5.0, 2.0, 1.0, 10.0), (0.0, 0.0, 0.0, 3.0), (12.0, 0.0, 4.0, 0.0)]
+
+
 def configure(fusion, strategy):
     fusion.Strategy = strategy
     fusion.ReferenceModel = "B" if strategy.endswith("LTT") else "A"
+    collapse = COLLAPSES[rules.STRATEGIES.index(strategy) % len(COLLAPSES)]
+    fusion.CollapseMinA, fusion.CollapseMaxA, fusion.CollapseMinB, fusion.CollapseMaxB = collapse
 
 
 def worker(args, label):
