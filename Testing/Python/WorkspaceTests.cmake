@@ -2,6 +2,10 @@
 infofusion_add_pvpython_test(Workspace test_workspace.py RENDERING)
 infofusion_add_pvpython_test(ContactSheetStroke contact_sheet_stroke.py RENDERING
   ARGS --fused-representation "Fusion Volume")
+# AUTO's default output on the real-data table's pairs (issue 11): a slice and 3D each. It
+# needs ../shared/data and exits 77 (skipped) without it.
+infofusion_add_pvpython_test(ContactSheetAuto contact_sheet_auto.py RENDERING)
+set_tests_properties(Python.ContactSheetAuto PROPERTIES SKIP_RETURN_CODE 77)
 
 # The real paraview executable: both plugins load, the stroke pair's readers and the fusion
 # sit in the pipeline browser, the fused volume is drawn, and the InfoFusion toolbar button
