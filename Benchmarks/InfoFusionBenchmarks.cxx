@@ -243,7 +243,7 @@ void BM_ChannelTables(benchmark::State& state)
 
 /// The pieces of BM_ChannelTables alone, for the 8x / thesis ratio. Args: workload, threads,
 /// piece (0: quantize A, 1: the joint histogram of the two bin arrays, 2: the tables from
-/// the joint histogram).
+/// the joint histogram, 3: the specific-information tables I2, I3 from the same histogram).
 void BM_ChannelPiece(benchmark::State& state)
 {
   const Workload& w = workload(static_cast<int>(state.range(0)));
@@ -267,6 +267,9 @@ void BM_ChannelPiece(benchmark::State& state)
         break;
       case 1:
         computeJointHistogram(qa, qb, joint);
+        break;
+      case 3:
+        computeSpecificInformations(joint, measures);
         break;
       default:
         computeChannelMeasures(joint, measures);
@@ -295,6 +298,37 @@ void BM_ChannelMaps(benchmark::State& state)
     computeJointHistogram(qa, qb, joint);
     computeChannelMeasures(joint, measures);
     mapChannelMeasuresToVoxels(qa, qb, measures, ceA.data(), ceB.data(), miA.data(), miB.data());
+    benchmark::ClobberMemory();
+  };
+  body(); // untimed first execution: re-executions reuse every buffer
+  for (auto _ : state)
+  {
+    body();
+  }
+  setLabel(state, w);
+}
+
+/// The specific-information maps I2_A, I2_B, I3_A, I3_B (SPEC 11) from their tables (made
+/// once, untimed), re-executed into the same output buffers: the pass the filter adds for
+/// MI2 ... NMI3, apart from the CE/MI maps. Args: workload, threads.
+void BM_SpecificInformationMaps(benchmark::State& state)
+{
+  const Workload& w = workload(static_cast<int>(state.range(0)));
+  setThreadCount(static_cast<int>(state.range(1)));
+  const int64_t n = w.shape.voxelCount();
+  QuantizedModel qa, qb;
+  JointHistogram joint;
+  ChannelMeasures measures;
+  quantize(w.a.data(), w.overlap.data(), n, 256, qa);
+  quantize(w.b.data(), w.overlap.data(), n, 256, qb);
+  computeJointHistogram(qa, qb, joint);
+  computeChannelMeasures(joint, measures);
+  computeSpecificInformations(joint, measures);
+  std::vector<float> i2A(n), i2B(n), i3A(n), i3B(n);
+  auto body = [&]
+  {
+    mapSpecificInformationsToVoxels(
+      qa, qb, measures, i2A.data(), i2B.data(), i3A.data(), i3B.data());
     benchmark::ClobberMemory();
   };
   body(); // untimed first execution: re-executions reuse every buffer
@@ -646,7 +680,8 @@ void fusionArgs(benchmark::internal::Benchmark* b)
   b->ArgNames({ "size", "threads", "strategy" });
   for (int t : { 1, 2 })
   {
-    for (int strategy : { vtkInformationFusion::MCE, vtkInformationFusion::NMER })
+    for (int strategy :
+      { vtkInformationFusion::MCE, vtkInformationFusion::NMER, vtkInformationFusion::MI2 })
     {
       b->Args({ 0, t, strategy });
     }
@@ -704,10 +739,14 @@ void higherOrderArgs(benchmark::internal::Benchmark* b)
 BENCHMARK(BM_ChannelTables)->Apply(channelArgs)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ChannelPiece)
   ->ArgNames({ "size", "threads", "piece" })
-  ->ArgsProduct({ { 0, 1 }, { 1 }, { 0, 1, 2 } })
+  ->ArgsProduct({ { 0, 1 }, { 1 }, { 0, 1, 2, 3 } })
   ->UseRealTime()
   ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ChannelMaps)->Apply(channelArgs)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SpecificInformationMaps)
+  ->Apply(channelArgs)
+  ->UseRealTime()
+  ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HigherOrder)->Apply(higherOrderArgs)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FusionFirstExecution)
   ->Apply(fusionArgs)

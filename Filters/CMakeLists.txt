@@ -11,6 +11,7 @@ set(classes
 # Shared plumbing of the two-input filters; not wrapped.
 set(private_classes
   vtkFusionDistribution
+  vtkFusionForeground
   vtkFusionInputs
   vtkFusionMeasureCache
   vtkFusionOutput)

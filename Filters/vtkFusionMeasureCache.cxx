@@ -108,11 +108,12 @@ vtkFloatArray* MapArray(vtkSmartPointer<vtkFloatArray>& map, const char* name, v
 bool vtkFusionMeasureCache::Key::operator==(const Key& o) const
 {
   return imageA == o.imageA && imageB == o.imageB && arrayA == o.arrayA && arrayB == o.arrayB &&
-    timeA == o.timeA && timeB == o.timeB && bins == o.bins;
+    timeA == o.timeA && timeB == o.timeB && bins == o.bins &&
+    automaticForeground == o.automaticForeground;
 }
 
-bool vtkFusionMeasureCache::Prepare(
-  vtkFusionInputs& inputs, int bins, const Progress& progress, std::string& error)
+bool vtkFusionMeasureCache::Prepare(vtkFusionInputs& inputs, int bins, bool automaticForeground,
+  const Progress& progress, std::string& error)
 {
   vtkDataArray* arrayB = inputs.ArrayBOnGridA;
   Key key;
@@ -123,21 +124,25 @@ bool vtkFusionMeasureCache::Prepare(
   key.timeA = TimeOf(inputs.ImageA, inputs.ArrayA);
   key.timeB = TimeOf(inputs.ImageB, arrayB);
   key.bins = bins;
+  key.automaticForeground = automaticForeground;
 
   const bool sameInputs = this->CachedBOnGridA && key.imageA == this->Current.imageA &&
     key.imageB == this->Current.imageB && key.arrayA == this->Current.arrayA &&
     key.arrayB == this->Current.arrayB && key.timeA == this->Current.timeA &&
     key.timeB == this->Current.timeB;
-  bool miss = !(sameInputs && key.bins == this->Current.bins);
+  bool miss = !(sameInputs && key.bins == this->Current.bins &&
+    key.automaticForeground == this->Current.automaticForeground);
+  bool foregroundChanged = !sameInputs || key.automaticForeground != this->Current.automaticForeground;
   bool changed = !sameInputs;
   vtkFusionDistribution* dist = this->Distribution;
   if (dist)
   {
     // Every rank must take the same path: one rank's miss makes all recompute.
-    uint64_t flags[2] = { miss ? 1u : 0u, changed ? 1u : 0u };
-    dist->sum(flags, 2);
+    uint64_t flags[3] = { miss ? 1u : 0u, changed ? 1u : 0u, foregroundChanged ? 1u : 0u };
+    dist->sum(flags, 3);
     miss = flags[0] > 0;
     changed = flags[1] > 0;
+    foregroundChanged = flags[2] > 0;
   }
   if (!miss)
   {
@@ -173,6 +178,11 @@ bool vtkFusionMeasureCache::Prepare(
       this->CachedOverlap = inputs.Overlap;
       this->CachedResampled = inputs.Resampled;
       this->CachedOverlapCount = inputs.OverlapCount;
+    }
+    if (foregroundChanged && !this->FindForeground(inputs, automaticForeground, error))
+    {
+      this->Current = Key();
+      return false;
     }
     if (progress)
     {
@@ -276,9 +286,85 @@ int64_t vtkFusionMeasureCache::GlobalOverlapCountOf(const vtkFusionInputs& input
   return static_cast<int64_t>(count);
 }
 
+bool vtkFusionMeasureCache::FindForeground(
+  vtkFusionInputs& inputs, bool automatic, std::string& error)
+{
+  this->ForegroundIsAutomatic = automatic;
+  this->ForegroundFallback = false;
+  this->CachedValid = this->CachedOverlap;
+  this->Foreground.Mask.clear();
+  if (!automatic)
+  {
+    this->ForegroundCount = this->GlobalOverlapCountOf(inputs);
+    return true;
+  }
+  const infofusion::GridShape shape = inputs.GridA.shape;
+  int64_t local[6] = { 0, shape.nx, 0, shape.ny, 0, shape.nz };
+  int64_t owned[6] = { 0, shape.nx, 0, shape.ny, 0, shape.nz };
+  infofusion::GridShape whole = shape;
+  if (this->Distribution)
+  {
+    // Boxes in the whole grid's indices: the models cover the working extent.
+    const int* w = this->Distribution->Whole;
+    whole = infofusion::GridShape{ w[1] - w[0] + 1, w[3] - w[2] + 1, w[5] - w[4] + 1 };
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      const int64_t offset = this->WorkingExtent[2 * axis] - w[2 * axis];
+      local[2 * axis] = offset;
+      local[2 * axis + 1] = offset + (this->WorkingExtent[2 * axis + 1] - this->WorkingExtent[2 * axis] + 1);
+      owned[2 * axis] = offset + this->OwnedBox[2 * axis];
+      owned[2 * axis + 1] = offset + this->OwnedBox[2 * axis + 1];
+    }
+    if (vtkFusionDistribution::IsEmpty(this->WorkingExtent))
+    {
+      std::fill(local, local + 6, 0);
+      std::fill(owned, owned + 6, 0);
+    }
+  }
+  const uint8_t* overlap = this->CachedOverlap.empty() ? nullptr : this->CachedOverlap.data();
+  if (!this->Foreground.Compute(inputs.ArrayA, this->CachedBOnGridA, overlap, whole, local,
+        owned, this->Distribution, error))
+  {
+    return false;
+  }
+  this->ForegroundCount = this->Foreground.Count;
+  std::vector<uint8_t>& valid = this->CachedValid;
+  valid = this->Foreground.Mask;
+  for (size_t v = 0; v < valid.size() && !this->CachedOverlap.empty(); ++v)
+  {
+    valid[v] = static_cast<uint8_t>(valid[v] & this->CachedOverlap[v]);
+  }
+  // Foreground voxels inside B's overlap, over every rank.
+  uint64_t count = 0;
+  const int64_t grid[6] = { 0, shape.nx, 0, shape.ny, 0, shape.nz };
+  const int64_t* box = this->Distribution ? this->OwnedBox : grid;
+  for (int64_t z = box[4]; z < box[5]; ++z)
+  {
+    for (int64_t y = box[2]; y < box[3]; ++y)
+    {
+      const uint8_t* row = valid.data() + shape.index(box[0], y, z);
+      count += static_cast<uint64_t>(std::count(row, row + (box[1] - box[0]), uint8_t(1)));
+    }
+  }
+  if (this->Distribution)
+  {
+    this->Distribution->sum(&count, 1);
+  }
+  if (count == 0)
+  {
+    // Nothing left to measure: every voxel counts instead, and the filter says so.
+    this->ForegroundFallback = true;
+    this->CachedValid = this->CachedOverlap;
+    this->Foreground.Mask.clear();
+    this->ForegroundIsAutomatic = false;
+    this->ForegroundCount = this->GlobalOverlapCountOf(inputs);
+  }
+  return true;
+}
+
 bool vtkFusionMeasureCache::QuantizeModels(vtkFusionInputs& inputs, int bins, std::string& error)
 {
-  const uint8_t* overlap = this->CachedOverlap.empty() ? nullptr : this->CachedOverlap.data();
+  const uint8_t* overlap = this->CachedValid.empty() ? nullptr : this->CachedValid.data();
   try
   {
     infofusion::checkBinCount(bins);
@@ -328,7 +414,8 @@ bool vtkFusionMeasureCache::EnsureChannelMeasures(const Progress& progress, std:
   }
   try
   {
-    infofusion::JointHistogram joint;
+    // Kept: AUTO fits its classes to it.
+    infofusion::JointHistogram& joint = this->Joint;
     if (!this->Distribution)
     {
       infofusion::computeJointHistogram(this->ModelA, this->ModelB, joint);
@@ -343,6 +430,9 @@ bool vtkFusionMeasureCache::EnsureChannelMeasures(const Progress& progress, std:
       this->Distribution->sum(&joint.total, 1);
     }
     infofusion::computeChannelMeasures(joint, this->Channel);
+    // The I2/I3 tables cost one pass over the histogram (no voxel); their maps are made
+    // only when asked (EnsureSpecificInformationMaps), without this histogram.
+    infofusion::computeSpecificInformations(joint, this->Channel);
     const vtkIdType n = static_cast<vtkIdType>(this->ModelA.bins.size());
     // One pass writes all four maps (each voxel's two bins are read once).
     infofusion::mapChannelMeasuresToVoxels(this->ModelA, this->ModelB, this->Channel,
@@ -366,6 +456,60 @@ bool vtkFusionMeasureCache::EnsureChannelMeasures(const Progress& progress, std:
   }
   ++this->ChannelRuns;
   this->HasChannel = true;
+  return true;
+}
+
+bool vtkFusionMeasureCache::EnsureSpecificInformationMaps(
+  const Progress& progress, std::string& error, bool second, bool third)
+{
+  if (!this->HasChannel && !this->EnsureChannelMeasures(progress, error))
+  {
+    return false;
+  }
+  const bool need2 = second && !this->HasSpecificInformation2();
+  const bool need3 = third && !this->HasSpecificInformation3();
+  if (!need2 && !need3)
+  {
+    return true;
+  }
+  try
+  {
+    const vtkIdType n = static_cast<vtkIdType>(this->ModelA.bins.size());
+    // One pass writes the maps asked (each voxel's two bins are read once).
+    infofusion::mapSpecificInformationsToVoxels(this->ModelA, this->ModelB, this->Channel,
+      need2 ? MapArray(this->SpecificInformation2A, "I2_A", n)->GetPointer(0) : nullptr,
+      need2 ? MapArray(this->SpecificInformation2B, "I2_B", n)->GetPointer(0) : nullptr,
+      need3 ? MapArray(this->SpecificInformation3A, "I3_A", n)->GetPointer(0) : nullptr,
+      need3 ? MapArray(this->SpecificInformation3B, "I3_B", n)->GetPointer(0) : nullptr);
+    if (need2)
+    {
+      this->CropToOutput(this->SpecificInformation2A);
+      this->CropToOutput(this->SpecificInformation2B);
+    }
+    if (need3)
+    {
+      this->CropToOutput(this->SpecificInformation3A);
+      this->CropToOutput(this->SpecificInformation3B);
+    }
+  }
+  catch (const std::exception& e)
+  {
+    error = std::string("Cannot compute the specific informations: ") + e.what();
+    return false;
+  }
+  if (progress)
+  {
+    progress(0.5);
+  }
+  ++this->SpecificInformationRuns;
+  if (need2)
+  {
+    this->SpecificInformation2Of = this->ChannelRuns;
+  }
+  if (need3)
+  {
+    this->SpecificInformation3Of = this->ChannelRuns;
+  }
   return true;
 }
 

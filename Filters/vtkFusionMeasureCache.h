@@ -5,9 +5,9 @@
  *
  * The thesis (section 4.4) precomputes the measures so that "the other clicks only
  * update the transfer functions". This cache holds B on A's grid, both quantized
- * models, the channel maps (CE, MI) and the higher-order maps (ER, EE), and
- * recomputes each only when an input, its array or Bins changes. Maps are computed
- * lazily: a strategy that needs only CE never pays for ER.
+ * models, the channel maps (CE, MI), the specific-information maps (I2, I3) and the
+ * higher-order maps (ER, EE), and recomputes each only when an input, its array or Bins
+ * changes. Maps are computed lazily: a strategy that needs only CE never pays for ER or I2.
  */
 #ifndef vtkFusionMeasureCache_h
 #define vtkFusionMeasureCache_h
@@ -16,6 +16,7 @@
 #include "ChannelMeasures.h"
 #include "HigherOrderMeasures.h"
 #include "Quantization.h"
+#include "vtkFusionForeground.h"
 #include "vtkFusionInputs.h"
 
 #include "vtkFloatArray.h"
@@ -35,9 +36,27 @@ public:
   /// Brings B onto A's grid and quantizes both, unless the same inputs, arrays and
   /// bin count were prepared last time. `inputs` must have been gathered; on a cache
   /// hit its resampled B is replaced by the cached one.
-  bool Prepare(vtkFusionInputs& inputs, int bins, const Progress& progress, std::string& error);
-  /// CE_A, CE_B, MI_A, MI_B and the global entropies.
+  /// With `automaticForeground` (SPEC 11), the background of both models is found and
+  /// left out: it is then not valid in either model, so no statistic counts it.
+  bool Prepare(vtkFusionInputs& inputs, int bins, bool automaticForeground,
+    const Progress& progress, std::string& error);
+  /// CE_A, CE_B, MI_A, MI_B and the global entropies (and the I2/I3 per-bin tables, from
+  /// the same joint histogram: summed over the ranks when distributed).
   bool EnsureChannelMeasures(const Progress& progress, std::string& error);
+  /// I2_A, I2_B (second) and I3_A, I3_B (third), SPEC 11, from the channel's tables; the
+  /// channel measures first if they are not up to date. A separate pass over the voxels,
+  /// made only when asked. (A distributed rank may ask only one kind, to hold less memory.)
+  bool EnsureSpecificInformationMaps(const Progress& progress, std::string& error,
+    bool second = true, bool third = true);
+  /// Whether the I2 (I3) maps are those of the current channel measures.
+  bool HasSpecificInformation2() const
+  {
+    return this->HasChannel && this->SpecificInformation2Of == this->ChannelRuns;
+  }
+  bool HasSpecificInformation3() const
+  {
+    return this->HasChannel && this->SpecificInformation3Of == this->ChannelRuns;
+  }
   /// ER_A, ER_B, EE_A, EE_B and the higher-order globals.
   /// (A distributed rank may ask only one kind of map, to hold less memory.)
   bool EnsureHigherOrderMeasures(const Progress& progress, std::string& error,
@@ -61,14 +80,31 @@ public:
   /// True when the last Prepare reused the models (nothing recomputed).
   bool LastPrepareWasHit() const { return this->LastHit; }
 
+  /// SPEC 11's foreground of the last Prepare (with Foreground 'All': every voxel, an
+  /// empty mask).
+  vtkFusionForeground Foreground;
+  /// The foreground's voxel count over the whole grid (every rank), and whether the
+  /// automatic rule made it.
+  int64_t ForegroundCount = 0;
+  bool ForegroundIsAutomatic = false;
+  /// True when the automatic rule left no foreground voxel inside the overlap: every voxel
+  /// was then counted (the filters warn).
+  bool ForegroundFallback = false;
+  /// The foreground mask on the models' extent, empty when every voxel is foreground.
+  const std::vector<uint8_t>& ForegroundMask() const { return this->Foreground.Mask; }
+
   infofusion::QuantizedModel ModelA;
   infofusion::QuantizedModel ModelB;
   infofusion::GridShape Shape;
   infofusion::ChannelMeasures Channel;
+  /// The (global) joint histogram of the last channel run.
+  infofusion::JointHistogram Joint;
   infofusion::HigherOrderGlobals HigherOrderA;
   infofusion::HigherOrderGlobals HigherOrderB;
   vtkSmartPointer<vtkFloatArray> ConditionalEntropyA, ConditionalEntropyB;
   vtkSmartPointer<vtkFloatArray> MutualInformationA, MutualInformationB;
+  vtkSmartPointer<vtkFloatArray> SpecificInformation2A, SpecificInformation2B;
+  vtkSmartPointer<vtkFloatArray> SpecificInformation3A, SpecificInformation3B;
   vtkSmartPointer<vtkFloatArray> EntropyRateA, EntropyRateB;
   vtkSmartPointer<vtkFloatArray> ErasureEntropyA, ErasureEntropyB;
   bool HasChannel = false;
@@ -79,9 +115,12 @@ public:
   int QuantizationRuns = 0;
   int ChannelRuns = 0;
   int HigherOrderRuns = 0;
+  int SpecificInformationRuns = 0;
 
 private:
   bool QuantizeModels(vtkFusionInputs& inputs, int bins, std::string& error);
+  /// The foreground and CachedValid for the current inputs (collective when distributed).
+  bool FindForeground(vtkFusionInputs& inputs, bool automatic, std::string& error);
   /// The blocks this process counts: the owned box when distributed, else the grid.
   infofusion::CountRegion Region() const
   {
@@ -95,6 +134,12 @@ private:
 
   /// A map computed on the models' extent, cut to the output piece (distributed only).
   void CropToOutput(vtkSmartPointer<vtkFloatArray>& map) const;
+
+  // The ChannelRuns whose tables the I2 (I3) maps were made from (-1: none). Every
+  // recomputation of the channel measures (a new joint histogram) counts a run, so the
+  // maps are stale exactly when this differs from ChannelRuns.
+  int SpecificInformation2Of = -1;
+  int SpecificInformation3Of = -1;
 
   vtkFusionDistribution* Distribution = nullptr;
   int64_t OwnedBox[6] = { 0, 0, 0, 0, 0, 0 };
@@ -111,6 +156,7 @@ private:
     vtkMTimeType timeA = 0;
     vtkMTimeType timeB = 0;
     int bins = 0;
+    bool automaticForeground = false;
     bool operator==(const Key& o) const;
   };
   Key Current;
@@ -118,6 +164,8 @@ private:
   // B on A's grid, kept with its key so an unchanged B is not resampled again.
   vtkSmartPointer<vtkDataArray> CachedBOnGridA;
   std::vector<uint8_t> CachedOverlap;
+  /// What the models count: the overlap and (automatic) the foreground; empty = all.
+  std::vector<uint8_t> CachedValid;
   bool CachedResampled = false;
   int64_t CachedOverlapCount = 0;
 };

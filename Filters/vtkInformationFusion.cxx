@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkInformationFusion.h"
 
+#include "AutoFusion.h"
 #include "FusionRules.h"
 #include "Normalization.h"
 #include "vtkFusionDistribution.h"
@@ -18,6 +19,7 @@
 #include "vtkPointData.h"
 #include "vtkUnsignedCharArray.h"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <string>
@@ -49,6 +51,32 @@ bool ComposeWithB(const TA* a, vtkDataArray* b, const infofusion::QuantizedModel
   return true;
 }
 
+/// SPEC 11: background voxels show A's value normalized over A's (foreground) range.
+template <typename T>
+void FillBackgroundTyped(const T* a, const uint8_t* foreground, const infofusion::QuantizedModel& modelA,
+  int64_t n, float* fused, uint8_t* redGreen)
+{
+  const double lo = modelA.lo;
+  const double span = modelA.hi - modelA.lo;
+  for (int64_t v = 0; v < n; ++v)
+  {
+    if (foreground[v])
+    {
+      continue;
+    }
+    const double value = static_cast<double>(a[v]);
+    if (!std::isfinite(value))
+    {
+      continue; // not valid in A: Fused stays NaN
+    }
+    const double f = span > 0.0 ? std::min(1.0, std::max(0.0, (value - lo) / span)) : 0.0;
+    fused[v] = static_cast<float>(f);
+    redGreen[3 * v] = static_cast<uint8_t>(std::floor(255.0 * f + 0.5));
+    redGreen[3 * v + 1] = 0;
+    redGreen[3 * v + 2] = 0;
+  }
+}
+
 template <typename ArrayT>
 ArrayT* Reuse(vtkSmartPointer<ArrayT>& array, const char* name, int components, vtkIdType n)
 {
@@ -77,6 +105,17 @@ vtkInformationFusion::vtkInformationFusion()
 }
 
 vtkInformationFusion::~vtkInformationFusion() = default;
+
+void vtkInformationFusion::SetThreshold(double threshold)
+{
+  if (threshold != this->Threshold)
+  {
+    // Remembered so that a threshold set under AutomaticThreshold is reported, not ignored.
+    this->ThresholdWasSet = true;
+    this->Threshold = threshold;
+    this->Modified();
+  }
+}
 
 void vtkInformationFusion::SetStrategyName(const char* name)
 {
@@ -109,6 +148,8 @@ double vtkInformationFusion::GlobalMeasureOf(int measure, bool referenceIsA) con
       return referenceIsA ? cache.Channel.conditionalEntropyBgivenA
                           : cache.Channel.conditionalEntropyAgivenB;
     case infofusion::Measure::MutualInformation:
+    case infofusion::Measure::SpecificInformation2: // each I_k averages to I(A;B) (SPEC 11)
+    case infofusion::Measure::SpecificInformation3:
       return cache.Channel.mutualInformation;
     case infofusion::Measure::EntropyRate:
       return referenceIsA ? cache.HigherOrderA.entropyRate : cache.HigherOrderB.entropyRate;
@@ -135,9 +176,11 @@ bool vtkInformationFusion::CheckParameters()
 {
   if (this->Strategy < 0 || this->Strategy >= infofusion::kStrategyCount)
   {
-    vtkErrorMacro(<< "Strategy " << this->Strategy << " is not one of the 16 strategies (0 to 15: "
-                  << "MCE NMCE MMI NMMI MER NMER MEE NMEE CEMTT CELTT MIMTT MILTT ERMTT ERLTT "
-                     "EEMTT EELTT).");
+    vtkErrorMacro(<< "Strategy " << this->Strategy << " is not one of the "
+                  << infofusion::kStrategyCount << " strategies (0 to "
+                  << infofusion::kStrategyCount - 1
+                  << ": MCE NMCE MMI NMMI MER NMER MEE NMEE CEMTT CELTT MIMTT MILTT ERMTT ERLTT "
+                     "EEMTT EELTT MI2 NMI2 MI3 NMI3 AUTO).");
     return false;
   }
   if (this->ReferenceModel != 0 && this->ReferenceModel != 1)
@@ -187,6 +230,26 @@ int vtkInformationFusion::RequestData(
   vtkFusionMeasureCache& cache = *this->Cache;
   vtkFusionDistribution* dist = this->Distribution();
   const bool distributed = dist->IsDistributed();
+  // The specific-information maps (SPEC 11) are a pass of their own, made only for the
+  // strategies that read them. Serially both kinds (a later I2 <-> I3 switch costs
+  // nothing); a distributed rank only the kind asked, as for ER and EE.
+  const bool second = measure == infofusion::Measure::SpecificInformation2;
+  const bool third = measure == infofusion::Measure::SpecificInformation3;
+  const int specificRunsBefore = cache.SpecificInformationRuns;
+  if (second || third)
+  {
+    std::string error;
+    bool ok = cache.EnsureSpecificInformationMaps(
+      [this](double p) { this->UpdateProgress(p); }, error, second || !distributed,
+      third || !distributed);
+    ok = dist->Agree(ok) && ok;
+    if (!ok)
+    {
+      vtkErrorMacro(<< (error.empty() ? std::string("Another MPI rank failed (see its error).")
+                                      : error));
+      return 0;
+    }
+  }
 
   vtkFloatArray* rawA = nullptr;
   vtkFloatArray* rawB = nullptr;
@@ -212,6 +275,16 @@ int vtkInformationFusion::RequestData(
       rawA = cache.ErasureEntropyA;
       rawB = cache.ErasureEntropyB;
       measureName = "EE";
+      break;
+    case infofusion::Measure::SpecificInformation2:
+      rawA = cache.SpecificInformation2A;
+      rawB = cache.SpecificInformation2B;
+      measureName = "I2";
+      break;
+    case infofusion::Measure::SpecificInformation3:
+      rawA = cache.SpecificInformation3A;
+      rawB = cache.SpecificInformation3B;
+      measureName = "I3";
       break;
   }
 
@@ -318,8 +391,21 @@ int vtkInformationFusion::RequestData(
       : this->Threshold;
     thresholdUsed = parameters.threshold;
     const bool normalized = infofusion::isNormalized(strategy);
-    infofusion::decideSource(parameters, normalized ? normalizedA : outRawA->GetPointer(0),
-      normalized ? normalizedB : outRawB->GetPointer(0), modelA, modelB, source);
+    if (strategy == infofusion::FusionStrategy::AUTO)
+    {
+      // The rule depends only on the (global) joint histogram: refitted when it changes.
+      if (!this->AutoRule || this->AutoRuleOf != cache.ChannelRuns)
+      {
+        this->AutoRule.reset(new infofusion::AutoFusionRule(infofusion::fitAutoRule(cache.Joint)));
+        this->AutoRuleOf = cache.ChannelRuns;
+      }
+      infofusion::decideAutoSource(*this->AutoRule, modelA, modelB, source);
+    }
+    else
+    {
+      infofusion::decideSource(parameters, normalized ? normalizedA : outRawA->GetPointer(0),
+        normalized ? normalizedB : outRawB->GetPointer(0), modelA, modelB, source);
+    }
     vtkDataArray* a = outA;
     vtkDataArray* b = outB;
     bool typed = false;
@@ -332,6 +418,30 @@ int vtkInformationFusion::RequestData(
     {
       vtkErrorMacro(<< "The inputs' array types are not numeric.");
       return 0;
+    }
+    if (cache.ForegroundIsAutomatic)
+    {
+      const std::vector<uint8_t>& mask = cache.ForegroundMask();
+      std::vector<uint8_t> croppedMask;
+      if (cropped)
+      {
+        croppedMask.resize(static_cast<size_t>(n));
+        uint8_t* dst = croppedMask.data();
+        for (int64_t z = outputBox[4]; z < outputBox[5]; ++z)
+        {
+          for (int64_t y = outputBox[2]; y < outputBox[3]; ++y)
+          {
+            const uint8_t* row = mask.data() + cache.Shape.index(outputBox[0], y, z);
+            dst = std::copy(row, row + (outputBox[1] - outputBox[0]), dst);
+          }
+        }
+      }
+      const uint8_t* foreground = cropped ? croppedMask.data() : mask.data();
+      switch (a->GetDataType())
+      {
+        vtkTemplateMacro(FillBackgroundTyped(static_cast<const VTK_TT*>(a->GetVoidPointer(0)),
+          foreground, modelA, n, fused, redGreen));
+      }
     }
   }
   catch (const std::exception& e)
@@ -352,7 +462,23 @@ int vtkInformationFusion::RequestData(
   pd->AddArray(this->NormalizedB);
 
   vtkFieldData* fd = output->GetFieldData();
+  if (cache.SpecificInformationRuns != specificRunsBefore)
+  {
+    // WriteModels counts the other stages; the I2/I3 maps were computed here.
+    vtkFusionOutput::SetFieldValue(fd, "MeasureCacheHit", 0);
+  }
   vtkFusionOutput::SetFieldString(fd, "Strategy", this->GetStrategyName());
+  if (strategy == infofusion::FusionStrategy::AUTO && this->AutoRule)
+  {
+    vtkFusionOutput::SetFieldString(fd, "AutoRule", this->AutoRule->describe().c_str());
+  }
+  if (infofusion::isAsymmetric(strategy) && this->AutomaticThreshold && this->ThresholdWasSet)
+  {
+    vtkWarningMacro(<< "Threshold = " << this->Threshold
+                    << " is not used: AutomaticThreshold is on, so T is the reference model's "
+                       "global measure ("
+                    << thresholdUsed << " bits). Turn AutomaticThreshold off to use Threshold.");
+  }
   if (infofusion::isAsymmetric(strategy))
   {
     vtkFusionOutput::SetFieldValue(fd, "ThresholdUsed", thresholdUsed);

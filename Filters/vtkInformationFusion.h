@@ -4,14 +4,15 @@
  * @brief   voxel-by-voxel fusion of two co-registered volumes by an information measure
  *
  * Input port 0 is model A, port 1 model B (B is resampled onto A's grid when the
- * grids differ). At each voxel one of the 16 strategies of SPEC section 6 picks the
- * model that shows. Output point arrays on A's grid:
+ * grids differ). At each voxel one of the strategies of SPEC sections 6 and 11 picks
+ * the model that shows. Output point arrays on A's grid:
  * - Fused (float): the chosen model's intensity normalized to [0,1] over its range;
  * - Source (uint8): 0 where A was chosen, 1 where B was;
  * - FusedRedGreen (3 x uint8): A in a red scale, B in a green scale;
  * - A and B under their own names;
  * - the raw measure maps the strategy used (e.g. CE_A, CE_B) and their normalized,
- *   collapsed versions (CE_A_Normalized, CE_B_Normalized) for colour-coded display.
+ *   collapsed versions (CE_A_Normalized, CE_B_Normalized) for colour-coded display;
+ *   MI2/NMI2 use I2_A, I2_B and MI3/NMI3 I3_A, I3_B (the specific informations).
  *
  * The quantized models and the measure maps are cached: changing only Strategy,
  * ReferenceModel, Threshold or a collapse re-runs the decision, not the measures.
@@ -26,6 +27,10 @@
 #include <memory> // for std::unique_ptr
 
 class vtkFloatArray;
+namespace infofusion
+{
+struct AutoFusionRule;
+}
 class vtkUnsignedCharArray;
 
 class INFOFUSIONFILTERS_EXPORT vtkInformationFusion : public vtkTwoModelAlgorithm
@@ -35,18 +40,22 @@ public:
   vtkTypeMacro(vtkInformationFusion, vtkTwoModelAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  /// The strategies, in the order of SPEC section 6.
+  /// The strategies, in the order of SPEC section 6, then those of SPEC section 11.
   enum Strategies
   {
     MCE, NMCE, MMI, NMMI, MER, NMER, MEE, NMEE,
-    CEMTT, CELTT, MIMTT, MILTT, ERMTT, ERLTT, EEMTT, EELTT
+    CEMTT, CELTT, MIMTT, MILTT, ERMTT, ERLTT, EEMTT, EELTT,
+    MI2, NMI2, MI3, NMI3,
+    AUTO
   };
 
   ///@{
-  /// The fusion strategy (default MILTT). Out-of-range values are refused at execution.
+  /// The fusion strategy (default AUTO, SPEC 11: no parameter). Out-of-range values are
+  /// refused at execution.
   vtkSetMacro(Strategy, int);
   vtkGetMacro(Strategy, int);
-  /// By name ("MCE" ... "EELTT"); an unknown name is an error and leaves it unchanged.
+  /// By name ("MCE" ... "EELTT", "MI2" ... "NMI3", "AUTO"); an unknown name is an error
+  /// and leaves it unchanged.
   void SetStrategyName(const char* name);
   const char* GetStrategyName() const;
   ///@}
@@ -60,7 +69,9 @@ public:
   ///@{
   /// Threshold T in bits on the raw measure, for the asymmetric strategies. Used when
   /// AutomaticThreshold is off.
-  vtkSetMacro(Threshold, double);
+  /// Setting it while AutomaticThreshold is on is reported by a warning at execution (the
+  /// GUI greys the field out).
+  void SetThreshold(double threshold);
   vtkGetMacro(Threshold, double);
   ///@}
 
@@ -92,11 +103,11 @@ protected:
   ~vtkInformationFusion() override;
 
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
-  /// CE and MI strategies read no neighbour; ER and EE read 2 voxels around.
+  /// CE, MI, I2 and I3 strategies read no neighbour; ER and EE read 2 voxels around.
   int GhostRadius() const override;
 
-  // The best of the 16 on the phantom's objective quality table (README).
-  int Strategy = MILTT;
+  // AUTO needs no parameter and shows both models on real pairs (README).
+  int Strategy = AUTO;
   int ReferenceModel = 0;
   double Threshold = 1.0;
   vtkTypeBool AutomaticThreshold = true;
@@ -132,6 +143,10 @@ private:
   // unchanged: a collapse change then skips two full passes. Opaque here, being a core type.
   struct RawMapStatistics;
   std::unique_ptr<RawMapStatistics> Statistics;
+  // AUTO's rule, fitted to the joint histogram of channel run AutoRuleOf.
+  std::unique_ptr<infofusion::AutoFusionRule> AutoRule;
+  int AutoRuleOf = -1;
+  bool ThresholdWasSet = false;
 };
 
 #endif

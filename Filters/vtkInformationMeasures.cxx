@@ -1,15 +1,19 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkInformationMeasures.h"
 
+#include "vtkFusionDistribution.h"
 #include "vtkFusionInputs.h"
 #include "vtkFusionMeasureCache.h"
 #include "vtkFusionOutput.h"
 
 #include "vtkDataArray.h"
+#include "vtkFieldData.h"
 #include "vtkImageData.h"
 #include "vtkInformationVector.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
+
+#include <string>
 
 vtkStandardNewMacro(vtkInformationMeasures);
 
@@ -23,14 +27,37 @@ int vtkInformationMeasures::RequestData(
   {
     return 0;
   }
+  // The specific informations I2 and I3 (SPEC 11, 12): their maps are a pass of their own.
+  vtkFusionMeasureCache& cache = *this->Cache;
+  const int specificRunsBefore = cache.SpecificInformationRuns;
+  {
+    std::string error;
+    bool ok =
+      cache.EnsureSpecificInformationMaps([this](double p) { this->UpdateProgress(p); }, error);
+    ok = this->Distribution()->Agree(ok) && ok;
+    if (!ok)
+    {
+      vtkErrorMacro(<< (error.empty() ? std::string("Another MPI rank failed (see its error).")
+                                      : error));
+      return 0;
+    }
+  }
   this->WriteModels(output, inputs, true, this->HigherOrder);
-  const vtkFusionMeasureCache& cache = *this->Cache;
+  if (cache.SpecificInformationRuns != specificRunsBefore)
+  {
+    // WriteModels counts the other stages; the I2/I3 maps were computed here.
+    vtkFusionOutput::SetFieldValue(output->GetFieldData(), "MeasureCacheHit", 0);
+  }
   vtkPointData* pd = output->GetPointData();
   pd->SetActiveScalars(inputs.ArrayA->GetName());
   pd->AddArray(cache.ConditionalEntropyA);
   pd->AddArray(cache.ConditionalEntropyB);
   pd->AddArray(cache.MutualInformationA);
   pd->AddArray(cache.MutualInformationB);
+  pd->AddArray(cache.SpecificInformation2A);
+  pd->AddArray(cache.SpecificInformation2B);
+  pd->AddArray(cache.SpecificInformation3A);
+  pd->AddArray(cache.SpecificInformation3B);
   if (this->HigherOrder)
   {
     pd->AddArray(cache.EntropyRateA);

@@ -6,9 +6,11 @@
  * Input port 0 is model A, port 1 model B (one scalar array each; B is resampled
  * onto A's grid when the grids differ). The output is A's grid with both models and
  * the per-voxel maps of SPEC sections 3 and 4, in bits:
- * CE_A, CE_B, MI_A, MI_B (registration channel), and with HigherOrder on also
- * ER_A, ER_B, EE_A, EE_B (entropy rate, erasure entropy). Field data carries the
- * global entropies H_A H_B H_AB H_B_given_A H_A_given_B MI_AB.
+ * CE_A, CE_B, MI_A, MI_B (registration channel), the specific informations
+ * I2_A, I2_B, I3_A, I3_B (SPEC section 11; I2 can be negative, and each averages to
+ * I(A;B) over the voxels), and with HigherOrder on also ER_A, ER_B, EE_A, EE_B (entropy
+ * rate, erasure entropy). Field data carries the global entropies H_A H_B H_AB
+ * H_B_given_A H_A_given_B MI_AB.
  */
 #ifndef vtkInformationMeasures_h
 #define vtkInformationMeasures_h

@@ -195,7 +195,8 @@ bool vtkTwoModelAlgorithm::UpdateMeasures(vtkInformationVector** inputVector,
   this->RunsBeforeUpdate = cache.QuantizationRuns + cache.ChannelRuns + cache.HigherOrderRuns;
   // Distributed, a stage's failure on one rank must stop every rank before the next
   // stage's collective calls: each stage is followed by an agreement.
-  bool ok = cache.Prepare(inputs, this->Bins, progress, error);
+  bool ok = cache.Prepare(
+    inputs, this->Bins, this->Foreground == ForegroundAutomatic, progress, error);
   ok = dist.Agree(ok) && ok;
   if (ok && channel)
   {
@@ -216,6 +217,13 @@ bool vtkTwoModelAlgorithm::UpdateMeasures(vtkInformationVector** inputVector,
     vtkErrorMacro(<< (error.empty() ? std::string("Another MPI rank failed (see its error).")
                                     : error));
     return false;
+  }
+  if (cache.ForegroundFallback)
+  {
+    vtkWarningMacro(<< "Foreground 'Automatic' found no foreground voxel inside the overlap "
+                       "(every voxel is at the background level of both models, or the "
+                       "overlap is all background): every voxel is counted instead, as with "
+                       "Foreground 'All'. ForegroundRule says so.");
   }
   if (cache.ModelA.isConstant() || cache.ModelB.isConstant())
   {
@@ -327,6 +335,14 @@ void vtkTwoModelAlgorithm::WriteModels(
       : inputs.GridA.shape.voxelCount());
   vtkFusionOutput::SetFieldValue(fd, "OverlapFraction",
     static_cast<double>(this->Cache->GlobalOverlapCountOf(inputs)) / voxels);
+  vtkFusionOutput::SetFieldValue(
+    fd, "ForegroundFraction", static_cast<double>(cache.ForegroundCount) / voxels);
+  vtkFusionOutput::SetFieldString(fd, "ForegroundRule",
+    cache.ForegroundIsAutomatic
+      ? ("Automatic. " + cache.Foreground.Levels.describe()).c_str()
+      : (cache.ForegroundFallback ? "Automatic found no foreground inside the overlap: every "
+                                    "valid voxel is counted."
+                                  : "All: every valid voxel is counted."));
   const int runs = cache.QuantizationRuns + cache.ChannelRuns + cache.HigherOrderRuns;
   vtkFusionOutput::SetFieldValue(fd, "MeasureCacheHit", runs == this->RunsBeforeUpdate ? 1 : 0);
 }
@@ -338,6 +354,8 @@ void vtkTwoModelAlgorithm::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ArrayNameA: " << (this->ArrayNameA ? this->ArrayNameA : "(active scalars)")
      << "\n";
   os << indent << "ArrayNameB: " << (this->ArrayNameB ? this->ArrayNameB : "(active scalars)")
+     << "\n";
+  os << indent << "Foreground: " << (this->Foreground == ForegroundAll ? "All" : "Automatic")
      << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
 }

@@ -38,6 +38,22 @@ public:
   vtkGetMacro(Bins, int);
   ///@}
 
+  /// SPEC 11: which voxels the statistics count.
+  enum ForegroundModes
+  {
+    ForegroundAll = 0,      ///< every valid voxel (the thesis)
+    ForegroundAutomatic = 1 ///< the background of both models is left out (default)
+  };
+
+  ///@{
+  /// With Automatic (default), voxels at the background level in both models and
+  /// connected to the grid's boundary through such voxels are left out of every
+  /// histogram, global measure, threshold, normalization and collapse (see
+  /// Filters/Core/Foreground.h for the level); they get NaN maps. All counts every voxel.
+  vtkSetClampMacro(Foreground, int, ForegroundAll, ForegroundAutomatic);
+  vtkGetMacro(Foreground, int);
+  ///@}
+
   ///@{
   /// The point array of each input to use; empty (default) takes the active scalars.
   vtkSetStringMacro(ArrayNameA);
@@ -101,12 +117,13 @@ protected:
   vtkFusionDistribution* Distribution() const { return this->Distributed.get(); }
 
   /// Puts A's grid and both models on the output, and in field data the global
-  /// measures computed, Bins, ArrayA, ArrayB, ResampledB, OverlapFraction and
-  /// MeasureCacheHit (1 when this execution recomputed nothing).
+  /// measures computed, Bins, ArrayA, ArrayB, ResampledB, OverlapFraction,
+  /// ForegroundFraction, ForegroundRule and MeasureCacheHit (1 when this execution recomputed nothing).
   void WriteModels(vtkImageData* output, const vtkFusionInputs& inputs, bool channel,
     bool higherOrder);
 
   int Bins = 256;
+  int Foreground = ForegroundAutomatic;
   int NumberOfThreads = 0;
   char* ArrayNameA = nullptr;
   char* ArrayNameB = nullptr;

@@ -28,7 +28,7 @@ def parse_args():
     parser.add_argument("--output", required=True, help="folder for fused.vti and the PNGs")
     parser.add_argument("--a", help="model A (e.g. a CT): .nii, .nii.gz, .mha, .mhd, .nrrd or a DICOM folder")
     parser.add_argument("--b", help="model B (e.g. an MR), resampled onto A's grid if needed")
-    parser.add_argument("--strategy", default=None, help="one of the 16 strategies (default: the filter's)")
+    parser.add_argument("--strategy", default=None, help="a strategy name, MCE ... EELTT, MI2 NMI2 MI3 NMI3 or AUTO (default: the filter's)")
     parser.add_argument("--bins", type=int, default=256)
     parser.add_argument("--collapse-max", type=float, default=1.0,
                         help="percent of each map's highest voxels collapsed to 1 (colour maps; default 1)")

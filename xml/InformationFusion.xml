@@ -4,9 +4,10 @@
       <Documentation
         long_help="Fuses two co-registered volumes voxel by voxel: an information measure decides which model shows at each voxel."
         short_help="Information-theoretic fusion of two volumes.">
-        At each voxel one of 16 strategies picks model A or model B, from the conditional
-        entropy (CE) or mutual information (MI) of the registration channel, or from the
-        entropy rate (ER) or erasure entropy (EE) of each model's 3-voxel blocks. Output
+        At each voxel a strategy picks model A or model B, from the conditional entropy (CE),
+        mutual information (MI) or the specific informations I2 and I3 of the registration
+        channel, or from the entropy rate (ER) or erasure entropy (EE) of each model's
+        3-voxel blocks. Output
         point arrays on A's grid: Fused (the chosen model's intensity normalized to [0,1]),
         Source (0 = A, 1 = B), FusedRedGreen (A red, B green), both models, the raw measure
         maps the strategy used and their normalized, collapsed versions
@@ -60,7 +61,7 @@
         <Documentation>The point array of B to use (one component). Defaults to B's
           active scalars.</Documentation>
       </StringVectorProperty>
-      <IntVectorProperty name="Strategy" command="SetStrategy" number_of_elements="1" default_values="11">
+      <IntVectorProperty name="Strategy" command="SetStrategy" number_of_elements="1" default_values="20">
         <EnumerationDomain name="enum">
           <Entry value="0" text="MCE"/>
           <Entry value="1" text="NMCE"/>
@@ -78,15 +79,45 @@
           <Entry value="13" text="ERLTT"/>
           <Entry value="14" text="EEMTT"/>
           <Entry value="15" text="EELTT"/>
+          <Entry value="16" text="MI2"/>
+          <Entry value="17" text="NMI2"/>
+          <Entry value="18" text="MI3"/>
+          <Entry value="19" text="NMI3"/>
+          <Entry value="20" text="AUTO"/>
         </EnumerationDomain>
         <Documentation>The fusion strategy. Symmetric: MCE (A where CE_A &lt;= CE_B), NMCE
           (the same on normalized, collapsed maps), MMI (A where MI_A &gt;= MI_B), NMMI, MER
           (A where ER_A &gt; ER_B), NMER, MEE (A where EE_A &gt; EE_B), NMEE. Asymmetric, with
           reference model R and threshold T: CEMTT/CELTT (R where CE_R &gt; T / &lt; T), MIMTT/MILTT,
-          ERMTT/ERLTT, EEMTT/EELTT; elsewhere the other model. The default, MILTT with
-          Reference Model A and the automatic threshold, is the best of the 16 on the
-          phantom's objective quality table (README): A is shown where its intensity tells
-          less than average about B.</Documentation>
+          ERMTT/ERLTT, EEMTT/EELTT; elsewhere the other model. Specific informations
+          (Bramon et al., IEEE TVCG 2012), symmetric: MI2 (A where I2_A &gt;= I2_B, with
+          I2(x) = H(Y) - H(Y|x), how much knowing the intensity x reduces the uncertainty
+          about the other model; it can be negative), NMI2 (the same on normalized,
+          collapsed maps), MI3 (A where I3_A &gt;= I3_B, with I3(x) = sum over y of p(y|x) I2(y),
+          how informative the other model's intensities that x predicts are), NMI3. Each
+          of I1 = MI, I2 and I3 averages to I(A;B) over the voxels. AUTO (the default) needs no
+          parameter: it finds six tissue classes in the foreground joint histogram (a
+          Gaussian mixture with one shared noise covariance, fitted by EM) and shows each
+          class from the model in which it stands apart from the other classes (the smaller
+          Bhattacharyya overlap); the rule and its classes are in the output's field data
+          (AutoRule). Threshold, Reference Model and the collapses do not affect it.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Foreground" command="SetForeground" number_of_elements="1"
+        default_values="1">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="All"/>
+          <Entry value="1" text="Automatic"/>
+        </EnumerationDomain>
+        <Documentation>Which voxels the statistics count. Automatic (default): the
+          background, voxels at the background level in both models and connected to the
+          grid's boundary through such voxels, is left out of every histogram, global
+          measure, automatic threshold, normalization and collapse. A model's background
+          level is the median of its voxels on the grid's faces plus six robust deviations
+          (1.4826 x MAD); a model whose faces are not darker than the middle of its range
+          has none, and then nothing is background. Enclosed air (sinuses) stays foreground.
+          Background voxels get NaN maps, Source = A and Fused = A's normalized value. The
+          output's field data has ForegroundFraction and ForegroundRule (the levels found).
+          All: every valid voxel counts, as in the thesis.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Bins" command="SetBins" number_of_elements="1" default_values="256">
         <IntRangeDomain name="range" min="2" max="4096"/>
@@ -162,6 +193,7 @@
       </PropertyGroup>
       <PropertyGroup label="Fusion">
         <Property name="Strategy"/>
+        <Property name="Foreground"/>
         <Property name="Bins"/>
         <Property name="ReferenceModel"/>
         <Property name="AutomaticThreshold"/>

@@ -11,7 +11,9 @@ set(core_sources
   HigherOrderMeasures.cxx
   Normalization.cxx
   FusionRules.cxx
-  HeadPhantom.cxx)
+  HeadPhantom.cxx
+  Foreground.cxx
+  AutoFusion.cxx)
 add_library(InfoFusionCore STATIC ${core_sources})
 add_library(InfoFusion::Core ALIAS InfoFusionCore)
 target_include_directories(InfoFusionCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")

@@ -177,6 +177,73 @@ void computeChannelMeasures(const JointHistogram& joint, ChannelMeasures& out)
   out.mutualInformation = out.entropyA + out.entropyB - out.jointEntropy;
 }
 
+void computeSpecificInformations(const JointHistogram& joint, ChannelMeasures& out)
+{
+  const int na = joint.binsA;
+  const int nb = joint.binsB;
+  if (na <= 0 || nb <= 0 ||
+    joint.counts.size() != static_cast<size_t>(na) * static_cast<size_t>(nb))
+  {
+    throw std::invalid_argument("InfoFusion: the joint histogram is malformed (" +
+      std::to_string(joint.counts.size()) + " cells for " + std::to_string(na) + " x " +
+      std::to_string(nb) + " bins).");
+  }
+  if (joint.total == 0)
+  {
+    throw std::invalid_argument("InfoFusion: no voxel is valid in both models (the joint "
+                                "histogram is empty); the specific informations are undefined.");
+  }
+  if (out.conditionalEntropyPerBinA.size() != static_cast<size_t>(na) ||
+    out.conditionalEntropyPerBinB.size() != static_cast<size_t>(nb))
+  {
+    throw std::invalid_argument("InfoFusion: the specific informations need the channel "
+                                "measures of the same joint histogram (computeChannelMeasures).");
+  }
+  // I2 from the CE tables: H(B) - H(B | a=x); NaN (empty bin) stays NaN.
+  out.specificInformation2PerBinA.resize(na);
+  out.specificInformation2PerBinB.resize(nb);
+  for (int i = 0; i < na; ++i)
+  {
+    out.specificInformation2PerBinA[i] = out.entropyB - out.conditionalEntropyPerBinA[i];
+  }
+  for (int j = 0; j < nb; ++j)
+  {
+    out.specificInformation2PerBinB[j] = out.entropyA - out.conditionalEntropyPerBinB[j];
+  }
+  // I3 in one row-major pass over the non-empty cells (their rows and columns are not
+  // empty, so no NaN I2 is read): I3_A(i) = sum_j n_ij I2_B(j) / n_i, and down the columns.
+  const double* i2A = out.specificInformation2PerBinA.data();
+  const double* i2B = out.specificInformation2PerBinB.data();
+  out.specificInformation3PerBinA.assign(na, 0.0);
+  out.specificInformation3PerBinB.assign(nb, 0.0);
+  double* i3B = out.specificInformation3PerBinB.data();
+  std::vector<uint64_t> colCount(nb, 0);
+  for (int i = 0; i < na; ++i)
+  {
+    const uint64_t* row = joint.counts.data() + static_cast<size_t>(i) * nb;
+    uint64_t rowCount = 0;
+    double sum = 0.0;
+    for (int j = 0; j < nb; ++j)
+    {
+      const uint64_t n = row[j];
+      if (!n)
+      {
+        continue;
+      }
+      const double dn = static_cast<double>(n);
+      rowCount += n;
+      colCount[j] += n;
+      sum += dn * i2B[j];
+      i3B[j] += dn * i2A[i];
+    }
+    out.specificInformation3PerBinA[i] = rowCount ? sum / static_cast<double>(rowCount) : kNaN;
+  }
+  for (int j = 0; j < nb; ++j)
+  {
+    i3B[j] = colCount[j] ? i3B[j] / static_cast<double>(colCount[j]) : kNaN;
+  }
+}
+
 void mapPerBinToVoxels(const QuantizedModel& model,
   const QuantizedModel& other,
   const std::vector<double>& perBin,
@@ -204,24 +271,32 @@ void mapPerBinToVoxels(const QuantizedModel& model,
     kMapChunk);
 }
 
-void mapChannelMeasuresToVoxels(const QuantizedModel& a,
-  const QuantizedModel& b,
-  const ChannelMeasures& measures,
-  float* ceA,
-  float* ceB,
-  float* miA,
-  float* miB)
+namespace
 {
-  checkMapArguments(a, b, measures.conditionalEntropyPerBinA);
-  checkMapArguments(a, b, measures.mutualInformationPerBinA);
-  checkMapArguments(b, a, measures.conditionalEntropyPerBinB);
-  checkMapArguments(b, a, measures.mutualInformationPerBinB);
+/// Two per-bin tables of A and two of B mapped to every voxel in one pass (each voxel's
+/// two bins are read once); NaN where the voxel is not valid in both models. Any output
+/// may be null.
+void mapFourTables(const QuantizedModel& a,
+  const QuantizedModel& b,
+  const std::vector<double>& perBinA0,
+  const std::vector<double>& perBinA1,
+  const std::vector<double>& perBinB0,
+  const std::vector<double>& perBinB1,
+  float* outA0,
+  float* outA1,
+  float* outB0,
+  float* outB1)
+{
+  checkMapArguments(a, b, perBinA0);
+  checkMapArguments(a, b, perBinA1);
+  checkMapArguments(b, a, perBinB0);
+  checkMapArguments(b, a, perBinB1);
   const int na = a.binCount;
   const int nb = b.binCount;
-  const std::vector<float> tCeA = floatTable(measures.conditionalEntropyPerBinA, na);
-  const std::vector<float> tMiA = floatTable(measures.mutualInformationPerBinA, na);
-  const std::vector<float> tCeB = floatTable(measures.conditionalEntropyPerBinB, nb);
-  const std::vector<float> tMiB = floatTable(measures.mutualInformationPerBinB, nb);
+  const std::vector<float> tA0 = floatTable(perBinA0, na);
+  const std::vector<float> tA1 = floatTable(perBinA1, na);
+  const std::vector<float> tB0 = floatTable(perBinB0, nb);
+  const std::vector<float> tB1 = floatTable(perBinB1, nb);
   const uint16_t* binsA = a.bins.data();
   const uint16_t* binsB = b.bins.data();
   parallelFor(
@@ -236,25 +311,66 @@ void mapChannelMeasuresToVoxels(const QuantizedModel& a,
         const bool valid = (ba != kInvalidBin) & (bb != kInvalidBin);
         const uint16_t ia = valid ? ba : static_cast<uint16_t>(na);
         const uint16_t ib = valid ? bb : static_cast<uint16_t>(nb);
-        if (ceA)
+        if (outA0)
         {
-          ceA[v] = tCeA[ia];
+          outA0[v] = tA0[ia];
         }
-        if (miA)
+        if (outA1)
         {
-          miA[v] = tMiA[ia];
+          outA1[v] = tA1[ia];
         }
-        if (ceB)
+        if (outB0)
         {
-          ceB[v] = tCeB[ib];
+          outB0[v] = tB0[ib];
         }
-        if (miB)
+        if (outB1)
         {
-          miB[v] = tMiB[ib];
+          outB1[v] = tB1[ib];
         }
       }
     },
     kMapChunk);
+}
+} // namespace
+
+void mapChannelMeasuresToVoxels(const QuantizedModel& a,
+  const QuantizedModel& b,
+  const ChannelMeasures& measures,
+  float* ceA,
+  float* ceB,
+  float* miA,
+  float* miB)
+{
+  mapFourTables(a,
+    b,
+    measures.conditionalEntropyPerBinA,
+    measures.mutualInformationPerBinA,
+    measures.conditionalEntropyPerBinB,
+    measures.mutualInformationPerBinB,
+    ceA,
+    miA,
+    ceB,
+    miB);
+}
+
+void mapSpecificInformationsToVoxels(const QuantizedModel& a,
+  const QuantizedModel& b,
+  const ChannelMeasures& measures,
+  float* i2A,
+  float* i2B,
+  float* i3A,
+  float* i3B)
+{
+  mapFourTables(a,
+    b,
+    measures.specificInformation2PerBinA,
+    measures.specificInformation3PerBinA,
+    measures.specificInformation2PerBinB,
+    measures.specificInformation3PerBinB,
+    i2A,
+    i3A,
+    i2B,
+    i3B);
 }
 
 } // namespace infofusion

@@ -33,7 +33,12 @@ const char* const kNames[kStrategyCount] = { "MCE",
   "ERMTT",
   "ERLTT",
   "EEMTT",
-  "EELTT" };
+  "EELTT",
+  "MI2",
+  "NMI2",
+  "MI3",
+  "NMI3",
+  "AUTO" };
 
 std::string knownNames()
 {
@@ -77,7 +82,7 @@ void decideWhereBothValid(const uint16_t* binsA, const uint16_t* binsB, int64_t 
 enum class Comparison
 {
   LessEqual,    // MCE, NMCE: A when M_A <= M_B
-  GreaterEqual, // MMI, NMMI: A when M_A >= M_B
+  GreaterEqual, // MMI, NMMI, MI2, NMI2, MI3, NMI3: A when M_A >= M_B
   Greater       // MER, NMER, MEE, NMEE: A when M_A > M_B
 };
 
@@ -205,8 +210,8 @@ FusionStrategy strategyFromIndex(int index)
 {
   if (index < 0 || index >= kStrategyCount)
   {
-    throw std::invalid_argument(
-      "InfoFusion: the strategy index must be from 0 to 15, got " + std::to_string(index) + ".");
+    throw std::invalid_argument("InfoFusion: the strategy index must be from 0 to " +
+      std::to_string(kStrategyCount - 1) + ", got " + std::to_string(index) + ".");
   }
   return static_cast<FusionStrategy>(index);
 }
@@ -224,6 +229,7 @@ Measure measureOf(FusionStrategy strategy)
     case FusionStrategy::NMMI:
     case FusionStrategy::MIMTT:
     case FusionStrategy::MILTT:
+    case FusionStrategy::AUTO: // decided apart (decideAutoSource)
       return Measure::MutualInformation;
     case FusionStrategy::MER:
     case FusionStrategy::NMER:
@@ -235,6 +241,12 @@ Measure measureOf(FusionStrategy strategy)
     case FusionStrategy::EEMTT:
     case FusionStrategy::EELTT:
       return Measure::ErasureEntropy;
+    case FusionStrategy::MI2:
+    case FusionStrategy::NMI2:
+      return Measure::SpecificInformation2;
+    case FusionStrategy::MI3:
+    case FusionStrategy::NMI3:
+      return Measure::SpecificInformation3;
   }
   throw std::invalid_argument("InfoFusion: invalid fusion strategy value.");
 }
@@ -247,6 +259,8 @@ bool isNormalized(FusionStrategy strategy)
     case FusionStrategy::NMMI:
     case FusionStrategy::NMER:
     case FusionStrategy::NMEE:
+    case FusionStrategy::NMI2:
+    case FusionStrategy::NMI3:
       return true;
     default:
       return false;
@@ -256,7 +270,7 @@ bool isNormalized(FusionStrategy strategy)
 bool isAsymmetric(FusionStrategy strategy)
 {
   return static_cast<int>(strategy) >= static_cast<int>(FusionStrategy::CEMTT) &&
-    static_cast<int>(strategy) < kStrategyCount;
+    static_cast<int>(strategy) <= static_cast<int>(FusionStrategy::EELTT);
 }
 
 void decideSource(const FusionParameters& parameters,
@@ -271,6 +285,10 @@ void decideSource(const FusionParameters& parameters,
     throw std::invalid_argument("InfoFusion: the fusion needs two models with the same number "
                                 "of voxels (" +
       std::to_string(a.bins.size()) + " and " + std::to_string(b.bins.size()) + ").");
+  }
+  if (parameters.strategy == FusionStrategy::AUTO)
+  {
+    throw std::invalid_argument("AUTO is decided by decideAutoSource");
   }
   const int64_t count = static_cast<int64_t>(a.bins.size());
   if (count == 0)
@@ -300,6 +318,10 @@ void decideSource(const FusionParameters& parameters,
         break;
       case FusionStrategy::MMI:
       case FusionStrategy::NMMI:
+      case FusionStrategy::MI2:
+      case FusionStrategy::NMI2:
+      case FusionStrategy::MI3:
+      case FusionStrategy::NMI3:
         decideSymmetric<Comparison::GreaterEqual>(measureA, measureB, binsA, binsB, count, source);
         break;
       default:

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file FusionRules.h
-/// SPEC section 6: the 16 strategies that pick, at each voxel, which model shows.
+/// SPEC sections 6 and 11: the strategies that pick, at each voxel, which model shows.
 #include "Quantization.h"
 
 #include <cstdint>
@@ -13,19 +13,32 @@ namespace infofusion
 enum class FusionStrategy
 {
   MCE, NMCE, MMI, NMMI, MER, NMER, MEE, NMEE,
-  CEMTT, CELTT, MIMTT, MILTT, ERMTT, ERLTT, EEMTT, EELTT
+  CEMTT, CELTT, MIMTT, MILTT, ERMTT, ERLTT, EEMTT, EELTT,
+  // SPEC 11: the specific informations I2 and I3 (A when I_A >= I_B), then AUTO.
+  MI2, NMI2, MI3, NMI3,
+  AUTO
 };
-constexpr int kStrategyCount = 16;
+constexpr int kStrategyCount = 21;
 
-enum class Measure { ConditionalEntropy, MutualInformation, EntropyRate, ErasureEntropy };
+enum class Measure
+{
+  ConditionalEntropy,
+  MutualInformation,
+  EntropyRate,
+  ErasureEntropy,
+  SpecificInformation2, // I2 (SPEC 11)
+  SpecificInformation3  // I3 (SPEC 11)
+};
 enum class Model : uint8_t { A = 0, B = 1 };
 
-/// "MCE" ... "EELTT", exactly the SPEC names. Throws std::invalid_argument otherwise.
+/// "MCE" ... "EELTT", "MI2" ... "NMI3", "AUTO", exactly the SPEC names. Throws
+/// std::invalid_argument otherwise.
 FusionStrategy parseStrategy(const std::string& name);
 const char* strategyName(FusionStrategy strategy);
-FusionStrategy strategyFromIndex(int index); // 0..15 in the order above
+FusionStrategy strategyFromIndex(int index); // 0..20 in the order above
+/// The measure a strategy compares (AUTO: MutualInformation, though it is decided apart).
 Measure measureOf(FusionStrategy strategy);
-bool isNormalized(FusionStrategy strategy); // NM* use M^ with collapse
+bool isNormalized(FusionStrategy strategy); // NM*, NMI2, NMI3 use M^ with collapse
 bool isAsymmetric(FusionStrategy strategy); // *MTT / *LTT use R, O and T
 
 struct FusionParameters
@@ -42,9 +55,10 @@ struct FusionParameters
 /// In detail: validity (from the bins) decides first; with both valid, a symmetric rule
 /// takes the model whose measure is not NaN, and A when both are NaN; an asymmetric rule
 /// reads only M_R (measureO may be null) and takes O when M_R is NaN. Ties as in SPEC 6:
-/// MCE/NMCE and MMI/NMMI give A, MER/NMER/MEE/NMEE give B, *MTT/*LTT give O.
-/// Throws std::invalid_argument for models of different sizes, a missing map, or a
-/// NaN threshold. The voxel count is the models' size.
+/// MCE/NMCE, MMI/NMMI and MI2/NMI2/MI3/NMI3 give A, MER/NMER/MEE/NMEE give B,
+/// *MTT/*LTT give O.
+/// Throws std::invalid_argument for models of different sizes, a missing map, a NaN
+/// threshold, or AUTO (which decideAutoSource decides). The voxel count is the models' size.
 void decideSource(const FusionParameters& parameters, const float* measureA,
   const float* measureB, const QuantizedModel& a, const QuantizedModel& b, uint8_t* source);
 

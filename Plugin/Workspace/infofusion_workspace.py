@@ -101,7 +101,7 @@ def _point_arrays(proxy):
 
 def _measure_of(arrays):
     """The measure whose normalized maps the fusion output carries (the strategy's)."""
-    for measure in ("CE", "MI", "ER", "EE"):
+    for measure in ("CE", "MI", "ER", "EE", "I2", "I3"):
         if f"{measure}_A_Normalized" in arrays and f"{measure}_B_Normalized" in arrays:
             return measure
     raise RuntimeError("InfoFusion workspace: the fusion output has no <M>_A_Normalized / "

@@ -22,7 +22,8 @@ endfunction ()
 
 foreach (t IN ITEMS TestParallelFor TestQuantization TestJointHistogram TestChannelMeasures
     TestNormalization TestFusionRules TestTrilinearResampler TestBlockHistogram
-    TestHigherOrderMeasures TestHeadPhantom TestDistributedMeasures)
+    TestHigherOrderMeasures TestHeadPhantom TestDistributedMeasures TestForeground
+    TestAutoFusion)
   infofusion_add_core_test(${t})
 endforeach ()
 infofusion_add_core_test(TestFusionRayCaster)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// SPEC section 3 identities on real volumes (../shared/data, see its README.md), and
-// bit-identical results for 1 and 2 threads. Reads NIfTI through ITK in the test only.
+// SPEC section 3 identities (and SPEC 11's for the specific informations) on real volumes
+// (../shared/data, see its README.md), and bit-identical results for 1 and 2 threads. Reads NIfTI
+// through ITK in the test only.
 #include "ChannelMeasures.h"
 #include "FusionRules.h"
 #include "JointHistogram.h"
@@ -49,6 +50,7 @@ Pair measure(const Volume& va, const Volume& vb, int bins)
   quantize(vb.values.data(), nullptr, n, bins, p.b);
   computeJointHistogram(p.a, p.b, p.joint);
   computeChannelMeasures(p.joint, p.measures);
+  computeSpecificInformations(p.joint, p.measures);
   return p;
 }
 
@@ -110,6 +112,37 @@ void checkIdentities(const std::string& nameA, const std::string& nameB)
     EXPECT_LE(m.entropyA, std::log2(static_cast<double>(bins)) + 1e-12);
     EXPECT_GE(m.jointEntropy, std::max(m.entropyA, m.entropyB) - 1e-12);
     EXPECT_GT(usedA, 1);
+    // SPEC 11: sum_x p(x) I_k(x) = I(A;B) for k = 1 (MI above), 2 and 3, both directions.
+    double i2A = 0, i3A = 0, i2B = 0, i3B = 0;
+    for (int i = 0; i < bins; ++i)
+    {
+      if (m.probabilityA[i] > 0)
+      {
+        i2A += m.probabilityA[i] * m.specificInformation2PerBinA[i];
+        i3A += m.probabilityA[i] * m.specificInformation3PerBinA[i];
+        EXPECT_NEAR(
+          m.specificInformation2PerBinA[i], m.entropyB - m.conditionalEntropyPerBinA[i], 1e-12);
+      }
+      else
+      {
+        EXPECT_TRUE(std::isnan(m.specificInformation2PerBinA[i]));
+        EXPECT_TRUE(std::isnan(m.specificInformation3PerBinA[i]));
+      }
+      if (m.probabilityB[i] > 0)
+      {
+        i2B += m.probabilityB[i] * m.specificInformation2PerBinB[i];
+        i3B += m.probabilityB[i] * m.specificInformation3PerBinB[i];
+      }
+      else
+      {
+        EXPECT_TRUE(std::isnan(m.specificInformation2PerBinB[i]));
+        EXPECT_TRUE(std::isnan(m.specificInformation3PerBinB[i]));
+      }
+    }
+    EXPECT_NEAR(i2A, m.mutualInformation, 1e-9);
+    EXPECT_NEAR(i3A, m.mutualInformation, 1e-9);
+    EXPECT_NEAR(i2B, m.mutualInformation, 1e-9);
+    EXPECT_NEAR(i3B, m.mutualInformation, 1e-9);
   }
 }
 
@@ -131,8 +164,10 @@ TEST(ChannelIdentitiesRealData, MapsFollowTheTables)
   const Volume& vb = load("stroke_FLAIR.nii.gz");
   const Pair p = measure(va, vb, 256);
   const size_t n = va.values.size();
-  std::vector<float> ceA(n), ceB(n), miA(n), miB(n);
+  std::vector<float> ceA(n), ceB(n), miA(n), miB(n), i2A(n), i2B(n), i3A(n), i3B(n);
   mapChannelMeasuresToVoxels(p.a, p.b, p.measures, ceA.data(), ceB.data(), miA.data(), miB.data());
+  mapSpecificInformationsToVoxels(
+    p.a, p.b, p.measures, i2A.data(), i2B.data(), i3A.data(), i3B.data());
   // Voxel by voxel, against the bins worked out here from the SPEC formula.
   const double loA = *std::min_element(va.values.begin(), va.values.end());
   const double hiA = *std::max_element(va.values.begin(), va.values.end());
@@ -146,8 +181,24 @@ TEST(ChannelIdentitiesRealData, MapsFollowTheTables)
     wrong += miA[v] != static_cast<float>(p.measures.mutualInformationPerBinA[binA]);
     wrong += ceB[v] != static_cast<float>(p.measures.conditionalEntropyPerBinB[p.b.bins[v]]);
     wrong += miB[v] != static_cast<float>(p.measures.mutualInformationPerBinB[p.b.bins[v]]);
+    wrong += i2A[v] != static_cast<float>(p.measures.specificInformation2PerBinA[binA]);
+    wrong += i3A[v] != static_cast<float>(p.measures.specificInformation3PerBinA[binA]);
+    wrong += i2B[v] != static_cast<float>(p.measures.specificInformation2PerBinB[p.b.bins[v]]);
+    wrong += i3B[v] != static_cast<float>(p.measures.specificInformation3PerBinB[p.b.bins[v]]);
   }
   EXPECT_EQ(wrong, 0);
+  // The voxel mean of every I_k map is I(A;B) (every voxel of the pair is valid in both).
+  for (const auto* map : { &miA, &miB, &i2A, &i2B, &i3A, &i3B })
+  {
+    double sum = 0.0;
+    for (float x : *map)
+    {
+      sum += x;
+    }
+    EXPECT_NEAR(sum / static_cast<double>(n), p.measures.mutualInformation, 1e-5);
+  }
+  // I2 is negative somewhere on this pair (more uncertainty about B than on average).
+  EXPECT_LT(*std::min_element(i2A.begin(), i2A.end()), 0.0f);
 }
 
 namespace
@@ -157,7 +208,7 @@ struct Everything
   QuantizedModel a, b;
   JointHistogram joint;
   ChannelMeasures measures;
-  std::vector<float> ceA, ceB, miA, miB, singleCeA, nceA, nceB, fused;
+  std::vector<float> ceA, ceB, miA, miB, i2A, i2B, i3A, i3B, singleCeA, nceA, nceB, fused;
   std::vector<uint8_t> source, redGreen;
 };
 
@@ -170,12 +221,26 @@ Everything runAll(const Volume& va, const Volume& vb, int threads)
   quantize(vb.values.data(), nullptr, n, 256, e.b);
   computeJointHistogram(e.a, e.b, e.joint);
   computeChannelMeasures(e.joint, e.measures);
-  for (auto* m : { &e.ceA, &e.ceB, &e.miA, &e.miB, &e.singleCeA, &e.nceA, &e.nceB, &e.fused })
+  computeSpecificInformations(e.joint, e.measures);
+  for (auto* m : { &e.ceA,
+         &e.ceB,
+         &e.miA,
+         &e.miB,
+         &e.i2A,
+         &e.i2B,
+         &e.i3A,
+         &e.i3B,
+         &e.singleCeA,
+         &e.nceA,
+         &e.nceB,
+         &e.fused })
   {
     m->resize(n);
   }
   mapChannelMeasuresToVoxels(
     e.a, e.b, e.measures, e.ceA.data(), e.ceB.data(), e.miA.data(), e.miB.data());
+  mapSpecificInformationsToVoxels(
+    e.a, e.b, e.measures, e.i2A.data(), e.i2B.data(), e.i3A.data(), e.i3B.data());
   mapPerBinToVoxels(e.a, e.b, e.measures.conditionalEntropyPerBinA, e.singleCeA.data());
   normalizeAndCollapse(e.ceA.data(), n, 10, 5, e.nceA.data());
   normalizeAndCollapse(e.ceB.data(), n, 0, 20, e.nceB.data());
@@ -226,6 +291,14 @@ TEST(ChannelIdentitiesRealData, BitIdenticalForOneAndTwoThreads)
   EXPECT_TRUE(sameBits(one.ceB, two.ceB));
   EXPECT_TRUE(sameBits(one.miA, two.miA));
   EXPECT_TRUE(sameBits(one.miB, two.miB));
+  EXPECT_TRUE(
+    sameBits(one.measures.specificInformation3PerBinA, two.measures.specificInformation3PerBinA));
+  EXPECT_TRUE(
+    sameBits(one.measures.specificInformation3PerBinB, two.measures.specificInformation3PerBinB));
+  EXPECT_TRUE(sameBits(one.i2A, two.i2A));
+  EXPECT_TRUE(sameBits(one.i2B, two.i2B));
+  EXPECT_TRUE(sameBits(one.i3A, two.i3A));
+  EXPECT_TRUE(sameBits(one.i3B, two.i3B));
   EXPECT_TRUE(sameBits(one.singleCeA, one.ceA)); // the single map equals the four-in-one pass
   EXPECT_TRUE(sameBits(one.nceA, two.nceA));
   EXPECT_TRUE(sameBits(one.nceB, two.nceB));

@@ -256,3 +256,362 @@ TEST(ChannelMeasures, IdentitiesOnRandomData)
     EXPECT_GT(m.mutualInformation, 0.1); // strongly correlated
   }
 }
+
+// ---------------------------------------------------------------------------------------
+// SPEC section 11: the specific informations I2(x) = H(Y) - H(Y|x) and
+// I3(x) = sum_y p(y|x) I2(y), per bin of A against B and of B against A.
+namespace
+{
+ChannelMeasures measuresOf(const JointHistogram& h)
+{
+  ChannelMeasures m;
+  computeChannelMeasures(h, m);
+  computeSpecificInformations(h, m);
+  return m;
+}
+
+JointHistogram histogramOf(int binsA, int binsB, const std::vector<uint64_t>& counts)
+{
+  JointHistogram h;
+  h.binsA = binsA;
+  h.binsB = binsB;
+  h.counts = counts;
+  h.total = 0;
+  for (uint64_t n : counts)
+  {
+    h.total += n;
+  }
+  return h;
+}
+
+/// sum_x p(x) table(x) over the non-empty bins.
+double average(const std::vector<double>& p, const std::vector<double>& table)
+{
+  double s = 0.0;
+  for (size_t i = 0; i < p.size(); ++i)
+  {
+    if (p[i] > 0)
+    {
+      s += p[i] * table[i];
+    }
+  }
+  return s;
+}
+} // namespace
+
+TEST(ChannelMeasures, HandCaseSpecificInformations)
+{
+  HandCase c;
+  computeSpecificInformations(c.h, c.m);
+  const ChannelMeasures& m = c.m;
+  ASSERT_EQ(m.specificInformation2PerBinA.size(), 2u);
+  ASSERT_EQ(m.specificInformation3PerBinA.size(), 2u);
+  ASSERT_EQ(m.specificInformation2PerBinB.size(), 3u);
+  ASSERT_EQ(m.specificInformation3PerBinB.size(), 3u);
+  // H(B) = log2 3 and H(B | a=i) = log2 3 - 2/3 for both rows: I2_A = 2/3, 2/3.
+  EXPECT_NEAR(m.specificInformation2PerBinA[0], 2.0 / 3, kTight);
+  EXPECT_NEAR(m.specificInformation2PerBinA[1], 2.0 / 3, kTight);
+  // H(A) = 1 and H(A | b=j) = 0, 1, 0: I2_B = 1, 0, 1.
+  EXPECT_NEAR(m.specificInformation2PerBinB[0], 1.0, kTight);
+  EXPECT_NEAR(m.specificInformation2PerBinB[1], 0.0, kTight);
+  EXPECT_NEAR(m.specificInformation2PerBinB[2], 1.0, kTight);
+  // I3_A(0) = (2/3) I2_B(0) + (1/3) I2_B(1) = 2/3; I3_A(1) = (1/3) 0 + (2/3) 1 = 2/3.
+  EXPECT_NEAR(m.specificInformation3PerBinA[0], 2.0 / 3, kTight);
+  EXPECT_NEAR(m.specificInformation3PerBinA[1], 2.0 / 3, kTight);
+  // I3_B(0) = I2_A(0), I3_B(1) = (I2_A(0) + I2_A(1)) / 2, I3_B(2) = I2_A(1): all 2/3.
+  for (int j = 0; j < 3; ++j)
+  {
+    EXPECT_NEAR(m.specificInformation3PerBinB[j], 2.0 / 3, kTight) << j;
+  }
+
+  // The maps: one pass, the same bits as a per-bin mapping of each table; NaN on the
+  // voxels not valid in both (6: A NaN, 7: B inf).
+  std::vector<float> f[4], g[4];
+  for (int k = 0; k < 4; ++k)
+  {
+    f[k].assign(8, 0.0f);
+    g[k].assign(8, 0.0f);
+  }
+  mapSpecificInformationsToVoxels(
+    c.qa, c.qb, m, f[0].data(), f[1].data(), f[2].data(), f[3].data());
+  mapPerBinToVoxels(c.qa, c.qb, m.specificInformation2PerBinA, g[0].data());
+  mapPerBinToVoxels(c.qb, c.qa, m.specificInformation2PerBinB, g[1].data());
+  mapPerBinToVoxels(c.qa, c.qb, m.specificInformation3PerBinA, g[2].data());
+  mapPerBinToVoxels(c.qb, c.qa, m.specificInformation3PerBinB, g[3].data());
+  for (int k = 0; k < 4; ++k)
+  {
+    EXPECT_EQ(std::memcmp(f[k].data(), g[k].data(), 8 * sizeof(float)), 0) << k;
+    EXPECT_TRUE(std::isnan(f[k][6])) << k;
+    EXPECT_TRUE(std::isnan(f[k][7])) << k;
+  }
+  // B bins 0 0 1 1 2 2: I2_B = 1 1 0 0 1 1.
+  const float expectedI2B[6] = { 1, 1, 0, 0, 1, 1 };
+  for (int v = 0; v < 6; ++v)
+  {
+    EXPECT_NEAR(f[1][v], expectedI2B[v], 1e-6) << v;
+    EXPECT_NEAR(f[0][v], 2.0 / 3, 1e-6) << v;
+  }
+  // A null output is skipped.
+  EXPECT_NO_THROW(
+    mapSpecificInformationsToVoxels(c.qa, c.qb, m, nullptr, nullptr, f[2].data(), nullptr));
+}
+
+TEST(ChannelMeasures, SpecificInformation2CanBeNegative)
+{
+  // B is almost always 0 (H(B) small), but where A is 1 it is 0 or 1 evenly: H(B | a=1) = 1
+  // bit, more than H(B), so I2_A(1) < 0, while I1 = MI_A(1) stays >= 0.
+  const JointHistogram h = histogramOf(2, 2, { 100, 0, 1, 1 });
+  const ChannelMeasures m = measuresOf(h);
+  const double pb1 = 1.0 / 102;
+  const double hB = -(1 - pb1) * lg(1 - pb1) - pb1 * lg(pb1);
+  EXPECT_NEAR(m.entropyB, hB, kTight);
+  EXPECT_NEAR(m.conditionalEntropyPerBinA[1], 1.0, kTight);
+  EXPECT_NEAR(m.specificInformation2PerBinA[1], hB - 1.0, kTight);
+  EXPECT_LT(m.specificInformation2PerBinA[1], -0.8);
+  EXPECT_GE(m.mutualInformationPerBinA[1], 0.0);
+  EXPECT_GT(m.specificInformation2PerBinA[0], 0.0); // H(B | a=0) = 0
+  // The identity holds with the negative term.
+  EXPECT_NEAR(average(m.probabilityA, m.specificInformation2PerBinA), m.mutualInformation, 1e-12);
+  EXPECT_NEAR(average(m.probabilityA, m.specificInformation3PerBinA), m.mutualInformation, 1e-12);
+  EXPECT_NEAR(average(m.probabilityB, m.specificInformation2PerBinB), m.mutualInformation, 1e-12);
+  EXPECT_NEAR(average(m.probabilityB, m.specificInformation3PerBinB), m.mutualInformation, 1e-12);
+  // The map carries the negative value.
+  const QuantizedModel a = quantized({ 0, 1, 1 }, 2);
+  const QuantizedModel b = quantized({ 0, 0, 1 }, 2);
+  std::vector<float> i2A(3);
+  mapSpecificInformationsToVoxels(a, b, m, i2A.data(), nullptr, nullptr, nullptr);
+  EXPECT_EQ(i2A[1], static_cast<float>(hB - 1.0));
+  EXPECT_LT(i2A[1], 0.0f);
+}
+
+TEST(ChannelMeasures, SpecificInformationsEmptyBinsAndConstantModel)
+{
+  // A over [0, 2] with 3 bins: bin 1 is empty, so its I2 and I3 are NaN (like CE and MI).
+  const QuantizedModel a = quantized({ 0, 0, 2, 2 }, 3);
+  const QuantizedModel b = quantized({ 0, 1, 0, 1 }, 2);
+  JointHistogram h;
+  computeJointHistogram(a, b, h);
+  const ChannelMeasures m = measuresOf(h);
+  EXPECT_TRUE(std::isnan(m.specificInformation2PerBinA[1]));
+  EXPECT_TRUE(std::isnan(m.specificInformation3PerBinA[1]));
+  // Independent models: every specific information is 0.
+  for (int i : { 0, 2 })
+  {
+    EXPECT_NEAR(m.specificInformation2PerBinA[i], 0.0, kTight);
+    EXPECT_NEAR(m.specificInformation3PerBinA[i], 0.0, kTight);
+  }
+  for (int j : { 0, 1 })
+  {
+    EXPECT_NEAR(m.specificInformation2PerBinB[j], 0.0, kTight);
+    EXPECT_NEAR(m.specificInformation3PerBinB[j], 0.0, kTight);
+  }
+  // An empty bin of B (B over [0, 2], nothing in bin 1) is NaN too.
+  const QuantizedModel b3 = quantized({ 0, 2, 2, 0 }, 3);
+  computeJointHistogram(a, b3, h);
+  const ChannelMeasures m3 = measuresOf(h);
+  EXPECT_TRUE(std::isnan(m3.specificInformation2PerBinB[1]));
+  EXPECT_TRUE(std::isnan(m3.specificInformation3PerBinB[1]));
+  EXPECT_FALSE(std::isnan(m3.specificInformation3PerBinB[0]));
+  // A constant model: H(A) = 0, so I2_B = 0 - H(A|b) = 0, and I2_A(0) = H(B) - H(B) = 0.
+  const QuantizedModel c = quantized({ 7, 7, 7, 7 }, 8);
+  const QuantizedModel d = quantized({ 0, 0, 0, 1 }, 2);
+  computeJointHistogram(c, d, h);
+  const ChannelMeasures mc = measuresOf(h);
+  EXPECT_NEAR(mc.specificInformation2PerBinA[0], 0.0, kTight);
+  EXPECT_NEAR(mc.specificInformation3PerBinA[0], 0.0, kTight);
+  EXPECT_NEAR(mc.specificInformation2PerBinB[0], 0.0, kTight);
+  EXPECT_NEAR(mc.specificInformation3PerBinB[1], 0.0, kTight);
+  for (int i = 1; i < 8; ++i)
+  {
+    EXPECT_TRUE(std::isnan(mc.specificInformation2PerBinA[i])) << i;
+    EXPECT_TRUE(std::isnan(mc.specificInformation3PerBinA[i])) << i;
+  }
+}
+
+TEST(ChannelMeasures, SpecificInformationsArgumentChecks)
+{
+  HandCase c;
+  // Not made by computeChannelMeasures of this histogram: refused.
+  ChannelMeasures fresh;
+  EXPECT_THROW(computeSpecificInformations(c.h, fresh), std::invalid_argument);
+  JointHistogram empty = histogramOf(2, 3, { 0, 0, 0, 0, 0, 0 });
+  EXPECT_THROW(computeSpecificInformations(empty, c.m), std::invalid_argument);
+  JointHistogram malformed = histogramOf(2, 3, { 1, 2, 3 });
+  EXPECT_THROW(computeSpecificInformations(malformed, c.m), std::invalid_argument);
+  // Without computeSpecificInformations the tables are empty and mapping them is refused.
+  std::vector<float> out(8);
+  EXPECT_THROW(
+    mapSpecificInformationsToVoxels(c.qa, c.qb, c.m, out.data(), nullptr, nullptr, nullptr),
+    std::invalid_argument);
+  computeSpecificInformations(c.h, c.m);
+  EXPECT_NO_THROW(
+    mapSpecificInformationsToVoxels(c.qa, c.qb, c.m, out.data(), nullptr, nullptr, nullptr));
+  // Tables of another bin count than the histogram's are refused.
+  JointHistogram wider = histogramOf(3, 3, { 1, 0, 0, 0, 1, 0, 0, 0, 1 });
+  EXPECT_THROW(computeSpecificInformations(wider, c.m), std::invalid_argument);
+}
+
+TEST(ChannelMeasures, SpecificInformationIdentitiesOnRandomHistograms)
+{
+  // sum_x p(x) I_k(x) = I(A;B) for k = 1, 2, 3, both directions (SPEC 11), on random
+  // joint histograms: sparse and dense, square or not, with empty rows and columns.
+  std::mt19937_64 rng(17);
+  int checked = 0;
+  for (int trial = 0; trial < 60; ++trial)
+  {
+    std::uniform_int_distribution<int> size(1, trial < 40 ? 40 : 300);
+    const int na = size(rng);
+    const int nb = size(rng);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const double density = trial % 3 == 0 ? 0.05 : trial % 3 == 1 ? 0.5 : 1.0;
+    const uint64_t scale = trial % 2 ? 1000000000ull : 20ull;
+    std::vector<uint64_t> counts(static_cast<size_t>(na) * nb, 0);
+    for (auto& n : counts)
+    {
+      if (u(rng) < density)
+      {
+        n = 1 + static_cast<uint64_t>(u(rng) * static_cast<double>(scale));
+      }
+    }
+    counts[static_cast<size_t>(rng() % counts.size())] += 1; // never empty
+    const JointHistogram h = histogramOf(na, nb, counts);
+    const ChannelMeasures m = measuresOf(h);
+    SCOPED_TRACE(
+      "trial " + std::to_string(trial) + ": " + std::to_string(na) + " x " + std::to_string(nb));
+    const double mi = m.mutualInformation;
+    EXPECT_NEAR(average(m.probabilityA, m.mutualInformationPerBinA), mi, 1e-9);
+    EXPECT_NEAR(average(m.probabilityA, m.specificInformation2PerBinA), mi, 1e-9);
+    EXPECT_NEAR(average(m.probabilityA, m.specificInformation3PerBinA), mi, 1e-9);
+    EXPECT_NEAR(average(m.probabilityB, m.mutualInformationPerBinB), mi, 1e-9);
+    EXPECT_NEAR(average(m.probabilityB, m.specificInformation2PerBinB), mi, 1e-9);
+    EXPECT_NEAR(average(m.probabilityB, m.specificInformation3PerBinB), mi, 1e-9);
+    // Against the definitions, bin by bin, from the probabilities.
+    const double total = static_cast<double>(h.total);
+    for (int i = 0; i < na; ++i)
+    {
+      if (m.probabilityA[i] == 0)
+      {
+        EXPECT_TRUE(std::isnan(m.specificInformation2PerBinA[i]));
+        EXPECT_TRUE(std::isnan(m.specificInformation3PerBinA[i]));
+        continue;
+      }
+      double hYgivenX = 0.0, i3 = 0.0;
+      for (int j = 0; j < nb; ++j)
+      {
+        const double pyx = static_cast<double>(h.at(i, j)) / (m.probabilityA[i] * total);
+        if (pyx > 0)
+        {
+          hYgivenX -= pyx * lg(pyx);
+          i3 += pyx * m.specificInformation2PerBinB[j];
+        }
+      }
+      EXPECT_NEAR(m.specificInformation2PerBinA[i], m.entropyB - hYgivenX, 1e-9);
+      EXPECT_NEAR(m.specificInformation3PerBinA[i], i3, 1e-9);
+      ++checked;
+    }
+    for (int j = 0; j < nb; ++j)
+    {
+      if (m.probabilityB[j] == 0)
+      {
+        EXPECT_TRUE(std::isnan(m.specificInformation2PerBinB[j]));
+        EXPECT_TRUE(std::isnan(m.specificInformation3PerBinB[j]));
+        continue;
+      }
+      double hXgivenY = 0.0, i3 = 0.0;
+      for (int i = 0; i < na; ++i)
+      {
+        const double pxy = static_cast<double>(h.at(i, j)) / (m.probabilityB[j] * total);
+        if (pxy > 0)
+        {
+          hXgivenY -= pxy * lg(pxy);
+          i3 += pxy * m.specificInformation2PerBinA[i];
+        }
+      }
+      EXPECT_NEAR(m.specificInformation2PerBinB[j], m.entropyA - hXgivenY, 1e-9);
+      EXPECT_NEAR(m.specificInformation3PerBinB[j], i3, 1e-9);
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+TEST(ChannelMeasures, SpecificInformationIdentitiesOnRandomData)
+{
+  // The same identities on histograms of correlated random volumes, with the maps:
+  // the voxel mean of each map is I(A;B) too.
+  std::mt19937 rng(5);
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  std::vector<float> a(20000), b(20000);
+  for (size_t v = 0; v < a.size(); ++v)
+  {
+    a[v] = normal(rng);
+    b[v] = 0.6f * a[v] + 0.2f * a[v] * a[v] + 0.4f * normal(rng);
+  }
+  for (int bins : { 2, 17, 256 })
+  {
+    const QuantizedModel qa = quantized(a, bins);
+    const QuantizedModel qb = quantized(b, bins);
+    JointHistogram h;
+    computeJointHistogram(qa, qb, h);
+    const ChannelMeasures m = measuresOf(h);
+    for (const auto* t : { &m.specificInformation2PerBinA, &m.specificInformation3PerBinA })
+    {
+      EXPECT_NEAR(average(m.probabilityA, *t), m.mutualInformation, 1e-9) << bins;
+    }
+    for (const auto* t : { &m.specificInformation2PerBinB, &m.specificInformation3PerBinB })
+    {
+      EXPECT_NEAR(average(m.probabilityB, *t), m.mutualInformation, 1e-9) << bins;
+    }
+    std::vector<float> maps[4];
+    for (auto& x : maps)
+    {
+      x.resize(a.size());
+    }
+    mapSpecificInformationsToVoxels(
+      qa, qb, m, maps[0].data(), maps[1].data(), maps[2].data(), maps[3].data());
+    for (int k = 0; k < 4; ++k)
+    {
+      double sum = 0.0;
+      for (float x : maps[k])
+      {
+        sum += x;
+      }
+      EXPECT_NEAR(sum / static_cast<double>(a.size()), m.mutualInformation, 1e-5) << k;
+    }
+    EXPECT_GT(m.mutualInformation, bins == 2 ? 0.001 : 0.1);
+  }
+}
+
+TEST(ChannelMeasures, SpecificInformationMapsDoNotDependOnThreads)
+{
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const size_t n = 300001;
+  std::vector<float> a(n), b(n);
+  for (size_t v = 0; v < n; ++v)
+  {
+    a[v] = u(rng) < 0.01f ? kNaNf : u(rng);
+    b[v] = u(rng) < 0.01f ? kNaNf : a[v] * u(rng);
+  }
+  const QuantizedModel qa = quantized(a, 64);
+  const QuantizedModel qb = quantized(b, 64);
+  JointHistogram h;
+  computeJointHistogram(qa, qb, h);
+  const ChannelMeasures m = measuresOf(h);
+  std::vector<float> one[4], two[4];
+  for (int threads : { 1, 3 })
+  {
+    setThreadCount(threads);
+    auto& out = threads == 1 ? one : two;
+    for (auto& x : out)
+    {
+      x.assign(n, 0.0f);
+    }
+    mapSpecificInformationsToVoxels(
+      qa, qb, m, out[0].data(), out[1].data(), out[2].data(), out[3].data());
+  }
+  setThreadCount(0);
+  for (int k = 0; k < 4; ++k)
+  {
+    EXPECT_EQ(std::memcmp(one[k].data(), two[k].data(), n * sizeof(float)), 0) << k;
+  }
+}

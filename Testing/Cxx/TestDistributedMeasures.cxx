@@ -3,7 +3,9 @@
 // of this process, each holding a slab of the grid plus the ghost voxels it reads, joined
 // by an in-process Reduction. Every result must equal the serial one bit for bit.
 #include "BlockHistogram.h"
+#include "ChannelMeasures.h"
 #include "HigherOrderMeasures.h"
+#include "JointHistogram.h"
 #include "Normalization.h"
 #include "Quantization.h"
 #include "Reduction.h"
@@ -288,6 +290,91 @@ TEST(DistributedMeasures, BlockHistogramAndMapsEqualTheSerialOnes)
         }
       }
       EXPECT_EQ(mismatches, 0) << "voxels whose ER or EE differ from the serial map";
+    }
+  }
+}
+
+TEST(DistributedMeasures, ChannelAndSpecificInformationMapsEqualTheSerialOnes)
+{
+  // As vtkFusionMeasureCache does: each rank counts the joint histogram of the voxels it
+  // owns, the counts are summed over the ranks, and every rank makes the per-bin tables
+  // (CE, MI, I2, I3) from the sum and maps them on the voxels it holds.
+  const GridShape shape{ 13, 11, 17 };
+  const int bins = 9;
+  const QuantizedModel a = randomModel(shape, bins, 21u);
+  const QuantizedModel b = randomModel(shape, bins, 22u);
+  JointHistogram joint;
+  computeJointHistogram(a, b, joint);
+  ChannelMeasures serial;
+  computeChannelMeasures(joint, serial);
+  computeSpecificInformations(joint, serial);
+  const int64_t n = shape.voxelCount();
+  std::vector<float> serialMaps(8 * n);
+  mapChannelMeasuresToVoxels(
+    a, b, serial, &serialMaps[0], &serialMaps[n], &serialMaps[2 * n], &serialMaps[3 * n]);
+  mapSpecificInformationsToVoxels(
+    a, b, serial, &serialMaps[4 * n], &serialMaps[5 * n], &serialMaps[6 * n], &serialMaps[7 * n]);
+  for (int ranks : { 2, 3, 5 })
+  {
+    const std::vector<Slab> parts = slabs(shape.nz, ranks, 2);
+    std::vector<ChannelMeasures> tables(ranks);
+    std::vector<std::vector<float>> maps(ranks);
+    runRanks(ranks,
+      [&](int r, Reduction& reduction)
+      {
+        const Slab& s = parts[r];
+        QuantizedModel ownedA = a, ownedB = b, heldA = a, heldB = b;
+        ownedA.bins = planes(a.bins, shape, s.owned0, s.owned1);
+        ownedB.bins = planes(b.bins, shape, s.owned0, s.owned1);
+        heldA.bins = planes(a.bins, shape, s.held0, s.held1);
+        heldB.bins = planes(b.bins, shape, s.held0, s.held1);
+        JointHistogram h;
+        computeJointHistogram(ownedA, ownedB, h);
+        h.counts.resize(static_cast<size_t>(h.binsA) * h.binsB, 0);
+        reduction.sum(h.counts.data(), static_cast<int64_t>(h.counts.size()));
+        reduction.sum(&h.total, 1);
+        computeChannelMeasures(h, tables[r]);
+        computeSpecificInformations(h, tables[r]);
+        const int64_t m = static_cast<int64_t>(heldA.bins.size());
+        maps[r].resize(8 * m);
+        mapChannelMeasuresToVoxels(
+          heldA, heldB, tables[r], &maps[r][0], &maps[r][m], &maps[r][2 * m], &maps[r][3 * m]);
+        mapSpecificInformationsToVoxels(heldA,
+          heldB,
+          tables[r],
+          &maps[r][4 * m],
+          &maps[r][5 * m],
+          &maps[r][6 * m],
+          &maps[r][7 * m]);
+      });
+    for (int r = 0; r < ranks; ++r)
+    {
+      SCOPED_TRACE("rank " + std::to_string(r) + " of " + std::to_string(ranks));
+      const ChannelMeasures& t = tables[r];
+      auto same = [](const std::vector<double>& x, const std::vector<double>& y)
+      { return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * 8) == 0; };
+      EXPECT_TRUE(same(t.specificInformation2PerBinA, serial.specificInformation2PerBinA));
+      EXPECT_TRUE(same(t.specificInformation3PerBinA, serial.specificInformation3PerBinA));
+      EXPECT_TRUE(same(t.specificInformation2PerBinB, serial.specificInformation2PerBinB));
+      EXPECT_TRUE(same(t.specificInformation3PerBinB, serial.specificInformation3PerBinB));
+      EXPECT_TRUE(same(t.conditionalEntropyPerBinA, serial.conditionalEntropyPerBinA));
+      EXPECT_EQ(t.mutualInformation, serial.mutualInformation);
+      const Slab& s = parts[r];
+      const int64_t plane = shape.nx * shape.ny;
+      const int64_t m = static_cast<int64_t>(maps[r].size() / 8);
+      int64_t mismatches = 0;
+      for (int k = 0; k < 8; ++k)
+      {
+        for (int64_t z = s.held0; z < s.held1; ++z)
+        {
+          for (int64_t i = 0; i < plane; ++i)
+          {
+            mismatches += !sameBits(
+              maps[r][k * m + (z - s.held0) * plane + i], serialMaps[k * n + z * plane + i]);
+          }
+        }
+      }
+      EXPECT_EQ(mismatches, 0) << "voxels whose CE, MI, I2 or I3 differ from the serial map";
     }
   }
 }

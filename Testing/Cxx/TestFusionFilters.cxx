@@ -3,6 +3,7 @@
 #include "vtkInformationFusion.h"
 #include "vtkInformationMeasures.h"
 
+#include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
@@ -122,7 +123,8 @@ TEST(FusionFilter, RefusesBadParametersAtExecution)
   const Case cases[] = {
     { "from 2 to 4096", [](vtkInformationFusion* f) { f->SetBins(4097); } },
     { "from 2 to 4096", [](vtkInformationFusion* f) { f->SetBins(1); } },
-    { "Strategy 16", [](vtkInformationFusion* f) { f->SetStrategy(16); } },
+    { "Strategy 21", [](vtkInformationFusion* f) { f->SetStrategy(21); } },
+    { "Strategy -1", [](vtkInformationFusion* f) { f->SetStrategy(-1); } },
     { "ReferenceModel", [](vtkInformationFusion* f) { f->SetReferenceModel(2); } },
     { "CollapseMaxB", [](vtkInformationFusion* f) { f->SetCollapseMaxB(101); } },
     { "CollapseMinA", [](vtkInformationFusion* f) { f->SetCollapseMinA(-1); } },
@@ -175,11 +177,26 @@ TEST(FusionFilter, ReusedNormalizedMapsEqualAFreshFilter)
     double collapseMinA, collapseMaxB, threshold;
     int volumeA;
   };
-  const Step steps[] = { { "NMCE", 0, 0, 1, 0 }, { "NMMI", 0, 0, 1, 0 }, { "NMCE", 10, 0, 1, 0 },
-    { "NMCE", 10, 5, 1, 0 }, { "CEMTT", 10, 5, 0.4, 0 }, { "NMCE", 0, 5, 0.4, 0 },
-    { "NMCE", 10, 5, 0.4, 1 }, { "NMCE", 12, 5, 0.4, 1 }, { "NMER", 0, 5, 0.4, 1 },
-    { "NMEE", 3, 5, 0.4, 1 }, { "NMER", 3, 0, 0.4, 1 }, { "NMER", 3, 0, 0.4, 0 },
-    { "NMER", 7, 0, 0.4, 0 } };
+  const Step steps[] = { { "NMCE", 0, 0, 1, 0 },
+    { "NMMI", 0, 0, 1, 0 },
+    { "NMCE", 10, 0, 1, 0 },
+    { "NMCE", 10, 5, 1, 0 },
+    { "CEMTT", 10, 5, 0.4, 0 },
+    { "NMCE", 0, 5, 0.4, 0 },
+    { "NMCE", 10, 5, 0.4, 1 },
+    { "NMCE", 12, 5, 0.4, 1 },
+    { "NMER", 0, 5, 0.4, 1 },
+    { "NMEE", 3, 5, 0.4, 1 },
+    { "NMER", 3, 0, 0.4, 1 },
+    { "NMER", 3, 0, 0.4, 0 },
+    { "NMER", 7, 0, 0.4, 0 },
+    { "NMI2", 3, 0, 0.4, 0 },
+    { "NMI3", 3, 0, 0.4, 0 },
+    { "NMI3", 5, 2, 0.4, 1 },
+    { "NMI2", 5, 2, 0.4, 1 },
+    { "NMCE", 5, 2, 0.4, 1 },
+    { "NMI2", 5, 2, 0.4, 0 },
+    { "NMI2", 0, 9, 0.4, 0 } };
   const char* arrays[] = { "Fused", "Source", "FusedRedGreen" };
   for (const Step& step : steps)
   {
@@ -204,10 +221,13 @@ TEST(FusionFilter, ReusedNormalizedMapsEqualAFreshFilter)
     }
     vtkPointData* mine = kept->GetOutput()->GetPointData();
     vtkPointData* theirs = fresh->GetOutput()->GetPointData();
-    const std::string measure = std::string(step.strategy).substr(2, 2) == "ER" ? "ER"
-      : std::string(step.strategy).substr(2, 2) == "EE"                      ? "EE"
-      : std::string(step.strategy).substr(2, 2) == "MI"                      ? "MI"
-                                                                             : "CE";
+    const std::string code = std::string(step.strategy).substr(2, 2);
+    const std::string measure = code == "ER" ? "ER"
+      : code == "EE"                         ? "EE"
+      : code == "MI"                         ? "MI"
+      : code == "I2"                         ? "I2"
+      : code == "I3"                         ? "I3"
+                                             : "CE";
     const std::string normalizedA = measure + "_A_Normalized";
     const std::string normalizedB = measure + "_B_Normalized";
     std::vector<std::string> names(arrays, arrays + 3);
@@ -223,4 +243,147 @@ TEST(FusionFilter, ReusedNormalizedMapsEqualAFreshFilter)
       EXPECT_EQ(0, std::memcmp(x->GetVoidPointer(0), y->GetVoidPointer(0), bytes)) << name;
     }
   }
+}
+
+namespace
+{
+double FieldValue(vtkImageData* image, const char* name)
+{
+  vtkDataArray* array = image->GetFieldData()->GetArray(name);
+  return array ? array->GetTuple1(0) : std::nan("");
+}
+
+double Mean(vtkDataArray* array)
+{
+  double sum = 0.0;
+  for (vtkIdType i = 0; i < array->GetNumberOfValues(); ++i)
+  {
+    sum += array->GetComponent(i, 0);
+  }
+  return sum / static_cast<double>(array->GetNumberOfValues());
+}
+} // namespace
+
+TEST(FusionFilter, SpecificInformationStrategies)
+{
+  vtkNew<vtkTrivialProducer> a, b;
+  a->SetOutput(MakeVolume(16, 0.0, "a"));
+  b->SetOutput(MakeVolume(16, 1.0, "b"));
+  vtkNew<vtkInformationFusion> fusion;
+  fusion->SetInputAConnection(a->GetOutputPort());
+  fusion->SetInputBConnection(b->GetOutputPort());
+  fusion->SetStrategyName("MCE");
+  fusion->Update();
+  vtkImageData* out = fusion->GetOutput();
+  // The I2/I3 maps are made only for the strategies that read them.
+  EXPECT_EQ(out->GetPointData()->GetArray("I2_A"), nullptr);
+  EXPECT_EQ(out->GetPointData()->GetArray("I3_A"), nullptr);
+
+  struct Step
+  {
+    const char* strategy;
+    const char* measure;
+    int hit; // MeasureCacheHit: the first I2/I3 strategy computes both kinds of map
+  };
+  const Step steps[] = { { "MI2", "I2", 0 },
+    { "MI3", "I3", 1 },
+    { "NMI2", "I2", 1 },
+    { "NMI3", "I3", 1 },
+    { "MCE", "CE", 1 } };
+  for (const Step& step : steps)
+  {
+    SCOPED_TRACE(step.strategy);
+    fusion->SetStrategyName(step.strategy);
+    fusion->SetCollapseMinA(std::string(step.strategy) == "NMI3" ? 10 : 0);
+    fusion->Update();
+    out = fusion->GetOutput();
+    vtkPointData* pd = out->GetPointData();
+    EXPECT_EQ(FieldValue(out, "MeasureCacheHit"), step.hit);
+    EXPECT_EQ(fusion->GetQuantizationRuns(), 1);
+    EXPECT_EQ(fusion->GetChannelMeasureRuns(), 1);
+    const std::string m = step.measure;
+    vtkDataArray* rawA = pd->GetArray((m + "_A").c_str());
+    vtkDataArray* rawB = pd->GetArray((m + "_B").c_str());
+    vtkDataArray* normA = pd->GetArray((m + "_A_Normalized").c_str());
+    vtkDataArray* normB = pd->GetArray((m + "_B_Normalized").c_str());
+    vtkDataArray* source = pd->GetArray("Source");
+    ASSERT_TRUE(rawA && rawB && normA && normB && source);
+    if (m == "CE")
+    {
+      continue;
+    }
+    // Each specific information averages to I(A;B) (every voxel is valid in both).
+    EXPECT_NEAR(Mean(rawA), FieldValue(out, "MI_AB"), 1e-5);
+    EXPECT_NEAR(Mean(rawB), FieldValue(out, "MI_AB"), 1e-5);
+    // A where I_A >= I_B, on the raw maps or the normalized ones.
+    const bool normalized = step.strategy[0] == 'N';
+    vtkDataArray* ma = normalized ? normA : rawA;
+    vtkDataArray* mb = normalized ? normB : rawB;
+    int wrong = 0, fromB = 0;
+    for (vtkIdType v = 0; v < source->GetNumberOfValues(); ++v)
+    {
+      const int expected = ma->GetComponent(v, 0) >= mb->GetComponent(v, 0) ? 0 : 1;
+      wrong += static_cast<int>(source->GetComponent(v, 0)) != expected;
+      fromB += expected;
+    }
+    EXPECT_EQ(wrong, 0);
+    EXPECT_GT(fromB, 0);
+    EXPECT_LT(fromB, source->GetNumberOfValues());
+    EXPECT_EQ(out->GetFieldData()->GetAbstractArray("ThresholdUsed"), nullptr);
+  }
+
+  // A new input makes the maps stale: the next I2 strategy recomputes them.
+  b->SetOutput(MakeVolume(16, 2.0, "b"));
+  fusion->SetStrategyName("MI2");
+  fusion->Update();
+  EXPECT_EQ(FieldValue(fusion->GetOutput(), "MeasureCacheHit"), 0);
+  EXPECT_NEAR(Mean(fusion->GetOutput()->GetPointData()->GetArray("I2_A")),
+    FieldValue(fusion->GetOutput(), "MI_AB"),
+    1e-5);
+  vtkNew<vtkInformationFusion> fresh;
+  fresh->SetInputAConnection(a->GetOutputPort());
+  fresh->SetInputBConnection(b->GetOutputPort());
+  fresh->SetStrategyName("MI2");
+  fresh->Update();
+  for (const char* name : { "I2_A", "I2_B", "I2_A_Normalized", "Source", "Fused" })
+  {
+    vtkDataArray* x = fusion->GetOutput()->GetPointData()->GetArray(name);
+    vtkDataArray* y = fresh->GetOutput()->GetPointData()->GetArray(name);
+    ASSERT_TRUE(x && y) << name;
+    EXPECT_EQ(0,
+      std::memcmp(x->GetVoidPointer(0),
+        y->GetVoidPointer(0),
+        static_cast<size_t>(x->GetNumberOfValues()) * x->GetDataTypeSize()))
+      << name;
+  }
+}
+
+TEST(MeasuresFilter, OutputsTheSpecificInformations)
+{
+  vtkNew<vtkTrivialProducer> a, b;
+  a->SetOutput(MakeVolume(12, 0.0, "a"));
+  b->SetOutput(MakeVolume(12, 1.0, "b"));
+  vtkNew<vtkInformationMeasures> measures;
+  measures->SetInputAConnection(a->GetOutputPort());
+  measures->SetInputBConnection(b->GetOutputPort());
+  measures->Update();
+  vtkImageData* out = measures->GetOutput();
+  EXPECT_EQ(FieldValue(out, "MeasureCacheHit"), 0);
+  for (const char* name : { "CE_A", "MI_A", "I2_A", "I2_B", "I3_A", "I3_B" })
+  {
+    vtkDataArray* map = out->GetPointData()->GetArray(name);
+    ASSERT_NE(map, nullptr) << name;
+    EXPECT_EQ(map->GetNumberOfValues(), 12 * 12 * 12) << name;
+    if (name[0] == 'I' || name[0] == 'M')
+    {
+      EXPECT_NEAR(Mean(map), FieldValue(out, "MI_AB"), 1e-5) << name;
+    }
+  }
+  measures->Modified();
+  measures->Update();
+  EXPECT_EQ(FieldValue(measures->GetOutput(), "MeasureCacheHit"), 1);
+  measures->SetHigherOrder(1);
+  measures->Update();
+  EXPECT_NE(measures->GetOutput()->GetPointData()->GetArray("I3_B"), nullptr);
+  EXPECT_NE(measures->GetOutput()->GetPointData()->GetArray("ER_A"), nullptr);
 }

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// SPEC section 6: the 16 strategies, their ties, NaN measures and invalid voxels, and
-// the Fused / FusedRedGreen outputs.
+// SPEC sections 6 and 11: the 20 decided strategies (AUTO is decided apart), their ties,
+// NaN measures and invalid voxels, and the Fused / FusedRedGreen outputs.
 #include "FusionRules.h"
 #include "ParallelFor.h"
 
@@ -58,6 +58,20 @@ struct Case
 };
 
 using Sources = std::vector<uint8_t>;
+
+/// Every strategy that decideSource decides: all but AUTO (decideAutoSource).
+std::vector<FusionStrategy> decidedStrategies()
+{
+  std::vector<FusionStrategy> out;
+  for (int s = 0; s < kStrategyCount; ++s)
+  {
+    if (strategyFromIndex(s) != FusionStrategy::AUTO)
+    {
+      out.push_back(strategyFromIndex(s));
+    }
+  }
+  return out;
+}
 } // namespace
 
 TEST(FusionRules, MinimumConditionalEntropyTiesToA)
@@ -76,6 +90,54 @@ TEST(FusionRules, MaximumMutualInformationTiesToA)
   Case c;
   EXPECT_EQ(c.decide("MMI"), expected);
   EXPECT_EQ(c.decide("NMMI"), expected);
+}
+
+TEST(FusionRules, SpecificInformationsTieToA)
+{
+  // SPEC 11: A when I_A >= I_B, for I2 and I3, raw or normalized (ties to A, as MMI).
+  const Sources expected = { B, A, A, B, A, A, B, A, A };
+  Case c;
+  for (const char* name : { "MI2", "NMI2", "MI3", "NMI3" })
+  {
+    EXPECT_EQ(c.decide(name), expected) << name;
+    // The reference and threshold are not read.
+    EXPECT_EQ(c.decide(name, Model::B, -7.0), expected) << name;
+  }
+}
+
+TEST(FusionRules, SpecificInformationsWithNegativeValues)
+{
+  // I2 can be negative: the rule compares signed values (and -0 ties with +0, to A).
+  Case c;
+  c.mA = { -1.0f, -0.5f, -0.0f, -2.0f, 0.25f, -3.0f, 1, 1, 1 };
+  c.mB = { -0.5f, -1.0f, 0.0f, -2.0f, -0.25f, kNaNf, 1, 1, 1 };
+  const Sources expected = { B, A, A, A, A, A, B, A, A };
+  for (const char* name : { "MI2", "NMI2", "MI3", "NMI3" })
+  {
+    EXPECT_EQ(c.decide(name), expected) << name;
+  }
+}
+
+TEST(FusionRules, AutoIsNotDecidedHere)
+{
+  Case c;
+  FusionParameters p;
+  p.strategy = FusionStrategy::AUTO;
+  std::vector<uint8_t> source(9);
+  try
+  {
+    decideSource(p, c.mA.data(), c.mB.data(), c.a, c.b, source.data());
+    ADD_FAILURE() << "decideSource decided AUTO";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_STREQ(e.what(), "AUTO is decided by decideAutoSource");
+  }
+  EXPECT_EQ(measureOf(FusionStrategy::AUTO), Measure::MutualInformation);
+  EXPECT_FALSE(isNormalized(FusionStrategy::AUTO));
+  EXPECT_FALSE(isAsymmetric(FusionStrategy::AUTO));
+  EXPECT_EQ(parseStrategy("AUTO"), FusionStrategy::AUTO);
+  EXPECT_EQ(strategyFromIndex(20), FusionStrategy::AUTO);
 }
 
 TEST(FusionRules, EntropyRateAndErasureEntropyTiesToB)
@@ -158,7 +220,12 @@ TEST(FusionRules, NamesAndProperties)
     "ERMTT",
     "ERLTT",
     "EEMTT",
-    "EELTT" };
+    "EELTT",
+    "MI2",
+    "NMI2",
+    "MI3",
+    "NMI3",
+    "AUTO" };
   const Measure measures[kStrategyCount] = { Measure::ConditionalEntropy,
     Measure::ConditionalEntropy,
     Measure::MutualInformation,
@@ -174,23 +241,32 @@ TEST(FusionRules, NamesAndProperties)
     Measure::EntropyRate,
     Measure::EntropyRate,
     Measure::ErasureEntropy,
-    Measure::ErasureEntropy };
+    Measure::ErasureEntropy,
+    Measure::SpecificInformation2,
+    Measure::SpecificInformation2,
+    Measure::SpecificInformation3,
+    Measure::SpecificInformation3,
+    Measure::MutualInformation };
+  static_assert(kStrategyCount == 21, "16 of SPEC 6, MI2 NMI2 MI3 NMI3 and AUTO (SPEC 11)");
   for (int i = 0; i < kStrategyCount; ++i)
   {
     const FusionStrategy s = parseStrategy(names[i]);
     EXPECT_EQ(s, strategyFromIndex(i));
     EXPECT_STREQ(strategyName(s), names[i]);
     EXPECT_EQ(measureOf(s), measures[i]) << names[i];
-    EXPECT_EQ(isNormalized(s), i < 8 && i % 2 == 1) << names[i];
-    EXPECT_EQ(isAsymmetric(s), i >= 8) << names[i];
+    const bool normalized = (i < 8 && i % 2 == 1) || i == 17 || i == 19;
+    EXPECT_EQ(isNormalized(s), normalized) << names[i];
+    EXPECT_EQ(isAsymmetric(s), i >= 8 && i < 16) << names[i];
   }
+  EXPECT_EQ(decidedStrategies().size(), 20u);
   EXPECT_THROW(strategyFromIndex(-1), std::invalid_argument);
-  EXPECT_THROW(strategyFromIndex(16), std::invalid_argument);
+  EXPECT_THROW(strategyFromIndex(21), std::invalid_argument);
 }
 
 TEST(FusionRules, ParseStrategyRejectsUnknownNames)
 {
-  for (const char* bad : { "", "mce", "Mce", "MCE ", "NMCEX", "MI", "CEMT", "MAXCE" })
+  for (const char* bad : { "", "mce", "Mce", "MCE ", "NMCEX", "MI", "CEMT", "MAXCE", "MI1", "MI4",
+         "NMI", "nmi2", "I2", "Auto", "auto", "AUTO " })
   {
     try
     {
@@ -201,6 +277,7 @@ TEST(FusionRules, ParseStrategyRejectsUnknownNames)
     {
       const std::string what = e.what();
       EXPECT_NE(what.find("EELTT"), std::string::npos) << what; // lists the valid names
+      EXPECT_NE(what.find("NMI3"), std::string::npos) << what;
     }
   }
 }
@@ -334,10 +411,11 @@ TEST(FusionRules, ThreadCountDoesNotChangeTheResult)
   }
   const QuantizedModel a = quantized(va, 64);
   const QuantizedModel b = quantized(vb, 64);
-  for (int s = 0; s < kStrategyCount; ++s)
+  for (const FusionStrategy strategy : decidedStrategies())
   {
+    const int s = static_cast<int>(strategy);
     FusionParameters p;
-    p.strategy = strategyFromIndex(s);
+    p.strategy = strategy;
     p.reference = s % 3 ? Model::A : Model::B;
     p.threshold = 0.5;
     std::vector<uint8_t> one(n), many(n);
@@ -378,9 +456,12 @@ uint8_t referenceChoice(const FusionParameters& p, float ma, float mb)
         chooseA = ma <= mb;
         break;
       case Measure::MutualInformation:
+      case Measure::SpecificInformation2:
+      case Measure::SpecificInformation3:
         chooseA = ma >= mb;
         break;
-      default:
+      case Measure::EntropyRate:
+      case Measure::ErasureEntropy:
         chooseA = ma > mb;
         break;
     }
@@ -513,14 +594,14 @@ TEST(FusionRules, FastDecisionsAgreeWithTheReference)
     std::nextafter(static_cast<double>(std::numeric_limits<float>::max()), 1e300),
     static_cast<double>(std::numeric_limits<float>::denorm_min()) / 2,
     std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity() };
-  for (int s = 0; s < kStrategyCount; ++s)
+  for (const FusionStrategy strategy : decidedStrategies())
   {
     for (Model reference : { Model::A, Model::B })
     {
       for (double t : thresholds)
       {
         FusionParameters p;
-        p.strategy = strategyFromIndex(s);
+        p.strategy = strategy;
         p.reference = reference;
         p.threshold = t;
         const std::vector<uint8_t> expected = referenceDecide(p, ma, mb, a, b);

@@ -47,6 +47,10 @@ vtkSmartPointer<vtkImageData> PhantomFusion()
     vtkNew<vtkInformationFusion> fusion;
     fusion->SetInputConnection(0, phantom->GetOutputPort(0));
     fusion->SetInputConnection(1, phantom->GetOutputPort(1));
+    // The baselines were drawn from the thesis's rule on every voxel: pinned here, as the
+    // defaults (AUTO, the automatic foreground) are not what these images test.
+    fusion->SetStrategyName("MILTT");
+    fusion->SetForeground(vtkInformationFusion::ForegroundAll);
     fusion->Update();
     cached = vtkSmartPointer<vtkImageData>::New();
     cached->ShallowCopy(fusion->GetOutput());
@@ -64,6 +68,7 @@ vtkSmartPointer<vtkImageData> StrokeFusion(const char* strategy)
   fusion->SetInputConnection(0, t1->GetOutputPort());
   fusion->SetInputConnection(1, flair->GetOutputPort());
   fusion->SetStrategyName(strategy);
+  fusion->SetForeground(vtkInformationFusion::ForegroundAll); // as the baselines were drawn
   fusion->Update();
   auto out = vtkSmartPointer<vtkImageData>::New();
   out->ShallowCopy(fusion->GetOutput());

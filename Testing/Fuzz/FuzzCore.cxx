@@ -5,7 +5,8 @@
 //
 // The input picks the grid (0 to 16 voxels per axis), the value type of each model, the
 // values (NaN, +-inf, denormals, huge magnitudes, or raw bits), an overlap mask, the bin
-// count (legal or not), the strategy (all 16), the reference, the threshold and the
+// count (legal or not), the strategy (the 20 rule strategies, MCE ... NMI3), the reference,
+// the threshold and the
 // collapse percentages (legal or not). Illegal input must end in std::invalid_argument;
 // anything else (a crash, a sanitizer report, another exception, a hang) is a finding.
 // Each input is run at 1 and at 2 threads and the outputs must be bit-identical.
@@ -182,6 +183,7 @@ Result Run(const Case& c)
     r.binsB = qb.bins;
 
     std::vector<float> ceA(n), ceB(n), miA(n), miB(n), erA(n), erB(n), eeA(n), eeB(n);
+    std::vector<float> i2A(n), i2B(n), i3A(n), i3B(n);
     bool channel = true;
     try
     {
@@ -190,6 +192,9 @@ Result Run(const Case& c)
       ChannelMeasures measures;
       computeChannelMeasures(joint, measures);
       mapChannelMeasuresToVoxels(qa, qb, measures, ceA.data(), ceB.data(), miA.data(), miB.data());
+      computeSpecificInformations(joint, measures);
+      mapSpecificInformationsToVoxels(
+        qa, qb, measures, i2A.data(), i2B.data(), i3A.data(), i3B.data());
       r.globals.insert(r.globals.end(), { measures.entropyA, measures.entropyB,
         measures.jointEntropy, measures.mutualInformation });
     }
@@ -223,13 +228,17 @@ Result Run(const Case& c)
     const FusionStrategy s = c.parameters.strategy;
     const Measure m = measureOf(s);
     const std::vector<float>& rawA = m == Measure::ConditionalEntropy ? ceA
-      : m == Measure::MutualInformation                             ? miA
-      : m == Measure::EntropyRate                                   ? erA
-                                                                    : eeA;
+      : m == Measure::MutualInformation                               ? miA
+      : m == Measure::EntropyRate                                     ? erA
+      : m == Measure::SpecificInformation2                            ? i2A
+      : m == Measure::SpecificInformation3                            ? i3A
+                                                                      : eeA;
     const std::vector<float>& rawB = m == Measure::ConditionalEntropy ? ceB
-      : m == Measure::MutualInformation                             ? miB
-      : m == Measure::EntropyRate                                   ? erB
-                                                                    : eeB;
+      : m == Measure::MutualInformation                               ? miB
+      : m == Measure::EntropyRate                                     ? erB
+      : m == Measure::SpecificInformation2                            ? i2B
+      : m == Measure::SpecificInformation3                            ? i3B
+                                                                      : eeB;
     std::vector<float> normA(n), normB(n), fused(n);
     normalizeAndCollapse(rawA.data(), n, c.collapse[0], c.collapse[1], normA.data());
     normalizeAndCollapse(rawB.data(), n, c.collapse[2], c.collapse[3], normB.data());
@@ -259,7 +268,21 @@ Result Run(const Case& c)
         std::abort();
       }
     }
-    for (const auto* map : { &ceA, &ceB, &miA, &miB, &erA, &erB, &eeA, &eeB, &normA, &normB, &fused })
+    for (const auto* map : { &ceA,
+           &ceB,
+           &miA,
+           &miB,
+           &i2A,
+           &i2B,
+           &i3A,
+           &i3B,
+           &erA,
+           &erB,
+           &eeA,
+           &eeB,
+           &normA,
+           &normB,
+           &fused })
     {
       Append(r.maps, *map);
     }
@@ -313,7 +336,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     case 4: c.bins = in.ConsumeIntegralInRange<int>(kMinBins, kMaxBins); break;
     default: c.bins = in.ConsumeIntegralInRange<int>(kMinBins, 300); break;
   }
-  c.parameters.strategy = strategyFromIndex(in.ConsumeIntegralInRange<int>(0, kStrategyCount - 1));
+  // AUTO (decided apart, by decideAutoSource) is not one of the rules driven here.
+  c.parameters.strategy =
+    strategyFromIndex(in.ConsumeIntegralInRange<int>(0, static_cast<int>(FusionStrategy::NMI3)));
   c.parameters.reference = in.ConsumeBool() ? infofusion::Model::B : infofusion::Model::A;
   switch (in.ConsumeIntegralInRange<int>(0, 4))
   {

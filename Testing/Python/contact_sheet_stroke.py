@@ -1,9 +1,10 @@
-"""One labelled contact sheet of all 16 strategies on the stroke pair (A = T1, B = FLAIR).
+"""One labelled contact sheet of the strategies on the stroke pair (A = T1, B = FLAIR): SPEC 6's
+16 and SPEC 11's MI2 NMI2 MI3 NMI3 and AUTO (the default).
 
 For each strategy: the middle fused axial slice in red/green (FusedRedGreen: A red, B green)
 and the 3D fused render ('Fusion Volume' where the plugin has it, else ParaView's 'Volume'
 of Fused), under the strategy's name. Writes <output>/contact_sheet_stroke.png and checks
-that every cell holds a picture and a label. One InformationFusion serves all 16: its
+that every cell holds a picture and a label. One InformationFusion serves them all: its
 measure cache makes a strategy change re-run the decision only.
 
     pvpython --force-offscreen-rendering contact_sheet_stroke.py --plugin InfoFusion.so \
@@ -21,7 +22,8 @@ import vtkmodules.vtkRenderingFreeType  # noqa: F401  (the text renderer's imple
 from infofusion_testing import Checker, fetch_image, load_plugin, parse_args, point_array
 
 STRATEGIES = ["MCE", "NMCE", "MMI", "NMMI", "MER", "NMER", "MEE", "NMEE",
-              "CEMTT", "CELTT", "MIMTT", "MILTT", "ERMTT", "ERLTT", "EEMTT", "EELTT"]
+              "CEMTT", "CELTT", "MIMTT", "MILTT", "ERMTT", "ERLTT", "EEMTT", "EELTT",
+              "MI2", "NMI2", "MI3", "NMI3", "AUTO"]
 COLUMNS = 4
 ZOOM = 2                 # slice pixels per voxel
 RENDER = 320             # the 3D render's side, pixels
@@ -156,7 +158,7 @@ for strategy in STRATEGIES:
     cells.append((strategy, rg, render))
     print(f"{strategy}: slice {rg.shape[1]}x{rg.shape[0]}, render covers {covered:.1%}")
 
-# The sheet: COLUMNS x 4 cells of [label / slice | render].
+# The sheet: COLUMNS x rows cells of [label / slice | render].
 slice_h, slice_w = cells[0][1].shape[:2]
 cell_h = LABEL_HEIGHT + max(slice_h, RENDER)
 cell_w = slice_w + PAD + RENDER
@@ -191,13 +193,20 @@ check.check(written.shape == sheet.shape, f"the sheet reads back at {written.sha
 check.check(np.array_equal(written, sheet), "the sheet reads back unchanged")
 # Different strategies choose different voxels, so the cells must not all be one picture.
 distinct = len({cell[1].tobytes() for cell in cells})
-check.check(distinct >= 8, f"{distinct} distinct red/green slices among 16 strategies (>= 8)")
+check.check(distinct >= 8, f"{distinct} distinct red/green slices among {len(cells)} strategies (>= 8)")
 distinct = len({cell[2].tobytes() for cell in cells})
-check.check(distinct >= 8, f"{distinct} distinct 3D renders among 16 strategies (>= 8)")
-# Red/green on the sheet: the slices of MCE (mostly A) and CELTT (all B) differ in colour.
-mean = {strategy: rg.reshape(-1, 3).mean(axis=0) for strategy, rg, _ in cells}
-check.check(mean["CEMTT"][0] > mean["CEMTT"][1] and mean["CELTT"][1] > mean["CELTT"][0],
-            f"CEMTT's slice is red (A), CELTT's green (B): {mean['CEMTT']}, {mean['CELTT']}")
+check.check(distinct >= 8, f"{distinct} distinct 3D renders among {len(cells)} strategies (>= 8)")
+# Red/green on the sheet: CEMTT and CELTT split the brain at the same T the other way round,
+# so where one slice is red (A) the other is green (B); with the background left out (the
+# default foreground) both show both models.
+slices = {strategy: rg for strategy, rg, _ in cells}
+red = lambda rg: (rg[:, :, 0] > 0) & (rg[:, :, 1] == 0)  # noqa: E731
+green = lambda rg: (rg[:, :, 1] > 0) & (rg[:, :, 0] == 0)  # noqa: E731
+coloured = red(slices["CEMTT"]) | green(slices["CEMTT"])
+agree = float(np.mean(red(slices["CEMTT"])[coloured] == green(slices["CELTT"])[coloured]))
+check.check(agree >= 0.99, f"CELTT's slice is green where CEMTT's is red ({agree:.4f} of the coloured pixels)")
+share = float(np.mean(red(slices["CEMTT"])[coloured]))
+check.check(0.1 <= share <= 0.9, f"CEMTT shows both models on the brain (A on {share:.1%} of it)")
 print("wrote", path)
 # pvpython crashes in its exit-time teardown after rendering unless the session is closed.
 simple.Disconnect()

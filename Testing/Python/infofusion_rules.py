@@ -1,12 +1,16 @@
-"""An independent numpy statement of SPEC sections 2-6, for cross-checking the plugin.
+"""An independent numpy statement of SPEC sections 2-6 (and 11's specific informations),
+for cross-checking the plugin.
 
 Written from the SPEC, not from the C++: plain loops over numpy arrays, float64
 throughout. Slow but obvious.
 """
 import numpy as np
 
+# Every strategy decided by a rule on two maps: SPEC 6's 16 and SPEC 11's MI2 NMI2 MI3 NMI3
+# (indices 0-19). AUTO (index 20) is decided otherwise and is not listed here.
 STRATEGIES = ["MCE", "NMCE", "MMI", "NMMI", "MER", "NMER", "MEE", "NMEE",
-              "CEMTT", "CELTT", "MIMTT", "MILTT", "ERMTT", "ERLTT", "EEMTT", "EELTT"]
+              "CEMTT", "CELTT", "MIMTT", "MILTT", "ERMTT", "ERLTT", "EEMTT", "EELTT",
+              "MI2", "NMI2", "MI3", "NMI3"]
 
 
 def is_asymmetric(strategy):
@@ -14,7 +18,8 @@ def is_asymmetric(strategy):
 
 
 def measure_of(strategy):
-    """CE, MI, ER or EE: MCE/NMCE name it after the M or NM, CEMTT/CELTT first."""
+    """CE, MI, ER, EE, I2 or I3: MCE/NMCE (MI2/NMI2) name it after the M or NM, CEMTT/CELTT
+    first."""
     if is_asymmetric(strategy):
         return strategy[:2]
     return strategy[2:] if strategy.startswith("NM") else strategy[1:]
@@ -65,13 +70,33 @@ def channel_maps(qa, qb, bins):
     g["H_A_given_B"] = g["H_AB"] - g["H_B"]
     g["MI_AB"] = g["H_A"] + g["H_B"] - g["H_AB"]
 
+    # SPEC 11: I2(x) = H(Y) - H(Y|x) (H(Y|x) is CE above), I3(x) = sum_y p(y|x) I2(y).
+    i2_a = g["H_B"] - ce_a
+    i2_b = g["H_A"] - ce_b
+
+    def specific3(pj, i2_other):
+        out = np.full(pj.shape[0], np.nan)
+        for i in range(pj.shape[0]):
+            row = pj[i]
+            if row.sum() == 0:
+                continue
+            cond = row / row.sum()
+            nz = cond > 0
+            out[i] = np.sum(cond[nz] * i2_other[nz])
+        return out
+
+    i3_a = specific3(p, i2_b)
+    i3_b = specific3(p.T, i2_a)
+
     def to_voxels(table, q):
         out = np.full(q.shape, np.nan)
         out[both] = table[q[both]]
         return out
 
     return {"CE_A": to_voxels(ce_a, qa), "CE_B": to_voxels(ce_b, qb),
-            "MI_A": to_voxels(mi_a, qa), "MI_B": to_voxels(mi_b, qb)}, g
+            "MI_A": to_voxels(mi_a, qa), "MI_B": to_voxels(mi_b, qb),
+            "I2_A": to_voxels(i2_a, qa), "I2_B": to_voxels(i2_b, qb),
+            "I3_A": to_voxels(i3_a, qa), "I3_B": to_voxels(i3_b, qb)}, g
 
 
 def higher_order_maps(q, dims, bins):
@@ -174,7 +199,7 @@ def decide(strategy, ma, mb, valid_a, valid_b, reference="A", threshold=0.0):
     with np.errstate(invalid="ignore"):
         if strategy in ("MCE", "NMCE"):
             choose_a = ma <= mb
-        elif strategy in ("MMI", "NMMI"):
+        elif strategy in ("MMI", "NMMI", "MI2", "NMI2", "MI3", "NMI3"):
             choose_a = ma >= mb
         elif strategy in ("MER", "NMER", "MEE", "NMEE"):
             choose_a = ma > mb

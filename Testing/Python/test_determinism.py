@@ -1,9 +1,10 @@
 """Determinism (issue 6, part 4): the SHA-256 of every output array of InformationFusion
 (point arrays and field data) is the same at NumberOfThreads = 1 and 2 and over two runs,
-for all 16 strategies, on the multimodal head phantom and on the stroke T1/FLAIR pair.
+for the 20 rule strategies (SPEC 6's 16 and SPEC 11's MI2 NMI2 MI3 NMI3), on the
+multimodal head phantom and on the stroke T1/FLAIR pair.
 
 Each (threads, run) is a fresh filter (no measure cache carried over); within one filter
-the 16 strategies run in turn, as a user would switch them. Prints every hash compared.
+the strategies run in turn, as a user would switch them. Prints every hash compared.
 """
 import hashlib
 import os

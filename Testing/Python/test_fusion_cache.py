@@ -26,8 +26,18 @@ for prop, value in (("Strategy", "MCE"), ("CollapseMinA", 10.0), ("CollapseMaxB"
     setattr(fusion, prop, value)
     check.check(hit() == 1, f"changing only {prop} to {value} reuses the cache")
 
+fusion.Strategy = "MI2"
+check.check(hit() == 0, "the first specific-information strategy computes the I2 and I3 maps")
+for strategy in ("NMI3", "MI3", "NMI2", "MCE"):
+    fusion.Strategy = strategy
+    check.check(hit() == 1, f"{strategy}: the I2/I3 maps (and CE) are reused")
+
 fusion.Bins = 64
 check.check(hit() == 0, "changing Bins recomputes")
+fusion.Strategy = "NMI2"
+check.check(hit() == 0, "the I2 maps of the old bins are not reused")
+fusion.Strategy = "MCE"
+check.check(hit() == 1, "CE was computed with the new bins")
 fusion.Strategy = "NMER"
 check.check(hit() == 0, "the first higher-order strategy computes ER and EE")
 fusion.Strategy = "EEMTT"

@@ -27,8 +27,10 @@ BASELINE = "FusionVolumeRepresentation.png"
 
 # The phantom at 2 mm (96 x 96 x 72): the same head as the default grid, in less time.
 phantom = MultimodalHeadPhantom(Dimensions=[96, 96, 72], Spacing=[2.0, 2.0, 2.0])  # noqa: F821
+# The baseline was drawn from the thesis's MILTT over every voxel: pinned, as the
+# defaults (AUTO, the automatic foreground) are not what this image tests.
 fusion = InformationFusion(InputA=simple.OutputPort(phantom, 0),  # noqa: F821
-                           InputB=simple.OutputPort(phantom, 1))
+                           InputB=simple.OutputPort(phantom, 1), Strategy="MILTT", Foreground="All")
 fusion.UpdatePipeline()
 
 view = simple.CreateView("RenderView")
@@ -229,7 +231,8 @@ rep.ScalarOpacityFunction = opacity_a
 simple.Hide(fusion, view)
 stroke = InformationFusion(  # noqa: F821
     InputA=simple.OpenDataFile(os.path.join(args.data, "stroke_T1.nii.gz")),
-    InputB=simple.OpenDataFile(os.path.join(args.data, "stroke_FLAIR.nii.gz")))
+    InputB=simple.OpenDataFile(os.path.join(args.data, "stroke_FLAIR.nii.gz")),
+    Strategy="MILTT", Foreground="All")
 stroke_rep = simple.Show(stroke, view)
 stroke_rep.SetRepresentationType("Fusion Volume")
 simple.ColorBy(stroke_rep, ("POINTS", "stroke_T1"))

@@ -1,15 +1,16 @@
 """Distributed execution on ParaView's MPI engine (issue 6, part 5).
 
-`mpiexec -n N pvbatch` runs the fusion with each of the 16 strategies, each rank computing
+`mpiexec -n N pvbatch` runs the fusion with each of the 20 rule strategies (SPEC 6's 16 and
+SPEC 11's MI2 NMI2 MI3 NMI3), each rank computing
 its own piece (histograms, ranges and collapse quantiles reduced over the ranks, the block
 measures reading 2 ghost voxels), and writes the pieces as one parallel .pvti. This
 driver, in serial pvpython, computes the same fusions in one process and checks that the
 gathered output equals the serial one exactly: every point array byte for byte, and the
 global measures in field data.
 
-Configurations: the stroke T1/FLAIR pair and a 128 x 128 x 96 phantom on 2 ranks (all 16
+Configurations: the stroke T1/FLAIR pair and a 128 x 128 x 96 phantom on 2 ranks (all 20
 strategies); a phantom of 3 slices on 4 ranks, and a 2 x 2 x 3 image on 3 ranks, where a
-rank owns no voxel (8 strategies: every measure and threshold rule).
+rank owns no voxel (10 strategies: every measure and threshold rule).
 
     pvpython test_mpi_fusion.py --plugin InfoFusion.so --data ../shared/data --output out/
 The same file is the worker: pvbatch test_mpi_fusion.py --worker <config> ...
@@ -30,9 +31,9 @@ CONFIGS = [
     ("slab", 4, [24, 24, 3]),      # 3 slices, 4 ranks
     ("tiny", 3, "wavelet"),        # 2 x 2 x 3 voxels, 2 cells: a rank owns no voxel
 ]
-# All 16 strategies on the stroke pair and the phantom; on the small edge cases one of
-# each measure (CE, MI, ER, EE), normalized or not, with each threshold rule.
-EDGE_STRATEGIES = ["MCE", "NMMI", "NMER", "MEE", "CELTT", "MIMTT", "ERMTT", "EELTT"]
+# All 20 strategies on the stroke pair and the phantom; on the small edge cases one of
+# each measure (CE, MI, ER, EE, I2, I3), normalized or not, with each threshold rule.
+EDGE_STRATEGIES = ["MCE", "NMMI", "NMER", "MEE", "CELTT", "MIMTT", "ERMTT", "EELTT", "MI2", "NMI3"]
 
 
 def strategies_of(label):

@@ -1,5 +1,6 @@
-"""Independent cross-check: numpy recomputes CE, MI, ER and EE from the raw arrays
-of the stroke pair (T1 = A, FLAIR = B) and compares with InformationMeasures."""
+"""Independent cross-check: numpy recomputes CE, MI, the specific informations I2 and I3
+(SPEC 11), ER and EE from the raw arrays of the stroke pair (T1 = A, FLAIR = B) and
+compares with InformationMeasures."""
 import os
 import time
 
@@ -15,10 +16,11 @@ BINS = 256
 
 t1 = simple.OpenDataFile(os.path.join(args.data, "stroke_T1.nii.gz"))
 flair = simple.OpenDataFile(os.path.join(args.data, "stroke_FLAIR.nii.gz"))
-measures = InformationMeasures(InputA=t1, InputB=flair, Bins=BINS, HigherOrder=1)  # noqa: F821
+# SPEC 3-4 over every voxel (the foreground has its own numpy test, Python.AutoNumpy).
+measures = InformationMeasures(InputA=t1, InputB=flair, Bins=BINS, HigherOrder=1, Foreground='All')  # noqa: F821
 start = time.perf_counter()
 out = fetch_image(measures)
-print(f"InformationMeasures (CE, MI, ER, EE at {BINS} bins): {time.perf_counter() - start:.2f} s "
+print(f"InformationMeasures (CE, MI, I2, I3, ER, EE at {BINS} bins): {time.perf_counter() - start:.2f} s "
       "including reading")
 dims = out.GetDimensions()
 
@@ -42,6 +44,18 @@ for name, want in maps.items():
     err = np.max(np.abs(got[ok] - want[ok]) / (1e-6 + np.abs(want[ok])))
     check.check(err < 1e-5, f"{name}: matches numpy (max relative error {err:.2e})")
     check.check(np.nanmax(want) > np.nanmin(want), f"{name}: the map is not constant")
+
+# SPEC 11: each specific information averages to I(A;B) (sum_x p(x) I_k(x), here the voxel
+# mean: every voxel of the pair is valid in both), and I2 can be negative.
+for name in ("MI_A", "MI_B", "I2_A", "I2_B", "I3_A", "I3_B"):
+    got = point_array(out, name).astype(np.float64)
+    mean = float(np.mean(got[~np.isnan(got)]))
+    check.check(abs(mean - globals_["MI_AB"]) < 1e-5,
+                f"{name}: voxel mean {mean:.9f} = I(A;B) {globals_['MI_AB']:.9f}")
+    want_mean = float(np.nanmean(maps[name]))
+    check.check(abs(want_mean - globals_["MI_AB"]) < 1e-9, f"{name}: numpy's mean is I(A;B) to 1e-9")
+i2_min = float(np.nanmin(point_array(out, "I2_A")))
+check.check(i2_min < 0, f"I2_A is negative somewhere (min {i2_min:.4f})")
 
 for name, want in globals_.items():
     got = field_value(out, name)

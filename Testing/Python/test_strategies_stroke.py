@@ -1,9 +1,12 @@
-"""All 16 strategies on the stroke pair (T1 = A, FLAIR = B) through pvpython.
+"""All 20 rule strategies (SPEC 6's 16 and SPEC 11's MI2 NMI2 MI3 NMI3; AUTO is tested
+apart) on the stroke pair (T1 = A, FLAIR = B) through pvpython.
 
 For each strategy: Source must equal the rule recomputed in numpy from the filter's
 own measure maps (raw maps for M*/asymmetric, the *_Normalized maps for NM*), the
 normalized maps must equal an independent numpy normalization with collapse, and
-Fused must be the chosen model's intensity normalized over its range.
+Fused must be the chosen model's intensity normalized over its range. For the specific
+informations the raw maps must also equal numpy's I2/I3 (SPEC 11) recomputed from the
+intensities, and the Source of MI2 and MI3 the rule applied to numpy's own maps.
 """
 import os
 
@@ -18,9 +21,11 @@ check = Checker()
 
 t1 = simple.OpenDataFile(os.path.join(args.data, "stroke_T1.nii.gz"))
 flair = simple.OpenDataFile(os.path.join(args.data, "stroke_FLAIR.nii.gz"))
-fusion = InformationFusion(InputA=t1, InputB=flair, Bins=256, AutomaticThreshold=0)  # noqa: F821
+# SPEC 6 over every voxel, as the thesis (the foreground has its own test, Python.AutoNumpy).
+fusion = InformationFusion(InputA=t1, InputB=flair, Bins=256, AutomaticThreshold=0, Foreground="All")  # noqa: F821
 
 collapse = {"CollapseMinA": 10.0, "CollapseMaxA": 5.0, "CollapseMinB": 2.0, "CollapseMaxB": 20.0}
+oracle = None  # numpy's channel maps, made at the first specific-information strategy
 for strategy in rules.STRATEGIES:
     measure = rules.measure_of(strategy)
     fusion.Strategy = strategy
@@ -53,6 +58,25 @@ for strategy in rules.STRATEGIES:
         same_nan = np.array_equal(np.isnan(got), np.isnan(want))
         err = np.nanmax(np.abs(got - want)) if same_nan else np.inf
         check.check(same_nan and err < 1e-6, f"{strategy}: {measure}_{name}_Normalized matches numpy (max err {err})")
+
+    if measure in ("I2", "I3"):
+        if oracle is None:
+            qa, qb = rules.quantize(a, 256), rules.quantize(b, 256)
+            oracle, _ = rules.channel_maps(qa, qb, 256)
+        for name, got in ((f"{measure}_A", ma_raw), (f"{measure}_B", mb_raw)):
+            want = oracle[name]
+            same_nan = np.array_equal(np.isnan(got), np.isnan(want))
+            ok = ~np.isnan(want)
+            err = np.max(np.abs(got[ok] - want[ok]) / (1e-6 + np.abs(want[ok]))) if same_nan else np.inf
+            check.check(same_nan and err < 1e-5, f"{strategy}: {name} matches numpy (max relative error {err:.2e})")
+        if not normalized:
+            # The whole decision in numpy: its maps stored as float32 (as the filter's), the rule.
+            na32 = oracle[f"{measure}_A"].astype(np.float32).astype(np.float64)
+            nb32 = oracle[f"{measure}_B"].astype(np.float32).astype(np.float64)
+            valid = np.ones(a.shape, dtype=bool)
+            numpy_source = rules.decide(strategy, na32, nb32, valid, valid)
+            differ = int(np.count_nonzero(numpy_source != point_array(out, "Source")))
+            check.check(differ == 0, f"{strategy}: Source equals numpy's from numpy's maps ({differ} voxels differ)")
 
     ma = ma_norm if normalized else ma_raw
     mb = mb_norm if normalized else mb_raw

@@ -1,0 +1,367 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "AutoFusion.h"
+
+#include "ParallelFor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace infofusion
+{
+namespace
+{
+/// The non-empty cells of the histogram merged `fa` x `fb` bins at a time, in row-major
+/// order; a merged cell sits at the centre of its fine bins.
+struct Cells
+{
+  std::vector<double> i, j, weight;
+  std::vector<int64_t> index; // I * coarseBinsB + J
+  int factorA = 1, factorB = 1, coarseBinsB = 0;
+};
+
+int mergeFactor(int bins)
+{
+  return (bins + kAutoFitBins - 1) / kAutoFitBins;
+}
+
+Cells nonEmptyCells(const JointHistogram& joint)
+{
+  Cells cells;
+  cells.factorA = mergeFactor(joint.binsA);
+  cells.factorB = mergeFactor(joint.binsB);
+  const int coarseA = (joint.binsA + cells.factorA - 1) / cells.factorA;
+  cells.coarseBinsB = (joint.binsB + cells.factorB - 1) / cells.factorB;
+  std::vector<uint64_t> coarse(static_cast<size_t>(coarseA) * cells.coarseBinsB, 0);
+  for (int i = 0; i < joint.binsA; ++i)
+  {
+    for (int j = 0; j < joint.binsB; ++j)
+    {
+      coarse[static_cast<size_t>(i / cells.factorA) * cells.coarseBinsB + j / cells.factorB] +=
+        joint.at(i, j);
+    }
+  }
+  const double total = static_cast<double>(joint.total);
+  const double centreA = (cells.factorA - 1) / 2.0, centreB = (cells.factorB - 1) / 2.0;
+  for (int I = 0; I < coarseA; ++I)
+  {
+    for (int J = 0; J < cells.coarseBinsB; ++J)
+    {
+      const uint64_t n = coarse[static_cast<size_t>(I) * cells.coarseBinsB + J];
+      if (n)
+      {
+        cells.i.push_back(static_cast<double>(I) * cells.factorA + centreA);
+        cells.j.push_back(static_cast<double>(J) * cells.factorB + centreB);
+        cells.weight.push_back(static_cast<double>(n) / total);
+        cells.index.push_back(static_cast<int64_t>(I) * cells.coarseBinsB + J);
+      }
+    }
+  }
+  return cells;
+}
+
+struct Mixture
+{
+  std::vector<double> share, meanA, meanB;
+  double varianceA = 4.0;
+  double varianceB = 4.0;
+  int size() const { return static_cast<int>(share.size()); }
+};
+
+/// The farthest-point start: the fullest cell, then the cell of largest weight x squared
+/// distance to the nearest chosen centre (first on ties), until `classes` or no distinct
+/// cell is left.
+Mixture farthestPointStart(const Cells& cells, int classes)
+{
+  Mixture m;
+  const size_t n = cells.weight.size();
+  std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
+  size_t pick = static_cast<size_t>(
+    std::max_element(cells.weight.begin(), cells.weight.end()) - cells.weight.begin());
+  for (int k = 0; k < classes; ++k)
+  {
+    m.meanA.push_back(cells.i[pick]);
+    m.meanB.push_back(cells.j[pick]);
+    double best = 0.0;
+    size_t next = 0;
+    for (size_t c = 0; c < n; ++c)
+    {
+      const double di = cells.i[c] - cells.i[pick];
+      const double dj = cells.j[c] - cells.j[pick];
+      nearest[c] = std::min(nearest[c], di * di + dj * dj);
+      const double score = cells.weight[c] * nearest[c];
+      if (score > best)
+      {
+        best = score;
+        next = c;
+      }
+    }
+    if (best <= 0.0)
+    {
+      break;
+    }
+    pick = next;
+  }
+  m.share.assign(m.meanA.size(), 1.0 / static_cast<double>(m.meanA.size()));
+  return m;
+}
+
+/// What the E step needs of the mixture, computed once per step.
+struct Precomputed
+{
+  std::vector<double> logShare;
+  double halfInverseA = 0.0, halfInverseB = 0.0;
+  explicit Precomputed(const Mixture& m)
+    : logShare(m.share.size())
+    , halfInverseA(0.5 / m.varianceA)
+    , halfInverseB(0.5 / m.varianceB)
+  {
+    for (size_t c = 0; c < m.share.size(); ++c)
+    {
+      logShare[c] = m.share[c] > 0.0 ? std::log(m.share[c]) : 0.0;
+    }
+  }
+};
+
+/// Responsibilities of each class for one cell (shared covariance: the normalizing
+/// constants cancel). A class of share 0 takes none.
+void responsibilities(const Mixture& m, const Precomputed& p, double i, double j, double* r)
+{
+  const int k = m.size();
+  double top = -std::numeric_limits<double>::infinity();
+  for (int c = 0; c < k; ++c)
+  {
+    const double di = i - m.meanA[c];
+    const double dj = j - m.meanB[c];
+    r[c] = m.share[c] > 0.0
+      ? p.logShare[c] - (di * di * p.halfInverseA + dj * dj * p.halfInverseB)
+      : -std::numeric_limits<double>::infinity();
+    top = std::max(top, r[c]);
+  }
+  double sum = 0.0;
+  for (int c = 0; c < k; ++c)
+  {
+    r[c] = m.share[c] > 0.0 ? std::exp(r[c] - top) : 0.0;
+    sum += r[c];
+  }
+  const double inverse = 1.0 / sum;
+  for (int c = 0; c < k; ++c)
+  {
+    r[c] *= inverse;
+  }
+}
+
+// Cells are summed in fixed blocks, each block's sums added in block order: the result
+// does not depend on the thread count.
+constexpr int64_t kCellBlock = 2048;
+
+/// One EM step: E with the current mixture, then M (means first, then the shared
+/// variance around the new means).
+void emStep(const Cells& cells, Mixture& m)
+{
+  const int k = m.size();
+  const int64_t n = static_cast<int64_t>(cells.weight.size());
+  const int64_t blocks = (n + kCellBlock - 1) / kCellBlock;
+  // Per block: weight, sum i, sum j per class.
+  std::vector<double> partial(static_cast<size_t>(blocks) * 3 * k, 0.0);
+  std::vector<double> resp(static_cast<size_t>(n) * k);
+  const Precomputed pre(m);
+  parallelFor(0, blocks, [&](int64_t b0, int64_t b1, int) {
+    for (int64_t b = b0; b < b1; ++b)
+    {
+      double* sums = partial.data() + b * k * 3;
+      for (int64_t c = b * kCellBlock; c < std::min(n, (b + 1) * kCellBlock); ++c)
+      {
+        double* r = resp.data() + c * k;
+        responsibilities(m, pre, cells.i[c], cells.j[c], r);
+        for (int q = 0; q < k; ++q)
+        {
+          const double wr = cells.weight[c] * r[q];
+          sums[3 * q] += wr;
+          sums[3 * q + 1] += wr * cells.i[c];
+          sums[3 * q + 2] += wr * cells.j[c];
+        }
+      }
+    }
+  }, 1);
+  std::vector<double> mass(k, 0.0), sumI(k, 0.0), sumJ(k, 0.0);
+  for (int64_t b = 0; b < blocks; ++b)
+  {
+    for (int q = 0; q < k; ++q)
+    {
+      mass[q] += partial[(b * k + q) * 3 + 0];
+      sumI[q] += partial[(b * k + q) * 3 + 1];
+      sumJ[q] += partial[(b * k + q) * 3 + 2];
+    }
+  }
+  double totalMass = 0.0;
+  for (int q = 0; q < k; ++q)
+  {
+    totalMass += mass[q];
+  }
+  for (int q = 0; q < k; ++q)
+  {
+    m.share[q] = mass[q] / totalMass;
+    if (mass[q] > 0.0)
+    {
+      m.meanA[q] = sumI[q] / mass[q];
+      m.meanB[q] = sumJ[q] / mass[q];
+    }
+  }
+  std::vector<double> spread(static_cast<size_t>(blocks) * 2, 0.0);
+  parallelFor(0, blocks, [&](int64_t b0, int64_t b1, int) {
+    for (int64_t b = b0; b < b1; ++b)
+    {
+      double sa = 0.0, sb = 0.0;
+      for (int64_t c = b * kCellBlock; c < std::min(n, (b + 1) * kCellBlock); ++c)
+      {
+        const double* r = resp.data() + c * k;
+        for (int q = 0; q < k; ++q)
+        {
+          const double wr = cells.weight[c] * r[q];
+          const double di = cells.i[c] - m.meanA[q];
+          const double dj = cells.j[c] - m.meanB[q];
+          sa += wr * di * di;
+          sb += wr * dj * dj;
+        }
+      }
+      spread[2 * b] = sa;
+      spread[2 * b + 1] = sb;
+    }
+  }, 1);
+  double va = 0.0, vb = 0.0;
+  for (int64_t b = 0; b < blocks; ++b)
+  {
+    va += spread[2 * b];
+    vb += spread[2 * b + 1];
+  }
+  m.varianceA = std::max(kAutoMinimumVariance, va / totalMass);
+  m.varianceB = std::max(kAutoMinimumVariance, vb / totalMass);
+}
+
+double confusion(const Mixture& m, int c, bool modelB)
+{
+  const std::vector<double>& mean = modelB ? m.meanB : m.meanA;
+  const double variance = modelB ? m.varianceB : m.varianceA;
+  double sum = 0.0;
+  for (int q = 0; q < m.size(); ++q)
+  {
+    if (q != c)
+    {
+      const double d = mean[c] - mean[q];
+      sum += m.share[q] * std::exp(-d * d / (8.0 * variance));
+    }
+  }
+  return sum;
+}
+} // namespace
+
+AutoFusionRule fitAutoRule(const JointHistogram& joint, int classes, int iterations)
+{
+  if (joint.total == 0)
+  {
+    throw std::invalid_argument(
+      "AUTO needs voxels valid in both models (the foreground overlap is empty)");
+  }
+  if (classes < 1 || iterations < 0)
+  {
+    throw std::invalid_argument("AUTO needs at least one class and no negative iteration count");
+  }
+  const Cells cells = nonEmptyCells(joint);
+  Mixture m = farthestPointStart(cells, classes);
+  for (int it = 0; it < iterations; ++it)
+  {
+    emStep(cells, m);
+  }
+  AutoFusionRule rule;
+  rule.binsA = joint.binsA;
+  rule.binsB = joint.binsB;
+  rule.varianceA = m.varianceA;
+  rule.varianceB = m.varianceB;
+  for (int c = 0; c < m.size(); ++c)
+  {
+    AutoClass k;
+    k.share = m.share[c];
+    k.meanA = m.meanA[c];
+    k.meanB = m.meanB[c];
+    k.confusionA = confusion(m, c, false);
+    k.confusionB = confusion(m, c, true);
+    k.shows = k.confusionB < k.confusionA ? 1 : 0;
+    rule.classes.push_back(k);
+  }
+  // Each (merged) cell's most likely class, then every fine cell from its merged cell.
+  std::vector<uint8_t> coarseShows(
+    static_cast<size_t>(cells.coarseBinsB) * ((joint.binsA + cells.factorA - 1) / cells.factorA), 0);
+  std::vector<double> r(static_cast<size_t>(m.size()));
+  double fromB = 0.0;
+  const Precomputed pre(m);
+  for (size_t c = 0; c < cells.weight.size(); ++c)
+  {
+    responsibilities(m, pre, cells.i[c], cells.j[c], r.data());
+    const int best = static_cast<int>(std::max_element(r.begin(), r.end()) - r.begin());
+    coarseShows[static_cast<size_t>(cells.index[c])] = rule.classes[best].shows;
+    fromB += rule.classes[best].shows ? cells.weight[c] : 0.0;
+  }
+  rule.cellShows.assign(static_cast<size_t>(joint.binsA) * joint.binsB, 0);
+  for (int i = 0; i < joint.binsA; ++i)
+  {
+    for (int j = 0; j < joint.binsB; ++j)
+    {
+      rule.cellShows[static_cast<size_t>(i) * joint.binsB + j] =
+        coarseShows[static_cast<size_t>(i / cells.factorA) * cells.coarseBinsB + j / cells.factorB];
+    }
+  }
+  rule.shareFromB = fromB;
+  return rule;
+}
+
+void decideAutoSource(
+  const AutoFusionRule& rule, const QuantizedModel& a, const QuantizedModel& b, uint8_t* source)
+{
+  if (a.bins.size() != b.bins.size())
+  {
+    throw std::invalid_argument("AUTO: the models differ in voxel count");
+  }
+  if (a.binCount != rule.binsA || b.binCount != rule.binsB)
+  {
+    throw std::invalid_argument("AUTO: the models' bin counts differ from the rule's");
+  }
+  const int64_t n = static_cast<int64_t>(a.bins.size());
+  const uint16_t* binsA = a.bins.data();
+  const uint16_t* binsB = b.bins.data();
+  const uint8_t* table = rule.cellShows.data();
+  const int64_t stride = rule.binsB;
+  parallelFor(0, n, [&](int64_t begin, int64_t end, int) {
+    for (int64_t v = begin; v < end; ++v)
+    {
+      const bool validA = binsA[v] != kInvalidBin;
+      const bool validB = binsB[v] != kInvalidBin;
+      source[v] = validA && validB ? table[binsA[v] * stride + binsB[v]]
+                                   : static_cast<uint8_t>(!validA && validB ? 1 : 0);
+    }
+  });
+}
+
+std::string AutoFusionRule::describe() const
+{
+  std::ostringstream s;
+  s.precision(4);
+  s << "AUTO: " << this->classes.size()
+    << " classes, a Gaussian mixture with one shared diagonal covariance fitted by EM to the "
+       "foreground joint histogram (sd "
+    << std::sqrt(this->varianceA) << " bins of A, " << std::sqrt(this->varianceB)
+    << " bins of B); each class shows the model in which it overlaps the other classes less; "
+    << this->shareFromB * 100.0 << "% of the foreground from B. Classes (share, mean bin A, "
+                                   "mean bin B, overlap in A, overlap in B -> model):";
+  for (size_t c = 0; c < this->classes.size(); ++c)
+  {
+    const AutoClass& k = this->classes[c];
+    s << (c ? "; " : " ") << k.share * 100.0 << "%, " << k.meanA << ", " << k.meanB << ", "
+      << k.confusionA << ", " << k.confusionB << " -> " << (k.shows ? "B" : "A");
+  }
+  return s.str();
+}
+
+} // namespace infofusion

@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// \file AutoFusion.h
+/// SPEC section 11: AUTO, the strategy with no parameter.
+///
+/// 1. Classes. The foreground joint histogram n(i, j) is modelled as a mixture of
+///    kAutoClasses Gaussians in bin coordinates, with one diagonal covariance shared by
+///    every class (a scanner's noise is the same in every tissue), fitted by
+///    kAutoIterations EM steps from a deterministic farthest-point start (the fullest
+///    cell, then each time the cell maximising count x squared distance to the chosen).
+///    Sharing the covariance keeps the partial-volume voxels between two tissues from
+///    forming broad classes of their own that would swallow small tissues.
+/// 2. Which model shows each class. For class c and model M, the confusion of c in M
+///    alone is the Bhattacharyya overlap of c's 1-D profile with every other class,
+///    weighted by the classes' shares: sum_{c' != c} pi_c' exp(-(mu_c - mu_c')^2 / (8 var_M)).
+///    The class shows the model in which it is less confused (ties: A): where a tissue
+///    stands apart in one model and merges with its neighbours in the other, the model
+///    where it stands apart carries the specific information about it.
+///    A model of more than kAutoFitBins bins is fitted on its bins merged in groups of
+///    ceil(bins / kAutoFitBins) (the merged cell at the centre of its bins), which bounds
+///    the cost; every fine cell then takes its merged cell's decision.
+/// 3. Each joint cell takes the class of highest responsibility, and each voxel the
+///    model of its cell's class. A voxel valid in one model only takes that model;
+///    valid in neither, A (as every strategy).
+///
+/// Everything is computed from the integer histogram in a fixed order, so the rule is
+/// deterministic and the same for any thread count and any MPI split.
+#include "JointHistogram.h"
+#include "Quantization.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace infofusion
+{
+
+constexpr int kAutoClasses = 6;
+constexpr int kAutoIterations = 100;
+constexpr int kAutoFitBins = 256;
+/// Floor of the shared variance, in squared bins (a guard for a histogram with all
+/// voxels in one bin per model; a bin's own quantization variance is 1/12).
+constexpr double kAutoMinimumVariance = 0.25;
+
+struct AutoClass
+{
+  double share = 0.0; ///< the class's mixture weight (its share of the foreground)
+  double meanA = 0.0; ///< in A's bins
+  double meanB = 0.0; ///< in B's bins
+  double confusionA = 0.0;
+  double confusionB = 0.0;
+  uint8_t shows = 0; ///< 0 = A, 1 = B
+};
+
+struct AutoFusionRule
+{
+  std::vector<AutoClass> classes;
+  double varianceA = 0.0; ///< the shared variance, squared bins of A
+  double varianceB = 0.0;
+  int binsA = 0;
+  int binsB = 0;
+  /// Per joint cell (i * binsB + j): 0 = A, 1 = B. Cells with no voxel show A (or their
+  /// merged cell's model).
+  std::vector<uint8_t> cellShows;
+  /// The share of the histogram's voxels shown from B.
+  double shareFromB = 0.0;
+  /// A readable statement of the rule and its classes (field data AutoRule).
+  std::string describe() const;
+};
+
+/// Fits the rule. Fewer distinct cells than classes reduce the class count. Throws
+/// std::invalid_argument for an empty histogram.
+AutoFusionRule fitAutoRule(const JointHistogram& joint, int classes = kAutoClasses,
+  int iterations = kAutoIterations);
+
+/// Source per voxel from the rule (see the file comment for invalid voxels). Throws
+/// std::invalid_argument when the models' sizes or bin counts differ from the rule's.
+void decideAutoSource(
+  const AutoFusionRule& rule, const QuantizedModel& a, const QuantizedModel& b, uint8_t* source);
+
+} // namespace infofusion

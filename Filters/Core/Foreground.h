@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+/// \file Foreground.h
+/// SPEC section 11: the background of a pair of volumes, left out of every statistic.
+///
+/// The background is the set of voxels that are at the background level in both models
+/// and connected to the grid's boundary through such voxels (6-connectivity). A model's
+/// background level is read off the grid's boundary voxels (the faces), where a head
+/// scan holds air or zeros:
+///
+///     level = median(faces) + 6 * 1.4826 * MAD(faces)
+///
+/// over the faces' valid voxels (1.4826 * MAD is the standard deviation of Gaussian
+/// noise, robust to the head where it touches a face). Six deviations cover CT air noise
+/// and the Rician noise of MR air (a zero background gives level 0). The level is
+/// refused when it is not below the middle of the model's valid range, (lo + hi) / 2:
+/// then the faces are not background (a volume cropped to the tissue) and the model has
+/// no background. Enclosed air, such as the paranasal sinuses, is at the background
+/// level but not connected to the boundary, so it stays foreground.
+///
+/// A voxel that is not valid in a model (NaN, inf, or outside the overlap) counts as at
+/// that model's background level, so that the fill passes through it. An axis of one
+/// voxel has no boundary (a 2-D image's boundary is its edges). Everything here uses
+/// exact arithmetic on the values (medians, comparisons, min and max), so a distributed
+/// run that gathers the same faces and the same low-voxel mask gets the same result.
+#include "GridShape.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace infofusion
+{
+
+/// The deviations of the background noise above the faces' median that still count
+/// as background (see the file comment).
+constexpr double kBackgroundDeviations = 6.0;
+
+struct BackgroundLevel
+{
+  /// False when the model has no background: no valid face voxel, or a level that is not
+  /// below the middle of the valid range.
+  bool found = false;
+  /// Voxels at or below this value are at the background level.
+  double level = 0.0;
+  double faceMedian = 0.0;
+  /// 1.4826 * the median absolute deviation of the faces.
+  double faceSpread = 0.0;
+  int64_t faceCount = 0;
+};
+
+/// The level from the faces' valid values (any order; the vector is reordered) and the
+/// model's valid range.
+BackgroundLevel backgroundLevelFromFaces(std::vector<double>& faceValues, double lo, double hi);
+
+/// Appends the valid values of the grid's boundary voxels that lie inside `box`. The
+/// volume (x fastest) covers `local`; both boxes are x0 x1 y0 y1 z0 z1, half-open, in the
+/// indices of the whole grid `whole`, and `box` lies in `local`. `overlap` (on `local`)
+/// may be null.
+template <typename T>
+void appendFaceValues(const T* values, const uint8_t* overlap, const GridShape& whole,
+  const int64_t local[6], const int64_t box[6], std::vector<double>& out);
+
+/// low[v] becomes 0 where the model is valid and above the level (a 0 stays 0). Call it
+/// once per model on a mask filled with 1. A model with no background (level.found
+/// false) clears the whole mask.
+template <typename T>
+void clearAboveBackgroundLevel(
+  const T* values, const uint8_t* overlap, int64_t count, const BackgroundLevel& level, uint8_t* low);
+
+/// Flood fill from the boundary through voxels with low != 0 (6-connectivity). Writes
+/// foreground[v] = 0 for the background, 1 elsewhere; returns the foreground count.
+int64_t fillBackgroundFromBoundary(const uint8_t* low, const GridShape& shape, uint8_t* foreground);
+
+struct ForegroundResult
+{
+  /// 1 for foreground, 0 for background, one per voxel.
+  std::vector<uint8_t> foreground;
+  int64_t foregroundCount = 0;
+  BackgroundLevel levelA;
+  BackgroundLevel levelB;
+  /// A line for field data and logs: each model's level, or why it has none.
+  std::string describe() const;
+};
+
+/// One model's part of the serial rule on the whole grid: its level from the grid's faces
+/// and its valid range, then clearAboveBackgroundLevel. `low` must start filled with 1;
+/// after both models, fillBackgroundFromBoundary gives the foreground.
+template <typename T>
+BackgroundLevel markBackgroundLevel(
+  const T* values, const uint8_t* overlap, const GridShape& shape, uint8_t* low);
+
+} // namespace infofusion

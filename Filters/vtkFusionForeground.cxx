@@ -1,0 +1,167 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkFusionForeground.h"
+
+#include "Quantization.h"
+#include "vtkFusionDistribution.h"
+
+#include "vtkDataArray.h"
+
+#include <cstring>
+#include <limits>
+
+namespace
+{
+/// One model's level from the faces this rank owns, gathered over every rank.
+template <typename T>
+infofusion::BackgroundLevel LevelOf(const T* values, const uint8_t* overlap,
+  const infofusion::GridShape& whole, const int64_t local[6], const int64_t owned[6],
+  vtkFusionDistribution* dist)
+{
+  const int64_t count = (local[1] - local[0]) * (local[3] - local[2]) * (local[5] - local[4]);
+  double range[2] = { std::numeric_limits<double>::infinity(),
+    -std::numeric_limits<double>::infinity() };
+  infofusion::validRange(values, overlap, count, range[0], range[1]);
+  std::vector<double> faces;
+  infofusion::appendFaceValues(values, overlap, whole, local, owned, faces);
+  if (dist)
+  {
+    dist->minimum(&range[0], 1);
+    dist->maximum(&range[1], 1);
+    std::vector<uint64_t> bits(faces.size());
+    std::memcpy(bits.data(), faces.data(), faces.size() * sizeof(double));
+    bits = dist->gather(bits);
+    faces.resize(bits.size());
+    std::memcpy(faces.data(), bits.data(), bits.size() * sizeof(double));
+  }
+  return infofusion::backgroundLevelFromFaces(faces, range[0], range[1]);
+}
+
+template <typename T>
+infofusion::BackgroundLevel MarkTyped(const T* values, const uint8_t* overlap,
+  const infofusion::GridShape& whole, const int64_t local[6], const int64_t owned[6],
+  vtkFusionDistribution* dist, uint8_t* low)
+{
+  const int64_t count = (local[1] - local[0]) * (local[3] - local[2]) * (local[5] - local[4]);
+  const infofusion::BackgroundLevel level = LevelOf(values, overlap, whole, local, owned, dist);
+  infofusion::clearAboveBackgroundLevel(values, overlap, count, level, low);
+  return level;
+}
+
+bool Mark(vtkDataArray* array, const uint8_t* overlap, const infofusion::GridShape& whole,
+  const int64_t local[6], const int64_t owned[6], vtkFusionDistribution* dist, uint8_t* low,
+  infofusion::BackgroundLevel& level)
+{
+  if (!array) // a rank with an empty extent: it still takes part in the collectives
+  {
+    level = MarkTyped(static_cast<const double*>(nullptr), overlap, whole, local, owned, dist, low);
+    return true;
+  }
+  switch (array->GetDataType())
+  {
+    vtkTemplateMacro(level = MarkTyped(static_cast<const VTK_TT*>(array->GetVoidPointer(0)),
+                       overlap, whole, local, owned, dist, low));
+    default:
+      return false;
+  }
+  return true;
+}
+
+/// Every rank's owned part of `low`, on the whole grid (each rank sends its box and its
+/// voxels, 64 to a word).
+std::vector<uint8_t> GatherWholeMask(const std::vector<uint8_t>& low,
+  const infofusion::GridShape& whole, const int64_t local[6], const int64_t owned[6],
+  vtkFusionDistribution* dist)
+{
+  std::vector<uint64_t> message(owned, owned + 6);
+  const int64_t lw = local[1] - local[0], lh = local[3] - local[2];
+  uint64_t word = 0;
+  int bit = 0;
+  for (int64_t z = owned[4]; z < owned[5]; ++z)
+  {
+    for (int64_t y = owned[2]; y < owned[3]; ++y)
+    {
+      for (int64_t x = owned[0]; x < owned[1]; ++x)
+      {
+        const int64_t v = ((z - local[4]) * lh + (y - local[2])) * lw + (x - local[0]);
+        word |= static_cast<uint64_t>(low[v] ? 1 : 0) << bit;
+        if (++bit == 64)
+        {
+          message.push_back(word);
+          word = 0;
+          bit = 0;
+        }
+      }
+    }
+  }
+  if (bit)
+  {
+    message.push_back(word);
+  }
+  const std::vector<uint64_t> all = dist->gather(message);
+  std::vector<uint8_t> wholeLow(static_cast<size_t>(whole.voxelCount()), 0);
+  size_t at = 0;
+  while (at + 6 <= all.size())
+  {
+    int64_t box[6];
+    for (int k = 0; k < 6; ++k)
+    {
+      box[k] = static_cast<int64_t>(all[at + k]);
+    }
+    at += 6;
+    int64_t index = 0;
+    for (int64_t z = box[4]; z < box[5]; ++z)
+    {
+      for (int64_t y = box[2]; y < box[3]; ++y)
+      {
+        for (int64_t x = box[0]; x < box[1]; ++x, ++index)
+        {
+          wholeLow[static_cast<size_t>(whole.index(x, y, z))] =
+            static_cast<uint8_t>((all[at + index / 64] >> (index % 64)) & 1u);
+        }
+      }
+    }
+    at += static_cast<size_t>((index + 63) / 64);
+  }
+  return wholeLow;
+}
+} // namespace
+
+bool vtkFusionForeground::Compute(vtkDataArray* a, vtkDataArray* b, const uint8_t* overlap,
+  const infofusion::GridShape& whole, const int64_t local[6], const int64_t owned[6],
+  vtkFusionDistribution* dist, std::string& error)
+{
+  const infofusion::GridShape shape{ local[1] - local[0], local[3] - local[2],
+    local[5] - local[4] };
+  const int64_t n = shape.voxelCount();
+  std::vector<uint8_t> low(static_cast<size_t>(n), 1);
+  if (!Mark(a, overlap, whole, local, owned, dist, low.data(), this->Levels.levelA) ||
+    !Mark(b, overlap, whole, local, owned, dist, low.data(), this->Levels.levelB))
+  {
+    error = "The inputs' array types are not numeric.";
+    return false;
+  }
+  this->Mask.assign(static_cast<size_t>(n), 1);
+  if (!dist)
+  {
+    this->Count = infofusion::fillBackgroundFromBoundary(low.data(), shape, this->Mask.data());
+  }
+  else
+  {
+    const std::vector<uint8_t> wholeLow = GatherWholeMask(low, whole, local, owned, dist);
+    std::vector<uint8_t> wholeMask(wholeLow.size());
+    this->Count = infofusion::fillBackgroundFromBoundary(wholeLow.data(), whole, wholeMask.data());
+    int64_t v = 0;
+    for (int64_t z = local[4]; z < local[5]; ++z)
+    {
+      for (int64_t y = local[2]; y < local[3]; ++y)
+      {
+        for (int64_t x = local[0]; x < local[1]; ++x, ++v)
+        {
+          this->Mask[static_cast<size_t>(v)] = wholeMask[static_cast<size_t>(whole.index(x, y, z))];
+        }
+      }
+    }
+  }
+  this->Levels.foregroundCount = this->Count;
+  return true;
+}

@@ -1,0 +1,128 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// AUTO (SPEC 11): classes from the joint histogram, each shown by the model in which it
+// stands apart.
+#include "AutoFusion.h"
+#include "ParallelFor.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+using namespace infofusion;
+
+namespace
+{
+/// Adds a Gaussian blob of `count` voxels at (ci, cj) with standard deviation s bins.
+void addBlob(JointHistogram& h, double ci, double cj, double s, double count)
+{
+  for (int i = 0; i < h.binsA; ++i)
+    for (int j = 0; j < h.binsB; ++j)
+    {
+      const double d = ((i - ci) * (i - ci) + (j - cj) * (j - cj)) / (2 * s * s);
+      const uint64_t n = static_cast<uint64_t>(std::floor(count * std::exp(-d) / (2 * M_PI * s * s)));
+      h.counts[static_cast<size_t>(i) * h.binsB + j] += n;
+      h.total += n;
+    }
+}
+
+JointHistogram emptyHistogram(int bins)
+{
+  JointHistogram h;
+  h.binsA = h.binsB = bins;
+  h.counts.assign(static_cast<size_t>(bins) * bins, 0);
+  return h;
+}
+
+/// A CT/MR-like pair: soft tissues share A's bins but spread over B's; bone and air
+/// share B's dark bins but stand apart in A.
+JointHistogram ctMrLike()
+{
+  JointHistogram h = emptyHistogram(128);
+  addBlob(h, 60, 40, 2, 40000);  // tissue 1: A 60, B 40
+  addBlob(h, 62, 80, 2, 30000);  // tissue 2: A 62 (close), B 80 (apart)
+  addBlob(h, 61, 110, 2, 20000); // tissue 3
+  addBlob(h, 120, 6, 2, 15000);  // bone: A apart, B dark
+  addBlob(h, 4, 5, 2, 5000);     // air: A apart, B dark
+  return h;
+}
+} // namespace
+
+TEST(AutoFusion, EachClassShowsTheModelInWhichItStandsApart)
+{
+  const AutoFusionRule rule = fitAutoRule(ctMrLike(), 5);
+  ASSERT_EQ(rule.classes.size(), 5u);
+  int fromA = 0, fromB = 0;
+  for (const AutoClass& c : rule.classes)
+  {
+    const bool softTissue = c.meanA > 50 && c.meanA < 70;
+    EXPECT_EQ(c.shows, softTissue ? 1 : 0)
+      << "class at (" << c.meanA << ", " << c.meanB << ") share " << c.share;
+    (c.shows ? fromB : fromA)++;
+  }
+  EXPECT_EQ(fromA, 2);
+  EXPECT_EQ(fromB, 3);
+  EXPECT_NEAR(rule.shareFromB, 90000.0 / 110000.0, 0.01);
+  EXPECT_NE(rule.describe().find("5 classes"), std::string::npos);
+}
+
+TEST(AutoFusion, SameRuleForAnyThreadCount)
+{
+  const JointHistogram h = ctMrLike();
+  setThreadCount(1);
+  const AutoFusionRule one = fitAutoRule(h);
+  setThreadCount(3);
+  const AutoFusionRule three = fitAutoRule(h);
+  setThreadCount(0);
+  ASSERT_EQ(one.classes.size(), three.classes.size());
+  for (size_t c = 0; c < one.classes.size(); ++c)
+  {
+    EXPECT_EQ(one.classes[c].meanA, three.classes[c].meanA); // bit for bit
+    EXPECT_EQ(one.classes[c].meanB, three.classes[c].meanB);
+    EXPECT_EQ(one.classes[c].share, three.classes[c].share);
+  }
+  EXPECT_EQ(one.cellShows, three.cellShows);
+}
+
+TEST(AutoFusion, FewerDistinctCellsThanClasses)
+{
+  JointHistogram h = emptyHistogram(8);
+  h.counts[1 * 8 + 2] = 10;
+  h.counts[5 * 8 + 6] = 30;
+  h.total = 40;
+  const AutoFusionRule rule = fitAutoRule(h);
+  EXPECT_EQ(rule.classes.size(), 2u);
+  JointHistogram one = emptyHistogram(8);
+  one.counts[3] = 5;
+  one.total = 5;
+  const AutoFusionRule single = fitAutoRule(one);
+  ASSERT_EQ(single.classes.size(), 1u);
+  EXPECT_EQ(single.classes[0].shows, 0); // alone, no overlap in either model: ties go to A
+}
+
+TEST(AutoFusion, EmptyHistogramIsRefused)
+{
+  EXPECT_THROW(fitAutoRule(emptyHistogram(4)), std::invalid_argument);
+}
+
+TEST(AutoFusion, VoxelsValidInOneModelTakeThatModel)
+{
+  JointHistogram h = emptyHistogram(4);
+  h.counts[0 * 4 + 3] = 10;
+  h.counts[3 * 4 + 0] = 10;
+  h.total = 20;
+  const AutoFusionRule rule = fitAutoRule(h);
+  QuantizedModel a, b;
+  a.binCount = b.binCount = 4;
+  a.bins = { 0, kInvalidBin, 3, kInvalidBin };
+  b.bins = { 3, 2, 0, kInvalidBin };
+  uint8_t source[4];
+  decideAutoSource(rule, a, b, source);
+  EXPECT_EQ(source[1], 1); // only B valid
+  EXPECT_EQ(source[3], 0); // neither: A
+  EXPECT_EQ(source[0], rule.cellShows[0 * 4 + 3]);
+  EXPECT_EQ(source[2], rule.cellShows[3 * 4 + 0]);
+  QuantizedModel wrong = a;
+  wrong.binCount = 5;
+  EXPECT_THROW(decideAutoSource(rule, wrong, b, source), std::invalid_argument);
+}

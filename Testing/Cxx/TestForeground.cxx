@@ -1,0 +1,272 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// SPEC 11's background rule on the four cases it must meet, and its edge cases.
+#include "Foreground.h"
+#include "ParallelFor.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+using namespace infofusion;
+
+namespace
+{
+constexpr int64_t kN = 40;
+
+struct Pair
+{
+  GridShape shape{ kN, kN, kN };
+  std::vector<float> a, b;
+  std::vector<uint8_t> truth; // 1 where the scene has tissue (or enclosed air)
+};
+
+double radius(int64_t x, int64_t y, int64_t z)
+{
+  const double c = (kN - 1) / 2.0;
+  return std::sqrt((x - c) * (x - c) + (y - c) * (y - c) + (z - c) * (z - c));
+}
+
+/// A head-like sphere of radius 14 (tissue) in background; `cavity` adds enclosed air of
+/// radius 5 at the centre, with the background's values in both models.
+template <typename Background, typename Tissue>
+Pair makeScene(Background background, Tissue tissue, bool cavity)
+{
+  Pair p;
+  const int64_t n = p.shape.voxelCount();
+  p.a.resize(n);
+  p.b.resize(n);
+  p.truth.resize(n);
+  std::mt19937_64 random(7);
+  for (int64_t z = 0; z < kN; ++z)
+    for (int64_t y = 0; y < kN; ++y)
+      for (int64_t x = 0; x < kN; ++x)
+      {
+        const int64_t v = p.shape.index(x, y, z);
+        const double r = radius(x, y, z);
+        const bool inside = r <= 14.0;
+        const bool air = !inside || (cavity && r <= 5.0);
+        p.truth[v] = inside ? 1 : 0;
+        if (air)
+        {
+          background(random, p.a[v], p.b[v]);
+        }
+        else
+        {
+          tissue(random, p.a[v], p.b[v]);
+        }
+      }
+  return p;
+}
+
+std::vector<uint8_t> foregroundOf(const Pair& p, const uint8_t* overlap = nullptr,
+  BackgroundLevel* levels = nullptr)
+{
+  std::vector<uint8_t> low(p.a.size(), 1), fg(p.a.size());
+  const BackgroundLevel la = markBackgroundLevel(p.a.data(), overlap, p.shape, low.data());
+  const BackgroundLevel lb = markBackgroundLevel(p.b.data(), overlap, p.shape, low.data());
+  if (levels)
+  {
+    levels[0] = la;
+    levels[1] = lb;
+  }
+  fillBackgroundFromBoundary(low.data(), p.shape, fg.data());
+  return fg;
+}
+
+int64_t mismatches(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b)
+{
+  int64_t n = 0;
+  for (size_t v = 0; v < a.size(); ++v)
+  {
+    n += a[v] != b[v];
+  }
+  return n;
+}
+
+void rician(std::mt19937_64& r, float& out, double signal, double sigma)
+{
+  std::normal_distribution<double> noise(0.0, sigma);
+  const double re = signal + noise(r), im = noise(r);
+  out = static_cast<float>(std::sqrt(re * re + im * im));
+}
+} // namespace
+
+TEST(Foreground, ZeroBackgroundOfSkullStrippedData)
+{
+  const Pair p = makeScene([](std::mt19937_64&, float& a, float& b) { a = 0.0f; b = 0.0f; },
+    [](std::mt19937_64& r, float& a, float& b) {
+      a = static_cast<float>(50 + r() % 100);
+      b = static_cast<float>(20 + r() % 200);
+    },
+    false);
+  BackgroundLevel levels[2];
+  const std::vector<uint8_t> fg = foregroundOf(p, nullptr, levels);
+  EXPECT_TRUE(levels[0].found && levels[1].found);
+  EXPECT_EQ(levels[0].level, 0.0);
+  EXPECT_EQ(mismatches(fg, p.truth), 0);
+}
+
+TEST(Foreground, CtAirWithNoiseAndRicianMrNoise)
+{
+  const Pair p = makeScene(
+    [](std::mt19937_64& r, float& a, float& b) {
+      a = static_cast<float>(-1000.0 + std::normal_distribution<double>(0.0, 6.0)(r));
+      rician(r, b, 0.0, 0.02);
+    },
+    [](std::mt19937_64& r, float& a, float& b) {
+      a = static_cast<float>(40.0 + std::normal_distribution<double>(0.0, 6.0)(r));
+      rician(r, b, 0.7, 0.02);
+    },
+    false);
+  BackgroundLevel levels[2];
+  const std::vector<uint8_t> fg = foregroundOf(p, nullptr, levels);
+  ASSERT_TRUE(levels[0].found && levels[1].found);
+  EXPECT_NEAR(levels[0].faceSpread, 6.0, 0.6);
+  EXPECT_GT(levels[0].level, -1000.0 + 5 * 6.0);
+  EXPECT_LT(levels[0].level, -900.0);
+  // The Rician background's level lies between its noise and the tissue.
+  EXPECT_GT(levels[1].level, 0.05);
+  EXPECT_LT(levels[1].level, 0.3);
+  // Background noise above the level makes isolated foreground specks at most.
+  EXPECT_LE(mismatches(fg, p.truth), p.shape.voxelCount() / 1000);
+  for (size_t v = 0; v < fg.size(); ++v)
+  {
+    if (p.truth[v])
+    {
+      ASSERT_EQ(fg[v], 1) << "tissue voxel " << v << " taken for background";
+    }
+  }
+}
+
+TEST(Foreground, EnclosedAirCavityStaysForeground)
+{
+  const Pair p = makeScene(
+    [](std::mt19937_64& r, float& a, float& b) {
+      a = static_cast<float>(-1000.0 + std::normal_distribution<double>(0.0, 6.0)(r));
+      rician(r, b, 0.0, 0.02);
+    },
+    [](std::mt19937_64& r, float& a, float& b) {
+      a = static_cast<float>(1100.0 + std::normal_distribution<double>(0.0, 6.0)(r));
+      rician(r, b, 0.6, 0.02);
+    },
+    true);
+  const std::vector<uint8_t> fg = foregroundOf(p);
+  const int64_t centre = p.shape.index(kN / 2, kN / 2, kN / 2);
+  EXPECT_EQ(fg[centre], 1) << "the enclosed cavity must stay foreground";
+  EXPECT_EQ(fg[0], 0);
+  for (size_t v = 0; v < fg.size(); ++v)
+  {
+    if (p.truth[v])
+    {
+      ASSERT_EQ(fg[v], 1);
+    }
+  }
+}
+
+TEST(Foreground, FacesThatAreTissueGiveNoBackground)
+{
+  // Noise everywhere, no dark border: the level is not below the middle of the range.
+  Pair p;
+  const int64_t n = p.shape.voxelCount();
+  std::mt19937_64 r(3);
+  for (int64_t v = 0; v < n; ++v)
+  {
+    p.a.push_back(static_cast<float>(r() % 1000));
+    p.b.push_back(static_cast<float>(r() % 1000));
+  }
+  BackgroundLevel levels[2];
+  const std::vector<uint8_t> fg = foregroundOf(p, nullptr, levels);
+  EXPECT_FALSE(levels[0].found);
+  EXPECT_EQ(mismatches(fg, std::vector<uint8_t>(n, 1)), 0);
+}
+
+TEST(Foreground, BothModelsMustBeAtTheBackgroundLevel)
+{
+  // A is zero outside the sphere, but B has tissue in a shell around it: the shell stays.
+  Pair p = makeScene([](std::mt19937_64&, float& a, float& b) { a = 0.0f; b = 0.0f; },
+    [](std::mt19937_64&, float& a, float& b) { a = 100.0f; b = 100.0f; }, false);
+  std::vector<uint8_t> expected = p.truth;
+  for (int64_t z = 0; z < kN; ++z)
+    for (int64_t y = 0; y < kN; ++y)
+      for (int64_t x = 0; x < kN; ++x)
+      {
+        const double rr = radius(x, y, z);
+        if (rr > 14.0 && rr <= 16.0)
+        {
+          p.b[p.shape.index(x, y, z)] = 80.0f;
+          expected[p.shape.index(x, y, z)] = 1;
+        }
+      }
+  EXPECT_EQ(mismatches(foregroundOf(p), expected), 0);
+}
+
+TEST(Foreground, InvalidVoxelsArePassedThrough)
+{
+  // A ring of NaN in A (and outside B's overlap) around the sphere does not stop the fill.
+  Pair p = makeScene([](std::mt19937_64&, float& a, float& b) { a = 0.0f; b = 0.0f; },
+    [](std::mt19937_64&, float& a, float& b) { a = 100.0f; b = 100.0f; }, false);
+  std::vector<uint8_t> overlap(p.a.size(), 1);
+  for (int64_t v = 0; v < p.shape.voxelCount(); ++v)
+  {
+    const int64_t x = v % kN;
+    if (x == 3)
+    {
+      p.a[v] = std::numeric_limits<float>::quiet_NaN();
+    }
+    if (x == 4)
+    {
+      overlap[v] = 0;
+    }
+  }
+  EXPECT_EQ(mismatches(foregroundOf(p, overlap.data()), p.truth), 0);
+}
+
+TEST(Foreground, ATwoDimensionalImageFillsFromItsEdges)
+{
+  Pair p;
+  p.shape = GridShape{ 30, 20, 1 };
+  for (int64_t y = 0; y < 20; ++y)
+    for (int64_t x = 0; x < 30; ++x)
+    {
+      const bool inside = x >= 5 && x < 25 && y >= 5 && y < 15;
+      const bool hole = x >= 12 && x < 16 && y >= 8 && y < 12;
+      p.a.push_back(inside && !hole ? 50.0f : 0.0f);
+      p.b.push_back(inside && !hole ? 60.0f : 0.0f);
+      p.truth.push_back(inside ? 1 : 0);
+    }
+  EXPECT_EQ(mismatches(foregroundOf(p), p.truth), 0);
+}
+
+TEST(Foreground, SameForAnyThreadCount)
+{
+  const Pair p = makeScene(
+    [](std::mt19937_64& r, float& a, float& b) {
+      a = static_cast<float>(-1000.0 + std::normal_distribution<double>(0.0, 6.0)(r));
+      rician(r, b, 0.0, 0.02);
+    },
+    [](std::mt19937_64& r, float& a, float& b) {
+      a = static_cast<float>(40.0 + std::normal_distribution<double>(0.0, 6.0)(r));
+      rician(r, b, 0.7, 0.02);
+    },
+    true);
+  setThreadCount(1);
+  const std::vector<uint8_t> one = foregroundOf(p);
+  setThreadCount(3);
+  const std::vector<uint8_t> three = foregroundOf(p);
+  setThreadCount(0);
+  EXPECT_EQ(mismatches(one, three), 0);
+}
+
+TEST(Foreground, FaceMedianAndSpreadAreRobust)
+{
+  std::vector<double> faces = { 0, 0, 0, 0, 0, 0, 1000, 1000 }; // head touches a face
+  const BackgroundLevel l = backgroundLevelFromFaces(faces, 0.0, 1000.0);
+  EXPECT_TRUE(l.found);
+  EXPECT_EQ(l.faceMedian, 0.0);
+  EXPECT_EQ(l.level, 0.0);
+  std::vector<double> none;
+  EXPECT_FALSE(backgroundLevelFromFaces(none, 0.0, 1.0).found);
+}

@@ -1,0 +1,130 @@
+"""numpy re-implementation of SPEC 11's foreground and of the AUTO rule
+(Filters/Core/Foreground.h, Filters/Core/AutoFusion.h), written from the documented rule,
+for the tests to compare the C++ against. Arrays are in VTK order (x fastest), shaped
+(nz, ny, nx)."""
+import numpy as np
+
+DEVIATIONS = 6.0
+CLASSES = 6
+ITERATIONS = 100
+MIN_VARIANCE = 0.25
+FIT_BINS = 256
+
+
+def boundary_mask(shape):
+    """True on the grid's boundary voxels; an axis of one voxel has no boundary."""
+    mask = np.zeros(shape, bool)
+    for axis, n in enumerate(shape):
+        if n > 1:
+            index = [slice(None)] * 3
+            index[axis] = 0
+            mask[tuple(index)] = True
+            index[axis] = n - 1
+            mask[tuple(index)] = True
+    return mask
+
+
+def background_level(values, valid):
+    """(found, level) of one model, from its valid boundary voxels and valid range."""
+    faces = values[boundary_mask(values.shape) & valid].astype(np.float64)
+    if faces.size == 0 or not valid.any():
+        return False, 0.0
+    median = float(np.median(faces))
+    spread = 1.4826 * float(np.median(np.abs(faces - median)))
+    level = median + DEVIATIONS * spread
+    lo, hi = float(values[valid].min()), float(values[valid].max())
+    return level < lo + (hi - lo) / 2.0, level
+
+
+def foreground(a, b, overlap=None):
+    """1 for foreground, 0 for background (uint8), shaped like a."""
+    overlap = np.ones(a.shape, bool) if overlap is None else overlap.astype(bool)
+    low = np.ones(a.shape, bool)
+    for values in (a, b):
+        valid = overlap & np.isfinite(values)
+        found, level = background_level(values, valid)
+        if not found:
+            return np.ones(a.shape, np.uint8)
+        low &= ~(valid & (values.astype(np.float64) > level))
+    background = low & boundary_mask(a.shape)
+    while True:
+        grown = background.copy()
+        for axis in range(3):
+            if a.shape[axis] > 1:
+                grown[tuple(slice(1, None) if k == axis else slice(None) for k in range(3))] |= \
+                    background[tuple(slice(None, -1) if k == axis else slice(None) for k in range(3))]
+                grown[tuple(slice(None, -1) if k == axis else slice(None) for k in range(3))] |= \
+                    background[tuple(slice(1, None) if k == axis else slice(None) for k in range(3))]
+        grown &= low
+        if (grown == background).all():
+            break
+        background = grown
+    return (~background).astype(np.uint8)
+
+
+def _responsibilities(i, j, share, mean_a, mean_b, var_a, var_b):
+    alive = share > 0
+    ll = np.full((i.size, share.size), -np.inf)
+    ll[:, alive] = (-0.5 * ((i[:, None] - mean_a[None, alive]) ** 2 / var_a
+                            + (j[:, None] - mean_b[None, alive]) ** 2 / var_b) + np.log(share[alive])[None])
+    r = np.exp(ll - ll.max(1, keepdims=True))
+    return r / r.sum(1, keepdims=True)
+
+
+def fit_auto_rule(joint, classes=CLASSES, iterations=ITERATIONS):
+    """joint: (binsA, binsB) integer counts. Returns a dict of the rule."""
+    bins_a, bins_b = joint.shape
+    fa, fb = -(-bins_a // FIT_BINS), -(-bins_b // FIT_BINS)  # merge factors (ceil)
+    ca, cb = -(-bins_a // fa), -(-bins_b // fb)
+    coarse = np.zeros((ca, cb), np.int64)
+    np.add.at(coarse, (np.arange(bins_a)[:, None] // fa, np.arange(bins_b)[None, :] // fb), joint)
+    I, J = np.nonzero(coarse)
+    weight = coarse[I, J].astype(np.float64) / float(joint.sum())
+    i = I.astype(np.float64) * fa + (fa - 1) / 2.0
+    j = J.astype(np.float64) * fb + (fb - 1) / 2.0
+    nearest = np.full(i.size, np.inf)
+    pick = int(np.argmax(weight))
+    mean_a, mean_b = [], []
+    for _ in range(classes):
+        mean_a.append(i[pick])
+        mean_b.append(j[pick])
+        nearest = np.minimum(nearest, (i - i[pick]) ** 2 + (j - j[pick]) ** 2)
+        score = weight * nearest
+        if score.max() <= 0:
+            break
+        pick = int(np.argmax(score))
+    k = len(mean_a)
+    mean_a, mean_b = np.array(mean_a), np.array(mean_b)
+    share = np.full(k, 1.0 / k)
+    var_a = var_b = 4.0
+    for _ in range(iterations):
+        r = _responsibilities(i, j, share, mean_a, mean_b, var_a, var_b)
+        wr = r * weight[:, None]
+        mass = wr.sum(0)
+        share = mass / mass.sum()
+        live = mass > 0
+        mean_a = np.where(live, (wr * i[:, None]).sum(0) / np.where(live, mass, 1), mean_a)
+        mean_b = np.where(live, (wr * j[:, None]).sum(0) / np.where(live, mass, 1), mean_b)
+        var_a = max(MIN_VARIANCE, float((wr * (i[:, None] - mean_a[None]) ** 2).sum() / mass.sum()))
+        var_b = max(MIN_VARIANCE, float((wr * (j[:, None] - mean_b[None]) ** 2).sum() / mass.sum()))
+    confusion = np.zeros((k, 2))
+    for c in range(k):
+        others = np.arange(k) != c
+        confusion[c, 0] = np.sum(share[others] * np.exp(-(mean_a[c] - mean_a[others]) ** 2 / (8 * var_a)))
+        confusion[c, 1] = np.sum(share[others] * np.exp(-(mean_b[c] - mean_b[others]) ** 2 / (8 * var_b)))
+    shows = (confusion[:, 1] < confusion[:, 0]).astype(np.uint8)
+    r = _responsibilities(i, j, share, mean_a, mean_b, var_a, var_b)
+    coarse_table = np.zeros(coarse.shape, np.uint8)
+    coarse_table[I, J] = shows[np.argmax(r, 1)]
+    table = coarse_table[np.arange(bins_a)[:, None] // fa, np.arange(bins_b)[None, :] // fb]
+    return {"share": share, "mean_a": mean_a, "mean_b": mean_b, "var_a": var_a, "var_b": var_b,
+            "confusion": confusion, "shows": shows, "table": table}
+
+
+def auto_source(bins_a, bins_b, rule, invalid=0xFFFF):
+    """Source (uint8) from two quantized models (invalid bins = 0xFFFF)."""
+    va, vb = bins_a != invalid, bins_b != invalid
+    source = np.where(~va & vb, 1, 0).astype(np.uint8)
+    both = va & vb
+    source[both] = rule["table"][bins_a[both], bins_b[both]]
+    return source
