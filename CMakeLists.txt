@@ -1,6 +1,8 @@
 # InfoFusion: information-theoretic fusion of two co-registered volumes, as a
-# ParaView 5.11 plugin. The mathematics lives in a VTK-free core (Filters/Core);
-# the VTK filters wrap it; ParaView XML registers them.
+# ParaView 5.11 plugin. One folder and VTK module per pipeline stage (docs/architecture.md):
+# Filters/IO (read), Filters/Registration, Filters/Sources (the phantom), Filters/Fusion
+# (measure, fuse), Rendering; the mathematics lives in VTK-free cores (Filters/Core,
+# Filters/Sources/Core, Rendering/Core) over Filters/Common; ParaView XML registers them.
 cmake_minimum_required(VERSION 3.16)
 # C as well as CXX: ParaView's config runs FindMPI and FindHDF5, which need it.
 project(InfoFusion VERSION 0.1.0 LANGUAGES C CXX)
@@ -43,8 +45,12 @@ if (INFOFUSION_SANITIZE)
   endif ()
 endif ()
 
-# The VTK-free cores: plain C++17 over raw arrays (the measures, and the ray caster).
+# The VTK-free cores: plain C++17 over raw arrays (the measures, the phantom's geometry, and
+# the ray caster). Static, each linked into one module; they link InfoFusion::Common
+# (Filters/Common: ParallelFor, Reduction), a VTK module without VTK dependencies that the
+# plugin builds as one shared library, so its thread-count setting exists once.
 add_subdirectory(Filters/Core)
+add_subdirectory(Filters/Sources/Core)
 add_subdirectory(Rendering/Core)
 
 paraview_plugin_scan(

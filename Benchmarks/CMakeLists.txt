@@ -2,7 +2,7 @@
 # stroke pair resampled to the thesis's size (512x512x29) and to 8x that; ITK loads the data
 # and is the Mattes MI peer.
 add_executable(InfoFusionBenchmarks InfoFusionBenchmarks.cxx)
-target_link_libraries(InfoFusionBenchmarks PRIVATE InfoFusion::Core InfoFusion::Filters
+target_link_libraries(InfoFusionBenchmarks PRIVATE InfoFusion::Core InfoFusion::Fusion
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel benchmark::benchmark
   ${ITK_LIBRARIES})
 target_include_directories(InfoFusionBenchmarks PRIVATE ${ITK_INCLUDE_DIRS})

@@ -1,5 +1,7 @@
-# One plugin, InfoFusion, holding the filters, the fused volume mapper, its ParaView
-# representation and every server-manager XML.
+# One plugin, InfoFusion, holding a module per pipeline stage (docs/architecture.md): the
+# reader (IO), the registration, the phantom (Sources), the measure and fusion filters
+# (Fusion), the fused volume mapper (Rendering), its ParaView representation, the colour
+# preset, the VTK-free Common library they share, and every server-manager XML.
 set(infofusion_xml_dir "${CMAKE_CURRENT_SOURCE_DIR}/../xml")
 
 set(infofusion_xml
@@ -14,10 +16,14 @@ set(infofusion_xml
 paraview_add_plugin(InfoFusion
   VERSION "${PROJECT_VERSION}"
   REQUIRED_ON_SERVER
-  MODULES InfoFusion::Filters InfoFusion::Rendering InfoFusion::Representation
-    InfoFusion::Presets
+  MODULES InfoFusion::Common InfoFusion::IO InfoFusion::Registration InfoFusion::Sources
+    InfoFusion::Fusion InfoFusion::Rendering InfoFusion::Representation InfoFusion::Presets
   MODULE_FILES
-    "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/vtk.module"
+    "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Common/vtk.module"
+    "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/IO/vtk.module"
+    "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Registration/vtk.module"
+    "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Sources/vtk.module"
+    "${CMAKE_CURRENT_SOURCE_DIR}/../Filters/Fusion/vtk.module"
     "${CMAKE_CURRENT_SOURCE_DIR}/../Rendering/vtk.module"
     "${CMAKE_CURRENT_SOURCE_DIR}/Representation/vtk.module"
     "${CMAKE_CURRENT_SOURCE_DIR}/Presets/vtk.module"

@@ -126,7 +126,7 @@ def render_fused_3d(fusion, fused, name_a, name_b, path, size, phantom):
         lut.AutomaticRescaleRangeMode = "Never"
     lo_a, hi_a = fused.GetPointData().GetArray(name_a).GetRange()
     lo_b, hi_b = fused.GetPointData().GetArray(name_b).GetRange()
-    if phantom:  # CT in HU, MR-T1 with fat = 1 (Filters/Core/HeadPhantom.cxx)
+    if phantom:  # CT in HU, MR-T1 with fat = 1 (Filters/Sources/Core/HeadPhantom.cxx)
         top_a, top_b = max(hi_a, 1101.0), max(hi_b, 1.01)
         lut_a.RGBPoints = [-1000.0, 0.0, 0.0, 0.0, 200.0, 0.55, 0.45, 0.35, 1100.0, 1.0, 0.97, 0.88,
                            top_a, 1.0, 1.0, 1.0]

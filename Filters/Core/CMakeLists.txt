@@ -1,7 +1,8 @@
-# VTK-free mathematics (SPEC sections 1-6, 9). No VTK or ITK include may appear here;
-# Testing/CheckCoreIsVtkFree.cmake enforces it.
+# VTK-free mathematics (SPEC sections 1-6): quantization, histograms, channel and block
+# measures, normalization and the 16 rules. No VTK or ITK include may appear here;
+# Testing/CheckCoreIsVtkFree.cmake enforces it. Static: linked into InfoFusion::Fusion only
+# (and into the tests and benchmarks); ParallelFor comes from InfoFusion::Common.
 set(core_sources
-  ParallelFor.cxx
   GridGeometry.cxx
   TrilinearResampler.cxx
   Quantization.cxx
@@ -10,11 +11,10 @@ set(core_sources
   BlockHistogram.cxx
   HigherOrderMeasures.cxx
   Normalization.cxx
-  FusionRules.cxx
-  HeadPhantom.cxx)
+  FusionRules.cxx)
 add_library(InfoFusionCore STATIC ${core_sources})
 add_library(InfoFusion::Core ALIAS InfoFusionCore)
 target_include_directories(InfoFusionCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(InfoFusionCore PUBLIC Threads::Threads)
+target_link_libraries(InfoFusionCore PUBLIC InfoFusion::Common Threads::Threads)
 target_compile_options(InfoFusionCore PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)

@@ -6,7 +6,7 @@ add_library(InfoFusionRenderingCore STATIC
   FusionRayCaster.cxx)
 add_library(InfoFusion::RenderingCore ALIAS InfoFusionRenderingCore)
 target_include_directories(InfoFusionRenderingCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-# ParallelFor (the thread count shared with the filters) comes from the filters' core.
-target_link_libraries(InfoFusionRenderingCore PUBLIC InfoFusion::Core Threads::Threads)
+# ParallelFor (the one thread count, shared with the filters) comes from InfoFusion::Common.
+target_link_libraries(InfoFusionRenderingCore PUBLIC InfoFusion::Common Threads::Threads)
 target_compile_options(InfoFusionRenderingCore PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)

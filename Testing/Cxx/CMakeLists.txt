@@ -1,14 +1,18 @@
-# GoogleTest over the VTK-free core: one executable per file, each TEST its own
-# ctest entry ("Core.<Suite>.<Test>").
+# GoogleTest over the VTK-free cores: one executable per file, each TEST its own
+# ctest entry ("Core.<Suite>.<Test>"). Each links only the core it tests.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# infofusion_add_core_test(<file stem> [ITK])  ITK: the test reads real NIfTI data
-# through ITK (in the test only; the core never sees ITK).
+# infofusion_add_core_test(<file stem> [ITK] [LIBRARIES <core>...])  LIBRARIES: the cores it
+# links (default InfoFusion::Core). ITK: the test reads real NIfTI data through ITK (in the
+# test only; the core never sees ITK).
 function (infofusion_add_core_test stem)
-  cmake_parse_arguments(arg "ITK" "" "" ${ARGN})
+  cmake_parse_arguments(arg "ITK" "" "LIBRARIES" ${ARGN})
+  if (NOT arg_LIBRARIES)
+    set(arg_LIBRARIES InfoFusion::Core)
+  endif ()
   add_executable(${stem} ${stem}.cxx)
-  target_link_libraries(${stem} PRIVATE InfoFusion::Core GTest::gtest_main)
+  target_link_libraries(${stem} PRIVATE ${arg_LIBRARIES} GTest::gtest_main)
   if (arg_ITK)
     target_link_libraries(${stem} PRIVATE ${ITK_LIBRARIES})
     target_include_directories(${stem} PRIVATE ${ITK_INCLUDE_DIRS}
@@ -20,28 +24,35 @@ function (infofusion_add_core_test stem)
     DISCOVERY_TIMEOUT 60)
 endfunction ()
 
-foreach (t IN ITEMS TestParallelFor TestQuantization TestJointHistogram TestChannelMeasures
+# Filters/Common
+infofusion_add_core_test(TestParallelFor LIBRARIES InfoFusion::Common)
+# Filters/Core (TestDistributedMeasures: Reduction.h of Filters/Common over the core)
+foreach (t IN ITEMS TestQuantization TestJointHistogram TestChannelMeasures
     TestNormalization TestFusionRules TestTrilinearResampler TestBlockHistogram
-    TestHigherOrderMeasures TestHeadPhantom TestDistributedMeasures)
+    TestHigherOrderMeasures TestDistributedMeasures)
   infofusion_add_core_test(${t})
 endforeach ()
-infofusion_add_core_test(TestFusionRayCaster)
-target_link_libraries(TestFusionRayCaster PRIVATE InfoFusion::RenderingCore)
 infofusion_add_core_test(TestChannelIdentitiesRealData ITK)
 infofusion_add_core_test(TestHigherOrderRealData ITK)
+# Filters/Sources/Core
+infofusion_add_core_test(TestHeadPhantom LIBRARIES InfoFusion::SourcesCore)
+# Rendering/Core
+infofusion_add_core_test(TestFusionRayCaster LIBRARIES InfoFusion::RenderingCore)
 
 include("${CMAKE_CURRENT_SOURCE_DIR}/ReaderFixtures.cmake")
 
-# The VTK filters, driven from C++ (cache counters and refusals).
+# The VTK filters of InfoFusion::Fusion, driven from C++ (cache counters and refusals).
 add_executable(TestFusionFilters TestFusionFilters.cxx)
-target_link_libraries(TestFusionFilters PRIVATE InfoFusion::Filters VTK::CommonCore
+target_link_libraries(TestFusionFilters PRIVATE InfoFusion::Fusion VTK::CommonCore
   VTK::CommonDataModel VTK::CommonExecutionModel GTest::gtest_main)
 gtest_discover_tests(TestFusionFilters TEST_PREFIX "Filters." DISCOVERY_TIMEOUT 60)
 
 # The fused volume mapper in a real render window. Every test runs under its own Xvfb
-# (rendering is X11 only here).
+# (rendering is X11 only here). Its inputs: the phantom (Sources), the stroke pair (IO),
+# fused (Fusion).
 add_executable(TestFusionVolumeMapper TestFusionVolumeMapper.cxx)
-target_link_libraries(TestFusionVolumeMapper PRIVATE InfoFusion::Rendering InfoFusion::Filters
+target_link_libraries(TestFusionVolumeMapper PRIVATE InfoFusion::Rendering InfoFusion::Fusion
+  InfoFusion::IO InfoFusion::Sources
   VTK::CommonCore VTK::CommonDataModel VTK::RenderingCore VTK::RenderingVolume
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::IOImage GTest::gtest_main)
 vtk_module_autoinit(TARGETS TestFusionVolumeMapper

@@ -11,8 +11,8 @@ endif ()
 add_executable(FuzzCore FuzzCore.cxx)
 target_link_libraries(FuzzCore PRIVATE InfoFusion::Core)
 
-add_executable(FuzzHeaders FuzzHeaders.cxx "${PROJECT_SOURCE_DIR}/Filters/MedicalImageHeader.cxx")
-target_include_directories(FuzzHeaders PRIVATE "${PROJECT_SOURCE_DIR}/Filters")
+add_executable(FuzzHeaders FuzzHeaders.cxx "${PROJECT_SOURCE_DIR}/Filters/IO/MedicalImageHeader.cxx")
+target_include_directories(FuzzHeaders PRIVATE "${PROJECT_SOURCE_DIR}/Filters/IO")
 
 # Executions of each smoke run: FuzzCore runs about 12 inputs a second under ASan on one
 # quiet core (two whole fusions of up to 16^3 voxels each), FuzzHeaders about 4000.

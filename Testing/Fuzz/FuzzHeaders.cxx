@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target over the medical image reader's header validation
-// (Filters/MedicalImageHeader.h), the check every NIfTI-1, MetaImage and NRRD file passes
+// (Filters/IO/MedicalImageHeader.h), the check every NIfTI-1, MetaImage and NRRD file passes
 // before ITK sees it. The first byte picks the format (and, for NIfTI, whether the file
 // counts as .nii.gz); the rest is the file. A header must either be refused with a
 // ReadError or describe a payload that (1) is the exact, overflow-free product of its sizes

@@ -10,7 +10,7 @@ from paraview import servermanager  # noqa: E402  (after the plugin is loaded)
 
 check = Checker()
 DIMS = [64, 64, 48]
-# Pure-voxel values of Filters/Core/HeadPhantom.cxx's table, by label.
+# Pure-voxel values of Filters/Sources/Core/HeadPhantom.cxx's table, by label.
 CT_TABLE = {1: 50.0, 2: -100.0, 3: 1100.0, 4: -1000.0, 5: 7.5, 6: 40.0, 7: 25.0, 8: 34.0}
 MR_TABLE = {1: 0.9, 2: 1.0, 5: 0.2, 6: 0.6, 7: 0.8, 8: 0.4}
 

@@ -19,7 +19,7 @@ args = parse_args(lambda p: p.add_argument("--dimensions", type=int, nargs=3, de
 simple = load_plugin(args, globals())
 check = Checker()
 
-# Label values of the phantom (Filters/Core/HeadPhantom.h) grouped into SPEC 9's tissues.
+# Label values of the phantom (Filters/Sources/Core/HeadPhantom.h) grouped into SPEC 9's tissues.
 TISSUES = [("parenchyma", (6, 7), 1), ("ventricles", (5,), 1), ("soft tissue", (1, 2), 1),
            ("lesion", (8,), 1), ("bone", (3,), 0), ("sinuses", (4,), 0)]  # expected Source
 

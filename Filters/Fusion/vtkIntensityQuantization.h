@@ -11,10 +11,10 @@
 #ifndef vtkIntensityQuantization_h
 #define vtkIntensityQuantization_h
 
-#include "InfoFusionFiltersModule.h"
+#include "InfoFusionFusionModule.h"
 #include "vtkImageAlgorithm.h"
 
-class INFOFUSIONFILTERS_EXPORT vtkIntensityQuantization : public vtkImageAlgorithm
+class INFOFUSIONFUSION_EXPORT vtkIntensityQuantization : public vtkImageAlgorithm
 {
 public:
   static vtkIntensityQuantization* New();

@@ -13,10 +13,10 @@
 #ifndef vtkInformationMeasures_h
 #define vtkInformationMeasures_h
 
-#include "InfoFusionFiltersModule.h"
+#include "InfoFusionFusionModule.h"
 #include "vtkTwoModelAlgorithm.h"
 
-class INFOFUSIONFILTERS_EXPORT vtkInformationMeasures : public vtkTwoModelAlgorithm
+class INFOFUSIONFUSION_EXPORT vtkInformationMeasures : public vtkTwoModelAlgorithm
 {
 public:
   static vtkInformationMeasures* New();

@@ -5,7 +5,7 @@
  *
  * The 3D Shepp-Logan head of Gach et al. (2008) with added sinuses and orbits, each
  * ellipsoid a tissue with literature intensities (infofusion::makeHeadPhantom in
- * Filters/Core/HeadPhantom.h holds the geometry, the table and the sources). Two
+ * Filters/Sources/Core/HeadPhantom.h holds the geometry, the table and the sources). Two
  * outputs on the same grid, centred on the origin:
  * - port 0: "CT" (float32, Hounsfield units, the active scalars), "Label", "LabelFraction";
  * - port 1: "MR_T1" (float32, T1-weighted signal with fat = 1, the active scalars),
@@ -24,10 +24,10 @@
 #ifndef vtkMultimodalHeadPhantom_h
 #define vtkMultimodalHeadPhantom_h
 
-#include "InfoFusionFiltersModule.h"
+#include "InfoFusionSourcesModule.h"
 #include "vtkImageAlgorithm.h"
 
-class INFOFUSIONFILTERS_EXPORT vtkMultimodalHeadPhantom : public vtkImageAlgorithm
+class INFOFUSIONSOURCES_EXPORT vtkMultimodalHeadPhantom : public vtkImageAlgorithm
 {
 public:
   static vtkMultimodalHeadPhantom* New();

@@ -32,7 +32,7 @@
 #ifndef vtkMultimodalRegistration_h
 #define vtkMultimodalRegistration_h
 
-#include "InfoFusionFiltersModule.h"
+#include "InfoFusionRegistrationModule.h"
 #include "vtkImageAlgorithm.h"
 
 #include <memory> // for std::unique_ptr
@@ -40,7 +40,7 @@
 class vtkDataArray;
 class vtkImageData;
 
-class INFOFUSIONFILTERS_EXPORT vtkMultimodalRegistration : public vtkImageAlgorithm
+class INFOFUSIONREGISTRATION_EXPORT vtkMultimodalRegistration : public vtkImageAlgorithm
 {
 public:
   static vtkMultimodalRegistration* New();

@@ -19,7 +19,7 @@
 #ifndef vtkInformationFusion_h
 #define vtkInformationFusion_h
 
-#include "InfoFusionFiltersModule.h"
+#include "InfoFusionFusionModule.h"
 #include "vtkSmartPointer.h"
 #include "vtkTwoModelAlgorithm.h"
 
@@ -28,7 +28,7 @@
 class vtkFloatArray;
 class vtkUnsignedCharArray;
 
-class INFOFUSIONFILTERS_EXPORT vtkInformationFusion : public vtkTwoModelAlgorithm
+class INFOFUSIONFUSION_EXPORT vtkInformationFusion : public vtkTwoModelAlgorithm
 {
 public:
   static vtkInformationFusion* New();

@@ -32,12 +32,12 @@
 #ifndef vtkMedicalImageReader_h
 #define vtkMedicalImageReader_h
 
-#include "InfoFusionFiltersModule.h"
+#include "InfoFusionIOModule.h"
 #include "vtkImageAlgorithm.h"
 
 #include <memory> // for std::unique_ptr
 
-class INFOFUSIONFILTERS_EXPORT vtkMedicalImageReader : public vtkImageAlgorithm
+class INFOFUSIONIO_EXPORT vtkMedicalImageReader : public vtkImageAlgorithm
 {
 public:
   static vtkMedicalImageReader* New();

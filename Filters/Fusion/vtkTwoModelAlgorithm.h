@@ -12,7 +12,7 @@
 #ifndef vtkTwoModelAlgorithm_h
 #define vtkTwoModelAlgorithm_h
 
-#include "InfoFusionFiltersModule.h"
+#include "InfoFusionFusionModule.h"
 #include "vtkImageAlgorithm.h"
 
 #include "vtkSmartPointer.h"
@@ -25,7 +25,7 @@ class vtkFusionInputs;
 class vtkFusionMeasureCache;
 class vtkDataArray;
 
-class INFOFUSIONFILTERS_EXPORT vtkTwoModelAlgorithm : public vtkImageAlgorithm
+class INFOFUSIONFUSION_EXPORT vtkTwoModelAlgorithm : public vtkImageAlgorithm
 {
 public:
   vtkTypeMacro(vtkTwoModelAlgorithm, vtkImageAlgorithm);

@@ -1,0 +1,9 @@
+# Register: Mattes mutual-information registration through ITK's v4 framework. ITK stays
+# in the .cxx file; the pipeline plumbing (vtkFusionOutput) is InfoFusion::Fusion's.
+vtk_module_add_module(InfoFusion::Registration
+  CLASSES vtkMultimodalRegistration)
+
+vtk_module_link(InfoFusion::Registration
+  PRIVATE ${ITK_LIBRARIES})
+vtk_module_include(InfoFusion::Registration
+  PRIVATE ${ITK_INCLUDE_DIRS})
