@@ -8,13 +8,25 @@ if (NOT EXISTS "${INFOFUSION_DATA_DIR}/stroke_T1.nii.gz")
     "the real-data tests will fail.")
 endif ()
 
-# The core must stay VTK- and ITK-free (the design card; TTK's CI does the same).
+# The cores must stay VTK- and ITK-free (the design card; TTK's CI does the same): the
+# measures (Filters/Core), what every core shares (Filters/Common), the phantom's geometry
+# (Filters/Sources/Core); the ray caster (Rendering/Core) below.
 add_test(NAME Core.IsVtkAndItkFree
-  COMMAND "${CMAKE_COMMAND}" -DCORE_DIR=${PROJECT_SOURCE_DIR}/Filters/Core
+  COMMAND "${CMAKE_COMMAND}"
+          "-DCORE_DIRS=${PROJECT_SOURCE_DIR}/Filters/Common|${PROJECT_SOURCE_DIR}/Filters/Core|${PROJECT_SOURCE_DIR}/Filters/Sources/Core"
           -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckCoreIsVtkFree.cmake")
 add_test(NAME Core.RenderingIsVtkAndItkFree
   COMMAND "${CMAKE_COMMAND}" -DCORE_DIR=${PROJECT_SOURCE_DIR}/Rendering/Core
           -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckCoreIsVtkFree.cmake")
+
+# Only the reader (Filters/IO) and the registration (Filters/Registration) include, link or
+# need ITK: their sources, their CMake files and the built libraries' NEEDED entries.
+find_program(READELF_EXECUTABLE NAMES readelf REQUIRED)
+add_test(NAME Architecture.OnlyIoAndRegistrationLinkItk
+  COMMAND "${CMAKE_COMMAND}" -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          "-DPLUGIN_DIR=${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-5.11/plugins/InfoFusion"
+          "-DREADELF=${READELF_EXECUTABLE}"
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckOnlyIoAndRegistrationLinkItk.cmake")
 
 # Rendering tests run under a private Xvfb each (see the script for why not xvfb-run -a).
 find_program(XVFB_EXECUTABLE NAMES Xvfb REQUIRED)

@@ -2,9 +2,10 @@
 # AddressSanitizer + UndefinedBehaviorSanitizer run of the VTK-free cores, the C++ filter
 # tests and the two libFuzzer targets' smoke runs (issue 6). Two extra build folders:
 #   $INFOFUSION_ASAN_BUILD_DIR (./build-asan): g++, INFOFUSION_SANITIZE=ON; the GoogleTest
-#       suites of Filters/Core and Rendering/Core (with the two ITK real-data suites) and
-#       TestFusionFilters (the VTK filters and the reader, instrumented; VTK, ITK and ParaView
-#       are only linked). g++, because Debian's ITK 5.2 headers refuse clang.
+#       suites of the VTK-free cores (Filters/Common, Filters/Core, Filters/Sources/Core,
+#       Rendering/Core; with the two ITK real-data suites) and TestFusionFilters (the VTK
+#       filters and the reader, instrumented; VTK, ITK and ParaView are only linked).
+#       g++, because Debian's ITK 5.2 headers refuse clang.
 #   $INFOFUSION_FUZZ_BUILD_DIR (./build-fuzz): clang++, INFOFUSION_SANITIZE=ON and
 #       INFOFUSION_FUZZ=ON; only Testing/Fuzz's FuzzCore and FuzzHeaders (no ITK).
 # Any sanitizer report fails its test (-fno-sanitize-recover=all, halt_on_error).
