@@ -10,8 +10,10 @@
 /// Data: $INFOFUSION_DATA_DIR, default ../shared/data beside the repository.
 /// `--write-workloads` writes both pairs to $INFOFUSION_BENCH_DIR (default /tmp) as raw
 /// int16 for Benchmarks/numpy_peer.py.
+#include "AutoFusion.h"
 #include "BlockHistogram.h"
 #include "ChannelMeasures.h"
+#include "Foreground.h"
 #include "FusionRules.h"
 #include "GridGeometry.h"
 #include "HigherOrderMeasures.h"
@@ -652,6 +654,9 @@ void BM_FusionDecisionOnly(benchmark::State& state)
         f->SetCollapseMinA(odd ? 10.0 : 0.0);
         f->SetCollapseMaxB(odd ? 10.0 : 0.0);
         break;
+      case 4: // to and from AUTO (its rule, fitted at the first switch, is kept)
+        f->SetStrategy(odd ? vtkInformationFusion::AUTO : vtkInformationFusion::MCE);
+        break;
       case 3:
       {
         const double percent = 1.0 + 0.5 * static_cast<double>(i % 39);
@@ -675,13 +680,67 @@ void BM_FusionDecisionOnly(benchmark::State& state)
   state.counters["voxels"] = static_cast<double>(workload(static_cast<int>(state.range(0))).shape.voxelCount());
 }
 
+/// SPEC 11's foreground alone at thesis size: both models' levels and the fill from the
+/// boundary (what Foreground 'Automatic' adds to a first execution). Args: threads.
+void BM_Foreground(benchmark::State& state)
+{
+  const Workload& w = workload(0);
+  setThreadCount(static_cast<int>(state.range(0)));
+  std::vector<uint8_t> low(w.a.size()), foreground(w.a.size());
+  int64_t count = 0;
+  for (auto _ : state)
+  {
+    std::fill(low.begin(), low.end(), uint8_t(1));
+    markBackgroundLevel(w.a.data(), w.overlap.data(), w.shape, low.data());
+    markBackgroundLevel(w.b.data(), w.overlap.data(), w.shape, low.data());
+    count = fillBackgroundFromBoundary(low.data(), w.shape, foreground.data());
+    benchmark::DoNotOptimize(count);
+  }
+  setThreadCount(0);
+  state.counters["foreground"] = static_cast<double>(count) / static_cast<double>(w.a.size());
+  setLabel(state, w);
+}
+
+/// AUTO's rule alone: the EM fit to the thesis workload's foreground joint histogram at 256
+/// bins (what the first switch to AUTO adds). Args: threads.
+void BM_AutoRuleFit(benchmark::State& state)
+{
+  const Workload& w = workload(0);
+  setThreadCount(static_cast<int>(state.range(0)));
+  std::vector<uint8_t> low(w.a.size(), 1), valid(w.a.size());
+  markBackgroundLevel(w.a.data(), w.overlap.data(), w.shape, low.data());
+  markBackgroundLevel(w.b.data(), w.overlap.data(), w.shape, low.data());
+  fillBackgroundFromBoundary(low.data(), w.shape, valid.data());
+  for (size_t v = 0; v < valid.size(); ++v)
+  {
+    valid[v] = static_cast<uint8_t>(valid[v] & w.overlap[v]);
+  }
+  QuantizedModel qa, qb;
+  quantize(w.a.data(), valid.data(), static_cast<int64_t>(w.a.size()), 256, qa);
+  quantize(w.b.data(), valid.data(), static_cast<int64_t>(w.b.size()), 256, qb);
+  JointHistogram joint;
+  computeJointHistogram(qa, qb, joint);
+  size_t cells = 0;
+  for (uint64_t n : joint.counts)
+  {
+    cells += n ? 1 : 0;
+  }
+  for (auto _ : state)
+  {
+    AutoFusionRule rule = fitAutoRule(joint);
+    benchmark::DoNotOptimize(rule.shareFromB);
+  }
+  setThreadCount(0);
+  state.counters["cells"] = static_cast<double>(cells);
+}
+
 void fusionArgs(benchmark::internal::Benchmark* b)
 {
   b->ArgNames({ "size", "threads", "strategy" });
   for (int t : { 1, 2 })
   {
-    for (int strategy :
-      { vtkInformationFusion::MCE, vtkInformationFusion::NMER, vtkInformationFusion::MI2 })
+    for (int strategy : { vtkInformationFusion::MCE, vtkInformationFusion::NMER,
+           vtkInformationFusion::MI2, vtkInformationFusion::AUTO })
     {
       b->Args({ 0, t, strategy });
     }
@@ -700,6 +759,7 @@ void decisionArgs(benchmark::internal::Benchmark* b)
         b->Args({ 0, t, strategy, change });
       }
     }
+    b->Args({ 0, t, vtkInformationFusion::MCE, 4 });
   }
 }
 
@@ -757,6 +817,8 @@ BENCHMARK(BM_FusionDecisionOnly)
   ->Apply(decisionArgs)
   ->UseRealTime()
   ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Foreground)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AutoRuleFit)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FusionStage)
   ->ArgNames({ "threads", "stage" })
   ->ArgsProduct({ { 1, 2 }, { 0, 1, 2, 3, 4, 5, 6 } })

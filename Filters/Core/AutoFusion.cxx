@@ -143,7 +143,10 @@ void responsibilities(const Mixture& m, const Precomputed& p, double i, double j
   double sum = 0.0;
   for (int c = 0; c < k; ++c)
   {
-    r[c] = m.share[c] > 0.0 ? std::exp(r[c] - top) : 0.0;
+    // Below e^-60 (1e-26) of the best class a class takes nothing: that skips most
+    // exponentials and changes no decision.
+    const double d = r[c] - top;
+    r[c] = d > -60.0 ? std::exp(d) : 0.0;
     sum += r[c];
   }
   const double inverse = 1.0 / sum;
@@ -159,14 +162,14 @@ constexpr int64_t kCellBlock = 2048;
 
 /// One EM step: E with the current mixture, then M (means first, then the shared
 /// variance around the new means).
-void emStep(const Cells& cells, Mixture& m)
+void emStep(const Cells& cells, Mixture& m, std::vector<double>& resp)
 {
   const int k = m.size();
   const int64_t n = static_cast<int64_t>(cells.weight.size());
   const int64_t blocks = (n + kCellBlock - 1) / kCellBlock;
   // Per block: weight, sum i, sum j per class.
   std::vector<double> partial(static_cast<size_t>(blocks) * 3 * k, 0.0);
-  std::vector<double> resp(static_cast<size_t>(n) * k);
+  resp.resize(static_cast<size_t>(n) * k);
   const Precomputed pre(m);
   parallelFor(0, blocks, [&](int64_t b0, int64_t b1, int) {
     for (int64_t b = b0; b < b1; ++b)
@@ -271,9 +274,10 @@ AutoFusionRule fitAutoRule(const JointHistogram& joint, int classes, int iterati
   }
   const Cells cells = nonEmptyCells(joint);
   Mixture m = farthestPointStart(cells, classes);
+  std::vector<double> scratch; // the responsibilities, reused by every step
   for (int it = 0; it < iterations; ++it)
   {
-    emStep(cells, m);
+    emStep(cells, m, scratch);
   }
   AutoFusionRule rule;
   rule.binsA = joint.binsA;

@@ -8,7 +8,8 @@
 ///    every class (a scanner's noise is the same in every tissue), fitted by
 ///    kAutoIterations EM steps from a deterministic farthest-point start (the fullest
 ///    cell, then each time the cell maximising count x squared distance to the chosen).
-///    Sharing the covariance keeps the partial-volume voxels between two tissues from
+///    A class whose responsibility for a cell is below e^-60 of the best class's takes
+///    none of it. Sharing the covariance keeps the partial-volume voxels between two tissues from
 ///    forming broad classes of their own that would swallow small tissues.
 /// 2. Which model shows each class. For class c and model M, the confusion of c in M
 ///    alone is the Bhattacharyya overlap of c's 1-D profile with every other class,

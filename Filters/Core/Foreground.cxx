@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace infofusion
@@ -76,22 +77,33 @@ void appendFaceValues(const T* values, const uint8_t* overlap, const GridShape& 
   }
   const int64_t width = local[1] - local[0];
   const int64_t height = local[3] - local[2];
+  auto at = [&](int64_t x, int64_t y, int64_t z) {
+    return ((z - local[4]) * height + (y - local[2])) * width + (x - local[0]);
+  };
   auto push = [&](int64_t x, int64_t y, int64_t z) {
-    const int64_t v = ((z - local[4]) * height + (y - local[2])) * width + (x - local[0]);
+    const int64_t v = at(x, y, z);
     if (isValidValue(values, overlap, v))
     {
       out.push_back(static_cast<double>(values[v]));
     }
   };
+  const int64_t bx = box[1] - box[0], by = box[3] - box[2], bz = box[5] - box[4];
+  out.reserve(out.size() + static_cast<size_t>(2 * (bx * by + by * bz + bx * bz)));
   for (int64_t z = box[4]; z < box[5]; ++z)
   {
     for (int64_t y = box[2]; y < box[3]; ++y)
     {
       if (rowOnBoundary(whole, y, z))
       {
-        for (int64_t x = box[0]; x < box[1]; ++x)
+        const T* row = values + at(box[0], y, z);
+        const uint8_t* rowOverlap = overlap ? overlap + at(box[0], y, z) : nullptr;
+        for (int64_t x = 0; x < bx; ++x)
         {
-          push(x, y, z);
+          const double value = static_cast<double>(row[x]);
+          if ((!rowOverlap || rowOverlap[x]) && std::isfinite(value))
+          {
+            out.push_back(value);
+          }
         }
         continue;
       }
@@ -118,66 +130,137 @@ void clearAboveBackgroundLevel(
     return;
   }
   const double t = level.level;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  // Branch-free (it vectorizes): NaN compares false and +inf is excluded, so an invalid
+  // voxel stays at the background level.
   parallelFor(0, count, [&](int64_t begin, int64_t end, int) {
-    for (int64_t v = begin; v < end; ++v)
+    if (overlap)
     {
-      const double value = static_cast<double>(values[v]);
-      // NaN compares false: an invalid voxel stays at the background level.
-      if ((!overlap || overlap[v]) && value > t && std::isfinite(value))
+      for (int64_t v = begin; v < end; ++v)
       {
-        low[v] = 0;
+        const double value = static_cast<double>(values[v]);
+        low[v] &= static_cast<uint8_t>(!((overlap[v] != 0) & (value > t) & (value < inf)));
       }
     }
-  });
+    else
+    {
+      for (int64_t v = begin; v < end; ++v)
+      {
+        const double value = static_cast<double>(values[v]);
+        low[v] &= static_cast<uint8_t>(!((value > t) & (value < inf)));
+      }
+    }
+  }, 1 << 16);
 }
 
 int64_t fillBackgroundFromBoundary(const uint8_t* low, const GridShape& shape, uint8_t* foreground)
 {
+  // A scanline fill: each seed grows into its whole run along x (contiguous memory), and the
+  // runs of the four neighbouring rows that touch it are seeded once per run. The output
+  // buffer holds the state meanwhile: 1 = at the background level and not reached yet,
+  // 0 = not at the level, 2 = background.
+  constexpr uint8_t kOpen = 1, kBackground = 2;
   const int64_t n = shape.voxelCount();
-  std::fill(foreground, foreground + n, uint8_t(1));
-  std::vector<int64_t> stack;
-  auto seed = [&](int64_t v) {
-    if (low[v] && foreground[v])
+  const int64_t nx = shape.nx, ny = shape.ny, nz = shape.nz;
+  uint8_t* state = foreground;
+  parallelFor(0, n, [&](int64_t begin, int64_t end, int) {
+    for (int64_t v = begin; v < end; ++v)
     {
-      foreground[v] = 0;
-      stack.push_back(v);
+      state[v] = low[v] ? kOpen : 0;
     }
-  };
-  for (int64_t z = 0; z < shape.nz; ++z)
+  });
+  struct Seed
   {
-    for (int64_t y = 0; y < shape.ny; ++y)
+    int64_t row; // y + ny * z
+    int64_t x;
+  };
+  std::vector<Seed> stack;
+  // One seed per open run of [x0, x1] in a row.
+  auto seedRuns = [&](int64_t row, int64_t x0, int64_t x1) {
+    const uint8_t* r = state + row * nx;
+    for (int64_t x = x0; x <= x1; ++x)
     {
-      const int64_t row = shape.index(0, y, z);
-      if (rowOnBoundary(shape, y, z))
+      if (r[x] == kOpen)
       {
-        for (int64_t x = 0; x < shape.nx; ++x)
+        stack.push_back({ row, x });
+        while (x < x1 && r[x + 1] == kOpen)
         {
-          seed(row + x);
+          ++x;
         }
       }
-      else if (hasBoundary(shape.nx))
+    }
+  };
+  for (int64_t z = 0; z < nz; ++z)
+  {
+    for (int64_t y = 0; y < ny; ++y)
+    {
+      const int64_t row = y + ny * z;
+      if (rowOnBoundary(shape, y, z))
       {
-        seed(row);
-        seed(row + shape.nx - 1);
+        seedRuns(row, 0, nx - 1);
+      }
+      else if (hasBoundary(nx))
+      {
+        seedRuns(row, 0, 0);
+        seedRuns(row, nx - 1, nx - 1);
       }
     }
   }
-  const int64_t sx = 1, sy = shape.nx, sz = shape.nx * shape.ny;
   while (!stack.empty())
   {
-    const int64_t v = stack.back();
+    const Seed s = stack.back();
     stack.pop_back();
-    const int64_t x = v % shape.nx;
-    const int64_t y = (v / sy) % shape.ny;
-    const int64_t z = v / sz;
-    if (x > 0) seed(v - sx);
-    if (x + 1 < shape.nx) seed(v + sx);
-    if (y > 0) seed(v - sy);
-    if (y + 1 < shape.ny) seed(v + sy);
-    if (z > 0) seed(v - sz);
-    if (z + 1 < shape.nz) seed(v + sz);
+    uint8_t* r = state + s.row * nx;
+    if (r[s.x] != kOpen)
+    {
+      continue;
+    }
+    int64_t x0 = s.x, x1 = s.x;
+    while (x0 > 0 && r[x0 - 1] == kOpen)
+    {
+      --x0;
+    }
+    while (x1 + 1 < nx && r[x1 + 1] == kOpen)
+    {
+      ++x1;
+    }
+    std::fill(r + x0, r + x1 + 1, kBackground);
+    const int64_t y = s.row % ny, z = s.row / ny;
+    if (y > 0)
+    {
+      seedRuns(s.row - 1, x0, x1);
+    }
+    if (y + 1 < ny)
+    {
+      seedRuns(s.row + 1, x0, x1);
+    }
+    if (z > 0)
+    {
+      seedRuns(s.row - ny, x0, x1);
+    }
+    if (z + 1 < nz)
+    {
+      seedRuns(s.row + ny, x0, x1);
+    }
   }
-  return static_cast<int64_t>(std::count(foreground, foreground + n, uint8_t(1)));
+  // Chunk counts are integers: the total is the same for any split.
+  std::vector<int64_t> counts(static_cast<size_t>(parallelChunkCount(n)), 0);
+  parallelFor(0, n, [&](int64_t begin, int64_t end, int chunk) {
+    int64_t c = 0;
+    for (int64_t v = begin; v < end; ++v)
+    {
+      const uint8_t f = state[v] != kBackground ? 1 : 0;
+      state[v] = f;
+      c += f;
+    }
+    counts[static_cast<size_t>(chunk)] = c;
+  });
+  int64_t count = 0;
+  for (int64_t c : counts)
+  {
+    count += c;
+  }
+  return count;
 }
 
 template <typename T>

@@ -67,7 +67,8 @@ def _responsibilities(i, j, share, mean_a, mean_b, var_a, var_b):
     ll = np.full((i.size, share.size), -np.inf)
     ll[:, alive] = (-0.5 * ((i[:, None] - mean_a[None, alive]) ** 2 / var_a
                             + (j[:, None] - mean_b[None, alive]) ** 2 / var_b) + np.log(share[alive])[None])
-    r = np.exp(ll - ll.max(1, keepdims=True))
+    d = ll - ll.max(1, keepdims=True)
+    r = np.where(d > -60.0, np.exp(np.maximum(d, -60.0)), 0.0)  # below e^-60 of the best: none
     return r / r.sum(1, keepdims=True)
 
 

@@ -36,7 +36,7 @@ check = Checker()
 STRATEGIES = rules.STRATEGIES + ["AUTO"]
 FOREGROUNDS = ["All", "Automatic"]
 
-# Label values of the phantom (Filters/Core/HeadPhantom.h) grouped into SPEC 9's tissues.
+# Label values of the phantom (Filters/Sources/Core/HeadPhantom.h) grouped into SPEC 9's tissues.
 TISSUES = [("parenchyma", (6, 7), 1), ("ventricles", (5,), 1), ("soft tissue", (1, 2), 1),
            ("lesion", (8,), 1), ("bone", (3,), 0), ("sinuses", (4,), 0)]  # expected Source
 

@@ -20,7 +20,7 @@
 #ifndef vtkInformationFusion_h
 #define vtkInformationFusion_h
 
-#include "InfoFusionFiltersModule.h"
+#include "InfoFusionFusionModule.h"
 #include "vtkSmartPointer.h"
 #include "vtkTwoModelAlgorithm.h"
 
@@ -33,7 +33,7 @@ struct AutoFusionRule;
 }
 class vtkUnsignedCharArray;
 
-class INFOFUSIONFILTERS_EXPORT vtkInformationFusion : public vtkTwoModelAlgorithm
+class INFOFUSIONFUSION_EXPORT vtkInformationFusion : public vtkTwoModelAlgorithm
 {
 public:
   static vtkInformationFusion* New();
