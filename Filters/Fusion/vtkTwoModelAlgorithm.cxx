@@ -228,8 +228,12 @@ bool vtkTwoModelAlgorithm::UpdateMeasures(vtkInformationVector** inputVector,
   if (cache.ModelA.isConstant() || cache.ModelB.isConstant())
   {
     vtkWarningMacro(<< "Input " << (cache.ModelA.isConstant() ? "A" : "B")
-                    << " is constant over its valid voxels: every voxel is in bin 0 and its "
-                       "measures carry no information.");
+                    << " is constant over its valid voxels"
+                    << (cache.ForegroundIsAutomatic
+                           ? " (the foreground voxels inside the overlap; with Foreground "
+                             "'All' every overlapping voxel counts)"
+                           : "")
+                    << ": every voxel is in bin 0 and its measures carry no information.");
   }
   return true;
 }

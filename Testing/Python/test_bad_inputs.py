@@ -58,6 +58,45 @@ for filter_name in ("InformationFusion", "InformationMeasures"):
                           f"{filter_name}, constant A (a warning; the output is still defined)", kind="WARNING")
     check.check(points == np.prod(dims), f"{filter_name}, constant A: the output is produced")
 
+# AUTO (the default) and the automatic foreground on degenerate pairs: a warning or a
+# defined output, never a crash.
+def field_string(image, name):
+    array = image.GetFieldData().GetAbstractArray(name)
+    return array.GetValue(0) if array is not None else ""
+
+
+constant = image_source(np.full(dims[::-1], 3.0, dtype=np.float32), dims, name="constant")
+auto = InformationFusion(InputA=constant, InputB=good_b, Strategy="AUTO")  # noqa: F821
+with MessageCapture() as capture:
+    out = fetch_image(auto)
+check.check("constant" in capture.output, "AUTO, constant A: the constant-model warning is given")
+check.check(out.GetNumberOfPoints() == np.prod(dims) and "AUTO:" in field_string(out, "AutoRule"),
+            "AUTO, constant A: a defined output with its AutoRule")
+
+# Noise only (nothing darker on the faces than inside): no background level is found, every
+# voxel is foreground and ForegroundRule says why.
+noise = np.abs(rng.normal(size=dims[::-1]) + 1j * rng.normal(size=dims[::-1])).astype(np.float32)
+noise_a = image_source(noise, dims, name="noise_a")
+noise_b = image_source(noise[::-1].copy(), dims, name="noise_b")
+out = fetch_image(InformationFusion(InputA=noise_a, InputB=noise_b))  # noqa: F821
+rule = field_string(out, "ForegroundRule")
+check.check("no background" in rule and out.GetFieldData().GetArray("ForegroundFraction").GetValue(0) == 1.0,
+            f"all-background (noise only) pair: no background, every voxel counted ({rule!r})")
+
+# A's head lies outside B's extent, B's inside A's grid where A is background: the
+# foreground inside the overlap is B's head alone, where A is constant. The filter says so
+# and the output is defined.
+big = (24, 10, 8)
+head = np.zeros(big[::-1], np.float32)
+head[2:6, 3:7, 1:5] = 100.0 + rng.normal(size=(4, 4, 4))
+left = image_source(head, big, name="left")
+inside = np.zeros(dims[::-1], np.float32)
+inside[2:6, 3:7, 4:8] = 50.0 + rng.normal(size=(4, 4, 4))
+right = image_source(inside, dims, origin=(12, 0, 0), name="right")
+points = expect_error(lambda: InformationFusion(InputA=left, InputB=right), "foreground voxels inside the overlap",  # noqa: F821
+                      "no foreground overlap (a warning; the output is still defined)", kind="WARNING")
+check.check(points == np.prod(big), "no foreground overlap: the output is produced")
+
 # An unknown strategy: the enumeration domain refuses it in pvpython ...
 expect_error(lambda: InformationFusion(InputA=good_a, InputB=good_b, Strategy="MAXENT"),  # noqa: F821
              "MAXENT", "unknown strategy string")

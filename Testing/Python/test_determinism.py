@@ -1,6 +1,7 @@
 """Determinism (issue 6, part 4): the SHA-256 of every output array of InformationFusion
 (point arrays and field data) is the same at NumberOfThreads = 1 and 2 and over two runs,
-for the 20 rule strategies (SPEC 6's 16 and SPEC 11's MI2 NMI2 MI3 NMI3), on the
+for the 20 rule strategies (SPEC 6's 16 and SPEC 11's MI2 NMI2 MI3 NMI3) and AUTO, with the
+default automatic foreground, on the
 multimodal head phantom and on the stroke T1/FLAIR pair.
 
 Each (threads, run) is a fresh filter (no measure cache carried over); within one filter
@@ -63,12 +64,12 @@ for label, (a, b) in datasets.items():
     for threads, run in runs:
         fusion = InformationFusion(InputA=a, InputB=b, NumberOfThreads=threads,  # noqa: F821
                                    **settings)
-        for strategy in rules.STRATEGIES:
+        for strategy in rules.STRATEGIES + ["AUTO"]:
             fusion.Strategy = strategy
             fusion.ReferenceModel = "B" if strategy.endswith("LTT") else "A"
             results[(threads, run, strategy)] = output_hashes(fetch_image(fusion))
         simple.Delete(fusion)
-    for strategy in rules.STRATEGIES:
+    for strategy in rules.STRATEGIES + ["AUTO"]:
         first = results[(1, 0, strategy)]
         check.check(len(first) >= 8, f"{label} {strategy}: only {len(first)} arrays hashed")
         for threads, run in runs[1:]:

@@ -37,11 +37,13 @@ EDGE_STRATEGIES = ["MCE", "NMMI", "NMER", "MEE", "CELTT", "MIMTT", "ERMTT", "EEL
 
 
 def strategies_of(label):
-    return rules.STRATEGIES if label in ("stroke", "phantom") else EDGE_STRATEGIES
+    # AUTO (the default) last, with the default automatic foreground of every run: its
+    # background fill spans the ranks.
+    return (rules.STRATEGIES if label in ("stroke", "phantom") else EDGE_STRATEGIES) + ["AUTO"]
 SETTINGS = {"Bins": 64, "AutomaticThreshold": 1}
 FIELDS = ["H_A", "H_B", "H_AB", "MI_AB", "H_B_given_A", "H_A_given_B", "EntropyRate_A",
           "EntropyRate_B", "ErasureEntropy_A", "ErasureEntropy_B", "ThresholdUsed",
-          "OverlapFraction"]
+          "OverlapFraction", "ForegroundFraction"]
 
 
 def extra(parser):
@@ -76,7 +78,7 @@ COLLAPSES = [(5.0, 2.0, 1.0, 10.0), (0.0, 0.0, 0.0, 3.0), (12.0, 0.0, 4.0, 0.0)]
 def configure(fusion, strategy):
     fusion.Strategy = strategy
     fusion.ReferenceModel = "B" if strategy.endswith("LTT") else "A"
-    collapse = COLLAPSES[rules.STRATEGIES.index(strategy) % len(COLLAPSES)]
+    collapse = COLLAPSES[(rules.STRATEGIES + ["AUTO"]).index(strategy) % len(COLLAPSES)]
     fusion.CollapseMinA, fusion.CollapseMaxA, fusion.CollapseMinB, fusion.CollapseMaxB = collapse
 
 
