@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 
@@ -153,94 +154,201 @@ void clearAboveBackgroundLevel(
   }, 1 << 16);
 }
 
-int64_t fillBackgroundFromBoundary(const uint8_t* low, const GridShape& shape, uint8_t* foreground)
+namespace
 {
-  // A scanline fill: each seed grows into its whole run along x (contiguous memory), and the
-  // runs of the four neighbouring rows that touch it are seeded once per run. The output
-  // buffer holds the state meanwhile: 1 = at the background level and not reached yet,
-  // 0 = not at the level, 2 = background.
-  constexpr uint8_t kOpen = 1, kBackground = 2;
-  const int64_t n = shape.voxelCount();
-  const int64_t nx = shape.nx, ny = shape.ny, nz = shape.nz;
-  uint8_t* state = foreground;
-  parallelFor(0, n, [&](int64_t begin, int64_t end, int) {
-    for (int64_t v = begin; v < end; ++v)
-    {
-      state[v] = low[v] ? kOpen : 0;
-    }
-  });
-  struct Seed
+constexpr uint8_t kOpen = 1;       // at the background level, not reached yet
+constexpr uint8_t kBackground = 2; // reached from the boundary
+
+/// A run [x0, x1] of row (y + ny * z) to seed from.
+struct Span
+{
+  int64_t row, x0, x1;
+};
+
+/// The scanline fill of one slab of z (z0 <= z < z1): each seed grows into its whole run
+/// along x (contiguous memory), and the runs of the neighbouring rows that touch it are
+/// seeded once per run. Rows of the slabs below and above are not touched: their spans go
+/// to `down` and `up`, for the next round.
+class SlabFill
+{
+public:
+  SlabFill(uint8_t* state, const GridShape& shape, int64_t z0, int64_t z1)
+    : State(state), Shape(shape), Z0(z0), Z1(z1)
   {
-    int64_t row; // y + ny * z
-    int64_t x;
-  };
-  std::vector<Seed> stack;
-  // One seed per open run of [x0, x1] in a row.
-  auto seedRuns = [&](int64_t row, int64_t x0, int64_t x1) {
-    const uint8_t* r = state + row * nx;
-    for (int64_t x = x0; x <= x1; ++x)
+  }
+
+  /// Seeds every open run of the grid's boundary that lies in the slab.
+  void SeedBoundary()
+  {
+    const int64_t nx = this->Shape.nx, ny = this->Shape.ny;
+    for (int64_t z = this->Z0; z < this->Z1; ++z)
     {
+      for (int64_t y = 0; y < ny; ++y)
+      {
+        const int64_t row = y + ny * z;
+        if (rowOnBoundary(this->Shape, y, z))
+        {
+          this->SeedRuns(row, 0, nx - 1);
+        }
+        else if (hasBoundary(nx))
+        {
+          this->SeedRuns(row, 0, 0);
+          this->SeedRuns(row, nx - 1, nx - 1);
+        }
+      }
+    }
+  }
+
+  void Seed(const Span& span) { this->SeedRuns(span.row, span.x0, span.x1); }
+
+  void Run(std::vector<Span>& down, std::vector<Span>& up)
+  {
+    const int64_t nx = this->Shape.nx, ny = this->Shape.ny;
+    while (!this->Stack.empty())
+    {
+      const Span s = this->Stack.back();
+      this->Stack.pop_back();
+      uint8_t* r = this->State + s.row * nx;
+      if (r[s.x0] != kOpen)
+      {
+        continue;
+      }
+      int64_t x0 = s.x0, x1 = s.x0;
+      while (x0 > 0 && r[x0 - 1] == kOpen)
+      {
+        --x0;
+      }
+      while (x1 + 1 < nx && r[x1 + 1] == kOpen)
+      {
+        ++x1;
+      }
+      std::fill(r + x0, r + x1 + 1, kBackground);
+      const int64_t y = s.row % ny, z = s.row / ny;
+      if (y > 0)
+      {
+        this->SeedRuns(s.row - 1, x0, x1);
+      }
+      if (y + 1 < ny)
+      {
+        this->SeedRuns(s.row + 1, x0, x1);
+      }
+      if (z > this->Z0)
+      {
+        this->SeedRuns(s.row - ny, x0, x1);
+      }
+      else if (z > 0)
+      {
+        down.push_back({ s.row - ny, x0, x1 });
+      }
+      if (z + 1 < this->Z1)
+      {
+        this->SeedRuns(s.row + ny, x0, x1);
+      }
+      else if (z + 1 < this->Shape.nz)
+      {
+        up.push_back({ s.row + ny, x0, x1 });
+      }
+    }
+  }
+
+private:
+  /// One seed per open run of [x0, x1] in a row. Eight bytes at a time are skipped when
+  /// none is open (most neighbour rows are already background, or tissue).
+  void SeedRuns(int64_t row, int64_t x0, int64_t x1)
+  {
+    const uint8_t* r = this->State + row * this->Shape.nx;
+    constexpr uint64_t ones = 0x0101010101010101ull, highs = 0x8080808080808080ull;
+    for (int64_t x = x0; x <= x1;)
+    {
+      if (x + 8 <= x1 + 1)
+      {
+        uint64_t word;
+        std::memcpy(&word, r + x, sizeof word);
+        const uint64_t diff = word ^ ones; // a zero byte where a byte is kOpen
+        if (((diff - ones) & ~diff & highs) == 0)
+        {
+          x += 8;
+          continue;
+        }
+      }
       if (r[x] == kOpen)
       {
-        stack.push_back({ row, x });
+        this->Stack.push_back({ row, x, x });
         while (x < x1 && r[x + 1] == kOpen)
         {
           ++x;
         }
       }
-    }
-  };
-  for (int64_t z = 0; z < nz; ++z)
-  {
-    for (int64_t y = 0; y < ny; ++y)
-    {
-      const int64_t row = y + ny * z;
-      if (rowOnBoundary(shape, y, z))
-      {
-        seedRuns(row, 0, nx - 1);
-      }
-      else if (hasBoundary(nx))
-      {
-        seedRuns(row, 0, 0);
-        seedRuns(row, nx - 1, nx - 1);
-      }
+      ++x;
     }
   }
-  while (!stack.empty())
+
+  uint8_t* State;
+  GridShape Shape;
+  int64_t Z0, Z1;
+  std::vector<Span> Stack;
+};
+} // namespace
+
+int64_t fillBackgroundFromBoundary(const uint8_t* low, const GridShape& shape, uint8_t* foreground)
+{
+  // The output buffer holds the state meanwhile: kOpen, 0 (not at the level), kBackground.
+  // Each thread fills a slab of z; spans that cross into a neighbouring slab are handed
+  // over after each round, until none is left. The background is the connected component
+  // of the boundary whatever the order, so the result does not depend on the split.
+  const int64_t n = shape.voxelCount();
+  uint8_t* state = foreground;
+  parallelFor(0, n, [&](int64_t begin, int64_t end, int) {
+    for (int64_t v = begin; v < end; ++v)
+    {
+      state[v] = low[v] ? kOpen : 0; // in place when low == foreground
+    }
+  }, 1 << 16);
+  const int slabs = static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(threadCount(),
+    n >= (int64_t(1) << 18) ? shape.nz : 1)));
+  std::vector<SlabFill> fills;
+  for (int k = 0; k < slabs; ++k)
   {
-    const Seed s = stack.back();
-    stack.pop_back();
-    uint8_t* r = state + s.row * nx;
-    if (r[s.x] != kOpen)
+    fills.emplace_back(state, shape, shape.nz * k / slabs, shape.nz * (k + 1) / slabs);
+  }
+  std::vector<std::vector<Span>> down(slabs), up(slabs), inbox(slabs);
+  bool first = true;
+  bool pending = true;
+  while (pending)
+  {
+    parallelFor(0, slabs, [&](int64_t k0, int64_t k1, int) {
+      for (int64_t k = k0; k < k1; ++k)
+      {
+        if (first)
+        {
+          fills[k].SeedBoundary();
+        }
+        for (const Span& span : inbox[k])
+        {
+          fills[k].Seed(span);
+        }
+        inbox[k].clear();
+        fills[k].Run(down[k], up[k]);
+      }
+    }, 1);
+    first = false;
+    pending = false;
+    for (int k = 0; k < slabs; ++k)
     {
-      continue;
+      if (k > 0)
+      {
+        inbox[k - 1].insert(inbox[k - 1].end(), down[k].begin(), down[k].end());
+      }
+      if (k + 1 < slabs)
+      {
+        inbox[k + 1].insert(inbox[k + 1].end(), up[k].begin(), up[k].end());
+      }
+      down[k].clear();
+      up[k].clear();
     }
-    int64_t x0 = s.x, x1 = s.x;
-    while (x0 > 0 && r[x0 - 1] == kOpen)
+    for (int k = 0; k < slabs; ++k)
     {
-      --x0;
-    }
-    while (x1 + 1 < nx && r[x1 + 1] == kOpen)
-    {
-      ++x1;
-    }
-    std::fill(r + x0, r + x1 + 1, kBackground);
-    const int64_t y = s.row % ny, z = s.row / ny;
-    if (y > 0)
-    {
-      seedRuns(s.row - 1, x0, x1);
-    }
-    if (y + 1 < ny)
-    {
-      seedRuns(s.row + 1, x0, x1);
-    }
-    if (z > 0)
-    {
-      seedRuns(s.row - ny, x0, x1);
-    }
-    if (z + 1 < nz)
-    {
-      seedRuns(s.row + ny, x0, x1);
+      pending = pending || !inbox[k].empty();
     }
   }
   // Chunk counts are integers: the total is the same for any split.

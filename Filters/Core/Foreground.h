@@ -70,6 +70,7 @@ void clearAboveBackgroundLevel(
 
 /// Flood fill from the boundary through voxels with low != 0 (6-connectivity). Writes
 /// foreground[v] = 0 for the background, 1 elsewhere; returns the foreground count.
+/// `low` and `foreground` may be the same buffer (the fill then works in place).
 int64_t fillBackgroundFromBoundary(const uint8_t* low, const GridShape& shape, uint8_t* foreground);
 
 struct ForegroundResult

@@ -133,20 +133,23 @@ bool vtkFusionForeground::Compute(vtkDataArray* a, vtkDataArray* b, const uint8_
   const infofusion::GridShape shape{ local[1] - local[0], local[3] - local[2],
     local[5] - local[4] };
   const int64_t n = shape.voxelCount();
-  std::vector<uint8_t> low(static_cast<size_t>(n), 1);
+  // Serially the mask is built in place: the low voxels, then the fill.
+  std::vector<uint8_t> distributedLow;
+  std::vector<uint8_t>& low = dist ? distributedLow : this->Mask;
+  low.assign(static_cast<size_t>(n), 1);
   if (!Mark(a, overlap, whole, local, owned, dist, low.data(), this->Levels.levelA) ||
     !Mark(b, overlap, whole, local, owned, dist, low.data(), this->Levels.levelB))
   {
     error = "The inputs' array types are not numeric.";
     return false;
   }
-  this->Mask.assign(static_cast<size_t>(n), 1);
   if (!dist)
   {
     this->Count = infofusion::fillBackgroundFromBoundary(low.data(), shape, this->Mask.data());
   }
   else
   {
+    this->Mask.assign(static_cast<size_t>(n), 1);
     const std::vector<uint8_t> wholeLow = GatherWholeMask(low, whole, local, owned, dist);
     std::vector<uint8_t> wholeMask(wholeLow.size());
     this->Count = infofusion::fillBackgroundFromBoundary(wholeLow.data(), whole, wholeMask.data());

@@ -105,13 +105,6 @@ vtkFloatArray* MapArray(vtkSmartPointer<vtkFloatArray>& map, const char* name, v
 }
 } // namespace
 
-bool vtkFusionMeasureCache::Key::operator==(const Key& o) const
-{
-  return imageA == o.imageA && imageB == o.imageB && arrayA == o.arrayA && arrayB == o.arrayB &&
-    timeA == o.timeA && timeB == o.timeB && bins == o.bins &&
-    automaticForeground == o.automaticForeground;
-}
-
 bool vtkFusionMeasureCache::Prepare(vtkFusionInputs& inputs, int bins, bool automaticForeground,
   const Progress& progress, std::string& error)
 {
@@ -144,13 +137,8 @@ bool vtkFusionMeasureCache::Prepare(vtkFusionInputs& inputs, int bins, bool auto
     changed = flags[1] > 0;
     foregroundChanged = flags[2] > 0;
   }
-  if (!miss)
+  if (miss)
   {
-    this->LastHit = true;
-  }
-  else
-  {
-    this->LastHit = false;
     this->HasChannel = false;
     this->HasEntropyRate = false;
     this->HasErasureEntropy = false;
@@ -334,11 +322,14 @@ bool vtkFusionMeasureCache::FindForeground(
   {
     valid[v] = static_cast<uint8_t>(valid[v] & this->CachedOverlap[v]);
   }
-  // Foreground voxels inside B's overlap, over every rank.
+  // Foreground voxels inside B's overlap, over every rank (serially with no overlap mask,
+  // the fill's own count).
   uint64_t count = 0;
   const int64_t grid[6] = { 0, shape.nx, 0, shape.ny, 0, shape.nz };
   const int64_t* box = this->Distribution ? this->OwnedBox : grid;
-  for (int64_t z = box[4]; z < box[5]; ++z)
+  const bool counted = !this->Distribution && this->CachedOverlap.empty();
+  count = counted ? static_cast<uint64_t>(this->Foreground.Count) : 0;
+  for (int64_t z = counted ? box[5] : box[4]; z < box[5]; ++z)
   {
     for (int64_t y = box[2]; y < box[3]; ++y)
     {

@@ -4,6 +4,7 @@
 #include "AutoFusion.h"
 #include "FusionRules.h"
 #include "Normalization.h"
+#include "ParallelFor.h"
 #include "vtkFusionDistribution.h"
 #include "vtkFusionInputs.h"
 #include "vtkFusionMeasureCache.h"
@@ -21,6 +22,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <exception>
 #include <string>
 
@@ -58,23 +60,27 @@ void FillBackgroundTyped(const T* a, const uint8_t* foreground, const infofusion
 {
   const double lo = modelA.lo;
   const double span = modelA.hi - modelA.lo;
-  for (int64_t v = 0; v < n; ++v)
-  {
-    if (foreground[v])
+  const double scale = span > 0.0 ? 1.0 / span : 0.0; // a constant A shows 0
+  infofusion::parallelFor(0, n, [&](int64_t begin, int64_t end, int) {
+    for (int64_t v = begin; v < end; ++v)
     {
-      continue;
+      if (foreground[v])
+      {
+        continue;
+      }
+      const double value = static_cast<double>(a[v]);
+      if (!(std::fabs(value) <= std::numeric_limits<double>::max()))
+      {
+        continue; // NaN or inf, not valid in A: Fused stays NaN
+      }
+      double f = (value - lo) * scale;
+      f = f < 0.0 ? 0.0 : (f > 1.0 ? 1.0 : f);
+      fused[v] = static_cast<float>(f);
+      redGreen[3 * v] = static_cast<uint8_t>(255.0 * f + 0.5); // f >= 0: round half up
+      redGreen[3 * v + 1] = 0;
+      redGreen[3 * v + 2] = 0;
     }
-    const double value = static_cast<double>(a[v]);
-    if (!std::isfinite(value))
-    {
-      continue; // not valid in A: Fused stays NaN
-    }
-    const double f = span > 0.0 ? std::min(1.0, std::max(0.0, (value - lo) / span)) : 0.0;
-    fused[v] = static_cast<float>(f);
-    redGreen[3 * v] = static_cast<uint8_t>(std::floor(255.0 * f + 0.5));
-    redGreen[3 * v + 1] = 0;
-    redGreen[3 * v + 2] = 0;
-  }
+  }, 1 << 16);
 }
 
 template <typename ArrayT>

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -269,4 +270,82 @@ TEST(Foreground, FaceMedianAndSpreadAreRobust)
   EXPECT_EQ(l.level, 0.0);
   std::vector<double> none;
   EXPECT_FALSE(backgroundLevelFromFaces(none, 0.0, 1.0).found);
+}
+
+TEST(Foreground, SlabsHandOverWindingBackgroundForAnyThreadCount)
+{
+  // A 72 x 64 x 64 grid (large enough for one slab per thread) of tissue walls at every
+  // 8th z, each with one hole, alternately at x low and x high: the background winds from
+  // slab to slab and back. Checked against a plain breadth-first fill.
+  Pair p;
+  p.shape = GridShape{ 72, 64, 64 };
+  const int64_t n = p.shape.voxelCount();
+  p.a.assign(n, 0.0f);
+  p.b.assign(n, 0.0f);
+  for (int64_t z = 4; z < 64; z += 8)
+    for (int64_t y = 1; y < 63; ++y)
+      for (int64_t x = 1; x < 71; ++x)
+      {
+        const bool hole = ((z / 8) % 2 == 0) ? (x < 4 && y < 4) : (x > 67 && y > 59);
+        if (!hole)
+        {
+          p.a[p.shape.index(x, y, z)] = 100.0f;
+          p.b[p.shape.index(x, y, z)] = 100.0f;
+        }
+      }
+  // A closed box of tissue: its inside stays foreground.
+  for (int64_t z = 20; z < 28; ++z)
+    for (int64_t y = 20; y < 40; ++y)
+      for (int64_t x = 20; x < 40; ++x)
+      {
+        const bool wall = z == 20 || z == 27 || y == 20 || y == 39 || x == 20 || x == 39;
+        p.a[p.shape.index(x, y, z)] = wall ? 100.0f : 0.0f;
+        p.b[p.shape.index(x, y, z)] = wall ? 100.0f : 0.0f;
+      }
+  std::vector<uint8_t> low(n, 1);
+  markBackgroundLevel(p.a.data(), nullptr, p.shape, low.data());
+  markBackgroundLevel(p.b.data(), nullptr, p.shape, low.data());
+  // The reference: a breadth-first fill from every boundary voxel.
+  std::vector<uint8_t> reference(n, 1);
+  std::vector<int64_t> queue;
+  for (int64_t z = 0; z < 64; ++z)
+    for (int64_t y = 0; y < 64; ++y)
+      for (int64_t x = 0; x < 72; ++x)
+      {
+        const bool boundary = x == 0 || x == 71 || y == 0 || y == 63 || z == 0 || z == 63;
+        const int64_t v = p.shape.index(x, y, z);
+        if (boundary && low[v])
+        {
+          reference[v] = 0;
+          queue.push_back(v);
+        }
+      }
+  for (size_t head = 0; head < queue.size(); ++head)
+  {
+    const int64_t v = queue[head];
+    const int64_t x = v % 72, y = (v / 72) % 64, z = v / (72 * 64);
+    const int64_t next[6][4] = { { x - 1, y, z, v - 1 }, { x + 1, y, z, v + 1 },
+      { x, y - 1, z, v - 72 }, { x, y + 1, z, v + 72 }, { x, y, z - 1, v - 72 * 64 },
+      { x, y, z + 1, v + 72 * 64 } };
+    for (const auto& q : next)
+    {
+      if (q[0] >= 0 && q[0] < 72 && q[1] >= 0 && q[1] < 64 && q[2] >= 0 && q[2] < 64 &&
+        low[q[3]] && reference[q[3]])
+      {
+        reference[q[3]] = 0;
+        queue.push_back(q[3]);
+      }
+    }
+  }
+  EXPECT_EQ(reference[p.shape.index(30, 30, 24)], 1); // inside the closed box
+  EXPECT_EQ(reference[p.shape.index(30, 30, 2)], 0);
+  for (int threads : { 1, 2, 3, 7 })
+  {
+    setThreadCount(threads);
+    std::vector<uint8_t> fg(n);
+    const int64_t count = fillBackgroundFromBoundary(low.data(), p.shape, fg.data());
+    EXPECT_EQ(mismatches(fg, reference), 0) << threads << " threads";
+    EXPECT_EQ(count, static_cast<int64_t>(std::count(reference.begin(), reference.end(), 1)));
+  }
+  setThreadCount(0);
 }
