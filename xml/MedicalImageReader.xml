@@ -12,8 +12,9 @@
         NIfTI's RAS is turned to LPS), with spacing, origin and the direction matrix. Its one
         point array is named after the file without extension (the folder's name for DICOM)
         and keeps the native voxel type; NIfTI scl_slope/scl_inter are applied, giving
-        float. Images with several components per voxel are refused; a 4-D image gives its
-        first volume with a warning. Headers are validated and the voxel data is checked to
+        float. NaN and infinite float voxels are kept (also in NIfTI, where ITK's niftilib
+        would set them to 0). Images with several components per voxel are refused; a 4-D
+        image gives its first volume with a warning. Headers are validated and the voxel data is checked to
         be complete; a bad file gives an error naming it and an empty output.
       </Documentation>
       <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1"

@@ -283,8 +283,76 @@ std::uint64_t ZlibStreamBytes(const fs::path& path,
 // Header validation, before ITK parses anything.
 
 
+/// What it takes to read a float NIfTI's voxels without niftilib, which replaces every NaN
+/// and infinite float32 or float64 voxel with 0 (nifti_read_buffer). The scaling is ITK
+/// 5.2's NiftiImageIO: niftilib keeps scl_slope and scl_inter only when finite (else 0);
+/// a slope of 0 means 1; MustRescale() compares to 1 and 0 within double epsilon; each voxel
+/// becomes T(double(raw) * slope + inter).
+struct NiftiFloatPayload
+{
+  bool Active = false; // on-disk datatype FLOAT32 (16) or FLOAT64 (64)
+  bool Swap = false;   // the file's byte order is not this machine's
+  bool Rescale = false;
+  double Slope = 1.0;
+  double Inter = 0.0;
+};
+
+NiftiFloatPayload FloatPayloadOf(const unsigned char* header)
+{
+  NiftiFloatPayload payload;
+  std::uint32_t sizeofHeader;
+  std::memcpy(&sizeofHeader, header, 4);
+  payload.Swap = sizeofHeader != 348; // ValidateNiftiHeader accepted 348 or its swap
+  std::uint16_t datatype;
+  std::memcpy(&datatype, header + 70, 2);
+  datatype = payload.Swap ? Swap16(datatype) : datatype;
+  payload.Active = datatype == 16 || datatype == 64;
+  auto floatAt = [&](std::size_t offset)
+  {
+    std::uint32_t raw;
+    std::memcpy(&raw, header + offset, 4);
+    raw = payload.Swap ? Swap32(raw) : raw;
+    float value;
+    std::memcpy(&value, &raw, 4);
+    return std::isfinite(value) ? value : 0.0f; // niftilib's FIXED_FLOAT
+  };
+  payload.Slope = static_cast<double>(floatAt(112));
+  payload.Inter = static_cast<double>(floatAt(116));
+  constexpr double epsilon = std::numeric_limits<double>::epsilon();
+  if (std::abs(payload.Slope) < epsilon)
+  {
+    payload.Slope = 1.0;
+  }
+  payload.Rescale = std::abs(payload.Slope) > epsilon &&
+    (std::abs(payload.Slope - 1.0) > epsilon || std::abs(payload.Inter) > epsilon);
+  return payload;
+}
+
+template <typename T>
+void SwapAndScale(T* values, std::size_t count, const NiftiFloatPayload& payload)
+{
+  static_assert(sizeof(T) == 4 || sizeof(T) == 8, "float or double");
+  if (payload.Swap)
+  {
+    auto* bytes = reinterpret_cast<unsigned char*>(values);
+    for (std::size_t i = 0; i < count; ++i)
+    {
+      std::reverse(bytes + i * sizeof(T), bytes + (i + 1) * sizeof(T));
+    }
+  }
+  if (payload.Rescale)
+  {
+    for (std::size_t i = 0; i < count; ++i)
+    {
+      double scaled = static_cast<double>(values[i]) * payload.Slope;
+      scaled += payload.Inter;
+      values[i] = static_cast<T>(scaled);
+    }
+  }
+}
+
 /// NIfTI-1: the 348-byte header, read as niftilib reads it (either byte order).
-DataCheck ValidateNifti(const fs::path& path)
+DataCheck ValidateNifti(const fs::path& path, NiftiFloatPayload& payload)
 {
   const bool compressed = EndsWith(Lower(path.filename().string()), ".gz");
   unsigned char header[348];
@@ -311,7 +379,9 @@ DataCheck ValidateNifti(const fs::path& path)
     in.read(reinterpret_cast<char*>(header), sizeof(header));
     got = static_cast<std::size_t>(in.gcount());
   }
-  return ValidateNiftiHeader(header, got, compressed, path);
+  DataCheck check = ValidateNiftiHeader(header, got, compressed, path);
+  payload = FloatPayloadOf(header);
+  return check;
 }
 
 DataCheck ValidateMetaImage(const fs::path& path)
@@ -443,6 +513,7 @@ struct vtkMedicalImageReader::Internals
   std::vector<std::uint64_t> ItkSizes; // every ITK axis (a 4-D image has 4)
   std::vector<std::string> SliceFiles; // DICOM series, sorted along the slice normal
   DataCheck Check;
+  NiftiFloatPayload NiftiFloat; // a float NIfTI's voxels are read here, not by niftilib
 
   int Dimensions[3] = { 0, 0, 0 };
   double Spacing[3] = { 1.0, 1.0, 1.0 };
@@ -470,6 +541,8 @@ struct vtkMedicalImageReader::Internals
     int firstSlice = 0,
     int lastSlice = -1);
   void CheckCompressedStream(const std::function<void(double)>& progress);
+  /// The first volume of a float NIfTI, NaN and infinities kept (see NiftiFloatPayload).
+  void ReadNiftiFloat(vtkDataArray* voxels, const std::function<void(double)>& progress);
   vtkSmartPointer<vtkDataArray> NewVoxelArray(std::uint64_t count);
 };
 
@@ -499,7 +572,7 @@ void vtkMedicalImageReader::Internals::ReadHeader(const std::string& fileName)
   switch (this->Kind)
   {
     case Format::NIfTI:
-      this->Check = ValidateNifti(this->Path);
+      this->Check = ValidateNifti(this->Path, this->NiftiFloat);
       this->IO = itk::NiftiImageIO::New();
       break;
     case Format::MetaImage:
@@ -808,6 +881,78 @@ void vtkMedicalImageReader::Internals::CheckCompressedStream(
   progress(0.3);
 }
 
+void vtkMedicalImageReader::Internals::ReadNiftiFloat(vtkDataArray* voxels,
+  const std::function<void(double)>& progress)
+{
+  if (this->ComponentBytes != 4 && this->ComponentBytes != 8)
+  {
+    Fail("has ", this->ComponentBytes, "-byte float voxels, where NIfTI stores 4 or 8");
+  }
+  // The first volume: niftilib's data starts at max(vox_offset, 348) (Check.offset).
+  const std::uint64_t bytes = this->VolumeVoxels * this->ComponentBytes;
+  auto* target = static_cast<char*>(voxels->GetVoidPointer(0));
+  std::uint64_t got = 0;
+  if (this->Check.kind == DataCheck::Kind::GzipStream)
+  {
+    gzFile file = gzopen(this->Path.c_str(), "rb");
+    if (!file)
+    {
+      Fail("cannot be opened: ", std::strerror(errno));
+    }
+    gzbuffer(file, 1 << 18);
+    if (gzseek(file, static_cast<z_off_t>(this->Check.offset), SEEK_SET) < 0)
+    {
+      const std::string reason = GzipReason(file, this->Path);
+      gzclose(file);
+      Fail("cannot reach its voxel data at byte ", this->Check.offset, " (zlib: ", reason, ")");
+    }
+    while (got < bytes)
+    {
+      const unsigned chunk = static_cast<unsigned>(std::min<std::uint64_t>(bytes - got, 1u << 30));
+      const int n = gzread(file, target + got, chunk);
+      if (n < 0)
+      {
+        const std::string reason = GzipReason(file, this->Path);
+        gzclose(file);
+        Fail("its gzip stream is corrupt in the voxel data (zlib: ", reason, ")");
+      }
+      if (n == 0)
+      {
+        break;
+      }
+      got += static_cast<std::uint64_t>(n);
+      progress(0.3 + 0.6 * static_cast<double>(got) / static_cast<double>(bytes));
+    }
+    gzclose(file);
+  }
+  else
+  {
+    std::ifstream in(this->Path, std::ios::binary);
+    in.seekg(static_cast<std::streamoff>(this->Check.offset));
+    if (!in)
+    {
+      Fail("cannot reach its voxel data at byte ", this->Check.offset);
+    }
+    in.read(target, static_cast<std::streamsize>(bytes));
+    got = static_cast<std::uint64_t>(in.gcount());
+  }
+  if (got < bytes)
+  {
+    Fail("holds ", got, " bytes of voxel data for its first volume, where the header describes ",
+      bytes, ": it is truncated");
+  }
+  const std::size_t count = static_cast<std::size_t>(this->VolumeVoxels);
+  if (this->ComponentBytes == 4)
+  {
+    SwapAndScale(reinterpret_cast<float*>(target), count, this->NiftiFloat);
+  }
+  else
+  {
+    SwapAndScale(reinterpret_cast<double*>(target), count, this->NiftiFloat);
+  }
+  progress(0.95);
+}
+
 vtkSmartPointer<vtkDataArray> vtkMedicalImageReader::Internals::NewVoxelArray(std::uint64_t count)
 {
   vtkSmartPointer<vtkDataArray> voxels;
@@ -840,6 +985,11 @@ vtkSmartPointer<vtkDataArray> vtkMedicalImageReader::Internals::ReadVoxels(
   if (!this->IO)
   {
     this->ReadDicomSlices(voxels, progress, aborted);
+    return voxels;
+  }
+  if (this->Kind == Format::NIfTI && this->NiftiFloat.Active)
+  {
+    this->ReadNiftiFloat(voxels, progress);
     return voxels;
   }
 

@@ -15,7 +15,9 @@
  * (vtkImageData::SetDirectionMatrix) map index to the same millimetres ITK uses. One point
  * array, named after the file without its extension (the folder's name for DICOM), holds
  * the voxels in their native type; NIfTI data with scl_slope/scl_inter is scaled and
- * becomes float. Images with more than one component per voxel are refused. A 4-D image
+ * becomes float. NaN and infinite float voxels are kept in every format: a float NIfTI's
+ * voxels are read by this class (niftilib would set them to 0), scaled exactly as ITK 5.2
+ * scales them. Images with more than one component per voxel are refused. A 4-D image
  * gives its first volume, with a warning.
  *
  * Header fields are validated before ITK sees the file, and the voxel data is checked to be

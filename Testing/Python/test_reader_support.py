@@ -114,7 +114,8 @@ def nifti_lps_geometry(h, use="sform"):
 def metaimage_header(volume, spacing, origin, direction, data_file="LOCAL", compressed_size=None,
                      element_type=None, channels=None):
     types = {np.dtype(np.int16): "MET_SHORT", np.dtype(np.uint8): "MET_UCHAR",
-             np.dtype(np.float32): "MET_FLOAT", np.dtype(np.uint16): "MET_USHORT"}
+             np.dtype(np.float32): "MET_FLOAT", np.dtype(np.uint16): "MET_USHORT",
+             np.dtype(np.float64): "MET_DOUBLE"}
     nz, ny, nx = volume.shape[-3:]
     lines = ["ObjectType = Image", "NDims = 3", "BinaryData = True",
              "BinaryDataByteOrderMSB = False",
@@ -154,7 +155,8 @@ def write_metaimage(path, volume, spacing, origin, direction, compress=False):
 def nrrd_header(volume, spacing, origin, direction, encoding="raw", data_file=None, kinds=None,
                 sizes=None):
     types = {np.dtype(np.int16): "short", np.dtype(np.uint8): "uchar",
-             np.dtype(np.float32): "float", np.dtype(np.uint16): "ushort"}
+             np.dtype(np.float32): "float", np.dtype(np.uint16): "ushort",
+             np.dtype(np.float64): "double"}
     nz, ny, nx = volume.shape[-3:]
     axes = [np.asarray(direction)[:, i] * spacing[i] for i in range(3)]
     vectors = " ".join("(" + ",".join(repr(float(v)) for v in axis) + ")" for axis in axes)
