@@ -86,13 +86,6 @@ inline uint64_t packPair(uint64_t u, uint64_t v)
   return (u << kBinBits) | v;
 }
 
-/// Valid bins are below 4096 and kInvalidBin is 0xFFFF, so one test covers the three
-/// voxels (once build() has checked that no bin lies in [N, 0xFFFF)).
-inline bool anyInvalid(uint32_t a, uint32_t b, uint32_t c)
-{
-  return ((a | b | c) & ~uint32_t(kBinMask)) != 0;
-}
-
 /// The key of a block with an invalid voxel: no valid key has bits above the 36th.
 constexpr uint64_t kNoKey = ~uint64_t(0);
 
@@ -462,7 +455,6 @@ public:
     return c != kSaturated ? c : overflow_.at(w & kKeyMask);
   }
 
-  uint64_t homeIndex(uint64_t hash) const { return hash >> shift_; }
   const uint64_t* slotAddress(uint64_t hash) const { return slots_.data() + (hash >> shift_); }
   uint64_t wordAt(size_t i) const { return slots_[i]; }
   int log2Capacity() const { return 64 - shift_; }

@@ -68,9 +68,6 @@ public:
   /// B on A's grid under OutputNameB() (a shallow copy when it had to be renamed).
   vtkSmartPointer<vtkDataArray> OutputArrayB() const;
 
-  /// The overlap mask pointer for the core (nullptr when everything overlaps).
-  const uint8_t* OverlapMask() const { return Overlap.empty() ? nullptr : Overlap.data(); }
-
   /// Reads an image's placement into the core's geometry (extent start folded into
   /// the origin).
   static infofusion::GridGeometry GeometryOf(vtkImageData* image);

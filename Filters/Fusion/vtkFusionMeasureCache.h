@@ -77,9 +77,6 @@ public:
   /// Voxels of the owned box that overlap B, over every rank (collective when distributed).
   int64_t GlobalOverlapCountOf(const vtkFusionInputs& inputs);
 
-  /// True when the last Prepare reused the models (nothing recomputed).
-  bool LastPrepareWasHit() const { return this->LastHit; }
-
   /// SPEC 11's foreground of the last Prepare (with Foreground 'All': every voxel, an
   /// empty mask).
   vtkFusionForeground Foreground;
@@ -157,10 +154,8 @@ private:
     vtkMTimeType timeB = 0;
     int bins = 0;
     bool automaticForeground = false;
-    bool operator==(const Key& o) const;
   };
   Key Current;
-  bool LastHit = false;
   // B on A's grid, kept with its key so an unchanged B is not resampled again.
   vtkSmartPointer<vtkDataArray> CachedBOnGridA;
   std::vector<uint8_t> CachedOverlap;

@@ -73,12 +73,6 @@ public:
   /// Per macro cell: min a, max a, min b, max b, min w, max w (codes).
   const uint16_t* macroRanges() const { return this->MacroRanges.data(); }
 
-  /// Bytes held (voxels and macro cells).
-  size_t byteCount() const
-  {
-    return (this->Voxels.size() + this->MacroRanges.size()) * sizeof(uint16_t);
-  }
-
 private:
   template <typename T>
   static Range finiteRange(const T* values, int64_t count);
