@@ -404,22 +404,10 @@ uint64_t retainedMemoryBytes()
 
 namespace
 {
-} // namespace
+using Tables = BlockHistogram::Tables;
 
-BlockHistogram::BlockHistogram() = default;
-BlockHistogram::~BlockHistogram() = default;
-BlockHistogram::BlockHistogram(BlockHistogram&&) noexcept = default;
-BlockHistogram& BlockHistogram::operator=(BlockHistogram&&) noexcept = default;
-
-void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape)
+void checkRegion(const CountRegion& region, const GridShape& shape)
 {
-  this->build(model, shape, CountRegion::whole(shape), nullptr);
-}
-
-void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape,
-  const CountRegion& region, Reduction* reduction)
-{
-  checkInputs(model, shape);
   if (region.x0 < 0 || region.y0 < 0 || region.z0 < 0 || region.x1 > shape.nx ||
     region.y1 > shape.ny || region.z1 > shape.nz || region.x0 > region.x1 ||
     region.y0 > region.y1 || region.z0 > region.z1)
@@ -430,18 +418,14 @@ void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape,
       std::to_string(region.z0) + "," + std::to_string(region.z1) + ") does not lie in the " +
       shapeText(shape) + " grid.");
   }
-  tables_.reset();
-  auto t = std::make_unique<Tables>();
-  t->bins = model.binCount;
-  t->shape = shape;
-  t->validCount = model.validCount;
-  const uint16_t* bins = model.bins.data();
-  const int n = model.binCount;
+}
 
-  // 1. Each thread counts the blocks starting in its box into its own partitioned table.
-  const std::vector<CountRegion> boxes = splitRegion(region, threadCount());
+/// Stage 1: each thread counts the blocks starting in its box into its own partitioned
+/// table (one partition a box).
+std::vector<std::vector<TripleTable>> countBoxes(
+  const uint16_t* bins, const GridShape& shape, const std::vector<CountRegion>& boxes)
+{
   const uint32_t partitions = static_cast<uint32_t>(boxes.size());
-  t->partitions = partitions;
   std::vector<std::vector<TripleTable>> local(boxes.size());
   parallelFor(
     0,
@@ -459,8 +443,46 @@ void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape,
       }
     },
     1);
+  return local;
+}
 
-  // 2. Partition p of the result merges partition p of every thread's table.
+/// Adds every stored (key, count) of `from` to `into`.
+void addTable(const TripleTable& from, TripleTable& into)
+{
+  PrefetchedAdder adder(&into, 1);
+  forEachTriple(from,
+    [&](size_t i, uint32_t, uint32_t, uint32_t, uint64_t count)
+    { adder.push(from.keyAt(i), count); });
+}
+
+/// Partition p of every thread's table merged into the biggest of them.
+TripleTable mergePartition(std::vector<std::vector<TripleTable>>& local, size_t p)
+{
+  size_t biggest = 0;
+  for (size_t c = 1; c < local.size(); ++c)
+  {
+    if (local[c][p].size() > local[biggest][p].size())
+    {
+      biggest = c;
+    }
+  }
+  // (No reserve: the boxes share most of their keys, so the sum of the sizes would
+  // oversize the table.)
+  TripleTable merged = std::move(local[biggest][p]);
+  for (size_t c = 0; c < local.size(); ++c)
+  {
+    if (c != biggest)
+    {
+      addTable(local[c][p], merged);
+      local[c][p].clear();
+    }
+  }
+  return merged;
+}
+
+/// Stage 2: partition p of the result merges partition p of every thread's table.
+std::vector<TripleTable> mergeBoxes(std::vector<std::vector<TripleTable>>& local, uint32_t partitions)
+{
   std::vector<TripleTable> counts(partitions);
   parallelFor(
     0,
@@ -469,79 +491,284 @@ void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape,
     {
       for (int64_t p = b; p < e; ++p)
       {
-        size_t biggest = 0;
-        for (size_t c = 1; c < local.size(); ++c)
-        {
-          if (local[c][p].size() > local[biggest][p].size())
-          {
-            biggest = c;
-          }
-        }
-        // (No reserve: the boxes share most of their keys, so the sum of the sizes would
-        // oversize the table.)
-        TripleTable merged = std::move(local[biggest][p]);
-        for (size_t c = 0; c < local.size(); ++c)
-        {
-          if (c != biggest)
-          {
-            const TripleTable& from = local[c][p];
-            {
-              PrefetchedAdder into(&merged, 1);
-              for (size_t i = 0; i < from.capacity(); ++i)
-              {
-                if (from.occupied(i))
-                {
-                  into.push(from.keyAt(i), from.countAt(i));
-                }
-              }
-            }
-            local[c][p].clear();
-          }
-        }
-        counts[p] = std::move(merged);
+        counts[p] = mergePartition(local, static_cast<size_t>(p));
       }
     },
     1);
   local.clear();
+  return counts;
+}
 
-  // 2b. Distributed: add every other process's (key, count) pairs. Counts are integers, so
-  // the merged tables hold exactly the whole grid's counts, whatever the order.
+/// Stage 2b, distributed: adds every other process's (key, count) pairs. Counts are
+/// integers, so the merged tables hold exactly the whole grid's counts, whatever the order.
+void addOtherProcesses(std::vector<TripleTable>& counts, Reduction* reduction)
+{
+  std::vector<uint64_t> mine;
+  for (const TripleTable& part : counts)
+  {
+    mine.reserve(mine.size() + 2 * part.size());
+    forEachTriple(part,
+      [&](size_t i, uint32_t, uint32_t, uint32_t, uint64_t count)
+      {
+        mine.push_back(part.keyAt(i));
+        mine.push_back(count);
+      });
+  }
+  const std::vector<uint64_t> sizes = reduction->gather(std::vector<uint64_t>{ mine.size() });
+  const std::vector<uint64_t> all = reduction->gather(mine);
+  mine.clear();
+  mine.shrink_to_fit();
+  PrefetchedAdder into(counts.data(), static_cast<uint32_t>(counts.size()));
+  uint64_t offset = 0;
+  for (size_t p = 0; p < sizes.size(); ++p)
+  {
+    if (static_cast<int>(p) != reduction->processIndex()) // its own pairs are counted
+    {
+      for (uint64_t i = offset; i + 1 < offset + sizes[p]; i += 2)
+      {
+        into.push(all[i], all[i + 1]);
+      }
+    }
+    offset += sizes[p];
+  }
+}
+
+/// Stage 3, N <= kDensePairBins: the pair marginals as N x N arrays, one pair of them per
+/// thread, summed after; a single pair, filled by one thread, when that would take more
+/// than 128 MiB.
+void densePairMarginals(Tables& t, const std::vector<TripleTable>& counts)
+{
+  const int n = t.bins;
+  const uint32_t partitions = static_cast<uint32_t>(counts.size());
+  const size_t nn = size_t(n) * n;
+  const uint32_t copies =
+    uint64_t(partitions) * nn * 2 * sizeof(uint64_t) <= (uint64_t(128) << 20) ? partitions : 1;
+  std::vector<detail::BigBuffer<uint64_t>> p12(copies), p13(copies);
+  parallelFor(
+    0,
+    copies,
+    [&](int64_t b, int64_t e, int)
+    {
+      for (int64_t c = b; c < e; ++c)
+      {
+        p12[c] = detail::BigBuffer<uint64_t>(nn, true);
+        p13[c] = detail::BigBuffer<uint64_t>(nn, true);
+        uint64_t* a12 = p12[c].data();
+        uint64_t* a13 = p13[c].data();
+        auto add = [&](size_t, uint32_t lo, uint32_t v, uint32_t hi, uint64_t count)
+        {
+          a12[size_t(lo) * n + v] += count;
+          a12[size_t(hi) * n + v] += count;
+          a13[size_t(lo) * n + hi] += count;
+          a13[size_t(hi) * n + lo] += count;
+        };
+        for (uint32_t p = static_cast<uint32_t>(c); p < partitions; p += copies)
+        {
+          forEachTriple(counts[p], add);
+        }
+      }
+    },
+    1);
+  auto sumCopies = [&](int64_t b, int64_t e, int)
+  {
+    for (uint32_t c = 1; c < copies; ++c)
+    {
+      for (int64_t i = b; i < e; ++i)
+      {
+        p12[0][i] += p12[c][i];
+        p13[0][i] += p13[c][i];
+      }
+    }
+  };
+  if (copies > 1)
+  {
+    parallelFor(0, static_cast<int64_t>(nn), sumCopies, 1 << 16);
+  }
+  t.p12Dense = std::move(p12[0]);
+  t.p13Dense = std::move(p13[0]);
+}
+
+/// The biggest of the partial pair tables, with every other one added to it.
+void mergePairTables(std::vector<detail::PairTable>& tables, detail::PairTable& into)
+{
+  size_t biggest = 0;
+  for (size_t p = 1; p < tables.size(); ++p)
+  {
+    biggest = tables[p].size() > tables[biggest].size() ? p : biggest;
+  }
+  into = std::move(tables[biggest]);
+  for (size_t p = 0; p < tables.size(); ++p)
+  {
+    if (p == biggest)
+    {
+      continue;
+    }
+    const detail::PairTable& from = tables[p];
+    for (size_t i = 0; i < from.capacity(); ++i)
+    {
+      if (from.occupied(i))
+      {
+        const uint64_t k = from.keyAt(i);
+        into.add(k, detail::mixHash(k), from.countAt(i));
+      }
+    }
+    tables[p].clear();
+  }
+}
+
+/// Stage 3, N > kDensePairBins: each thread counts the pairs of its triple partition into
+/// sparse tables, then the partial tables are merged (there are far fewer pairs than
+/// triples).
+void sparsePairMarginals(Tables& t, const std::vector<TripleTable>& counts)
+{
+  const uint32_t partitions = static_cast<uint32_t>(counts.size());
+  std::vector<detail::PairTable> p12(partitions), p13(partitions);
+  auto countPairs = [&](int64_t p)
+  {
+    const TripleTable& part = counts[p];
+    p12[p] = detail::PairTable(detail::PairTable::log2CapacityFor(part.size() / 8));
+    p13[p] = detail::PairTable(detail::PairTable::log2CapacityFor(part.size() / 8));
+    forEachTriple(part,
+      [&](size_t, uint32_t lo, uint32_t v, uint32_t hi, uint64_t c)
+      {
+        uint64_t k = detail::packPair(lo, v);
+        p12[p].add(k, detail::mixHash(k), c);
+        k = detail::packPair(hi, v);
+        p12[p].add(k, detail::mixHash(k), c);
+        k = detail::packPair(lo, hi);
+        p13[p].add(k, detail::mixHash(k), lo == hi ? 2 * c : c);
+      });
+  };
+  parallelFor(
+    0,
+    partitions,
+    [&](int64_t b, int64_t e, int)
+    {
+      for (int64_t p = b; p < e; ++p)
+      {
+        countPairs(p);
+      }
+    },
+    1);
+  parallelFor(
+    0,
+    2,
+    [&](int64_t b, int64_t e, int)
+    {
+      for (int64_t which = b; which < e; ++which)
+      {
+        mergePairTables(which == 0 ? p12 : p13, which == 0 ? t.p12Sparse : t.p13Sparse);
+      }
+    },
+    1);
+}
+
+/// Stage 4 for one partition: the count table copied into its final table with the
+/// per-triple log terms beside the keys (see BlockHistogramTables.h for the evaluation
+/// order), and its share of the globals, summed in fixed point.
+detail::TripleTermsTable termsOfPartition(
+  const Tables& tc, TripleTable& counts, Int128& sumRate, Int128& sumErasure)
+{
+  detail::TripleTermsTable part(counts);
+  counts.clear();
+  detail::TermSlot* slots = part.slots();
+  Int128 rate = 0, erasure = 0;
+  constexpr size_t kAhead = 32;
+  const size_t capacity = part.capacity();
+  for (size_t i = 0; i < capacity; ++i)
+  {
+    if (i + kAhead < capacity && slots[i + kAhead].word != 0)
+    {
+      tc.prefetchPairs(slots[i + kAhead].word & detail::TripleTermsTable::kKeyMask);
+    }
+    detail::TermSlot& slot = slots[i];
+    if (slot.word == 0)
+    {
+      continue;
+    }
+    uint32_t lo, v, hi;
+    detail::unpackTriple(slot.word & detail::TripleTermsTable::kKeyMask, lo, v, hi);
+    const uint64_t count = part.countOf(slot);
+    const double p3 = static_cast<double>(lo == hi ? 2 * count : count);
+    const double p12lo = static_cast<double>(tc.p12(lo, v));
+    const double p12hi = static_cast<double>(tc.p12(hi, v));
+    const double p13 = static_cast<double>(tc.p13(lo, hi));
+    slot.erLo = std::log2(p3 / p12lo);
+    slot.erHi = std::log2(p3 / p12hi);
+    slot.ee = std::log2((p3 * p3 * p3) / ((p12lo * p12hi) * p13));
+    // The readings (l,v,h) and (h,v,l) hold P3 = count each (or one reading of
+    // 2 count when l == h, where erLo == erHi).
+    const double c = static_cast<double>(count);
+    rate += toFixed(c * (slot.erLo + slot.erHi));
+    erasure += toFixed(2.0 * c * slot.ee);
+  }
+  sumRate = rate;
+  sumErasure = erasure;
+  return part;
+}
+
+/// Stage 4: every partition's terms, then the entropy rate and erasure entropy.
+void termsAndGlobals(Tables& t, std::vector<TripleTable>& counts)
+{
+  const uint32_t partitions = static_cast<uint32_t>(counts.size());
+  std::vector<Int128> sumRate(partitions, 0), sumErasure(partitions, 0);
+  t.parts.resize(partitions);
+  const Tables& tc = t;
+  parallelFor(
+    0,
+    partitions,
+    [&](int64_t b, int64_t e, int)
+    {
+      for (int64_t p = b; p < e; ++p)
+      {
+        t.parts[p] = termsOfPartition(tc, counts[p], sumRate[p], sumErasure[p]);
+      }
+    },
+    1);
+  Int128 rate = 0, erasure = 0;
+  for (uint32_t p = 0; p < partitions; ++p)
+  {
+    rate += sumRate[p];
+    erasure += sumErasure[p];
+  }
+  if (t.total > 0)
+  {
+    t.entropyRate = 0.0 - fromFixed(rate) / static_cast<double>(t.total);
+    t.erasureEntropy = 0.0 - fromFixed(erasure) / static_cast<double>(t.total);
+  }
+}
+} // namespace
+
+BlockHistogram::BlockHistogram() = default;
+BlockHistogram::~BlockHistogram() = default;
+BlockHistogram::BlockHistogram(BlockHistogram&&) noexcept = default;
+BlockHistogram& BlockHistogram::operator=(BlockHistogram&&) noexcept = default;
+
+void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape)
+{
+  this->build(model, shape, CountRegion::whole(shape), nullptr);
+}
+
+void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape,
+  const CountRegion& region, Reduction* reduction)
+{
+  checkInputs(model, shape);
+  checkRegion(region, shape);
+  tables_.reset();
+  auto t = std::make_unique<Tables>();
+  t->bins = model.binCount;
+  t->shape = shape;
+  t->validCount = model.validCount;
+
+  // 1 and 2: the blocks counted by box, then merged partition by partition.
+  const std::vector<CountRegion> boxes = splitRegion(region, threadCount());
+  t->partitions = static_cast<uint32_t>(boxes.size());
+  std::vector<std::vector<TripleTable>> local = countBoxes(model.bins.data(), shape, boxes);
+  std::vector<TripleTable> counts = mergeBoxes(local, t->partitions);
   if (isDistributed(reduction))
   {
-    std::vector<uint64_t> mine;
-    for (const TripleTable& part : counts)
-    {
-      mine.reserve(mine.size() + 2 * part.size());
-      for (size_t i = 0; i < part.capacity(); ++i)
-      {
-        if (part.occupied(i))
-        {
-          mine.push_back(part.keyAt(i));
-          mine.push_back(part.countAt(i));
-        }
-      }
-    }
-    const std::vector<uint64_t> sizes = reduction->gather(std::vector<uint64_t>{ mine.size() });
-    const std::vector<uint64_t> all = reduction->gather(mine);
-    mine.clear();
-    mine.shrink_to_fit();
-    {
-      PrefetchedAdder into(counts.data(), partitions);
-      uint64_t offset = 0;
-      for (size_t p = 0; p < sizes.size(); ++p)
-      {
-        if (static_cast<int>(p) != reduction->processIndex()) // its own pairs are counted
-        {
-          for (uint64_t i = offset; i + 1 < offset + sizes[p]; i += 2)
-          {
-            into.push(all[i], all[i + 1]);
-          }
-        }
-        offset += sizes[p];
-      }
-    }
+    addOtherProcesses(counts, reduction);
   }
-
   uint64_t total = 0, distinct = 0;
   for (const TripleTable& part : counts)
   {
@@ -554,190 +781,18 @@ void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape,
   // 3. Pair marginals. Canonical (l, v, h) with count c stands for P3(l, v, h) and
   // P3(h, v, l) (one triple holding 2c when l == h), so it adds c to P12(l, v), P12(h, v),
   // P13(l, h) and P13(h, l).
-  t->densePairs = n <= Tables::kDensePairBins;
+  t->densePairs = t->bins <= Tables::kDensePairBins;
   if (t->densePairs)
   {
-    // One pair of N x N arrays per thread, summed after; a single pair, filled by one
-    // thread, when that would take more than 128 MiB.
-    const size_t nn = size_t(n) * n;
-    const uint32_t copies =
-      uint64_t(partitions) * nn * 2 * sizeof(uint64_t) <= (uint64_t(128) << 20) ? partitions : 1;
-    std::vector<detail::BigBuffer<uint64_t>> p12(copies), p13(copies);
-    parallelFor(
-      0,
-      copies,
-      [&](int64_t b, int64_t e, int)
-      {
-        for (int64_t c = b; c < e; ++c)
-        {
-          p12[c] = detail::BigBuffer<uint64_t>(nn, true);
-          p13[c] = detail::BigBuffer<uint64_t>(nn, true);
-          uint64_t* a12 = p12[c].data();
-          uint64_t* a13 = p13[c].data();
-          auto add = [&](size_t, uint32_t lo, uint32_t v, uint32_t hi, uint64_t count)
-          {
-            a12[size_t(lo) * n + v] += count;
-            a12[size_t(hi) * n + v] += count;
-            a13[size_t(lo) * n + hi] += count;
-            a13[size_t(hi) * n + lo] += count;
-          };
-          for (uint32_t p = static_cast<uint32_t>(c); p < partitions; p += copies)
-          {
-            forEachTriple(counts[p], add);
-          }
-        }
-      },
-      1);
-    if (copies > 1)
-    {
-      parallelFor(
-        0,
-        static_cast<int64_t>(nn),
-        [&](int64_t b, int64_t e, int)
-        {
-          for (uint32_t c = 1; c < copies; ++c)
-          {
-            for (int64_t i = b; i < e; ++i)
-            {
-              p12[0][i] += p12[c][i];
-              p13[0][i] += p13[c][i];
-            }
-          }
-        },
-        1 << 16);
-    }
-    t->p12Dense = std::move(p12[0]);
-    t->p13Dense = std::move(p13[0]);
+    densePairMarginals(*t, counts);
   }
   else
   {
-    // Sparse: each thread counts the pairs of its triple partition, then the partial
-    // tables are merged (there are far fewer pairs than triples).
-    std::vector<detail::PairTable> p12(partitions), p13(partitions);
-    parallelFor(
-      0,
-      partitions,
-      [&](int64_t b, int64_t e, int)
-      {
-        for (int64_t p = b; p < e; ++p)
-        {
-          const TripleTable& part = counts[p];
-          p12[p] = detail::PairTable(detail::PairTable::log2CapacityFor(part.size() / 8));
-          p13[p] = detail::PairTable(detail::PairTable::log2CapacityFor(part.size() / 8));
-          forEachTriple(part,
-            [&](size_t, uint32_t lo, uint32_t v, uint32_t hi, uint64_t c)
-            {
-              uint64_t k = detail::packPair(lo, v);
-              p12[p].add(k, detail::mixHash(k), c);
-              k = detail::packPair(hi, v);
-              p12[p].add(k, detail::mixHash(k), c);
-              k = detail::packPair(lo, hi);
-              p13[p].add(k, detail::mixHash(k), lo == hi ? 2 * c : c);
-            });
-        }
-      },
-      1);
-    auto merge = [&](std::vector<detail::PairTable>& tables, detail::PairTable& into)
-    {
-      size_t biggest = 0;
-      for (size_t p = 1; p < tables.size(); ++p)
-      {
-        biggest = tables[p].size() > tables[biggest].size() ? p : biggest;
-      }
-      into = std::move(tables[biggest]);
-      for (size_t p = 0; p < tables.size(); ++p)
-      {
-        if (p == biggest)
-        {
-          continue;
-        }
-        for (size_t i = 0; i < tables[p].capacity(); ++i)
-        {
-          if (tables[p].occupied(i))
-          {
-            const uint64_t k = tables[p].keyAt(i);
-            into.add(k, detail::mixHash(k), tables[p].countAt(i));
-          }
-        }
-        tables[p].clear();
-      }
-    };
-    parallelFor(
-      0,
-      2,
-      [&](int64_t b, int64_t e, int)
-      {
-        for (int64_t which = b; which < e; ++which)
-        {
-          merge(which == 0 ? p12 : p13, which == 0 ? t->p12Sparse : t->p13Sparse);
-        }
-      },
-      1);
+    sparsePairMarginals(*t, counts);
   }
 
-  // 4. Per-triple log terms (see BlockHistogramTables.h for the evaluation order) and the
-  // globals, summed in fixed point.
-  // Each count table is copied into its final table (terms beside the keys) and freed.
-  std::vector<Int128> sumRate(partitions, 0), sumErasure(partitions, 0);
-  t->parts.resize(partitions);
-  const Tables& tc = *t;
-  parallelFor(
-    0,
-    partitions,
-    [&](int64_t b, int64_t e, int)
-    {
-      for (int64_t p = b; p < e; ++p)
-      {
-        detail::TripleTermsTable part(counts[p]);
-        counts[p].clear();
-        detail::TermSlot* slots = part.slots();
-        Int128 rate = 0, erasure = 0;
-        constexpr size_t kAhead = 32;
-        const size_t capacity = part.capacity();
-        for (size_t i = 0; i < capacity; ++i)
-        {
-          if (i + kAhead < capacity && slots[i + kAhead].word != 0)
-          {
-            tc.prefetchPairs(slots[i + kAhead].word & detail::TripleTermsTable::kKeyMask);
-          }
-          detail::TermSlot& slot = slots[i];
-          if (slot.word == 0)
-          {
-            continue;
-          }
-          uint32_t lo, v, hi;
-          detail::unpackTriple(slot.word & detail::TripleTermsTable::kKeyMask, lo, v, hi);
-          const uint64_t count = part.countOf(slot);
-          const double p3 = static_cast<double>(lo == hi ? 2 * count : count);
-          const double p12lo = static_cast<double>(tc.p12(lo, v));
-          const double p12hi = static_cast<double>(tc.p12(hi, v));
-          const double p13 = static_cast<double>(tc.p13(lo, hi));
-          slot.erLo = std::log2(p3 / p12lo);
-          slot.erHi = std::log2(p3 / p12hi);
-          slot.ee = std::log2((p3 * p3 * p3) / ((p12lo * p12hi) * p13));
-          // The readings (l,v,h) and (h,v,l) hold P3 = count each (or one reading of
-          // 2 count when l == h, where erLo == erHi).
-          const double c = static_cast<double>(count);
-          rate += toFixed(c * (slot.erLo + slot.erHi));
-          erasure += toFixed(2.0 * c * slot.ee);
-        }
-        t->parts[p] = std::move(part);
-        sumRate[p] = rate;
-        sumErasure[p] = erasure;
-      }
-    },
-    1);
-  Int128 rate = 0, erasure = 0;
-  for (uint32_t p = 0; p < partitions; ++p)
-  {
-    rate += sumRate[p];
-    erasure += sumErasure[p];
-  }
-  if (total > 0)
-  {
-    t->entropyRate = 0.0 - fromFixed(rate) / static_cast<double>(total);
-    t->erasureEntropy = 0.0 - fromFixed(erasure) / static_cast<double>(total);
-  }
+  // 4. Per-triple log terms and the globals; each count table is freed as it is copied.
+  termsAndGlobals(*t, counts);
   tables_ = std::move(t);
 }
 
