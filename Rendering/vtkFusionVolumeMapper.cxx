@@ -124,6 +124,125 @@ void ToArray(vtkMatrix4x4* m, std::array<double, 16>& out)
     }
   }
 }
+
+/// True when `extent` lies inside a valid `whole` extent.
+bool InsideWhole(const int* extent, const int* whole)
+{
+  return whole[0] <= extent[0] && extent[1] <= whole[1] && whole[2] <= extent[2] &&
+    extent[3] <= whole[3] && whole[4] <= extent[4] && extent[5] <= whole[5];
+}
+
+/// Index space (0 .. dims-1 from `first`) to world: the image's index-to-physical matrix,
+/// then the prop's.
+void IndexToWorld(vtkImageData* input, vtkVolume* vol, const int first[3], vtkMatrix4x4* out)
+{
+  vtkNew<vtkMatrix4x4> shift;
+  shift->SetElement(0, 3, first[0]);
+  shift->SetElement(1, 3, first[1]);
+  shift->SetElement(2, 3, first[2]);
+  vtkNew<vtkMatrix4x4> indexToData;
+  vtkMatrix4x4::Multiply4x4(input->GetIndexToPhysicalMatrix(), shift, indexToData);
+  vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), indexToData, out);
+}
+
+/// The 3x3 part of index-to-world into the view; returns the smallest world length of an
+/// index step (the default sample distance is half of it).
+double SetIndexToWorld(vtkMatrix4x4* indexToWorld, render::RayCastView& view)
+{
+  double minSpacing = VTK_DOUBLE_MAX;
+  for (int r = 0; r < 3; ++r)
+  {
+    double column = 0.0;
+    for (int c = 0; c < 3; ++c)
+    {
+      view.indexToWorld[3 * r + c] = indexToWorld->GetElement(r, c);
+      column += indexToWorld->GetElement(c, r) * indexToWorld->GetElement(c, r);
+    }
+    minSpacing = std::min(minSpacing, std::sqrt(column));
+  }
+  return minSpacing;
+}
+
+/// The box the rays may meet, in index space (the volume), and the box whose screen
+/// rectangle is cast. A piece casts the rays of the whole image's screen rectangle (those
+/// that miss the piece stop at once): vtkRayCastImageDisplayHelper stretches an image of n
+/// pixels over n - 1 texels, so a piece's picture must have the whole image's size and
+/// place to be resampled as the whole image's is.
+void SubVolumeBoxes(const render::RayCastView& view, const int dims[3], bool piece,
+  double box[6], double screenBox[6])
+{
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    box[2 * axis] = double(view.offset[axis]);
+    box[2 * axis + 1] = double(view.offset[axis] + dims[axis] - 1);
+    screenBox[2 * axis] = 0.0;
+    screenBox[2 * axis + 1] = piece ? double(view.wholeDims[axis] - 1) : box[2 * axis + 1];
+    if (!piece)
+    {
+      screenBox[2 * axis] = box[2 * axis];
+    }
+  }
+}
+
+/// vtkVolumeMapper's cropping planes (world) into index space; the sub-volume flag
+/// (0x2000) also narrows both boxes. False when everything is cropped away.
+bool CropBoxes(const double planes[6], int flags, vtkImageData* input, const int first[3],
+  render::RayCastSettings& settings, double box[6], double screenBox[6])
+{
+  settings.cropping = true;
+  settings.croppingFlags = flags;
+  const double* origin = input->GetOrigin();
+  const double* spacing = input->GetSpacing();
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    double a = (planes[2 * axis] - origin[axis]) / spacing[axis] - first[axis];
+    double b = (planes[2 * axis + 1] - origin[axis]) / spacing[axis] - first[axis];
+    settings.croppingPlanes[2 * axis] = std::min(a, b);
+    settings.croppingPlanes[2 * axis + 1] = std::max(a, b);
+    if (settings.croppingFlags == 0x2000)
+    {
+      box[2 * axis] = std::max(box[2 * axis], settings.croppingPlanes[2 * axis]);
+      box[2 * axis + 1] = std::min(box[2 * axis + 1], settings.croppingPlanes[2 * axis + 1]);
+      screenBox[2 * axis] = std::max(screenBox[2 * axis], settings.croppingPlanes[2 * axis]);
+      screenBox[2 * axis + 1] =
+        std::min(screenBox[2 * axis + 1], settings.croppingPlanes[2 * axis + 1]);
+    }
+  }
+  return !(box[0] > box[1] || box[2] > box[3] || box[4] > box[5]);
+}
+
+/// Casts only the rays of the screen rectangle the box covers (all of the viewport when a
+/// corner lies behind the eye): sets view.rect. False when it is off screen.
+bool ScreenRectangle(vtkMatrix4x4* indexToNdc, const double screenBox[6], render::RayCastView& view)
+{
+  view.rect = { { 0, 0, view.viewport[0], view.viewport[1] } };
+  double xmin = VTK_DOUBLE_MAX, xmax = -VTK_DOUBLE_MAX, ymin = VTK_DOUBLE_MAX, ymax = -VTK_DOUBLE_MAX;
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    const double p[4] = { screenBox[corner & 1], screenBox[2 + ((corner >> 1) & 1)],
+      screenBox[4 + ((corner >> 2) & 1)], 1.0 };
+    double q[4];
+    indexToNdc->MultiplyPoint(p, q);
+    if (q[3] <= 0.0)
+    {
+      return true; // behind the eye
+    }
+    xmin = std::min(xmin, q[0] / q[3]);
+    xmax = std::max(xmax, q[0] / q[3]);
+    ymin = std::min(ymin, q[1] / q[3]);
+    ymax = std::max(ymax, q[1] / q[3]);
+  }
+  const int x0 = std::max(0, static_cast<int>(std::floor((xmin + 1) * 0.5 * view.viewport[0])) - 1);
+  const int x1 = std::min(view.viewport[0], static_cast<int>(std::ceil((xmax + 1) * 0.5 * view.viewport[0])) + 1);
+  const int y0 = std::max(0, static_cast<int>(std::floor((ymin + 1) * 0.5 * view.viewport[1])) - 1);
+  const int y1 = std::min(view.viewport[1], static_cast<int>(std::ceil((ymax + 1) * 0.5 * view.viewport[1])) + 1);
+  if (x1 <= x0 || y1 <= y0)
+  {
+    return false; // off screen
+  }
+  view.rect = { { x0, y0, x1 - x0, y1 - y0 } };
+  return true;
+}
 } // namespace
 
 struct vtkFusionVolumeMapper::Internals
@@ -168,11 +287,46 @@ void vtkFusionVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
   }
 }
 
+/// What one frame's stages hand on to the next.
+struct vtkFusionVolumeMapper::Frame
+{
+  vtkImageData* Input = nullptr;
+  vtkVolumeProperty* Property = nullptr;
+  int Dims[3] = { 0, 0, 0 };
+  std::string Names[3];
+  vtkDataArray* Arrays[3] = { nullptr, nullptr, nullptr };
+  render::RayCastView View;
+  render::RayCastSettings Settings;
+};
+
 void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   this->LastRayCount = 0;
   this->LastHitRayCount = 0;
   this->LastRayCastSeconds = 0.0;
+  Frame frame;
+  if (!this->CheckInput(vol, frame))
+  {
+    return;
+  }
+  try
+  {
+    if (!this->PerVolumeInitialization(frame) || !this->PerImageInitialization(ren, vol, frame))
+    {
+      return;
+    }
+    this->RenderSubVolume(frame);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Fusion volume: " << e.what());
+    return;
+  }
+  this->DisplayRenderedImage(ren, vol, frame);
+}
+
+bool vtkFusionVolumeMapper::CheckInput(vtkVolume* vol, Frame& frame)
+{
   if (vtkAlgorithm* producer = this->GetInputAlgorithm())
   {
     producer->Update();
@@ -181,34 +335,48 @@ void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   if (!input)
   {
     vtkErrorMacro("Fusion volume: no input image.");
-    return;
+    return false;
   }
   if (input->GetNumberOfPoints() == 0)
   {
-    return; // an empty piece (a rank without data in distributed rendering): nothing to draw
+    return false; // an empty piece (a rank without data in distributed rendering): nothing to draw
   }
-  int dims[3];
+  int* dims = frame.Dims;
   input->GetDimensions(dims);
   if (dims[0] < 2 || dims[1] < 2 || dims[2] < 2)
   {
-    const int* e = input->GetExtent();
     const int* w = this->WholeExtent;
-    if (w[0] <= e[0] && e[1] <= w[1] && w[2] <= e[2] && e[3] <= w[3] && w[4] <= e[4] &&
-      e[5] <= w[5] && w[0] < w[1] && w[2] < w[3] && w[4] < w[5])
+    if (InsideWhole(input->GetExtent(), w) && w[0] < w[1] && w[2] < w[3] && w[4] < w[5])
     {
-      return; // a piece of no cells (one layer of points) of a volume that has some
+      return false; // a piece of no cells (one layer of points) of a volume that has some
     }
     vtkErrorMacro("Fusion volume: the image must have at least 2 points along each axis, it has "
       << dims[0] << " x " << dims[1] << " x " << dims[2] << ".");
-    return;
+    return false;
   }
-  const std::string names[3] = {
-    this->ArrayNameA && *this->ArrayNameA ? this->ArrayNameA : FieldString(input, "ArrayA"),
-    this->ArrayNameB && *this->ArrayNameB ? this->ArrayNameB : FieldString(input, "ArrayB"),
-    this->WeightArrayName ? this->WeightArrayName : ""
-  };
+  frame.Input = input;
+  if (!this->FindArrays(frame))
+  {
+    return false;
+  }
+  frame.Property = vol->GetProperty();
+  if (!frame.Property)
+  {
+    vtkErrorMacro("Fusion volume: the volume has no property.");
+    return false;
+  }
+  return true;
+}
+
+bool vtkFusionVolumeMapper::FindArrays(Frame& frame)
+{
+  vtkImageData* input = frame.Input;
+  std::string* names = frame.Names;
+  names[0] = this->ArrayNameA && *this->ArrayNameA ? this->ArrayNameA : FieldString(input, "ArrayA");
+  names[1] = this->ArrayNameB && *this->ArrayNameB ? this->ArrayNameB : FieldString(input, "ArrayB");
+  names[2] = this->WeightArrayName ? this->WeightArrayName : "";
   const char* roles[3] = { "model A", "model B", "weight" };
-  vtkDataArray* arrays[3];
+  vtkDataArray** arrays = frame.Arrays;
   for (int c = 0; c < 3; ++c)
   {
     arrays[c] = names[c].empty() ? nullptr : input->GetPointData()->GetArray(names[c].c_str());
@@ -221,247 +389,161 @@ void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
                  std::string(c == 0 ? "ArrayA" : "ArrayB") + "' names it."
                   : std::string(": set WeightArrayName."))
         );
-      return;
+      return false;
     }
     if (!arrays[c])
     {
       vtkErrorMacro("Fusion volume: the input has no point array '" << names[c] << "' for "
                                                                      << roles[c] << ".");
-      return;
+      return false;
     }
     if (arrays[c]->GetNumberOfComponents() != 1)
     {
       vtkErrorMacro("Fusion volume: array '" << names[c] << "' for " << roles[c] << " has "
                                              << arrays[c]->GetNumberOfComponents()
                                              << " components; it needs one.");
-      return;
+      return false;
     }
   }
-  vtkVolumeProperty* property = vol->GetProperty();
-  if (!property)
-  {
-    vtkErrorMacro("Fusion volume: the volume has no property.");
-    return;
-  }
+  return true;
+}
 
+bool vtkFusionVolumeMapper::PerVolumeInitialization(const Frame& frame)
+{
   Internals& impl = *this->Impl;
-  int drawn[4] = { 0, 0, 0, 0 }; // x0, y0, width, height of the image, in rays
-  int viewport[2] = { 0, 0 };
-  try
+  vtkImageData* input = frame.Input;
+  vtkDataArray* const* arrays = frame.Arrays;
+  const vtkMTimeType times[4] = { input->GetMTime(), arrays[0]->GetMTime(),
+    arrays[1]->GetMTime(), arrays[2]->GetMTime() };
+  const double ranges[4] = { this->DataRangeA[0], this->DataRangeA[1], this->DataRangeB[0],
+    this->DataRangeB[1] };
+  if (!impl.Volume.empty() && impl.Source == input && std::equal(arrays, arrays + 3, impl.Arrays) &&
+    std::equal(times, times + 4, impl.Times) && std::equal(ranges, ranges + 4, impl.Ranges))
   {
-    const vtkMTimeType times[4] = { input->GetMTime(), arrays[0]->GetMTime(),
-      arrays[1]->GetMTime(), arrays[2]->GetMTime() };
-    const double ranges[4] = { this->DataRangeA[0], this->DataRangeA[1], this->DataRangeB[0],
-      this->DataRangeB[1] };
-    if (impl.Volume.empty() || impl.Source != input || !std::equal(arrays, arrays + 3, impl.Arrays) ||
-      !std::equal(times, times + 4, impl.Times) || !std::equal(ranges, ranges + 4, impl.Ranges))
+    return true; // the copy is current
+  }
+  impl.Volume.reset(frame.Dims);
+  for (int c = 0; c < 3; ++c)
+  {
+    const auto channel = static_cast<render::FusionVolume::Channel>(c);
+    const render::FusionVolume::Range range =
+      c < 2 ? render::FusionVolume::Range{ ranges[2 * c], ranges[2 * c + 1] }
+            : render::FusionVolume::Range{ 1.0, 0.0 };
+    void* values = arrays[c]->GetVoidPointer(0);
+    switch (arrays[c]->GetDataType())
     {
-      impl.Volume.reset(dims);
-      for (int c = 0; c < 3; ++c)
-      {
-        const auto channel = static_cast<render::FusionVolume::Channel>(c);
-        const render::FusionVolume::Range range =
-          c < 2 ? render::FusionVolume::Range{ ranges[2 * c], ranges[2 * c + 1] }
-                : render::FusionVolume::Range{ 1.0, 0.0 };
-        void* values = arrays[c]->GetVoidPointer(0);
-        switch (arrays[c]->GetDataType())
-        {
-          vtkTemplateMacro(
-            impl.Volume.setChannel(channel, static_cast<const VTK_TT*>(values), range));
-          default:
-            vtkErrorMacro("Fusion volume: array '" << names[c] << "' has an unsupported type "
-                                                   << arrays[c]->GetDataTypeAsString() << ".");
-            impl.Source = nullptr;
-            return;
-        }
-      }
-      impl.Volume.finish();
-      impl.Source = input;
-      std::copy(arrays, arrays + 3, impl.Arrays);
-      std::copy(times, times + 4, impl.Times);
-      std::copy(ranges, ranges + 4, impl.Ranges);
+      vtkTemplateMacro(
+        impl.Volume.setChannel(channel, static_cast<const VTK_TT*>(values), range));
+      default:
+        vtkErrorMacro("Fusion volume: array '" << frame.Names[c] << "' has an unsupported type "
+                                               << arrays[c]->GetDataTypeAsString() << ".");
+        impl.Source = nullptr;
+        return false;
     }
+  }
+  impl.Volume.finish();
+  impl.Source = input;
+  std::copy(arrays, arrays + 3, impl.Arrays);
+  std::copy(times, times + 4, impl.Times);
+  std::copy(ranges, ranges + 4, impl.Ranges);
+  return true;
+}
 
-    // (The table is sampled before its range is read: argument order is unspecified.)
-    double lo, hi;
-    const std::vector<float> tableA = SampleTransferFunction(property, 0, this->ColorMode, lo, hi);
-    impl.ClassA.assign(tableA, lo, hi, impl.Volume.rangeA());
-    const std::vector<float> tableB = SampleTransferFunction(property, 1, this->ColorMode, lo, hi);
-    impl.ClassB.assign(tableB, lo, hi, impl.Volume.rangeB());
+bool vtkFusionVolumeMapper::PerImageInitialization(vtkRenderer* ren, vtkVolume* vol, Frame& frame)
+{
+  Internals& impl = *this->Impl;
+  vtkImageData* input = frame.Input;
+  vtkVolumeProperty* property = frame.Property;
+  // (The table is sampled before its range is read: argument order is unspecified.)
+  double lo, hi;
+  const std::vector<float> tableA = SampleTransferFunction(property, 0, this->ColorMode, lo, hi);
+  impl.ClassA.assign(tableA, lo, hi, impl.Volume.rangeA());
+  const std::vector<float> tableB = SampleTransferFunction(property, 1, this->ColorMode, lo, hi);
+  impl.ClassB.assign(tableB, lo, hi, impl.Volume.rangeB());
 
-    // Index space (0 .. dims-1, or the whole image's for a piece) to world, then to NDC.
-    int extent[6];
-    input->GetExtent(extent);
-    const int* whole = this->WholeExtent;
-    const bool piece = whole[0] <= extent[0] && extent[1] <= whole[1] && whole[2] <= extent[2] &&
-      extent[3] <= whole[3] && whole[4] <= extent[4] && extent[5] <= whole[5] &&
-      !std::equal(extent, extent + 6, whole);
-    // The first point of index space: the input's, or the whole image's.
-    const int first[3] = { piece ? whole[0] : extent[0], piece ? whole[2] : extent[2],
-      piece ? whole[4] : extent[4] };
-    vtkNew<vtkMatrix4x4> indexToWorld;
-    {
-      vtkNew<vtkMatrix4x4> shift;
-      shift->SetElement(0, 3, first[0]);
-      shift->SetElement(1, 3, first[1]);
-      shift->SetElement(2, 3, first[2]);
-      vtkNew<vtkMatrix4x4> indexToData;
-      vtkMatrix4x4::Multiply4x4(input->GetIndexToPhysicalMatrix(), shift, indexToData);
-      vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), indexToData, indexToWorld);
-    }
-    int width = 0, height = 0, originX = 0, originY = 0;
-    ren->GetTiledSizeAndOrigin(&width, &height, &originX, &originY);
-    if (width < 1 || height < 1)
-    {
-      return;
-    }
-    vtkMatrix4x4* worldToNdc =
-      ren->GetActiveCamera()->GetCompositeProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1);
-    vtkNew<vtkMatrix4x4> indexToNdc, ndcToIndex;
-    vtkMatrix4x4::Multiply4x4(worldToNdc, indexToWorld, indexToNdc);
-    vtkMatrix4x4::Invert(indexToNdc, ndcToIndex);
+  // Index space (0 .. dims-1, or the whole image's for a piece) to world, then to NDC.
+  int extent[6];
+  input->GetExtent(extent);
+  const int* whole = this->WholeExtent;
+  const bool piece = InsideWhole(extent, whole) && !std::equal(extent, extent + 6, whole);
+  // The first point of index space: the input's, or the whole image's.
+  const int first[3] = { piece ? whole[0] : extent[0], piece ? whole[2] : extent[2],
+    piece ? whole[4] : extent[4] };
+  vtkNew<vtkMatrix4x4> indexToWorld;
+  IndexToWorld(input, vol, first, indexToWorld);
+  int width = 0, height = 0, originX = 0, originY = 0;
+  ren->GetTiledSizeAndOrigin(&width, &height, &originX, &originY);
+  if (width < 1 || height < 1)
+  {
+    return false;
+  }
+  vtkMatrix4x4* worldToNdc =
+    ren->GetActiveCamera()->GetCompositeProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1);
+  vtkNew<vtkMatrix4x4> indexToNdc, ndcToIndex;
+  vtkMatrix4x4::Multiply4x4(worldToNdc, indexToWorld, indexToNdc);
+  vtkMatrix4x4::Invert(indexToNdc, ndcToIndex);
 
-    render::RayCastView view;
-    ToArray(ndcToIndex, view.ndcToIndex);
-    if (piece)
-    {
-      for (int axis = 0; axis < 3; ++axis)
-      {
-        view.offset[axis] = extent[2 * axis] - whole[2 * axis];
-        view.wholeDims[axis] = whole[2 * axis + 1] - whole[2 * axis] + 1;
-      }
-    }
-    double minSpacing = VTK_DOUBLE_MAX;
-    for (int r = 0; r < 3; ++r)
-    {
-      double column = 0.0;
-      for (int c = 0; c < 3; ++c)
-      {
-        view.indexToWorld[3 * r + c] = indexToWorld->GetElement(r, c);
-        column += indexToWorld->GetElement(c, r) * indexToWorld->GetElement(c, r);
-      }
-      minSpacing = std::min(minSpacing, std::sqrt(column));
-    }
-
-    vtkRenderWindow* window = ren->GetRenderWindow();
-    const bool interactive = this->ForceInteractive ||
-      (window && window->GetDesiredUpdateRate() > this->InteractiveUpdateRateThreshold);
-    const int step = interactive ? this->InteractiveImageSampleDistance : this->ImageSampleDistance;
-    view.viewport = { { (width + step - 1) / step, (height + step - 1) / step } };
-
-    render::RayCastSettings settings;
-    settings.sampleDistance = (this->SampleDistance > 0.0 ? this->SampleDistance : 0.5 * minSpacing) *
-      (interactive ? this->InteractiveSampleDistanceFactor : 1.0);
-    settings.unitDistanceA = property->GetScalarOpacityUnitDistance(0);
-    settings.unitDistanceB = property->GetScalarOpacityUnitDistance(1);
-    settings.shade = property->GetShade(0) != 0;
-    settings.ambient = static_cast<float>(property->GetAmbient(0));
-    settings.diffuse = static_cast<float>(property->GetDiffuse(0));
-    settings.specular = static_cast<float>(property->GetSpecular(0));
-    settings.specularPower = static_cast<float>(property->GetSpecularPower(0));
-    settings.threads = this->NumberOfThreads;
-    settings.jitter = this->Jittering;
-
-    // The box the rays may meet, in index space: the volume, or the cropped sub-volume.
-    // A piece casts the rays of the whole image's screen rectangle (those that miss the
-    // piece stop at once): vtkRayCastImageDisplayHelper stretches an image of n pixels over
-    // n - 1 texels, so a piece's picture must have the whole image's size and place to be
-    // resampled as the whole image's is.
-    double box[6], screenBox[6];
+  render::RayCastView& view = frame.View;
+  ToArray(ndcToIndex, view.ndcToIndex);
+  if (piece)
+  {
     for (int axis = 0; axis < 3; ++axis)
     {
-      box[2 * axis] = double(view.offset[axis]);
-      box[2 * axis + 1] = double(view.offset[axis] + dims[axis] - 1);
-      screenBox[2 * axis] = 0.0;
-      screenBox[2 * axis + 1] = piece ? double(view.wholeDims[axis] - 1) : box[2 * axis + 1];
-      if (!piece)
-      {
-        screenBox[2 * axis] = box[2 * axis];
-      }
+      view.offset[axis] = extent[2 * axis] - whole[2 * axis];
+      view.wholeDims[axis] = whole[2 * axis + 1] - whole[2 * axis] + 1;
     }
-    if (this->Cropping)
-    {
-      settings.cropping = true;
-      settings.croppingFlags = this->CroppingRegionFlags;
-      const double* origin = input->GetOrigin();
-      const double* spacing = input->GetSpacing();
-      for (int axis = 0; axis < 3; ++axis)
-      {
-        double a = (this->CroppingRegionPlanes[2 * axis] - origin[axis]) / spacing[axis] - first[axis];
-        double b =
-          (this->CroppingRegionPlanes[2 * axis + 1] - origin[axis]) / spacing[axis] - first[axis];
-        settings.croppingPlanes[2 * axis] = std::min(a, b);
-        settings.croppingPlanes[2 * axis + 1] = std::max(a, b);
-        if (settings.croppingFlags == 0x2000)
-        {
-          box[2 * axis] = std::max(box[2 * axis], settings.croppingPlanes[2 * axis]);
-          box[2 * axis + 1] = std::min(box[2 * axis + 1], settings.croppingPlanes[2 * axis + 1]);
-          screenBox[2 * axis] = std::max(screenBox[2 * axis], settings.croppingPlanes[2 * axis]);
-          screenBox[2 * axis + 1] =
-            std::min(screenBox[2 * axis + 1], settings.croppingPlanes[2 * axis + 1]);
-        }
-      }
-      if (box[0] > box[1] || box[2] > box[3] || box[4] > box[5])
-      {
-        return; // everything cropped away
-      }
-    }
-
-    // Cast only the rays of the screen rectangle the box covers.
-    int rect[4] = { 0, 0, view.viewport[0], view.viewport[1] };
-    bool behindEye = false;
-    double xmin = VTK_DOUBLE_MAX, xmax = -VTK_DOUBLE_MAX, ymin = VTK_DOUBLE_MAX, ymax = -VTK_DOUBLE_MAX;
-    for (int corner = 0; corner < 8; ++corner)
-    {
-      const double p[4] = { screenBox[corner & 1], screenBox[2 + ((corner >> 1) & 1)],
-        screenBox[4 + ((corner >> 2) & 1)], 1.0 };
-      double q[4];
-      indexToNdc->MultiplyPoint(p, q);
-      if (q[3] <= 0.0)
-      {
-        behindEye = true;
-        break;
-      }
-      xmin = std::min(xmin, q[0] / q[3]);
-      xmax = std::max(xmax, q[0] / q[3]);
-      ymin = std::min(ymin, q[1] / q[3]);
-      ymax = std::max(ymax, q[1] / q[3]);
-    }
-    if (!behindEye)
-    {
-      const int x0 = std::max(0, static_cast<int>(std::floor((xmin + 1) * 0.5 * view.viewport[0])) - 1);
-      const int x1 = std::min(view.viewport[0], static_cast<int>(std::ceil((xmax + 1) * 0.5 * view.viewport[0])) + 1);
-      const int y0 = std::max(0, static_cast<int>(std::floor((ymin + 1) * 0.5 * view.viewport[1])) - 1);
-      const int y1 = std::min(view.viewport[1], static_cast<int>(std::ceil((ymax + 1) * 0.5 * view.viewport[1])) + 1);
-      if (x1 <= x0 || y1 <= y0)
-      {
-        return; // off screen
-      }
-      rect[0] = x0;
-      rect[1] = y0;
-      rect[2] = x1 - x0;
-      rect[3] = y1 - y0;
-    }
-    view.rect = { { rect[0], rect[1], rect[2], rect[3] } };
-    impl.Image.resize(size_t(rect[2]) * rect[3] * 4);
-
-    const auto start = std::chrono::steady_clock::now();
-    render::RayCastStatistics statistics;
-    render::castRays(impl.Volume, impl.ClassA, impl.ClassB, view, settings, impl.Image.data(), &statistics);
-    this->LastRayCastSeconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    this->LastRayCount = static_cast<vtkIdType>(rect[2]) * rect[3];
-    this->LastHitRayCount = static_cast<vtkIdType>(statistics.rays);
-    std::copy(rect, rect + 4, drawn);
-    viewport[0] = view.viewport[0];
-    viewport[1] = view.viewport[1];
   }
-  catch (const std::exception& e)
+  const double minSpacing = SetIndexToWorld(indexToWorld, view);
+
+  vtkRenderWindow* window = ren->GetRenderWindow();
+  const bool interactive = this->ForceInteractive ||
+    (window && window->GetDesiredUpdateRate() > this->InteractiveUpdateRateThreshold);
+  const int step = interactive ? this->InteractiveImageSampleDistance : this->ImageSampleDistance;
+  view.viewport = { { (width + step - 1) / step, (height + step - 1) / step } };
+
+  render::RayCastSettings& settings = frame.Settings;
+  settings.sampleDistance = (this->SampleDistance > 0.0 ? this->SampleDistance : 0.5 * minSpacing) *
+    (interactive ? this->InteractiveSampleDistanceFactor : 1.0);
+  settings.unitDistanceA = property->GetScalarOpacityUnitDistance(0);
+  settings.unitDistanceB = property->GetScalarOpacityUnitDistance(1);
+  settings.shade = property->GetShade(0) != 0;
+  settings.ambient = static_cast<float>(property->GetAmbient(0));
+  settings.diffuse = static_cast<float>(property->GetDiffuse(0));
+  settings.specular = static_cast<float>(property->GetSpecular(0));
+  settings.specularPower = static_cast<float>(property->GetSpecularPower(0));
+  settings.threads = this->NumberOfThreads;
+  settings.jitter = this->Jittering;
+
+  // The box the rays may meet, in index space: the volume, or the cropped sub-volume.
+  double box[6], screenBox[6];
+  SubVolumeBoxes(view, frame.Dims, piece, box, screenBox);
+  if (this->Cropping &&
+    !CropBoxes(this->CroppingRegionPlanes, this->CroppingRegionFlags, input, first, settings, box,
+      screenBox))
   {
-    vtkErrorMacro("Fusion volume: " << e.what());
-    return;
+    return false; // everything cropped away
   }
+  return ScreenRectangle(indexToNdc, screenBox, view);
+}
 
+void vtkFusionVolumeMapper::RenderSubVolume(const Frame& frame)
+{
+  Internals& impl = *this->Impl;
+  const std::array<int, 4>& rect = frame.View.rect;
+  impl.Image.resize(size_t(rect[2]) * rect[3] * 4);
+  const auto start = std::chrono::steady_clock::now();
+  render::RayCastStatistics statistics;
+  render::castRays(
+    impl.Volume, impl.ClassA, impl.ClassB, frame.View, frame.Settings, impl.Image.data(), &statistics);
+  this->LastRayCastSeconds =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  this->LastRayCount = static_cast<vtkIdType>(rect[2]) * rect[3];
+  this->LastHitRayCount = static_cast<vtkIdType>(statistics.rays);
+}
+
+void vtkFusionVolumeMapper::DisplayRenderedImage(vtkRenderer* ren, vtkVolume* vol, const Frame& frame)
+{
+  Internals& impl = *this->Impl;
   if (!impl.Display)
   {
     impl.Display.TakeReference(vtkRayCastImageDisplayHelper::New());
@@ -473,8 +555,10 @@ void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
     impl.Display->PreMultipliedColorsOn();
   }
-  int memorySize[2] = { drawn[2], drawn[3] };
-  int origin[2] = { drawn[0], drawn[1] };
+  const std::array<int, 4>& rect = frame.View.rect;
+  int memorySize[2] = { rect[2], rect[3] };
+  int origin[2] = { rect[0], rect[1] };
+  int viewport[2] = { frame.View.viewport[0], frame.View.viewport[1] };
   // A negative depth asks the helper for the depth of the volume's centre.
   impl.Display->RenderTexture(
     vol, ren, memorySize, viewport, memorySize, origin, -1.0f, impl.Image.data());

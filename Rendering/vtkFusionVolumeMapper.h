@@ -170,6 +170,21 @@ private:
 
   struct Internals; // float copies of A, B, w and the empty-space grid, kept while the input is unchanged
   std::unique_ptr<Internals> Impl;
+
+  ///@{
+  /// Render's stages, as vtkFixedPointVolumeRayCastMapper's: the input and its arrays
+  /// checked; the volume copy rebuilt when the input changed (per volume); transfer
+  /// functions, matrices, settings and the screen rectangle (per image); the rays cast
+  /// (the sub-volume); the image drawn. A stage that returns false ends the frame with
+  /// nothing drawn (with an error where something is wrong).
+  struct Frame;
+  bool CheckInput(vtkVolume* vol, Frame& frame);
+  bool FindArrays(Frame& frame);
+  bool PerVolumeInitialization(const Frame& frame);
+  bool PerImageInitialization(vtkRenderer* ren, vtkVolume* vol, Frame& frame);
+  void RenderSubVolume(const Frame& frame);
+  void DisplayRenderedImage(vtkRenderer* ren, vtkVolume* vol, const Frame& frame);
+  ///@}
 };
 
 #endif
