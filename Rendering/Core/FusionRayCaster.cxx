@@ -225,116 +225,248 @@ struct RayResult
   bool hit = false;
 };
 
-RayResult castOneRay(const Context& ctx, int px, int py)
+/// One ray in index space, p0 + t d for t in [0, 1] (near to far plane), and the samples
+/// it takes: tRef + k dt for k in [firstSample, lastSample].
+struct Ray
 {
-  RayResult result;
+  double p0[3], d[3];
+  double wd[3]; ///< d in world space
+  double worldLength;
+  double lo[3], hi[3]; ///< this volume's (cropped) box
+  bool sharedMax[3];   ///< a max face shared with the next piece: that piece owns its samples
+  double tEnter = 0.0, tExit = 1.0, tRef = 0.0, dt = 0.0;
+  int64_t firstSample = 0, lastSample = -1;
+};
+
+/// The ray of pixel (px, py). False when it has no finite length in world space.
+bool rayThroughPixel(const Context& ctx, int px, int py, Ray& ray)
+{
   const RayCastView& view = *ctx.view;
-  const RayCastSettings& s = *ctx.settings;
-  const FusionVolume& volume = *ctx.volume;
-  const auto& dims = volume.dimensions();
   const double nx = 2.0 * (px + 0.5) / view.viewport[0] - 1.0;
   const double ny = 2.0 * (py + 0.5) / view.viewport[1] - 1.0;
-  double p0[3], p1[3], d[3];
-  transformPoint(view.ndcToIndex, nx, ny, -1.0, p0);
+  double p1[3];
+  transformPoint(view.ndcToIndex, nx, ny, -1.0, ray.p0);
   transformPoint(view.ndcToIndex, nx, ny, 1.0, p1);
+  const double* p0 = ray.p0;
+  double* d = ray.d;
   for (int i = 0; i < 3; ++i)
   {
     d[i] = p1[i] - p0[i];
   }
   const auto& m = view.indexToWorld;
-  const double wd[3] = { m[0] * d[0] + m[1] * d[1] + m[2] * d[2],
-    m[3] * d[0] + m[4] * d[1] + m[5] * d[2], m[6] * d[0] + m[7] * d[1] + m[8] * d[2] };
-  const double worldLength = std::sqrt(wd[0] * wd[0] + wd[1] * wd[1] + wd[2] * wd[2]);
-  if (!(worldLength > 0.0) || !std::isfinite(worldLength))
-  {
-    return result;
-  }
-  // This volume's box in index space, and the whole volume's (the same unless a piece).
+  ray.wd[0] = m[0] * d[0] + m[1] * d[1] + m[2] * d[2];
+  ray.wd[1] = m[3] * d[0] + m[4] * d[1] + m[5] * d[2];
+  ray.wd[2] = m[6] * d[0] + m[7] * d[1] + m[8] * d[2];
+  const double* wd = ray.wd;
+  ray.worldLength = std::sqrt(wd[0] * wd[0] + wd[1] * wd[1] + wd[2] * wd[2]);
+  return ray.worldLength > 0.0 && std::isfinite(ray.worldLength);
+}
+
+/// Clips the ray to this volume's box (tEnter, tExit) and sets where its samples start
+/// (tRef): where it enters the whole (cropped) box, so that a piece takes the whole
+/// volume's samples. False when it misses.
+bool clipRay(const Context& ctx, Ray& ray)
+{
+  const RayCastView& view = *ctx.view;
+  const RayCastSettings& s = *ctx.settings;
+  const auto& dims = ctx.volume->dimensions();
   const auto& offset = view.offset;
   const bool piece = view.wholeDims[0] > 0;
-  double lo[3], hi[3], wholeLo[3], wholeHi[3];
+  double* lo = ray.lo;
+  double* hi = ray.hi;
+  double wholeLo[3], wholeHi[3];
   for (int axis = 0; axis < 3; ++axis)
   {
     lo[axis] = double(offset[axis]);
     hi[axis] = double(offset[axis] + dims[axis] - 1);
     wholeLo[axis] = piece ? 0.0 : lo[axis];
     wholeHi[axis] = piece ? double(view.wholeDims[axis] - 1) : hi[axis];
-  }
-  // A max face shared with the next piece: that piece owns the samples on it.
-  bool sharedMax[3];
-  for (int axis = 0; axis < 3; ++axis)
-  {
-    sharedMax[axis] = piece && hi[axis] < wholeHi[axis];
+    ray.sharedMax[axis] = piece && hi[axis] < wholeHi[axis];
   }
   if (s.cropping && !ctx.generalCropping)
   {
     for (int axis = 0; axis < 3; ++axis)
     {
       lo[axis] = std::max(lo[axis], s.croppingPlanes[2 * axis]);
-      sharedMax[axis] = sharedMax[axis] && s.croppingPlanes[2 * axis + 1] >= hi[axis];
+      ray.sharedMax[axis] = ray.sharedMax[axis] && s.croppingPlanes[2 * axis + 1] >= hi[axis];
       hi[axis] = std::min(hi[axis], s.croppingPlanes[2 * axis + 1]);
       wholeLo[axis] = std::max(wholeLo[axis], s.croppingPlanes[2 * axis]);
       wholeHi[axis] = std::min(wholeHi[axis], s.croppingPlanes[2 * axis + 1]);
     }
   }
-  double tEnter = 0.0, tExit = 1.0;
-  if (!clipToBox(p0, d, lo, hi, tEnter, tExit))
+  ray.tEnter = 0.0;
+  ray.tExit = 1.0;
+  if (!clipToBox(ray.p0, ray.d, lo, hi, ray.tEnter, ray.tExit))
   {
-    return result;
+    return false;
   }
-  // Samples sit at tRef + k dt: from where the ray enters the whole (cropped) box, so that
-  // a piece takes the whole volume's samples.
-  double tRef = tEnter;
+  ray.tRef = ray.tEnter;
   if (piece)
   {
     double tWholeExit = 1.0;
-    tRef = 0.0;
-    if (!clipToBox(p0, d, wholeLo, wholeHi, tRef, tWholeExit))
-    {
-      return result;
-    }
+    ray.tRef = 0.0;
+    return clipToBox(ray.p0, ray.d, wholeLo, wholeHi, ray.tRef, tWholeExit);
   }
-  result.hit = true;
-  const double dt = s.sampleDistance / worldLength;
+  return true;
+}
+
+/// The first and last samples of a clipped ray, jittered; in a piece, without those on
+/// a max face shared with the next piece. False when the ray runs in such a face.
+bool sampleRange(const Context& ctx, int px, int py, Ray& ray)
+{
+  const RayCastSettings& s = *ctx.settings;
+  ray.dt = s.sampleDistance / ray.worldLength;
+  const double dt = ray.dt;
   if (s.jitter)
   {
-    tRef += pixelFraction(px, py) * dt;
+    ray.tRef += pixelFraction(px, py) * dt;
   }
-  int64_t firstSample = 0;
-  int64_t lastSample = static_cast<int64_t>(std::floor((tExit - tRef) / dt));
-  if (piece)
+  const double tRef = ray.tRef;
+  ray.firstSample = 0;
+  ray.lastSample = static_cast<int64_t>(std::floor((ray.tExit - tRef) / dt));
+  if (ctx.view->wholeDims[0] <= 0)
   {
-    firstSample = static_cast<int64_t>(std::ceil((tEnter - tRef) / dt));
-    for (int axis = 0; axis < 3; ++axis)
+    return true; // not a piece
+  }
+  ray.firstSample = static_cast<int64_t>(std::ceil((ray.tEnter - tRef) / dt));
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    if (!ray.sharedMax[axis])
     {
-      if (!sharedMax[axis])
+      continue;
+    }
+    const double d = ray.d[axis], p0 = ray.p0[axis], hi = ray.hi[axis];
+    if (d == 0.0)
+    {
+      if (p0 >= hi)
       {
-        continue;
+        return false; // the ray runs in the shared face: the neighbour's
       }
-      if (d[axis] == 0.0)
-      {
-        if (p0[axis] >= hi[axis])
-        {
-          return result; // the ray runs in the shared face: the neighbour's
-        }
-        continue;
-      }
-      // The same expression as the neighbour's entry or exit through its min face, so the
-      // two pieces split the ray's samples exactly.
-      const double x = ((hi[axis] - p0[axis]) / d[axis] - tRef) / dt;
-      if (d[axis] > 0.0)
-      {
-        lastSample = std::min(lastSample, static_cast<int64_t>(std::ceil(x)) - 1);
-      }
-      else
-      {
-        firstSample = std::max(firstSample, static_cast<int64_t>(std::floor(x)) + 1);
-      }
+      continue;
+    }
+    // The same expression as the neighbour's entry or exit through its min face, so the
+    // two pieces split the ray's samples exactly.
+    const double x = ((hi - p0) / d - tRef) / dt;
+    if (d > 0.0)
+    {
+      ray.lastSample = std::min(ray.lastSample, static_cast<int64_t>(std::ceil(x)) - 1);
+    }
+    else
+    {
+      ray.firstSample = std::max(ray.firstSample, static_cast<int64_t>(std::floor(x)) + 1);
     }
   }
+  return true;
+}
+
+#if defined(__GNUC__)
+#define INFOFUSION_SAMPLE_INLINE inline __attribute__((always_inline))
+#else
+#define INFOFUSION_SAMPLE_INLINE inline
+#endif
+
+/// The index of the first sample past the transparent macro cell `mc` along the ray, less
+/// one: that sample's position is tested like any other, so rounding near the boundary
+/// can never skip a sample that lies (in float) in a neighbouring, visible cell.
+INFOFUSION_SAMPLE_INLINE int64_t leapOver(const Ray& ray, const std::array<int, 3>& offset,
+  const int mc[3], int64_t k)
+{
+  double tOut = ray.tExit;
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    if (ray.d[axis] > 0.0)
+    {
+      tOut = std::min(tOut,
+        (double(offset[axis] + (mc[axis] + 1) * FusionVolume::kMacroCell) - ray.p0[axis]) /
+          ray.d[axis]);
+    }
+    else if (ray.d[axis] < 0.0)
+    {
+      tOut = std::min(tOut,
+        (double(offset[axis] + mc[axis] * FusionVolume::kMacroCell) - ray.p0[axis]) / ray.d[axis]);
+    }
+  }
+  const int64_t next = static_cast<int64_t>(std::ceil((tOut - ray.tRef) / ray.dt));
+  return std::max(k + 1, next - 1);
+}
+
+/// Opacity-corrected alpha and colour of a sample of weight w. Most samples lie where
+/// every corner has one source (w = 0 or 1): no mixing then.
+INFOFUSION_SAMPLE_INLINE void mixSample(const Context& ctx, float w, float alpha,
+  const Classified& ca, const Classified& cb, float& alphaC, float& cr, float& cg, float& cbl)
+{
+  if (w == 0.0f)
+  {
+    alphaC = (*ctx.correctA)(alpha);
+    cr = ca.r, cg = ca.g, cbl = ca.b;
+  }
+  else if (w == 1.0f)
+  {
+    alphaC = (*ctx.correctB)(alpha);
+    cr = cb.r, cg = cb.g, cbl = cb.b;
+  }
+  else
+  {
+    alphaC = (1 - w) * (*ctx.correctA)(alpha) + w * (*ctx.correctB)(alpha);
+    cr = (1 - w) * ca.r + w * cb.r;
+    cg = (1 - w) * ca.g + w * cb.g;
+    cbl = (1 - w) * ca.b + w * cb.b;
+  }
+}
+
+/// Headlight Blinn-Phong on the analytic gradient of the trilinear mixed intensity inside
+/// the cell whose first corner is c000, at fractions (fx, fy, fz).
+INFOFUSION_SAMPLE_INLINE void shadeSample(const Context& ctx, const uint16_t* c000, int64_t sy,
+  int64_t sz, float fx, float fy, float fz, const float light[3], float& cr, float& cg, float& cbl)
+{
+  constexpr int kStride = FusionVolume::kStride;
+  const RayCastSettings& s = *ctx.settings;
+  const uint16_t* corner[8] = { c000, c000 + kStride, c000 + sy, c000 + sy + kStride, c000 + sz,
+    c000 + sz + kStride, c000 + sz + sy, c000 + sz + sy + kStride };
+  float sv[8];
+  for (int c = 0; c < 8; ++c)
+  {
+    const float wc = corner[c][2] * kInvCode;
+    sv[c] = ((1 - wc) * corner[c][0] + wc * corner[c][1]) * kInvCode;
+  }
+  const float gx = (1 - fy) * (1 - fz) * (sv[1] - sv[0]) + fy * (1 - fz) * (sv[3] - sv[2]) +
+    (1 - fy) * fz * (sv[5] - sv[4]) + fy * fz * (sv[7] - sv[6]);
+  const float gy = (1 - fx) * (1 - fz) * (sv[2] - sv[0]) + fx * (1 - fz) * (sv[3] - sv[1]) +
+    (1 - fx) * fz * (sv[6] - sv[4]) + fx * fz * (sv[7] - sv[5]);
+  const float gz = (1 - fx) * (1 - fy) * (sv[4] - sv[0]) + fx * (1 - fy) * (sv[5] - sv[1]) +
+    (1 - fx) * fy * (sv[6] - sv[2]) + fx * fy * (sv[7] - sv[3]);
+  const auto& n = ctx.normalMatrix;
+  const float wx = float(n[0] * gx + n[1] * gy + n[2] * gz);
+  const float wy = float(n[3] * gx + n[4] * gy + n[5] * gz);
+  const float wz = float(n[6] * gx + n[7] * gy + n[8] * gz);
+  const float norm = std::sqrt(wx * wx + wy * wy + wz * wz);
+  float diffuse = 0.0f, specular = 0.0f;
+  if (norm > 1e-7f)
+  {
+    // Two-sided: a surface lit from behind is lit as from the front.
+    const float ndotl = std::abs((wx * light[0] + wy * light[1] + wz * light[2]) / norm);
+    diffuse = s.diffuse * ndotl;
+    specular = s.specular * std::pow(ndotl, s.specularPower);
+  }
+  const float lit = s.ambient + diffuse;
+  cr = std::min(1.0f, cr * lit + specular);
+  cg = std::min(1.0f, cg * lit + specular);
+  cbl = std::min(1.0f, cbl * lit + specular);
+}
+
+/// Front-to-back compositing of the ray's samples, leaping over transparent macro cells.
+void marchRay(const Context& ctx, const Ray& ray, RayResult& result)
+{
+  const RayCastSettings& s = *ctx.settings;
+  const FusionVolume& volume = *ctx.volume;
+  const auto& dims = volume.dimensions();
+  const auto& offset = ctx.view->offset;
+  const double* p0 = ray.p0;
+  const double* d = ray.d;
+  const double tRef = ray.tRef, dt = ray.dt;
   // Headlight: light and view directions both point back along the ray.
-  const float light[3] = { float(-wd[0] / worldLength), float(-wd[1] / worldLength),
-    float(-wd[2] / worldLength) };
+  const float light[3] = { float(-ray.wd[0] / ray.worldLength), float(-ray.wd[1] / ray.worldLength),
+    float(-ray.wd[2] / ray.worldLength) };
 
   const int nxv = dims[0], nyv = dims[1];
   constexpr int kStride = FusionVolume::kStride;
@@ -353,7 +485,7 @@ RayResult castOneRay(const Context& ctx, int px, int py)
   const float step[3] = { float(d[0] * dt), float(d[1] * dt), float(d[2] * dt) };
   const float shift[3] = { float(offset[0]), float(offset[1]), float(offset[2]) };
   const float cellLimit[3] = { float(cellMax[0] + 1), float(cellMax[1] + 1), float(cellMax[2] + 1) };
-  for (int64_t k = firstSample; k <= lastSample;)
+  for (int64_t k = ray.firstSample; k <= ray.lastSample;)
   {
     const float kf = static_cast<float>(k);
     const float p[3] = { start[0] + kf * step[0], start[1] + kf * step[1], start[2] + kf * step[2] };
@@ -367,31 +499,11 @@ RayResult castOneRay(const Context& ctx, int px, int py)
       cell[axis] = c;
       f[axis] = q - float(c);
     }
-    const int mi = cell[0] / FusionVolume::kMacroCell, mj = cell[1] / FusionVolume::kMacroCell,
-              mk = cell[2] / FusionVolume::kMacroCell;
-    if (transparent[(int64_t(mk) * md[1] + mj) * md[0] + mi])
+    const int mc[3] = { cell[0] / FusionVolume::kMacroCell, cell[1] / FusionVolume::kMacroCell,
+      cell[2] / FusionVolume::kMacroCell };
+    if (transparent[(int64_t(mc[2]) * md[1] + mc[1]) * md[0] + mc[0]])
     {
-      // Leap to the first sample beyond this macro cell.
-      double tOut = tExit;
-      const int mc[3] = { mi, mj, mk };
-      for (int axis = 0; axis < 3; ++axis)
-      {
-        if (d[axis] > 0.0)
-        {
-          tOut = std::min(tOut,
-            (double(offset[axis] + (mc[axis] + 1) * FusionVolume::kMacroCell) - p0[axis]) / d[axis]);
-        }
-        else if (d[axis] < 0.0)
-        {
-          tOut = std::min(
-            tOut, (double(offset[axis] + mc[axis] * FusionVolume::kMacroCell) - p0[axis]) / d[axis]);
-        }
-      }
-      // The first sample past the exit is `next`; land one before it, whose position is
-      // tested like any other: rounding near the boundary can never skip a sample that
-      // lies (in float) in a neighbouring, visible cell.
-      const int64_t next = static_cast<int64_t>(std::ceil((tOut - tRef) / dt));
-      k = std::max(k + 1, next - 1);
+      k = leapOver(ray, offset, mc, k);
       ++result.leaps;
       continue;
     }
@@ -413,59 +525,11 @@ RayResult castOneRay(const Context& ctx, int px, int py)
     {
       continue;
     }
-    // Most samples lie where every corner has one source (w = 0 or 1): no mixing then.
     float alphaC, cr, cg, cbl;
-    if (w == 0.0f)
-    {
-      alphaC = (*ctx.correctA)(alpha);
-      cr = ca.r, cg = ca.g, cbl = ca.b;
-    }
-    else if (w == 1.0f)
-    {
-      alphaC = (*ctx.correctB)(alpha);
-      cr = cb.r, cg = cb.g, cbl = cb.b;
-    }
-    else
-    {
-      alphaC = (1 - w) * (*ctx.correctA)(alpha) + w * (*ctx.correctB)(alpha);
-      cr = (1 - w) * ca.r + w * cb.r;
-      cg = (1 - w) * ca.g + w * cb.g;
-      cbl = (1 - w) * ca.b + w * cb.b;
-    }
+    mixSample(ctx, w, alpha, ca, cb, alphaC, cr, cg, cbl);
     if (s.shade)
     {
-      // Analytic gradient of the trilinear mixed intensity inside this cell.
-      const uint16_t* corner[8] = { c000, c000 + kStride, c000 + sy, c000 + sy + kStride,
-        c000 + sz, c000 + sz + kStride, c000 + sz + sy, c000 + sz + sy + kStride };
-      float sv[8];
-      for (int c = 0; c < 8; ++c)
-      {
-        const float wc = corner[c][2] * kInvCode;
-        sv[c] = ((1 - wc) * corner[c][0] + wc * corner[c][1]) * kInvCode;
-      }
-      const float gx = (1 - fy) * (1 - fz) * (sv[1] - sv[0]) + fy * (1 - fz) * (sv[3] - sv[2]) +
-        (1 - fy) * fz * (sv[5] - sv[4]) + fy * fz * (sv[7] - sv[6]);
-      const float gy = (1 - fx) * (1 - fz) * (sv[2] - sv[0]) + fx * (1 - fz) * (sv[3] - sv[1]) +
-        (1 - fx) * fz * (sv[6] - sv[4]) + fx * fz * (sv[7] - sv[5]);
-      const float gz = (1 - fx) * (1 - fy) * (sv[4] - sv[0]) + fx * (1 - fy) * (sv[5] - sv[1]) +
-        (1 - fx) * fy * (sv[6] - sv[2]) + fx * fy * (sv[7] - sv[3]);
-      const auto& n = ctx.normalMatrix;
-      const float wx = float(n[0] * gx + n[1] * gy + n[2] * gz);
-      const float wy = float(n[3] * gx + n[4] * gy + n[5] * gz);
-      const float wz = float(n[6] * gx + n[7] * gy + n[8] * gz);
-      const float norm = std::sqrt(wx * wx + wy * wy + wz * wz);
-      float diffuse = 0.0f, specular = 0.0f;
-      if (norm > 1e-7f)
-      {
-        // Two-sided: a surface lit from behind is lit as from the front.
-        const float ndotl = std::abs((wx * light[0] + wy * light[1] + wz * light[2]) / norm);
-        diffuse = s.diffuse * ndotl;
-        specular = s.specular * std::pow(ndotl, s.specularPower);
-      }
-      const float lit = s.ambient + diffuse;
-      cr = std::min(1.0f, cr * lit + specular);
-      cg = std::min(1.0f, cg * lit + specular);
-      cbl = std::min(1.0f, cbl * lit + specular);
+      shadeSample(ctx, c000, sy, sz, fx, fy, fz, light, cr, cg, cbl);
     }
     const float contribution = (1 - accA) * alphaC;
     accR += contribution * cr;
@@ -481,6 +545,21 @@ RayResult castOneRay(const Context& ctx, int px, int py)
   result.g = accG;
   result.b = accB;
   result.a = accA;
+}
+
+RayResult castOneRay(const Context& ctx, int px, int py)
+{
+  RayResult result;
+  Ray ray;
+  if (!rayThroughPixel(ctx, px, py, ray) || !clipRay(ctx, ray))
+  {
+    return result;
+  }
+  result.hit = true;
+  if (sampleRange(ctx, px, py, ray))
+  {
+    marchRay(ctx, ray, result);
+  }
   return result;
 }
 
