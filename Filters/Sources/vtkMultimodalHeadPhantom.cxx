@@ -23,6 +23,7 @@
 #include <cmath>
 #include <exception>
 #include <functional>
+#include <string>
 
 vtkStandardNewMacro(vtkMultimodalHeadPhantom);
 
@@ -30,7 +31,105 @@ namespace
 {
 constexpr int kCTPort = 0;
 constexpr int kMRPort = 1;
+
+/// The arrays made for one extent (CT or MR_T1 only where asked).
+struct Generated
+{
+  vtkSmartPointer<vtkFloatArray> ct, mr, fraction;
+  vtkSmartPointer<vtkUnsignedCharArray> label;
+};
+
+vtkSmartPointer<vtkFloatArray> NewFloatArray(const char* name, vtkIdType n)
+{
+  auto array = vtkSmartPointer<vtkFloatArray>::New();
+  array->SetName(name);
+  array->SetNumberOfValues(n);
+  return array;
 }
+
+/// Makes the arrays of `extent`; `wantCT`/`wantMR` choose the scalars. Returns the
+/// core's error, empty when it succeeded.
+std::string Generate(const infofusion::HeadPhantomParameters& parameters, const int extent[6],
+  bool wantCT, bool wantMR, const std::function<void(double)>& progress, Generated& out)
+{
+  infofusion::HeadPhantomBox box;
+  std::copy(extent, extent + 6, box.extent);
+  const vtkIdType n = static_cast<vtkIdType>(box.voxelCount());
+  out.label = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  out.label->SetName("Label");
+  out.label->SetNumberOfValues(n);
+  out.fraction = NewFloatArray("LabelFraction", n);
+  infofusion::HeadPhantomBuffers buffers;
+  buffers.label = out.label->GetPointer(0);
+  buffers.labelFraction = out.fraction->GetPointer(0);
+  if (wantCT)
+  {
+    out.ct = NewFloatArray("CT", n);
+    buffers.ct = out.ct->GetPointer(0);
+  }
+  if (wantMR)
+  {
+    out.mr = NewFloatArray("MR_T1", n);
+    buffers.mr = out.mr->GetPointer(0);
+  }
+  if (n == 0)
+  {
+    return std::string();
+  }
+  try
+  {
+    infofusion::makeHeadPhantom(parameters, box, buffers, progress);
+  }
+  catch (const std::exception& e)
+  {
+    return e.what();
+  }
+  return std::string();
+}
+
+/// The extent asked of a port: its UPDATE_EXTENT (the whole grid where it has none), the
+/// empty extent for an empty request.
+void AskedExtent(vtkInformation* info, const int whole[6], int extent[6])
+{
+  int* wanted = info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT())
+    ? info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT())
+    : nullptr;
+  bool empty = false;
+  for (int axis = 0; axis < 3 && wanted; ++axis)
+  {
+    empty = empty || wanted[2 * axis + 1] < wanted[2 * axis];
+  }
+  const int none[6] = { 0, -1, 0, -1, 0, -1 };
+  const int* from = empty ? none : (wanted ? wanted : whole);
+  std::copy(from, from + 6, extent);
+}
+
+/// The other port's data answers the asked port's request: give its information the
+/// asked port's piece request, so that the executive records it with that port's data
+/// (MarkOutputsGenerated, ExecuteDataEnd) and a consumer asking the other port for the
+/// same piece (the fusion filter asks both) finds it made instead of running the phantom
+/// again.
+void SharePieceRequest(vtkInformation* from, vtkInformation* to)
+{
+  using SDDP = vtkStreamingDemandDrivenPipeline;
+  for (vtkInformationIntegerKey* key : { SDDP::UPDATE_PIECE_NUMBER(),
+         SDDP::UPDATE_NUMBER_OF_PIECES(), SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS() })
+  {
+    if (from->Has(key))
+    {
+      to->CopyEntry(from, key);
+    }
+  }
+  if (from->Has(vtkDataObject::ALL_PIECES_EXTENT()))
+  {
+    to->CopyEntry(from, vtkDataObject::ALL_PIECES_EXTENT());
+  }
+  else
+  {
+    to->Remove(vtkDataObject::ALL_PIECES_EXTENT());
+  }
+}
+} // namespace
 
 vtkMultimodalHeadPhantom::vtkMultimodalHeadPhantom()
 {
@@ -105,6 +204,52 @@ int vtkMultimodalHeadPhantom::RequestInformation(vtkInformation*,
   return 1;
 }
 
+bool vtkMultimodalHeadPhantom::ChooseExtents(
+  vtkInformation* request, vtkInformationVector* outputVector, int extents[2][6])
+{
+  // The port asked makes the extent asked of it (CAN_PRODUCE_SUB_EXTENT: a piece request
+  // arrives here as a sub-extent, possibly empty), and the other port the same extent:
+  // its own UPDATE_EXTENT may be stale or the whole grid, and making that would cost a
+  // distributed run the whole volume on every rank. A consumer of the other port that
+  // wants another extent makes the source run again. When the request names no port,
+  // each port makes its own UPDATE_EXTENT (the whole grid where it has none).
+  const int whole[6] = {
+    0, this->Dimensions[0] - 1, 0, this->Dimensions[1] - 1, 0, this->Dimensions[2] - 1
+  };
+  const int asked = request && request->Has(vtkExecutive::FROM_OUTPUT_PORT())
+    ? request->Get(vtkExecutive::FROM_OUTPUT_PORT())
+    : -1;
+  const bool one = asked == kCTPort || asked == kMRPort;
+  for (int port : { kCTPort, kMRPort })
+  {
+    if (one && port != asked)
+    {
+      continue; // copied from the port asked below
+    }
+    int* extent = extents[port];
+    AskedExtent(outputVector->GetInformationObject(port), whole, extent);
+    for (int axis = 0; axis < 3 && extent[0] <= extent[1]; ++axis)
+    {
+      if (extent[2 * axis] < whole[2 * axis] || extent[2 * axis + 1] > whole[2 * axis + 1])
+      {
+        vtkErrorMacro(<< "Requested extent " << extent[0] << " " << extent[1] << " "
+                      << extent[2] << " " << extent[3] << " " << extent[4] << " " << extent[5]
+                      << " of port " << port << " is outside the whole extent 0 " << whole[1]
+                      << " 0 " << whole[3] << " 0 " << whole[5] << ".");
+        return false;
+      }
+    }
+  }
+  if (one)
+  {
+    const int other = asked == kCTPort ? kMRPort : kCTPort;
+    std::copy(extents[asked], extents[asked] + 6, extents[other]);
+    SharePieceRequest(
+      outputVector->GetInformationObject(asked), outputVector->GetInformationObject(other));
+  }
+  return true;
+}
+
 int vtkMultimodalHeadPhantom::RequestData(vtkInformation* request,
   vtkInformationVector**,
   vtkInformationVector* outputVector)
@@ -124,167 +269,41 @@ int vtkMultimodalHeadPhantom::RequestData(vtkInformation* request,
   parameters.mrNoise = this->MRNoise;
   parameters.partialVolume = this->PartialVolume != 0;
 
-  // The port asked makes the extent asked of it (CAN_PRODUCE_SUB_EXTENT: a piece request
-  // arrives here as a sub-extent, possibly empty), and the other port the same extent:
-  // its own UPDATE_EXTENT may be stale or the whole grid, and making that would cost a
-  // distributed run the whole volume on every rank. A consumer of the other port that
-  // wants another extent makes the source run again. When the request names no port,
-  // each port makes its own UPDATE_EXTENT (the whole grid where it has none). Ports with
-  // equal extents share their Label and LabelFraction arrays.
-  const int whole[6] = {
-    0, this->Dimensions[0] - 1, 0, this->Dimensions[1] - 1, 0, this->Dimensions[2] - 1
-  };
-  const int asked = request && request->Has(vtkExecutive::FROM_OUTPUT_PORT())
-    ? request->Get(vtkExecutive::FROM_OUTPUT_PORT())
-    : -1;
   int extents[2][6];
-  for (int port : { kCTPort, kMRPort })
+  if (!this->ChooseExtents(request, outputVector, extents))
   {
-    if ((asked == kCTPort || asked == kMRPort) && port != asked)
-    {
-      continue; // copied from the port asked below
-    }
-    vtkInformation* info = outputVector->GetInformationObject(port);
-    int* wanted = info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT())
-      ? info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT())
-      : nullptr;
-    bool empty = false;
-    for (int axis = 0; axis < 3 && wanted; ++axis)
-    {
-      empty = empty || wanted[2 * axis + 1] < wanted[2 * axis];
-    }
-    for (int i = 0; i < 6; ++i)
-    {
-      extents[port][i] = wanted ? wanted[i] : whole[i];
-    }
-    if (empty)
-    {
-      const int none[6] = { 0, -1, 0, -1, 0, -1 };
-      std::copy(none, none + 6, extents[port]);
-      continue;
-    }
-    for (int axis = 0; axis < 3; ++axis)
-    {
-      if (extents[port][2 * axis] < whole[2 * axis] ||
-        extents[port][2 * axis + 1] > whole[2 * axis + 1])
-      {
-        vtkErrorMacro(<< "Requested extent " << extents[port][0] << " " << extents[port][1]
-                      << " " << extents[port][2] << " " << extents[port][3] << " "
-                      << extents[port][4] << " " << extents[port][5] << " of port " << port
-                      << " is outside the whole extent 0 " << whole[1] << " 0 " << whole[3]
-                      << " 0 " << whole[5] << ".");
-        ctImage->Initialize();
-        mrImage->Initialize();
-        return 0;
-      }
-    }
+    ctImage->Initialize();
+    mrImage->Initialize();
+    return 0;
   }
-  if (asked == kCTPort || asked == kMRPort)
-  {
-    const int other = asked == kCTPort ? kMRPort : kCTPort;
-    std::copy(extents[asked], extents[asked] + 6, extents[other]);
-    // The other port's data then answers the same request: give its information the
-    // asked port's piece request, so that the executive records it with that port's data
-    // (MarkOutputsGenerated, ExecuteDataEnd) and a consumer asking the other port for the
-    // same piece (the fusion filter asks both) finds it made instead of running the
-    // phantom again.
-    vtkInformation* from = outputVector->GetInformationObject(asked);
-    vtkInformation* to = outputVector->GetInformationObject(other);
-    using SDDP = vtkStreamingDemandDrivenPipeline;
-    for (vtkInformationIntegerKey* key : { SDDP::UPDATE_PIECE_NUMBER(),
-           SDDP::UPDATE_NUMBER_OF_PIECES(), SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS() })
-    {
-      if (from->Has(key))
-      {
-        to->CopyEntry(from, key);
-      }
-    }
-    if (from->Has(vtkDataObject::ALL_PIECES_EXTENT()))
-    {
-      to->CopyEntry(from, vtkDataObject::ALL_PIECES_EXTENT());
-    }
-    else
-    {
-      to->Remove(vtkDataObject::ALL_PIECES_EXTENT());
-    }
-  }
+  // Ports with equal extents share their Label and LabelFraction arrays.
   const bool shared = std::equal(extents[0], extents[0] + 6, extents[1]);
 
-  struct Generated
-  {
-    vtkSmartPointer<vtkFloatArray> ct, mr, fraction;
-    vtkSmartPointer<vtkUnsignedCharArray> label;
-  };
-  auto boxOf = [](const int extent[6])
-  {
-    infofusion::HeadPhantomBox box;
-    std::copy(extent, extent + 6, box.extent);
-    return box;
-  };
   vtkFusionOutput::ThreadScope threads(this->NumberOfThreads);
-  // Makes the arrays of `extent`; `wantCT`/`wantMR` choose the scalars.
-  auto generate = [&](const int extent[6], bool wantCT, bool wantMR,
-                    const std::function<void(double)>& progress, Generated& out) -> bool
-  {
-    const infofusion::HeadPhantomBox box = boxOf(extent);
-    const vtkIdType n = static_cast<vtkIdType>(box.voxelCount());
-    out.label = vtkSmartPointer<vtkUnsignedCharArray>::New();
-    out.label->SetName("Label");
-    out.label->SetNumberOfValues(n);
-    out.fraction = vtkSmartPointer<vtkFloatArray>::New();
-    out.fraction->SetName("LabelFraction");
-    out.fraction->SetNumberOfValues(n);
-    infofusion::HeadPhantomBuffers buffers;
-    buffers.label = out.label->GetPointer(0);
-    buffers.labelFraction = out.fraction->GetPointer(0);
-    if (wantCT)
-    {
-      out.ct = vtkSmartPointer<vtkFloatArray>::New();
-      out.ct->SetName("CT");
-      out.ct->SetNumberOfValues(n);
-      buffers.ct = out.ct->GetPointer(0);
-    }
-    if (wantMR)
-    {
-      out.mr = vtkSmartPointer<vtkFloatArray>::New();
-      out.mr->SetName("MR_T1");
-      out.mr->SetNumberOfValues(n);
-      buffers.mr = out.mr->GetPointer(0);
-    }
-    if (n == 0)
-    {
-      return true;
-    }
-    try
-    {
-      infofusion::makeHeadPhantom(parameters, box, buffers, progress);
-    }
-    catch (const std::exception& e)
-    {
-      vtkErrorMacro(<< e.what());
-      return false;
-    }
-    return true;
-  };
-
   // The previous volumes go first, so a re-execution does not hold two of them.
   ctImage->Initialize();
   mrImage->Initialize();
   Generated forCT, forMR;
+  std::string error;
   if (shared)
   {
-    if (!generate(extents[0], true, true, [this](double done) { this->UpdateProgress(done); },
-          forCT))
-    {
-      return 0;
-    }
+    error = Generate(parameters, extents[0], true, true,
+      [this](double done) { this->UpdateProgress(done); }, forCT);
     forMR = forCT;
   }
-  else if (!generate(extents[0], true, false,
-             [this](double done) { this->UpdateProgress(0.5 * done); }, forCT) ||
-    !generate(extents[1], false, true,
-      [this](double done) { this->UpdateProgress(0.5 + 0.5 * done); }, forMR))
+  else
   {
+    error = Generate(parameters, extents[0], true, false,
+      [this](double done) { this->UpdateProgress(0.5 * done); }, forCT);
+    if (error.empty())
+    {
+      error = Generate(parameters, extents[1], false, true,
+        [this](double done) { this->UpdateProgress(0.5 + 0.5 * done); }, forMR);
+    }
+  }
+  if (!error.empty())
+  {
+    vtkErrorMacro(<< error);
     return 0;
   }
 

@@ -103,6 +103,9 @@ private:
 
   /// False, with an error, when the dimensions or spacing are refused.
   bool CheckParameters();
+  /// The extent each port makes (CT, MR); copies the asked port's piece request to the
+  /// other port's information. False, with an error, when an extent is outside the grid.
+  bool ChooseExtents(vtkInformation* request, vtkInformationVector* outputVector, int extents[2][6]);
 };
 
 #endif
