@@ -574,6 +574,96 @@ ImageType::Pointer Resample(const ImageType* fixed,
   resample->Update();
   return resample->GetOutput();
 }
+
+/// The names and images of one registration's inputs.
+struct Inputs
+{
+  vtkImageData* fixedImage;
+  vtkImageData* movingImage;
+  vtkDataArray* fixedArray;
+  vtkDataArray* movingArray;
+  const char* fixedName;
+  const char* movingName;
+};
+
+/// The moving image resampled through `matrix` over `extent` of the fixed grid (whose
+/// whole extent is `whole`) into `values`. Every rank checks its own inputs again: off
+/// rank 0 they were not looked at. Returns the error, empty when it succeeded.
+std::string ResampleExtent(const Inputs& in, int threadCount, const double matrix[16],
+  const int whole[6], const int extent[6], vtkFloatArray* values)
+{
+  ItkThreadScope threads(threadCount);
+  for (const std::string& problem :
+    { CheckImage(in.fixedImage, in.fixedArray, "fixed", in.fixedName),
+      CheckImage(in.movingImage, in.movingArray, "moving", in.movingName) })
+  {
+    if (!problem.empty())
+    {
+      return problem;
+    }
+  }
+  std::string error;
+  double fixedMin = 0.0, fixedMax = 0.0, movingMin = 0.0, movingMax = 0.0;
+  // Only the fixed image's grid is used: a one-voxel copy of its geometry would do, but
+  // ToItkImage also checks it.
+  ImageType::Pointer fixed = ToItkImage(in.fixedImage, in.fixedArray, fixedMin, fixedMax, error);
+  if (!fixed)
+  {
+    return "The fixed image " + error;
+  }
+  ImageType::Pointer moving =
+    ToItkImage(in.movingImage, in.movingArray, movingMin, movingMax, error);
+  if (!moving)
+  {
+    return "The moving image " + error;
+  }
+  ImageType::RegionType region;
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    region.SetIndex(axis, extent[2 * axis] - whole[2 * axis]);
+    region.SetSize(axis, static_cast<itk::SizeValueType>(extent[2 * axis + 1] - extent[2 * axis] + 1));
+  }
+  ImageType::Pointer resampled =
+    Resample(fixed, moving, static_cast<float>(movingMin), matrix, region);
+  const vtkIdType n = static_cast<vtkIdType>(region.GetNumberOfPixels());
+  if (resampled->GetBufferedRegion() != region)
+  {
+    return "Resampling produced another region than the one asked.";
+  }
+  values->SetNumberOfValues(n);
+  std::copy(resampled->GetBufferPointer(), resampled->GetBufferPointer() + n,
+    values->GetPointer(0));
+  return std::string();
+}
+
+/// This rank's extent of the output: the one asked, the whole fixed grid if none was;
+/// `empty` for an empty request. Returns the error, empty when the extent lies in `whole`.
+std::string OutputExtent(vtkInformation* outInfo, const int whole[6], int extent[6], bool& empty)
+{
+  std::copy(whole, whole + 6, extent);
+  if (outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT()))
+  {
+    outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), extent);
+  }
+  empty = false;
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    empty = empty || extent[2 * axis + 1] < extent[2 * axis];
+  }
+  for (int axis = 0; axis < 3 && !empty; ++axis)
+  {
+    if (extent[2 * axis] < whole[2 * axis] || extent[2 * axis + 1] > whole[2 * axis + 1])
+    {
+      std::ostringstream message;
+      message << "The requested extent " << extent[0] << " " << extent[1] << " " << extent[2]
+              << " " << extent[3] << " " << extent[4] << " " << extent[5]
+              << " is outside the fixed image's extent " << whole[0] << " " << whole[1] << " "
+              << whole[2] << " " << whole[3] << " " << whole[4] << " " << whole[5] << ".";
+      return message.str();
+    }
+  }
+  return std::string();
+}
 } // namespace
 
 /// What a solved registration needs to be reused or sent to the other ranks.
@@ -676,20 +766,14 @@ int vtkMultimodalRegistration::RequestUpdateExtent(vtkInformation*,
   return vtkFusionOutput::RequestWholeInputs(inputVector);
 }
 
-int vtkMultimodalRegistration::RequestData(vtkInformation*,
-  vtkInformationVector** inputVector,
-  vtkInformationVector* outputVector)
+void vtkMultimodalRegistration::UpdateSolution(vtkImageData* fixedImage,
+  vtkImageData* movingImage,
+  vtkDataArray* fixedArray,
+  vtkDataArray* movingArray)
 {
-  vtkImageData* output = vtkImageData::GetData(outputVector, 0);
-  vtkInformation* outInfo = outputVector->GetInformationObject(0);
-  vtkImageData* fixedImage = vtkImageData::GetData(inputVector[0], 0);
-  vtkImageData* movingImage = vtkImageData::GetData(inputVector[1], 0);
   vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
   const bool distributed = controller && controller->GetNumberOfProcesses() > 1;
   const bool solver = !distributed || controller->GetLocalProcessId() == 0;
-  vtkDataArray* fixedArray = fixedImage ? PickArray(fixedImage, this->FixedArrayName) : nullptr;
-  vtkDataArray* movingArray = movingImage ? PickArray(movingImage, this->MovingArrayName) : nullptr;
-
   // Every rank keeps the last solution with what it was solved from. While the
   // parameters and the inputs are unchanged (a new update extent only), it is reused
   // without any communication. Otherwise rank 0 (or the only process) registers and
@@ -703,29 +787,49 @@ int vtkMultimodalRegistration::RequestData(vtkInformation*,
     solution.fixedTime == fixedImage->GetMTime() &&
     solution.movingTime == movingImage->GetMTime() && solution.fixedArray == fixedArray &&
     solution.movingArray == movingArray;
-  if (!reuse)
+  if (reuse)
   {
-    solution = Solution();
-    if (solver)
-    {
-      this->Solve(fixedImage, movingImage, fixedArray, movingArray);
-    }
-    if (distributed)
-    {
-      std::string* strings[3] = { &solution.error, &solution.iterationsPerLevel,
-        &solution.stopCondition };
-      BroadcastSolution(
-        controller, solution.ok, solution.matrix, solution.metricValue, solution.aborted, strings);
-    }
-    if (solution.ok && fixedImage && movingImage)
-    {
-      solution.filterTime = this->GetMTime();
-      solution.fixedTime = fixedImage->GetMTime();
-      solution.movingTime = movingImage->GetMTime();
-      solution.fixedArray = fixedArray;
-      solution.movingArray = movingArray;
-    }
+    return;
   }
+  solution = Solution();
+  if (solver)
+  {
+    this->Solve(fixedImage, movingImage, fixedArray, movingArray);
+  }
+  if (distributed)
+  {
+    std::string* strings[3] = { &solution.error, &solution.iterationsPerLevel,
+      &solution.stopCondition };
+    BroadcastSolution(
+      controller, solution.ok, solution.matrix, solution.metricValue, solution.aborted, strings);
+  }
+  if (solution.ok && fixedImage && movingImage)
+  {
+    solution.filterTime = this->GetMTime();
+    solution.fixedTime = fixedImage->GetMTime();
+    solution.movingTime = movingImage->GetMTime();
+    solution.fixedArray = fixedArray;
+    solution.movingArray = movingArray;
+  }
+}
+
+int vtkMultimodalRegistration::RequestData(vtkInformation*,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
+{
+  vtkImageData* output = vtkImageData::GetData(outputVector, 0);
+  vtkImageData* fixedImage = vtkImageData::GetData(inputVector[0], 0);
+  vtkImageData* movingImage = vtkImageData::GetData(inputVector[1], 0);
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  const bool solver = !controller || controller->GetNumberOfProcesses() <= 1 ||
+    controller->GetLocalProcessId() == 0;
+  const Inputs in{ fixedImage, movingImage,
+    fixedImage ? PickArray(fixedImage, this->FixedArrayName) : nullptr,
+    movingImage ? PickArray(movingImage, this->MovingArrayName) : nullptr, this->FixedArrayName,
+    this->MovingArrayName };
+
+  this->UpdateSolution(fixedImage, movingImage, in.fixedArray, in.movingArray);
+  const Solution& solution = *this->LastSolution;
   if (!solution.ok)
   {
     if (solver)
@@ -745,98 +849,34 @@ int vtkMultimodalRegistration::RequestData(vtkInformation*,
   std::copy(solution.matrix, solution.matrix + 16, this->TransformMatrix);
   this->FinalMetricValue = solution.metricValue;
 
-  // This rank's extent of the output: the one asked, the whole fixed grid if none was.
-  int whole[6];
+  int whole[6], extent[6];
   fixedImage->GetExtent(whole);
-  int extent[6];
-  std::copy(whole, whole + 6, extent);
-  if (outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT()))
-  {
-    outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), extent);
-  }
   bool empty = false;
-  for (int axis = 0; axis < 3; ++axis)
-  {
-    empty = empty || extent[2 * axis + 1] < extent[2 * axis];
-  }
-  for (int axis = 0; axis < 3 && !empty; ++axis)
-  {
-    if (extent[2 * axis] < whole[2 * axis] || extent[2 * axis + 1] > whole[2 * axis + 1])
-    {
-      vtkErrorMacro(<< "The requested extent " << extent[0] << " " << extent[1] << " "
-                    << extent[2] << " " << extent[3] << " " << extent[4] << " " << extent[5]
-                    << " is outside the fixed image's extent " << whole[0] << " " << whole[1]
-                    << " " << whole[2] << " " << whole[3] << " " << whole[4] << " "
-                    << whole[5] << ".");
-      return 0;
-    }
-  }
-
+  std::string error = OutputExtent(outputVector->GetInformationObject(0), whole, extent, empty);
   vtkNew<vtkFloatArray> values;
-  values->SetName(movingArray && movingArray->GetName() ? movingArray->GetName() : "Registered");
-  if (!empty)
+  values->SetName(
+    in.movingArray && in.movingArray->GetName() ? in.movingArray->GetName() : "Registered");
+  if (error.empty() && !empty)
   {
     try
     {
-      ItkThreadScope threads(this->NumberOfThreads);
-      // Every rank checks its own inputs again: off rank 0 they were not looked at.
-      for (const std::string& problem :
-        { CheckImage(fixedImage, fixedArray, "fixed", this->FixedArrayName),
-          CheckImage(movingImage, movingArray, "moving", this->MovingArrayName) })
-      {
-        if (!problem.empty())
-        {
-          vtkErrorMacro(<< problem);
-          return 0;
-        }
-      }
-      std::string error;
-      double fixedMin = 0.0, fixedMax = 0.0, movingMin = 0.0, movingMax = 0.0;
-      // Only the fixed image's grid is used: a one-voxel copy of its geometry would do,
-      // but ToItkImage also checks it.
-      ImageType::Pointer fixed = ToItkImage(fixedImage, fixedArray, fixedMin, fixedMax, error);
-      if (!fixed)
-      {
-        vtkErrorMacro(<< "The fixed image " << error);
-        return 0;
-      }
-      ImageType::Pointer moving =
-        ToItkImage(movingImage, movingArray, movingMin, movingMax, error);
-      if (!moving)
-      {
-        vtkErrorMacro(<< "The moving image " << error);
-        return 0;
-      }
-      ImageType::RegionType region;
-      for (int axis = 0; axis < 3; ++axis)
-      {
-        region.SetIndex(axis, extent[2 * axis] - whole[2 * axis]);
-        region.SetSize(axis, static_cast<itk::SizeValueType>(extent[2 * axis + 1] - extent[2 * axis] + 1));
-      }
-      ImageType::Pointer resampled =
-        Resample(fixed, moving, static_cast<float>(movingMin), solution.matrix, region);
-      const vtkIdType n = static_cast<vtkIdType>(region.GetNumberOfPixels());
-      if (resampled->GetBufferedRegion() != region)
-      {
-        vtkErrorMacro(<< "Resampling produced another region than the one asked.");
-        return 0;
-      }
-      values->SetNumberOfValues(n);
-      std::copy(resampled->GetBufferPointer(), resampled->GetBufferPointer() + n,
-        values->GetPointer(0));
+      error = ResampleExtent(in, this->NumberOfThreads, solution.matrix, whole, extent, values);
     }
     catch (const itk::ExceptionObject& e)
     {
-      vtkErrorMacro(<< "Resampling failed: " << e.GetDescription());
-      return 0;
+      error = std::string("Resampling failed: ") + e.GetDescription();
     }
     catch (const std::exception& e)
     {
-      vtkErrorMacro(<< "Resampling failed: " << e.what());
-      return 0;
+      error = std::string("Resampling failed: ") + e.what();
     }
   }
-  else
+  if (!error.empty())
+  {
+    vtkErrorMacro(<< error);
+    return 0;
+  }
+  if (empty)
   {
     const int none[6] = { 0, -1, 0, -1, 0, -1 };
     std::copy(none, none + 6, extent);

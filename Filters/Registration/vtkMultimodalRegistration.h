@@ -185,6 +185,12 @@ private:
   /// parameters are unchanged, a new update extent only resamples.
   struct Solution;
   std::unique_ptr<Solution> LastSolution;
+  /// Reuses LastSolution while the parameters and inputs are unchanged; otherwise rank 0
+  /// (or the only process) solves it and every rank receives it.
+  void UpdateSolution(vtkImageData* fixedImage,
+    vtkImageData* movingImage,
+    vtkDataArray* fixedArray,
+    vtkDataArray* movingArray);
   /// Registers into LastSolution (its status, transform and metric); on rank 0 only.
   void Solve(vtkImageData* fixedImage,
     vtkImageData* movingImage,
