@@ -16,8 +16,10 @@
  * gradient of the mixed, range-normalized intensity. Cropping uses vtkVolumeMapper's
  * Cropping, CroppingRegionPlanes (data coordinates) and all 27 CroppingRegionFlags.
  *
- * The work is a CPU ray caster over std::thread (vtkSMPTools is sequential in this build);
- * every pixel is computed by one thread alone, so images are identical for any thread count.
+ * The work is a CPU ray caster over std::thread, in the VTK-free Rendering/Core (so not
+ * vtkSMPTools, whose default backend in Debian's build is Sequential although STDThread is
+ * compiled in): rows are handed out one at a time and every pixel is computed by one thread
+ * alone, so images are identical for any thread count.
  * The mathematics is in the VTK-free Rendering/Core (infofusion::render::FusionRayCaster).
  */
 #ifndef vtkFusionVolumeMapper_h

@@ -1,9 +1,16 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 /// \file ParallelFor.h
-/// std::thread based loops. vtkSMPTools is sequential in Debian's ParaView build,
-/// so the core brings its own. Callers must make results independent of the split:
-/// every routine in the core is bit-identical for any thread count.
+/// std::thread based loops, and the one process-wide thread count of the VTK-free cores.
+/// Not vtkSMPTools: the cores include no VTK header, and in Debian's ParaView 5.11 only
+/// vtkSMPTools' default backend is Sequential (STDThread is compiled in, chosen at run
+/// time with VTK_SMP_BACKEND_IN_USE), so its loops would run on one thread unless every
+/// user set that variable. std::thread gives the results and the control the cores need
+/// whatever the backend: the split is ours (contiguous chunks, at most one per thread,
+/// chunk c always [begin + length c / chunks, begin + length (c + 1) / chunks), with a
+/// minimum chunk size), so per-chunk scratch can be sized with parallelChunkCount and
+/// merged in chunk order. Callers must make results independent of the split: every
+/// routine in the core is bit-identical for any thread count.
 #include <algorithm>
 #include <cstdint>
 #include <exception>

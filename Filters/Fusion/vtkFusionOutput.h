@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 /**
- * @class   vtkFusionOutput
- * @brief   what the fusion filters share when they write their output
+ * @namespace vtkFusionOutput
+ * @brief     what the fusion filters share when they write their output
  *
- * Pipeline plumbing common to vtkInformationMeasures and vtkInformationFusion:
- * both inputs' whole extents, A's grid on the output, field-data scalars, and the
- * thread-count guard. Not wrapped.
+ * A namespace of free functions (and the ThreadScope guard), not a class: pipeline
+ * plumbing common to vtkInformationMeasures and vtkInformationFusion (and used by
+ * vtkMultimodalRegistration and vtkMultimodalHeadPhantom): both inputs' whole extents,
+ * A's grid on the output, field-data scalars, and the thread-count guard. Not wrapped.
  */
 #ifndef vtkFusionOutput_h
 #define vtkFusionOutput_h
