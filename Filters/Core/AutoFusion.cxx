@@ -156,50 +156,31 @@ void responsibilities(const Mixture& m, const Precomputed& p, double i, double j
   }
 }
 
-// Cells are summed in fixed blocks, each block's sums added in block order: the result
-// does not depend on the thread count.
-constexpr int64_t kCellBlock = 2048;
-
-/// One EM step: E with the current mixture, then M (means first, then the shared
-/// variance around the new means).
-void emStep(const Cells& cells, Mixture& m, std::vector<double>& resp)
+/// One EM step: E with the current mixture, then M: shares, means, and the shared variance
+/// around the new means from the same sums (sum w r x^2 - 2 mu sum w r x + mu^2 sum w r).
+/// Serial: at most kAutoFitBins^2 cells, a few milliseconds a step, in one fixed order.
+void emStep(const Cells& cells, Mixture& m, std::vector<double>& r)
 {
   const int k = m.size();
-  const int64_t n = static_cast<int64_t>(cells.weight.size());
-  const int64_t blocks = (n + kCellBlock - 1) / kCellBlock;
-  // Per block: weight, sum i, sum j per class.
-  std::vector<double> partial(static_cast<size_t>(blocks) * 3 * k, 0.0);
-  resp.resize(static_cast<size_t>(n) * k);
+  const size_t n = cells.weight.size();
   const Precomputed pre(m);
-  parallelFor(0, blocks, [&](int64_t b0, int64_t b1, int) {
-    for (int64_t b = b0; b < b1; ++b)
-    {
-      double* sums = partial.data() + b * k * 3;
-      for (int64_t c = b * kCellBlock; c < std::min(n, (b + 1) * kCellBlock); ++c)
-      {
-        double* r = resp.data() + c * k;
-        responsibilities(m, pre, cells.i[c], cells.j[c], r);
-        for (int q = 0; q < k; ++q)
-        {
-          const double wr = cells.weight[c] * r[q];
-          sums[3 * q] += wr;
-          sums[3 * q + 1] += wr * cells.i[c];
-          sums[3 * q + 2] += wr * cells.j[c];
-        }
-      }
-    }
-  }, 1);
-  std::vector<double> mass(k, 0.0), sumI(k, 0.0), sumJ(k, 0.0);
-  for (int64_t b = 0; b < blocks; ++b)
+  std::vector<double> mass(k, 0.0), sumI(k, 0.0), sumJ(k, 0.0), sumII(k, 0.0), sumJJ(k, 0.0);
+  r.resize(static_cast<size_t>(k));
+  for (size_t c = 0; c < n; ++c)
   {
+    const double i = cells.i[c], j = cells.j[c];
+    responsibilities(m, pre, i, j, r.data());
     for (int q = 0; q < k; ++q)
     {
-      mass[q] += partial[(b * k + q) * 3 + 0];
-      sumI[q] += partial[(b * k + q) * 3 + 1];
-      sumJ[q] += partial[(b * k + q) * 3 + 2];
+      const double wr = cells.weight[c] * r[q];
+      mass[q] += wr;
+      sumI[q] += wr * i;
+      sumJ[q] += wr * j;
+      sumII[q] += wr * i * i;
+      sumJJ[q] += wr * j * j;
     }
   }
-  double totalMass = 0.0;
+  double totalMass = 0.0, va = 0.0, vb = 0.0;
   for (int q = 0; q < k; ++q)
   {
     totalMass += mass[q];
@@ -212,33 +193,8 @@ void emStep(const Cells& cells, Mixture& m, std::vector<double>& resp)
       m.meanA[q] = sumI[q] / mass[q];
       m.meanB[q] = sumJ[q] / mass[q];
     }
-  }
-  std::vector<double> spread(static_cast<size_t>(blocks) * 2, 0.0);
-  parallelFor(0, blocks, [&](int64_t b0, int64_t b1, int) {
-    for (int64_t b = b0; b < b1; ++b)
-    {
-      double sa = 0.0, sb = 0.0;
-      for (int64_t c = b * kCellBlock; c < std::min(n, (b + 1) * kCellBlock); ++c)
-      {
-        const double* r = resp.data() + c * k;
-        for (int q = 0; q < k; ++q)
-        {
-          const double wr = cells.weight[c] * r[q];
-          const double di = cells.i[c] - m.meanA[q];
-          const double dj = cells.j[c] - m.meanB[q];
-          sa += wr * di * di;
-          sb += wr * dj * dj;
-        }
-      }
-      spread[2 * b] = sa;
-      spread[2 * b + 1] = sb;
-    }
-  }, 1);
-  double va = 0.0, vb = 0.0;
-  for (int64_t b = 0; b < blocks; ++b)
-  {
-    va += spread[2 * b];
-    vb += spread[2 * b + 1];
+    va += sumII[q] - 2.0 * m.meanA[q] * sumI[q] + m.meanA[q] * m.meanA[q] * mass[q];
+    vb += sumJJ[q] - 2.0 * m.meanB[q] * sumJ[q] + m.meanB[q] * m.meanB[q] * mass[q];
   }
   m.varianceA = std::max(kAutoMinimumVariance, va / totalMass);
   m.varianceB = std::max(kAutoMinimumVariance, vb / totalMass);
@@ -275,11 +231,26 @@ AutoFusionRule fitAutoRule(const JointHistogram& joint, int classes, int iterati
   const Cells cells = nonEmptyCells(joint);
   Mixture m = farthestPointStart(cells, classes);
   std::vector<double> scratch; // the responsibilities, reused by every step
-  for (int it = 0; it < iterations; ++it)
+  int steps = 0;
+  while (steps < iterations)
   {
+    const Mixture before = m;
     emStep(cells, m, scratch);
+    ++steps;
+    double moved = 0.0, shifted = 0.0;
+    for (int c = 0; c < m.size(); ++c)
+    {
+      moved = std::max({ moved, std::fabs(m.meanA[c] - before.meanA[c]),
+        std::fabs(m.meanB[c] - before.meanB[c]) });
+      shifted = std::max(shifted, std::fabs(m.share[c] - before.share[c]));
+    }
+    if (moved < kAutoMeanTolerance && shifted < kAutoShareTolerance)
+    {
+      break;
+    }
   }
   AutoFusionRule rule;
+  rule.iterations = steps;
   rule.binsA = joint.binsA;
   rule.binsB = joint.binsB;
   rule.varianceA = m.varianceA;
@@ -353,8 +324,8 @@ std::string AutoFusionRule::describe() const
   std::ostringstream s;
   s.precision(4);
   s << "AUTO: " << this->classes.size()
-    << " classes, a Gaussian mixture with one shared diagonal covariance fitted by EM to the "
-       "foreground joint histogram (sd "
+    << " classes, a Gaussian mixture with one shared diagonal covariance fitted by EM ("
+    << this->iterations << " steps) to the foreground joint histogram (sd "
     << std::sqrt(this->varianceA) << " bins of A, " << std::sqrt(this->varianceB)
     << " bins of B); each class shows the model in which it overlaps the other classes less; "
     << this->shareFromB * 100.0 << "% of the foreground from B. Classes (share, mean bin A, "

@@ -6,8 +6,9 @@
 /// 1. Classes. The foreground joint histogram n(i, j) is modelled as a mixture of
 ///    kAutoClasses Gaussians in bin coordinates, with one diagonal covariance shared by
 ///    every class (a scanner's noise is the same in every tissue), fitted by
-///    kAutoIterations EM steps from a deterministic farthest-point start (the fullest
-///    cell, then each time the cell maximising count x squared distance to the chosen).
+///    EM to convergence (kAutoMeanTolerance) from a deterministic farthest-point start (the
+///    fullest cell, then each time the cell maximising count x squared distance to the
+///    chosen).
 ///    A class whose responsibility for a cell is below e^-60 of the best class's takes
 ///    none of it. Sharing the covariance keeps the partial-volume voxels between two tissues from
 ///    forming broad classes of their own that would swallow small tissues.
@@ -18,14 +19,16 @@
 ///    stands apart in one model and merges with its neighbours in the other, the model
 ///    where it stands apart carries the specific information about it.
 ///    A model of more than kAutoFitBins bins is fitted on its bins merged in groups of
-///    ceil(bins / kAutoFitBins) (the merged cell at the centre of its bins), which bounds
-///    the cost; every fine cell then takes its merged cell's decision.
+///    ceil(bins / kAutoFitBins) (the merged cell at the centre of its bins, in the model's
+///    own bin units), which bounds the cost to kAutoFitBins^2 cells; every fine cell then
+///    takes its merged cell's decision. (At 256 bins, fitting on all of them gives the
+///    same decisions on the phantoms and real pairs of the tests, 4 to 10 times slower.)
 /// 3. Each joint cell takes the class of highest responsibility, and each voxel the
 ///    model of its cell's class. A voxel valid in one model only takes that model;
 ///    valid in neither, A (as every strategy).
 ///
-/// Everything is computed from the integer histogram in a fixed order, so the rule is
-/// deterministic and the same for any thread count and any MPI split.
+/// Everything is computed serially from the integer histogram in a fixed order, so the
+/// rule is deterministic and the same for any thread count and any MPI split.
 #include "JointHistogram.h"
 #include "Quantization.h"
 
@@ -37,8 +40,13 @@ namespace infofusion
 {
 
 constexpr int kAutoClasses = 6;
-constexpr int kAutoIterations = 100;
-constexpr int kAutoFitBins = 256;
+/// EM stops when no class mean moves by kAutoMeanTolerance bins or more and no share by
+/// kAutoShareTolerance or more in a step, or after kAutoIterations steps.
+constexpr int kAutoIterations = 2000;
+constexpr double kAutoMeanTolerance = 1e-3;
+constexpr double kAutoShareTolerance = 1e-6;
+/// Bins per model the mixture is fitted on (the cost bound; see below).
+constexpr int kAutoFitBins = 64;
 /// Floor of the shared variance, in squared bins (a guard for a histogram with all
 /// voxels in one bin per model; a bin's own quantization variance is 1/12).
 constexpr double kAutoMinimumVariance = 0.25;
@@ -63,6 +71,8 @@ struct AutoFusionRule
   /// Per joint cell (i * binsB + j): 0 = A, 1 = B. Cells with no voxel show A (or their
   /// merged cell's model).
   std::vector<uint8_t> cellShows;
+  /// EM steps made (at most kAutoIterations).
+  int iterations = 0;
   /// The share of the histogram's voxels shown from B.
   double shareFromB = 0.0;
   /// A readable statement of the rule and its classes (field data AutoRule).

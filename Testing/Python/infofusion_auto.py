@@ -6,9 +6,11 @@ import numpy as np
 
 DEVIATIONS = 6.0
 CLASSES = 6
-ITERATIONS = 100
+ITERATIONS = 2000
+MEAN_TOLERANCE = 1e-3
+SHARE_TOLERANCE = 1e-6
 MIN_VARIANCE = 0.25
-FIT_BINS = 256
+FIT_BINS = 64
 
 
 def boundary_mask(shape):
@@ -98,7 +100,10 @@ def fit_auto_rule(joint, classes=CLASSES, iterations=ITERATIONS):
     mean_a, mean_b = np.array(mean_a), np.array(mean_b)
     share = np.full(k, 1.0 / k)
     var_a = var_b = 4.0
-    for _ in range(iterations):
+    steps = 0
+    while steps < iterations:
+        before = (mean_a.copy(), mean_b.copy(), share.copy())
+        steps += 1
         r = _responsibilities(i, j, share, mean_a, mean_b, var_a, var_b)
         wr = r * weight[:, None]
         mass = wr.sum(0)
@@ -108,6 +113,9 @@ def fit_auto_rule(joint, classes=CLASSES, iterations=ITERATIONS):
         mean_b = np.where(live, (wr * j[:, None]).sum(0) / np.where(live, mass, 1), mean_b)
         var_a = max(MIN_VARIANCE, float((wr * (i[:, None] - mean_a[None]) ** 2).sum() / mass.sum()))
         var_b = max(MIN_VARIANCE, float((wr * (j[:, None] - mean_b[None]) ** 2).sum() / mass.sum()))
+        moved = max(np.abs(mean_a - before[0]).max(), np.abs(mean_b - before[1]).max())
+        if moved < MEAN_TOLERANCE and np.abs(share - before[2]).max() < SHARE_TOLERANCE:
+            break
     confusion = np.zeros((k, 2))
     for c in range(k):
         others = np.arange(k) != c
@@ -118,7 +126,7 @@ def fit_auto_rule(joint, classes=CLASSES, iterations=ITERATIONS):
     coarse_table = np.zeros(coarse.shape, np.uint8)
     coarse_table[I, J] = shows[np.argmax(r, 1)]
     table = coarse_table[np.arange(bins_a)[:, None] // fa, np.arange(bins_b)[None, :] // fb]
-    return {"share": share, "mean_a": mean_a, "mean_b": mean_b, "var_a": var_a, "var_b": var_b,
+    return {"iterations": steps, "share": share, "mean_a": mean_a, "mean_b": mean_b, "var_a": var_a, "var_b": var_b,
             "confusion": confusion, "shows": shows, "table": table}
 
 
