@@ -97,6 +97,17 @@ points = expect_error(lambda: InformationFusion(InputA=left, InputB=right), "for
                       "no foreground overlap (a warning; the output is still defined)", kind="WARNING")
 check.check(points == np.prod(big), "no foreground overlap: the output is produced")
 
+# A threshold set while the automatic threshold is on is reported, not silently ignored.
+points = expect_error(lambda: InformationFusion(InputA=good_a, InputB=good_b, Strategy="MILTT",  # noqa: F821
+                                                AutomaticThreshold=1, Threshold=2.5),
+                      "Threshold = 2.5 is not used", "Threshold set under AutomaticThreshold (a warning)",
+                      kind="WARNING")
+check.check(points == np.prod(dims), "Threshold under AutomaticThreshold: the output is produced")
+with MessageCapture() as capture:
+    fetch_image(InformationFusion(InputA=good_a, InputB=good_b, Strategy="MILTT", AutomaticThreshold=0,  # noqa: F821
+                                  Threshold=2.5))
+check.check("is not used" not in capture.output, "Threshold with AutomaticThreshold off: no warning")
+
 # An unknown strategy: the enumeration domain refuses it in pvpython ...
 expect_error(lambda: InformationFusion(InputA=good_a, InputB=good_b, Strategy="MAXENT"),  # noqa: F821
              "MAXENT", "unknown strategy string")
@@ -114,11 +125,12 @@ def open_missing():
 
 
 expect_error(open_missing, "does_not_exist", "missing file")
-truncated = os.path.join(args.output, "cut5000.nii.gz")  # the name must not contain the expected word
-with open(os.path.join(args.data, "stroke_T1.nii.gz"), "rb") as f:
-    head = f.read(5000)
-with open(truncated, "wb") as f:
-    f.write(head)
-expect_error(lambda: simple.OpenDataFile(truncated), "truncated", "truncated .nii.gz")
+if check.has_data(args, "truncated .nii.gz", "stroke_T1.nii.gz"):
+    truncated = os.path.join(args.output, "cut5000.nii.gz")  # the name must not contain the expected word
+    with open(os.path.join(args.data, "stroke_T1.nii.gz"), "rb") as f:
+        head = f.read(5000)
+    with open(truncated, "wb") as f:
+        f.write(head)
+    expect_error(lambda: simple.OpenDataFile(truncated), "truncated", "truncated .nii.gz")
 
 check.close()
