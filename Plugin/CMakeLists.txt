@@ -1,11 +1,12 @@
 # One plugin, InfoFusion, holding a module per pipeline stage (docs/architecture.md): the
-# reader (IO), the registration, the phantom (Sources), the measure and fusion filters
-# (Fusion), the fused volume mapper (Rendering), its ParaView representation, the colour
-# preset, the VTK-free Common library they share, and every server-manager XML.
+# reader and writer (IO), the registration, the phantom (Sources), the measure and fusion
+# filters (Fusion), the fused volume mapper (Rendering), its ParaView representation, the
+# colour preset, the VTK-free Common library they share, and every server-manager XML.
 set(infofusion_xml_dir "${CMAKE_CURRENT_SOURCE_DIR}/../xml")
 
 set(infofusion_xml
   "${infofusion_xml_dir}/MedicalImageReader.xml"
+  "${infofusion_xml_dir}/MedicalImageWriter.xml"
   "${infofusion_xml_dir}/MultimodalHeadPhantom.xml"
   "${infofusion_xml_dir}/IntensityQuantization.xml"
   "${infofusion_xml_dir}/InformationMeasures.xml"

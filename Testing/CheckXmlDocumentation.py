@@ -1,6 +1,6 @@
 """Every proxy and every property in the plugin's server-manager XML carries a
 non-empty <Documentation> (issue 2), and every proxy shows in the InfoFusion menu or is
-a reader registered with ParaView's reader factory."""
+a reader or writer registered with ParaView's reader or writer factory."""
 import glob
 import sys
 import xml.etree.ElementTree as ET
@@ -25,8 +25,10 @@ for path in files:
             hints = proxy.find("Hints")
             # Representations are chosen in a view's representation list, not from a menu.
             if group.get("name") != "representations" and (
-                    hints is None or (hints.find("ShowInMenu") is None and hints.find("ReaderFactory") is None)):
-                problems.append(f"{path}: proxy {name} is neither in a menu nor a registered reader")
+                    hints is None or all(hints.find(tag) is None for tag in
+                                         ("ShowInMenu", "ReaderFactory", "WriterFactory"))):
+                problems.append(f"{path}: proxy {name} is neither in a menu nor a registered "
+                                "reader or writer")
             for prop in proxy:
                 if prop.tag not in PROPERTY_TAGS or prop.get("panel_visibility") == "never":
                     continue

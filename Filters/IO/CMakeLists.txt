@@ -1,11 +1,13 @@
-# Read: the ITK medical image reader, and its header validation (MedicalImageHeader),
-# VTK- and ITK-free (Testing/Fuzz fuzzes it on raw bytes). ITK stays in the .cxx file.
+# Read and write: the ITK medical image reader and writer, and the reader's header
+# validation (MedicalImageHeader), VTK- and ITK-free (Testing/Fuzz fuzzes it on raw bytes).
+# ITK stays in the .cxx files.
 vtk_module_add_module(InfoFusion::IO
-  CLASSES vtkMedicalImageReader
+  CLASSES vtkMedicalImageReader vtkMedicalImageWriter
   SOURCES MedicalImageHeader.cxx
   PRIVATE_HEADERS MedicalImageHeader.h)
 
+# zlib comes with ITK's libraries (the writer's parallel gzip of .nii.gz uses std::thread).
 vtk_module_link(InfoFusion::IO
-  PRIVATE ${ITK_LIBRARIES})
+  PRIVATE ${ITK_LIBRARIES} Threads::Threads)
 vtk_module_include(InfoFusion::IO
   PRIVATE ${ITK_INCLUDE_DIRS})

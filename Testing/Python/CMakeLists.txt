@@ -25,6 +25,7 @@ endfunction ()
 
 include("${CMAKE_CURRENT_SOURCE_DIR}/FilterTests.cmake")
 include("${CMAKE_CURRENT_SOURCE_DIR}/ReaderTests.cmake")
+include("${CMAKE_CURRENT_SOURCE_DIR}/WriterTests.cmake")
 include("${CMAKE_CURRENT_SOURCE_DIR}/PhantomTests.cmake")
 include("${CMAKE_CURRENT_SOURCE_DIR}/RegistrationTests.cmake")
 include("${CMAKE_CURRENT_SOURCE_DIR}/ReliabilityTests.cmake")
