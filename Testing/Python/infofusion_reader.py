@@ -160,7 +160,7 @@ def nrrd_header(volume, spacing, origin, direction, encoding="raw", data_file=No
     nz, ny, nx = volume.shape[-3:]
     axes = [np.asarray(direction)[:, i] * spacing[i] for i in range(3)]
     vectors = " ".join("(" + ",".join(repr(float(v)) for v in axis) + ")" for axis in axes)
-    lines = ["NRRD0004", "# written by test_reader_support.py", f"type: {types[volume.dtype]}",
+    lines = ["NRRD0004", "# written by infofusion_reader.py", f"type: {types[volume.dtype]}",
              "dimension: 3", "space: left-posterior-superior",
              "sizes: " + (sizes or f"{nx} {ny} {nz}"), "space directions: " + vectors,
              "kinds: " + (kinds or "domain domain domain"), "endian: little",

@@ -7,7 +7,7 @@ import shutil
 import numpy as np
 
 from infofusion_testing import Checker, fetch_image, load_plugin, parse_args
-from test_reader_support import geometry, voxels
+from infofusion_reader import geometry, voxels
 
 
 def extra(parser):

@@ -16,8 +16,8 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from infofusion_testing import Checker, parse_args
-from test_reader_support import (add_child_arguments, child_main, metaimage_header,
-                                 nifti_header_bytes, nrrd_header, rotation, run_children)
+from infofusion_reader import (add_child_arguments, child_main, metaimage_header,
+                               nifti_header_bytes, nrrd_header, rotation, run_children)
 
 
 def extra(parser):

@@ -3,7 +3,7 @@ item 5). ITK 5.2 reads NIfTI through niftilib, whose nifti_read_buffer replaces 
 and infinite float32/float64 voxel with 0; the reader reads a float NIfTI's voxels itself.
 
 Small volumes holding NaN, +inf, -inf, -0, the float extremes and a denormal are written with
-numpy and hand-made headers (test_reader_support) as .nii, .nii.gz (both byte orders, float32
+numpy and hand-made headers (infofusion_reader) as .nii, .nii.gz (both byte orders, float32
 and float64, with and without scl_slope/scl_inter, 4-D), .nrrd (raw, gzip), .nhdr, .mha
 (raw, zlib) and .mhd, read back with OpenDataFile and compared bit for bit; a scaled file is
 compared with double(raw) * slope + inter cast to the voxel type, as ITK computes it. A
@@ -14,8 +14,8 @@ import os
 import numpy as np
 
 from infofusion_testing import Checker, MessageCapture, fetch_image, load_plugin, parse_args
-from test_reader_support import (geometry, rotation, voxels, write_metaimage, write_nifti,
-                                 write_nrrd)
+from infofusion_reader import (geometry, rotation, voxels, write_metaimage, write_nifti,
+                               write_nrrd)
 
 args = parse_args()
 simple = load_plugin(args, globals())

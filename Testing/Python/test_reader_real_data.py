@@ -5,7 +5,7 @@ import os
 import numpy as np
 
 from infofusion_testing import Checker, fetch_image, load_plugin, parse_args
-from test_reader_support import geometry, nifti_lps_geometry, read_nifti, voxels
+from infofusion_reader import geometry, nifti_lps_geometry, read_nifti, voxels
 
 args = parse_args()
 simple = load_plugin(args, globals())

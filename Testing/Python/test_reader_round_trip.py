@@ -7,8 +7,8 @@ import os
 import numpy as np
 
 from infofusion_testing import Checker, fetch_image, load_plugin, parse_args
-from test_reader_support import (geometry, rotation, voxels, write_metaimage, write_nifti,
-                                 write_nrrd)
+from infofusion_reader import (geometry, rotation, voxels, write_metaimage, write_nifti,
+                               write_nrrd)
 
 args = parse_args()
 simple = load_plugin(args, globals())

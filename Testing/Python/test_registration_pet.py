@@ -30,8 +30,8 @@ import os
 import numpy as np
 
 from infofusion_testing import Checker, field_value, load_plugin, parse_args
-from test_registration_support import (apply, matrix_text, moving_image, read_volume, register,
-                                       rotation, target_registration_error, transform_about)
+from infofusion_registration import (apply, matrix_text, moving_image, read_volume, register,
+                                     rotation, target_registration_error, transform_about)
 
 args = parse_args()
 simple = load_plugin(args, globals())

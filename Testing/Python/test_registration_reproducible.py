@@ -7,8 +7,8 @@ import time
 import numpy as np
 
 from infofusion_testing import Checker, MessageCapture, load_plugin, parse_args, point_array
-from test_registration_support import (matrix_text, moving_image, read_volume, register,
-                                       rotation, transform_about)
+from infofusion_registration import (matrix_text, moving_image, read_volume, register,
+                                     rotation, transform_about)
 
 args = parse_args()
 simple = load_plugin(args, globals())
@@ -42,7 +42,7 @@ for kind in ("Rigid", "Affine"):
 # order they finish, so only a tolerance holds: about 1e-3 mm is seen (the optimizer's
 # step-halving decisions amplify last-digit differences, bounded by the last step length);
 # 0.05 mm is asserted, over the fixed image's corners (the farthest points).
-from test_registration_support import apply  # noqa: E402
+from infofusion_registration import apply  # noqa: E402
 
 corners = t1.corners()
 threaded = [register(MultimodalRegistration, t1_reader, moving, TransformType=kind,

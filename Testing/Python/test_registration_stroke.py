@@ -9,8 +9,8 @@ import os
 import numpy as np
 
 from infofusion_testing import Checker, fetch_image, field_value, load_plugin, parse_args
-from test_registration_support import (matrix_text, moving_image, read_volume, register,
-                                       rotation, target_registration_error, transform_about)
+from infofusion_registration import (matrix_text, moving_image, read_volume, register,
+                                     rotation, target_registration_error, transform_about)
 
 args = parse_args()
 simple = load_plugin(args, globals())
