@@ -3,7 +3,8 @@
 /// \file RealDataVolume.h
 /// For the real-data tests: a volume of ../shared/data (INFOFUSION_DATA_DIR) read once
 /// through ITK as float, with the NIfTI scaling applied. ITK stays in the tests; the core
-/// never sees it.
+/// never sees it. A test that needs volumes starts with INFOFUSION_REQUIRE_REAL_DATA(...):
+/// without them (a fresh machine) it is skipped, saying which file is missing.
 #include "GridShape.h"
 
 #include <itkImage.h>
@@ -14,6 +15,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 #include <string>
 #include <vector>
@@ -27,6 +29,28 @@ struct RealDataVolume
   GridShape shape;
 };
 
+inline std::string realDataPath(const std::string& name)
+{
+  const char* dir = std::getenv("INFOFUSION_DATA_DIR");
+  return std::string(dir ? dir : "../shared/data") + "/" + name;
+}
+
+/// Why a test needing these volumes cannot run ("" when every one is there).
+inline std::string missingRealData(std::initializer_list<const char*> names)
+{
+  std::string missing;
+  for (const char* name : names)
+  {
+    if (!std::ifstream(realDataPath(name)).good())
+    {
+      missing += (missing.empty() ? "" : ", ") + realDataPath(name);
+    }
+  }
+  return missing.empty() ? missing
+                         : "missing real data " + missing +
+      " (../shared/data, or INFOFUSION_DATA_DIR): this test needs it";
+}
+
 inline const RealDataVolume& loadRealData(const std::string& name)
 {
   static std::map<std::string, RealDataVolume> cache;
@@ -35,8 +59,7 @@ inline const RealDataVolume& loadRealData(const std::string& name)
   {
     return found->second;
   }
-  const char* dir = std::getenv("INFOFUSION_DATA_DIR");
-  const std::string path = std::string(dir ? dir : "../shared/data") + "/" + name;
+  const std::string path = realDataPath(name);
   if (!std::ifstream(path).good())
   {
     ADD_FAILURE() << "missing real data file " << path << " (set INFOFUSION_DATA_DIR)";
@@ -57,3 +80,27 @@ inline const RealDataVolume& loadRealData(const std::string& name)
 }
 
 } // namespace infofusion
+
+/// INFOFUSION_REQUIRE_DATA=1 (set by .ci/run): absent real volumes fail, not skip.
+inline bool realDataRequired()
+{
+  const char* value = std::getenv("INFOFUSION_REQUIRE_DATA");
+  return value && std::string(value) == "1";
+}
+
+/// Skips the calling test (GTEST_SKIP, so ctest reports it as skipped), saying which
+/// files are missing, unless every named volume of the real data is there; fails it
+/// instead under INFOFUSION_REQUIRE_DATA=1.
+#define INFOFUSION_REQUIRE_REAL_DATA(...)                                                   \
+  do                                                                                        \
+  {                                                                                         \
+    const std::string infofusionMissing = ::infofusion::missingRealData({ __VA_ARGS__ });   \
+    if (!infofusionMissing.empty() && ::infofusion::realDataRequired())                     \
+    {                                                                                       \
+      FAIL() << infofusionMissing << " (INFOFUSION_REQUIRE_DATA=1)";                        \
+    }                                                                                       \
+    if (!infofusionMissing.empty())                                                         \
+    {                                                                                       \
+      GTEST_SKIP() << infofusionMissing;                                                    \
+    }                                                                                       \
+  } while (0)

@@ -150,16 +150,19 @@ void checkIdentities(const std::string& nameA, const std::string& nameB)
 
 TEST(ChannelIdentitiesRealData, StrokeT1WithFlair)
 {
+  INFOFUSION_REQUIRE_REAL_DATA("stroke_T1.nii.gz", "stroke_FLAIR.nii.gz");
   checkIdentities("stroke_T1.nii.gz", "stroke_FLAIR.nii.gz");
 }
 
 TEST(ChannelIdentitiesRealData, SpmT1WithPet)
 {
+  INFOFUSION_REQUIRE_REAL_DATA("spm_avg152T1.nii.gz", "spm_PET.nii.gz");
   checkIdentities("spm_avg152T1.nii.gz", "spm_PET.nii.gz");
 }
 
 TEST(ChannelIdentitiesRealData, MapsFollowTheTables)
 {
+  INFOFUSION_REQUIRE_REAL_DATA("stroke_T1.nii.gz", "stroke_FLAIR.nii.gz");
   const Volume& va = load("stroke_T1.nii.gz");
   const Volume& vb = load("stroke_FLAIR.nii.gz");
   const Pair p = measure(va, vb, 256);
@@ -270,6 +273,7 @@ bool sameBits(const std::vector<T>& x, const std::vector<T>& y)
 
 TEST(ChannelIdentitiesRealData, BitIdenticalForOneAndTwoThreads)
 {
+  INFOFUSION_REQUIRE_REAL_DATA("stroke_T1.nii.gz", "stroke_FLAIR.nii.gz");
   const Volume& va = load("stroke_T1.nii.gz");
   const Volume& vb = load("stroke_FLAIR.nii.gz");
   const Everything one = runAll(va, vb, 1);
@@ -343,6 +347,7 @@ double timePipeline(const std::vector<T>& a, const std::vector<T>& b, int thread
 
 TEST(ChannelIdentitiesRealData, TimingReport)
 {
+  INFOFUSION_REQUIRE_REAL_DATA("stroke_T1.nii.gz", "stroke_FLAIR.nii.gz");
   // Prints, does not assert a time: the machine is shared.
   const Volume& va = load("stroke_T1.nii.gz");
   const Volume& vb = load("stroke_FLAIR.nii.gz");

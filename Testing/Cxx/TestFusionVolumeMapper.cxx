@@ -31,6 +31,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <fstream>
 #include <string>
 
 namespace
@@ -56,6 +57,23 @@ vtkSmartPointer<vtkImageData> PhantomFusion()
     cached->ShallowCopy(fusion->GetOutput());
   }
   return cached;
+}
+
+/// Why the stroke pair cannot be read ("" when both files are there).
+std::string MissingStrokePair()
+{
+  const std::string data = testing_images::Environment("INFOFUSION_DATA_DIR", INFOFUSION_DATA_DIR_DEFAULT);
+  std::string missing;
+  for (const char* name : { "/stroke_T1.nii.gz", "/stroke_FLAIR.nii.gz" })
+  {
+    if (!std::ifstream(data + name).good())
+    {
+      missing += (missing.empty() ? "" : ", ") + data + name;
+    }
+  }
+  return missing.empty() ? missing
+                         : "missing real data " + missing +
+      " (../shared/data, or INFOFUSION_DATA_DIR): this test needs it";
 }
 
 vtkSmartPointer<vtkImageData> StrokeFusion(const char* strategy)
@@ -299,6 +317,16 @@ TEST(FusionVolumeMapper, PhantomShadedBaseline)
 
 TEST(FusionVolumeMapper, StrokeTwoStrategiesBaselines)
 {
+  const std::string missing = MissingStrokePair();
+  const char* required = std::getenv("INFOFUSION_REQUIRE_DATA"); // .ci/run: fail instead
+  if (!missing.empty() && required && std::string(required) == "1")
+  {
+    FAIL() << missing << " (INFOFUSION_REQUIRE_DATA=1)";
+  }
+  if (!missing.empty())
+  {
+    GTEST_SKIP() << missing;
+  }
   const auto miltt = StrokeFusion("MILTT");
   const auto nmer = StrokeFusion("NMER");
   Scene first(miltt);

@@ -93,6 +93,7 @@ Result measure(const QuantizedModel& m, const GridShape& s)
 
 TEST(HigherOrderRealData, SlabMatchesBruteForceAt256Bins)
 {
+  INFOFUSION_REQUIRE_REAL_DATA("stroke_T1.nii.gz");
   const Volume& t1 = load("stroke_T1.nii.gz");
   ASSERT_EQ(t1.shape.nx, 124);
   ASSERT_EQ(t1.shape.ny, 160);
@@ -136,6 +137,7 @@ TEST(HigherOrderRealData, SlabMatchesBruteForceAt256Bins)
 
 TEST(HigherOrderRealData, OneAndTwoThreadsAreBitIdentical)
 {
+  INFOFUSION_REQUIRE_REAL_DATA("stroke_T1.nii.gz");
   const Volume& t1 = load("stroke_T1.nii.gz");
   for (int bins : { 16, 256 })
   {
@@ -176,6 +178,7 @@ TEST(HigherOrderRealData, OneAndTwoThreadsAreBitIdentical)
 
 TEST(HigherOrderRealData, FourThousandBinsOnARealCT)
 {
+  INFOFUSION_REQUIRE_REAL_DATA("invesalius_cranium_CT.nii.gz");
   // The CT spans -1024..2986 HU, so 4096 bins keep nearly every distinct value apart.
   const Volume& ct = load("invesalius_cranium_CT.nii.gz");
   ASSERT_EQ(ct.shape.voxelCount(), 256 * 256 * 108);

@@ -19,7 +19,9 @@ function (infofusion_add_pvpython_test name script)
   if (NOT arg_TIMEOUT)
     set(arg_TIMEOUT 600)
   endif ()
-  set_tests_properties("Python.${name}" PROPERTIES TIMEOUT ${arg_TIMEOUT}
+  # 77: the test (or part of it) needs ../shared/data, which is absent
+  # (infofusion_testing.SKIP_RETURN_CODE): reported as skipped, with the reason it printed.
+  set_tests_properties("Python.${name}" PROPERTIES TIMEOUT ${arg_TIMEOUT} SKIP_RETURN_CODE 77
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR};INFOFUSION_NUM_THREADS=2")
 endfunction ()
 

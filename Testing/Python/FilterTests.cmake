@@ -25,4 +25,3 @@ infofusion_add_pvpython_test(AutoNumpy test_auto_numpy.py)
 # the default output taking each model for at least 10% of the foreground. It needs
 # ../shared/data and exits 77 (skipped) without it.
 infofusion_add_pvpython_test(RealDataTable test_real_data_table.py)
-set_tests_properties(Python.RealDataTable PROPERTIES SKIP_RETURN_CODE 77)

@@ -5,7 +5,6 @@ infofusion_add_pvpython_test(ContactSheetStroke contact_sheet_stroke.py RENDERIN
 # AUTO's default output on the real-data table's pairs (issue 11): a slice and 3D each. It
 # needs ../shared/data and exits 77 (skipped) without it.
 infofusion_add_pvpython_test(ContactSheetAuto contact_sheet_auto.py RENDERING)
-set_tests_properties(Python.ContactSheetAuto PROPERTIES SKIP_RETURN_CODE 77)
 
 # The real paraview executable: both plugins load, the stroke pair's readers and the fusion
 # sit in the pipeline browser, the fused volume is drawn, and the InfoFusion toolbar button
@@ -18,4 +17,4 @@ add_test(NAME Gui.FusionWorkspace
           --plugin-dir "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-5.11/plugins"
           --data "${INFOFUSION_DATA_DIR}" --output "${CMAKE_CURRENT_BINARY_DIR}/Gui.FusionWorkspace"
           --timeout 400 --require-fusion-volume)
-set_tests_properties(Gui.FusionWorkspace PROPERTIES TIMEOUT 450)
+set_tests_properties(Gui.FusionWorkspace PROPERTIES TIMEOUT 450 SKIP_RETURN_CODE 77)

@@ -12,7 +12,6 @@ colours. Exits 77 (ctest SKIP_RETURN_CODE) when ../shared/data is absent.
         --plugin InfoFusion.so --data ../shared/data --output out/
 """
 import os
-import sys
 
 import numpy as np
 from vtkmodules.util import numpy_support
@@ -21,9 +20,9 @@ from vtkmodules.vtkIOImage import vtkPNGReader, vtkPNGWriter
 from vtkmodules.vtkRenderingCore import vtkTextProperty, vtkTextRenderer
 import vtkmodules.vtkRenderingFreeType  # noqa: F401  (the text renderer's implementation)
 
-from infofusion_testing import Checker, fetch_image, load_plugin, parse_args, point_array
+from infofusion_testing import (Checker, fetch_image, load_plugin, parse_args,
+                                point_array, require_data)
 
-SKIP = 77
 PAIRS = [("stroke T1 / FLAIR", "stroke_T1.nii.gz", "stroke_FLAIR.nii.gz"),
          ("avg152T1 / PET", "spm_avg152T1.nii.gz", "spm_PET.nii.gz"),
          ("avg152T1 / SPECT (mirrored)", "spm_avg152T1.nii.gz", "spm_SPECT.nii.gz"),
@@ -36,10 +35,7 @@ BACKGROUND = (32, 32, 40)
 RENDER_BACKGROUND = (0.0, 0.0, 0.0)
 
 args = parse_args()
-missing = [name for _, a, b in PAIRS for name in (a, b) if name and not os.path.exists(os.path.join(args.data, name))]
-if missing:
-    print(f"SKIP: {args.data} lacks {', '.join(sorted(set(missing)))}")
-    sys.exit(SKIP)
+require_data(args, *sorted({name for _, a, b in PAIRS for name in (a, b) if name}))
 simple = load_plugin(args, globals())
 check = Checker()
 

@@ -19,7 +19,8 @@ from vtkmodules.vtkIOImage import vtkPNGReader, vtkPNGWriter
 from vtkmodules.vtkRenderingCore import vtkTextProperty, vtkTextRenderer
 import vtkmodules.vtkRenderingFreeType  # noqa: F401  (the text renderer's implementation)
 
-from infofusion_testing import Checker, fetch_image, load_plugin, parse_args, point_array
+from infofusion_testing import (Checker, fetch_image, load_plugin, parse_args,
+                                point_array, require_data)
 
 STRATEGIES = ["MCE", "NMCE", "MMI", "NMMI", "MER", "NMER", "MEE", "NMEE",
               "CEMTT", "CELTT", "MIMTT", "MILTT", "ERMTT", "ERLTT", "EEMTT", "EELTT",
@@ -34,6 +35,7 @@ RENDER_BACKGROUND = (0.0, 0.0, 0.0)
 
 args = parse_args(lambda p: p.add_argument("--fused-representation", default="auto",
                                            choices=["auto", "Fusion Volume", "Volume"]))
+require_data(args, "stroke_T1.nii.gz", "stroke_FLAIR.nii.gz")
 simple = load_plugin(args, globals())
 check = Checker()
 

@@ -9,6 +9,37 @@ import sys
 
 import numpy as np
 
+# The exit status of a test that could not run, all or part of it, because the real volumes
+# of ../shared/data (--data) are absent, as on a fresh machine: every Python test has it as
+# its ctest SKIP_RETURN_CODE (CMakeLists.txt), so ctest reports it as Skipped, with the
+# reason the test printed. .ci/run requires the data (scripts/test.sh checks it first).
+SKIP_RETURN_CODE = 77
+
+
+def missing_data(args, *names):
+    """Those of `names` (files of the real volumes) that args.data lacks."""
+    return [name for name in names if not os.path.exists(os.path.join(args.data, name))]
+
+
+def missing_data_reason(args, missing):
+    return f"{args.data} lacks {', '.join(missing)} (the real volumes of ../shared/data)"
+
+
+def data_required():
+    """INFOFUSION_REQUIRE_DATA=1 (set by .ci/run): absent real volumes fail, not skip."""
+    return os.environ.get("INFOFUSION_REQUIRE_DATA") == "1"
+
+
+def require_data(args, *names):
+    """Exits with SKIP_RETURN_CODE, saying why, unless args.data holds every one of `names`
+    (exits 1 instead under INFOFUSION_REQUIRE_DATA=1). Call it before loading the plugin:
+    a whole test that needs the real volumes."""
+    missing = missing_data(args, *names)
+    if missing:
+        word = "FAIL" if data_required() else "SKIP"
+        print(f"{word}: {missing_data_reason(args, missing)}; this test needs them", flush=True)
+        sys.exit(1 if data_required() else SKIP_RETURN_CODE)
+
 
 def parse_args(extra=None):
     parser = argparse.ArgumentParser()
@@ -63,6 +94,7 @@ class Checker:
     def __init__(self):
         self.failures = []
         self.checks = 0
+        self.skipped = []
 
     def check(self, condition, message):
         self.checks += 1
@@ -70,8 +102,23 @@ class Checker:
             self.failures.append(message)
             print("FAIL:", message)
 
+    def has_data(self, args, part, *names):
+        """True when args.data holds every one of `names`; otherwise records that `part` of
+        the test did not run, so that close() reports the test as skipped (unless
+        something else failed)."""
+        missing = missing_data(args, *names)
+        if missing and data_required():
+            self.check(False, f"{part}: {missing_data_reason(args, missing)} (INFOFUSION_REQUIRE_DATA=1)")
+        elif missing:
+            self.skipped.append(f"{part}: {missing_data_reason(args, missing)}")
+            print("SKIP:", self.skipped[-1], flush=True)
+        return not missing
+
     def close(self):
         print(f"{self.checks} checks, {len(self.failures)} failed")
+        if not self.failures and self.skipped:
+            print(f"SKIP: the other checks passed; not run: {'; '.join(self.skipped)}", flush=True)
+            sys.exit(SKIP_RETURN_CODE)
         sys.exit(1 if self.failures else 0)
 
 

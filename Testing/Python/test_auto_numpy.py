@@ -246,12 +246,9 @@ def check_pair(label, a_port, b_port):
 phantom = MultimodalHeadPhantom()  # noqa: F821
 check_pair("phantom CT/MR", simple.OutputPort(phantom, 0), simple.OutputPort(phantom, 1))
 
-t1_path = os.path.join(args.data, "stroke_T1.nii.gz")
-flair_path = os.path.join(args.data, "stroke_FLAIR.nii.gz")
-if os.path.exists(t1_path) and os.path.exists(flair_path):
-    check_pair("stroke T1/FLAIR", simple.OpenDataFile(t1_path), simple.OpenDataFile(flair_path))
-else:
-    print(f"SKIP: the stroke pair ({t1_path}) is absent; only the phantom and synthetic cases ran")
+if check.has_data(args, "the stroke pair", "stroke_T1.nii.gz", "stroke_FLAIR.nii.gz"):
+    check_pair("stroke T1/FLAIR", simple.OpenDataFile(os.path.join(args.data, "stroke_T1.nii.gz")),
+               simple.OpenDataFile(os.path.join(args.data, "stroke_FLAIR.nii.gz")))
 
 
 # (e) SPEC 11's four background cases, on small synthetic pairs (x fastest: arrays (nz, ny, nx)).

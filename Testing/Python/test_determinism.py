@@ -49,11 +49,10 @@ def output_hashes(image):
 
 
 phantom = MultimodalHeadPhantom(Dimensions=[96, 96, 72])  # noqa: F821
-datasets = {
-    "phantom": (simple.OutputPort(phantom, 0), simple.OutputPort(phantom, 1)),
-    "stroke": (simple.OpenDataFile(os.path.join(args.data, "stroke_T1.nii.gz")),
-               simple.OpenDataFile(os.path.join(args.data, "stroke_FLAIR.nii.gz"))),
-}
+datasets = {"phantom": (simple.OutputPort(phantom, 0), simple.OutputPort(phantom, 1))}
+if check.has_data(args, "the stroke pair", "stroke_T1.nii.gz", "stroke_FLAIR.nii.gz"):
+    datasets["stroke"] = (simple.OpenDataFile(os.path.join(args.data, "stroke_T1.nii.gz")),
+                          simple.OpenDataFile(os.path.join(args.data, "stroke_FLAIR.nii.gz")))
 settings = {"Bins": 256, "CollapseMinA": 5.0, "CollapseMaxA": 2.0, "CollapseMinB": 1.0,
             "CollapseMaxB": 10.0, "Threshold": 1.0, "AutomaticThreshold": 0}
 runs = [(1, 0), (2, 0), (1, 1), (2, 1)]  # (NumberOfThreads, run)

@@ -229,40 +229,41 @@ rep.ScalarOpacityFunction = opacity_a
 # An image with a direction matrix (stroke T1/FLAIR, as read, x and y flipped): ParaView's
 # cropping box is physical, so the whole box crops nothing and half of it keeps some.
 simple.Hide(fusion, view)
-stroke = InformationFusion(  # noqa: F821
-    InputA=simple.OpenDataFile(os.path.join(args.data, "stroke_T1.nii.gz")),
-    InputB=simple.OpenDataFile(os.path.join(args.data, "stroke_FLAIR.nii.gz")),
-    Strategy="MILTT", Foreground="All")
-stroke_rep = simple.Show(stroke, view)
-stroke_rep.SetRepresentationType("Fusion Volume")
-simple.ColorBy(stroke_rep, ("POINTS", "stroke_T1"))
-stroke_rep.RescaleTransferFunctionToDataRange(True)
-for tf in (simple.GetColorTransferFunction("stroke_FLAIR"), simple.GetOpacityTransferFunction("stroke_FLAIR")):
-    tf.RescaleTransferFunction(0.0, 255.0)
-stroke_rep.LookupTableB = simple.GetColorTransferFunction("stroke_FLAIR")
-stroke_rep.ScalarOpacityFunctionB = simple.GetOpacityTransferFunction("stroke_FLAIR")
-stroke_bounds = stroke.GetDataInformation().GetBounds()
-centre = [0.5 * (stroke_bounds[2 * i] + stroke_bounds[2 * i + 1]) for i in range(3)]
-view.CameraFocalPoint = centre  # from above, so that a cut in x halves the silhouette
-view.CameraPosition = [centre[0], centre[1], centre[2] + 500.0]
-view.CameraViewUp = [0.0, 1.0, 0.0]
-stroke_full = shot("stroke_uncropped")
-stroke_rep.UseCropping = 1
-stroke_box = shot("stroke_whole_box")
-stroke_rep.CroppingOrigin = [0.5 * stroke_bounds[0], 0.0, 0.0]  # x below the middle
-stroke_rep.CroppingScale = [0.5, 1.0, 1.0]
-stroke_half = shot("stroke_half_box")
-kept = foreground(stroke_half).mean() / foreground(stroke_full).mean()
-print(f"oriented image: {100 * foreground(stroke_full).mean():.1f}% covered, whole box "
-      f"{100 * foreground(stroke_box).mean():.1f}%, half box keeps {100 * kept:.0f}%")
-check.check(foreground(stroke_full).mean() > 0.05, "the oriented stroke image shows")
-check.check(difference(stroke_full, stroke_box).max() <= 1,
-            "cropping to the whole physical box of an oriented image crops nothing")
-# Stroke's index x axis leans 0.11 towards z and 0.016 towards y, so the index-space box
-# enclosing the physical half box spans about (70 + 24) / 140 of x: two thirds, not a half.
-check.check(0.5 < kept < 0.8, f"the physical half box keeps about two thirds of the oriented image "
-            f"({100 * kept:.0f}%)")
-simple.Delete(stroke_rep)
+if check.has_data(args, "the oriented stroke image", "stroke_T1.nii.gz", "stroke_FLAIR.nii.gz"):
+    stroke = InformationFusion(  # noqa: F821
+        InputA=simple.OpenDataFile(os.path.join(args.data, "stroke_T1.nii.gz")),
+        InputB=simple.OpenDataFile(os.path.join(args.data, "stroke_FLAIR.nii.gz")),
+        Strategy="MILTT", Foreground="All")
+    stroke_rep = simple.Show(stroke, view)
+    stroke_rep.SetRepresentationType("Fusion Volume")
+    simple.ColorBy(stroke_rep, ("POINTS", "stroke_T1"))
+    stroke_rep.RescaleTransferFunctionToDataRange(True)
+    for tf in (simple.GetColorTransferFunction("stroke_FLAIR"), simple.GetOpacityTransferFunction("stroke_FLAIR")):
+        tf.RescaleTransferFunction(0.0, 255.0)
+    stroke_rep.LookupTableB = simple.GetColorTransferFunction("stroke_FLAIR")
+    stroke_rep.ScalarOpacityFunctionB = simple.GetOpacityTransferFunction("stroke_FLAIR")
+    stroke_bounds = stroke.GetDataInformation().GetBounds()
+    centre = [0.5 * (stroke_bounds[2 * i] + stroke_bounds[2 * i + 1]) for i in range(3)]
+    view.CameraFocalPoint = centre  # from above, so that a cut in x halves the silhouette
+    view.CameraPosition = [centre[0], centre[1], centre[2] + 500.0]
+    view.CameraViewUp = [0.0, 1.0, 0.0]
+    stroke_full = shot("stroke_uncropped")
+    stroke_rep.UseCropping = 1
+    stroke_box = shot("stroke_whole_box")
+    stroke_rep.CroppingOrigin = [0.5 * stroke_bounds[0], 0.0, 0.0]  # x below the middle
+    stroke_rep.CroppingScale = [0.5, 1.0, 1.0]
+    stroke_half = shot("stroke_half_box")
+    kept = foreground(stroke_half).mean() / foreground(stroke_full).mean()
+    print(f"oriented image: {100 * foreground(stroke_full).mean():.1f}% covered, whole box "
+          f"{100 * foreground(stroke_box).mean():.1f}%, half box keeps {100 * kept:.0f}%")
+    check.check(foreground(stroke_full).mean() > 0.05, "the oriented stroke image shows")
+    check.check(difference(stroke_full, stroke_box).max() <= 1,
+                "cropping to the whole physical box of an oriented image crops nothing")
+    # Stroke's index x axis leans 0.11 towards z and 0.016 towards y, so the index-space box
+    # enclosing the physical half box spans about (70 + 24) / 140 of x: two thirds, not a half.
+    check.check(0.5 < kept < 0.8, f"the physical half box keeps about two thirds of the oriented image "
+                f"({100 * kept:.0f}%)")
+    simple.Delete(stroke_rep)
 
 # A volume without B or the weight: an error, no picture, no crash.
 ct_only = simple.Show(simple.OutputPort(phantom, 0), view)

@@ -51,6 +51,8 @@ check.check(field_value(out, "ResampledB") == 0.0, "identical grids are not resa
 check.check(field_value(out, "OverlapFraction") == 1.0, "identical grids overlap fully")
 
 # Real data: spm_SPECT is stored x-mirrored against spm_avg152T1 (same space).
+if not check.has_data(args, "the mirrored SPECT", "spm_avg152T1.nii.gz", "spm_SPECT.nii.gz"):
+    check.close()
 t1 = simple.OpenDataFile(os.path.join(args.data, "spm_avg152T1.nii.gz"))
 spect = simple.OpenDataFile(os.path.join(args.data, "spm_SPECT.nii.gz"))
 out = fetch_image(InformationFusion(InputA=t1, InputB=spect))  # noqa: F821

@@ -167,6 +167,9 @@ def main():
     for label, ranks, dataset in CONFIGS:
         if args.only and label != args.only:
             continue
+        if dataset == "stroke" and not check.has_data(args, label, "stroke_T1.nii.gz",
+                                                      "stroke_FLAIR.nii.gz"):
+            continue
         command = [args.mpiexec, "--allow-run-as-root", "--oversubscribe", "-n", str(ranks),
                    args.pvbatch, "--force-offscreen-rendering", os.path.abspath(__file__),
                    "--plugin", args.plugin, "--data", args.data, "--output", args.output,

@@ -80,17 +80,18 @@ case("garbage .mha", write("garbage.mha", garbage), "is not a MetaImage header")
 case("garbage .nrrd", write("garbage.nrrd", garbage), "is not a NRRD file")
 case("text file, unknown extension", write("notes.txt", b"hello\n"),
      "neither NIfTI (.nii, .nii.gz), MetaImage", via="proxy")
-with open(stroke, "rb") as f:
-    stroke_bytes = f.read()
-case("truncated .nii.gz (first 5000 bytes)", write("truncated.nii.gz", stroke_bytes[:5000]),
-     "its gzip stream ends after", "it is truncated")
-stroke_raw = gzip.decompress(stroke_bytes)
-case("truncated .nii (half)", write("truncated.nii", stroke_raw[: len(stroke_raw) // 2]),
-     "bytes of voxel data where the header describes 2777600", "it is truncated")
-case("header-only .nii", write("header_only.nii", stroke_raw[:352]),
-     "holds 0 bytes of voxel data", "it is truncated")
-case("short NIfTI header", write("short_header.nii", stroke_raw[:200]),
-     "is too short for a NIfTI-1 header (200 bytes")
+if check.has_data(args, "the four files cut from stroke_T1", "stroke_T1.nii.gz"):
+    with open(stroke, "rb") as f:
+        stroke_bytes = f.read()
+    case("truncated .nii.gz (first 5000 bytes)", write("truncated.nii.gz", stroke_bytes[:5000]),
+         "its gzip stream ends after", "it is truncated")
+    stroke_raw = gzip.decompress(stroke_bytes)
+    case("truncated .nii (half)", write("truncated.nii", stroke_raw[: len(stroke_raw) // 2]),
+         "bytes of voxel data where the header describes 2777600", "it is truncated")
+    case("header-only .nii", write("header_only.nii", stroke_raw[:352]),
+         "holds 0 bytes of voxel data", "it is truncated")
+    case("short NIfTI header", write("short_header.nii", stroke_raw[:200]),
+         "is too short for a NIfTI-1 header (200 bytes")
 case("NIfTI-2 header", write("nifti2.nii", struct.pack("<i", 540) + bytes(600)),
      "is a NIfTI-2 file")
 case("Analyze-style .nii (no magic)", nifti("nomagic.nii", magic=b"\0\0\0\0"),

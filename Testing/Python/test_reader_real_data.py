@@ -4,10 +4,16 @@ import os
 
 import numpy as np
 
-from infofusion_testing import Checker, fetch_image, load_plugin, parse_args
+from infofusion_testing import Checker, fetch_image, load_plugin, parse_args, require_data
 from infofusion_reader import geometry, nifti_lps_geometry, read_nifti, voxels
 
 args = parse_args()
+require_data(args, "stroke_T1.nii.gz",
+             "stroke_T2.nii.gz",
+             "stroke_FLAIR.nii.gz",
+             "spm_avg152T1.nii.gz",
+             "spm_SPECT.nii.gz",
+             "invesalius_cranium_CT.nii.gz")
 simple = load_plugin(args, globals())
 check = Checker()
 

@@ -15,15 +15,14 @@ least 10 % of the foreground on every pair. Exits 77 (ctest SKIP_RETURN_CODE) wh
 ../shared/data is absent.
 """
 import os
-import sys
 import time
 
 import numpy as np
 
 import infofusion_rules as rules
-from infofusion_testing import Checker, fetch_image, field_value, load_plugin, parse_args, point_array
+from infofusion_testing import (Checker, fetch_image, field_value, load_plugin, parse_args,
+                                point_array, require_data)
 
-SKIP = 77
 STRATEGIES = rules.STRATEGIES + ["AUTO"]
 PAIRS = [("stroke T1 / FLAIR", "stroke_T1.nii.gz", "stroke_FLAIR.nii.gz"),
          ("avg152T1 / PET", "spm_avg152T1.nii.gz", "spm_PET.nii.gz"),
@@ -31,10 +30,7 @@ PAIRS = [("stroke T1 / FLAIR", "stroke_T1.nii.gz", "stroke_FLAIR.nii.gz"),
          ("phantom CT / MR", None, None)]
 
 args = parse_args()
-missing = [name for _, a, b in PAIRS for name in (a, b) if name and not os.path.exists(os.path.join(args.data, name))]
-if missing:
-    print(f"SKIP: {args.data} lacks {', '.join(sorted(set(missing)))}")
-    sys.exit(SKIP)
+require_data(args, *sorted({name for _, a, b in PAIRS for name in (a, b) if name}))
 simple = load_plugin(args, globals())
 check = Checker()
 

@@ -29,11 +29,12 @@ import os
 
 import numpy as np
 
-from infofusion_testing import Checker, field_value, load_plugin, parse_args
+from infofusion_testing import Checker, field_value, load_plugin, parse_args, require_data
 from infofusion_registration import (apply, matrix_text, moving_image, read_volume, register,
                                      rotation, target_registration_error, transform_about)
 
 args = parse_args()
+require_data(args, "spm_avg152T1.nii.gz", "spm_PET.nii.gz")
 simple = load_plugin(args, globals())
 check = Checker()
 

@@ -6,11 +6,13 @@ import time
 
 import numpy as np
 
-from infofusion_testing import Checker, MessageCapture, load_plugin, parse_args, point_array
+from infofusion_testing import (Checker, MessageCapture, load_plugin, parse_args,
+                                point_array, require_data)
 from infofusion_registration import (matrix_text, moving_image, read_volume, register,
                                      rotation, transform_about)
 
 args = parse_args()
+require_data(args, "spm_avg152T1.nii.gz", "spm_PET.nii.gz")
 simple = load_plugin(args, globals())
 check = Checker()
 

@@ -8,11 +8,12 @@ import os
 
 import numpy as np
 
-from infofusion_testing import Checker, fetch_image, field_value, load_plugin, parse_args
+from infofusion_testing import Checker, fetch_image, field_value, load_plugin, parse_args, require_data
 from infofusion_registration import (matrix_text, moving_image, read_volume, register,
                                      rotation, target_registration_error, transform_about)
 
 args = parse_args()
+require_data(args, "stroke_T1.nii.gz", "stroke_FLAIR.nii.gz")
 simple = load_plugin(args, globals())
 check = Checker()
 

@@ -144,6 +144,11 @@ def check_reader(label, path, count=10):
     simple.Delete(reader)
 
 
+# The rest reads the real volumes.
+if not check.has_data(args, "the reader, MetaImage and registration sub-extents",
+                      "stroke_T1.nii.gz", "stroke_T2.nii.gz", "spm_SPECT.nii.gz",
+                      "invesalius_cranium_CT.nii.gz", "spm_avg152T1.nii.gz", "spm_PET.nii.gz"):
+    check.close()
 check_reader("reader stroke_T1 (NIfTI gz, uint8)", os.path.join(args.data, "stroke_T1.nii.gz"))
 check_reader("reader stroke_T2 (NIfTI gz, scl_slope: float)", os.path.join(args.data, "stroke_T2.nii.gz"), 6)
 check_reader("reader spm_SPECT (int16, mirrored)", os.path.join(args.data, "spm_SPECT.nii.gz"), 6)

@@ -13,9 +13,11 @@ import os
 import numpy as np
 
 import infofusion_rules as rules
-from infofusion_testing import Checker, fetch_image, field_value, load_plugin, parse_args, point_array
+from infofusion_testing import (Checker, fetch_image, field_value, load_plugin, parse_args,
+                                point_array, require_data)
 
 args = parse_args()
+require_data(args, "stroke_T1.nii.gz", "stroke_FLAIR.nii.gz")
 simple = load_plugin(args, globals())
 check = Checker()
 

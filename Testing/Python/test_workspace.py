@@ -10,9 +10,10 @@ import numpy as np
 from vtkmodules.util import numpy_support
 from vtkmodules.vtkIOImage import vtkPNGReader
 
-from infofusion_testing import Checker, load_plugin, parse_args
+from infofusion_testing import Checker, load_plugin, parse_args, require_data
 
 args = parse_args()
+require_data(args, "stroke_T1.nii.gz", "stroke_FLAIR.nii.gz")
 sys.path.insert(0, os.path.join(os.path.dirname(args.plugin), "..", "InfoFusionWorkspace", "python"))
 simple = load_plugin(args, globals())
 import infofusion_workspace as workspace  # noqa: E402

@@ -72,6 +72,15 @@ def main():
     parser.add_argument("--timeout", type=int, default=400)
     parser.add_argument("--require-fusion-volume", action="store_true")
     args = parser.parse_args()
+    # The GUI opens the stroke pair: without ../shared/data (a fresh machine) the test is
+    # skipped (77, its ctest SKIP_RETURN_CODE), saying why.
+    missing = [name for name in ("stroke_T1.nii.gz", "stroke_FLAIR.nii.gz")
+               if not os.path.exists(os.path.join(args.data, name))]
+    if missing:
+        required = os.environ.get("INFOFUSION_REQUIRE_DATA") == "1"  # .ci/run: fail instead
+        print(f"{'FAIL' if required else 'SKIP'}: {args.data} lacks {', '.join(missing)} (the real "
+              "volumes of ../shared/data); this test needs them", flush=True)
+        return 1 if required else 77
     os.makedirs(args.output, exist_ok=True)
     for name in ("gui_setup.json", "gui_check.json", "gui_notes.txt", "gui_fused_view.png",
                  "gui_first_view.png", "gui_workspace.png"):
