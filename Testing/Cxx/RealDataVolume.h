@@ -51,6 +51,13 @@ inline std::string missingRealData(std::initializer_list<const char*> names)
       " (../shared/data, or INFOFUSION_DATA_DIR): this test needs it";
 }
 
+/// INFOFUSION_REQUIRE_DATA=1 (set by .ci/run): absent real volumes fail, not skip.
+inline bool realDataRequired()
+{
+  const char* value = std::getenv("INFOFUSION_REQUIRE_DATA");
+  return value && std::string(value) == "1";
+}
+
 inline const RealDataVolume& loadRealData(const std::string& name)
 {
   static std::map<std::string, RealDataVolume> cache;
@@ -80,13 +87,6 @@ inline const RealDataVolume& loadRealData(const std::string& name)
 }
 
 } // namespace infofusion
-
-/// INFOFUSION_REQUIRE_DATA=1 (set by .ci/run): absent real volumes fail, not skip.
-inline bool realDataRequired()
-{
-  const char* value = std::getenv("INFOFUSION_REQUIRE_DATA");
-  return value && std::string(value) == "1";
-}
 
 /// Skips the calling test (GTEST_SKIP, so ctest reports it as skipped), saying which
 /// files are missing, unless every named volume of the real data is there; fails it
