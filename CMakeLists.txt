@@ -60,12 +60,36 @@ paraview_plugin_scan(
   ENABLE_BY_DEFAULT ON
   HIDE_PLUGINS_FROM_CACHE ON)
 
+# Each plugin in <libdir>/${PARAVIEW_PLUGIN_SUBDIR}/<plugin>/ (paraview-5.11/plugins here),
+# in the build tree and installed: PV_PLUGIN_PATH=<that folder> loads both. No headers are
+# installed (the plugin exports no CMake package).
+set(INFOFUSION_PLUGIN_DIR "${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}")
 paraview_plugin_build(
   PLUGINS ${infofusion_plugins}
-  AUTOLOAD ${infofusion_plugins}
-  PLUGINS_FILE_NAME "InfoFusion.plugins.xml"
-  LIBRARY_SUBDIRECTORY "paraview-5.11/plugins"
+  LIBRARY_SUBDIRECTORY "${PARAVIEW_PLUGIN_SUBDIR}"
+  INSTALL_HEADERS OFF
   DISABLE_XML_DOCUMENTATION ON)
+
+# The plugin configuration file (ParaView's .plugins XML, for PV_PLUGIN_CONFIG_FILE): both
+# plugins, auto-loaded, by paths relative to it. It sits one folder above the plugins, not
+# among them as paraview_plugin_build(PLUGINS_FILE_NAME) would put it: ParaView loads every
+# .xml file of a PV_PLUGIN_PATH folder as an XML plugin, and InfoFusion.plugins.xml there
+# registers a second "InfoFusion" plugin that hides the real one's proxies.
+get_filename_component(infofusion_conf_dir "${INFOFUSION_PLUGIN_DIR}" DIRECTORY)
+file(RELATIVE_PATH infofusion_conf_to_plugins
+  "/${infofusion_conf_dir}" "/${INFOFUSION_PLUGIN_DIR}")
+set(infofusion_conf_content "<?xml version=\"1.0\"?>\n<Plugins>\n")
+foreach (plugin IN LISTS infofusion_plugins)
+  string(APPEND infofusion_conf_content "  <Plugin name=\"${plugin}\" "
+    "filename=\"${infofusion_conf_to_plugins}/${plugin}/$<TARGET_FILE_NAME:${plugin}>\" "
+    "auto_load=\"1\"/>\n")
+endforeach ()
+string(APPEND infofusion_conf_content "</Plugins>\n")
+file(GENERATE OUTPUT "${CMAKE_BINARY_DIR}/${infofusion_conf_dir}/InfoFusion.plugins.xml"
+  CONTENT "${infofusion_conf_content}")
+install(FILES "${CMAKE_BINARY_DIR}/${infofusion_conf_dir}/InfoFusion.plugins.xml"
+  DESTINATION "${infofusion_conf_dir}")
+install(FILES LICENSE DESTINATION "${CMAKE_INSTALL_DOCDIR}")
 
 if (BUILD_TESTING)
   add_subdirectory(Testing)

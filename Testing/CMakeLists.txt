@@ -24,7 +24,7 @@ add_test(NAME Core.RenderingIsVtkAndItkFree
 find_program(READELF_EXECUTABLE NAMES readelf REQUIRED)
 add_test(NAME Architecture.OnlyIoAndRegistrationLinkItk
   COMMAND "${CMAKE_COMMAND}" -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-          "-DPLUGIN_DIR=${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-5.11/plugins/InfoFusion"
+          "-DPLUGIN_DIR=${CMAKE_BINARY_DIR}/${INFOFUSION_PLUGIN_DIR}/InfoFusion"
           "-DREADELF=${READELF_EXECUTABLE}"
           -P "${CMAKE_CURRENT_SOURCE_DIR}/CheckOnlyIoAndRegistrationLinkItk.cmake")
 
@@ -44,3 +44,20 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Xml.EveryPropertyIsDocumented
   COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/CheckXmlDocumentation.py"
           "${PROJECT_SOURCE_DIR}/xml")
+
+# `cmake --install` into a folder of the build tree, then the installed plugins alone in a
+# fresh pvpython (PV_PLUGIN_PATH; PV_PLUGIN_CONFIG_FILE), a pvserver with a pvpython client,
+# and paraview (PV_PLUGIN_PATH; --plugin-search-paths --plugins): both load from the prefix,
+# fuse the phantom, write and read a .nii.gz (Testing/Install/run_install_test.py).
+find_program(PVPYTHON_EXECUTABLE NAMES pvpython pvpython-5.11 REQUIRED)
+find_program(PVSERVER_EXECUTABLE NAMES pvserver pvserver-5.11 REQUIRED)
+find_program(PARAVIEW_EXECUTABLE NAMES paraview REQUIRED)
+add_test(NAME Install.LoadsInstalledPlugins
+  COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/Install/run_install_test.py"
+          --cmake "${CMAKE_COMMAND}" --build-dir "${CMAKE_BINARY_DIR}"
+          --output "${CMAKE_CURRENT_BINARY_DIR}/Install.LoadsInstalledPlugins"
+          --plugin-subdir "${INFOFUSION_PLUGIN_DIR}" --license "${PROJECT_SOURCE_DIR}/LICENSE"
+          --pvpython "${PVPYTHON_EXECUTABLE}" --pvserver "${PVSERVER_EXECUTABLE}"
+          --paraview "${PARAVIEW_EXECUTABLE}" --xvfb-run "${INFOFUSION_XVFB_RUN}"
+          --readelf "${READELF_EXECUTABLE}")
+set_tests_properties(Install.LoadsInstalledPlugins PROPERTIES TIMEOUT 600)

@@ -1,6 +1,6 @@
 # Architecture.OnlyIoAndRegistrationLinkItk: only the reader (Filters/IO) and the
 # registration (Filters/Registration) may include, link or need ITK (docs/architecture.md).
-#   cmake -DSOURCE_DIR=<repo> -DPLUGIN_DIR=<build>/lib/paraview-5.11/plugins/InfoFusion
+#   cmake -DSOURCE_DIR=<repo> -DPLUGIN_DIR=<build>/lib/<PARAVIEW_PLUGIN_SUBDIR>/InfoFusion
 #         -DREADELF=<readelf> -P CheckOnlyIoAndRegistrationLinkItk.cmake
 # 1. sources: no #include of an ITK header and no itk:: outside Filters/IO and
 #    Filters/Registration (Filters/, Rendering/, Plugin/; tests and benchmarks may use ITK);

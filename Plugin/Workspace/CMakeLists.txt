@@ -30,7 +30,7 @@ target_link_libraries(InfoFusionWorkspace
 
 # The Python module sits in python/ beside the plugin library: the button finds it there,
 # and ParaView does not try to load it as a plugin (it loads *.py files of PV_PLUGIN_PATH).
-set(workspace_python_dir "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-5.11/plugins/InfoFusionWorkspace/python")
+set(workspace_python_dir "${CMAKE_BINARY_DIR}/${INFOFUSION_PLUGIN_DIR}/InfoFusionWorkspace/python")
 add_custom_command(
   OUTPUT "${workspace_python_dir}/infofusion_workspace.py"
   COMMAND "${CMAKE_COMMAND}" -E copy_if_different
@@ -42,4 +42,4 @@ add_custom_target(InfoFusionWorkspacePython ALL
   DEPENDS "${workspace_python_dir}/infofusion_workspace.py")
 add_dependencies(InfoFusionWorkspace InfoFusionWorkspacePython)
 install(FILES infofusion_workspace.py
-  DESTINATION "${CMAKE_INSTALL_LIBDIR}/paraview-5.11/plugins/InfoFusionWorkspace/python")
+  DESTINATION "${INFOFUSION_PLUGIN_DIR}/InfoFusionWorkspace/python")

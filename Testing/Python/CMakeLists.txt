@@ -2,7 +2,7 @@
 find_program(PVPYTHON_EXECUTABLE NAMES pvpython pvpython-5.11 REQUIRED)
 
 set(INFOFUSION_PLUGIN_FILE
-  "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-5.11/plugins/InfoFusion/InfoFusion.so")
+  "${CMAKE_BINARY_DIR}/${INFOFUSION_PLUGIN_DIR}/InfoFusion/InfoFusion.so")
 
 # infofusion_add_pvpython_test(<name> <script> [RENDERING] [ARGS ...])
 # RENDERING runs it under a private Xvfb (rendering is X11 only here).

@@ -14,7 +14,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Gui.FusionWorkspace
   COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/gui/run_gui_test.py"
           --paraview "${PARAVIEW_EXECUTABLE}" --xvfb-run "${INFOFUSION_XVFB_RUN}"
-          --plugin-dir "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-5.11/plugins"
+          --plugin-dir "${CMAKE_BINARY_DIR}/${INFOFUSION_PLUGIN_DIR}"
           --data "${INFOFUSION_DATA_DIR}" --output "${CMAKE_CURRENT_BINARY_DIR}/Gui.FusionWorkspace"
           --timeout 400 --require-fusion-volume)
 set_tests_properties(Gui.FusionWorkspace PROPERTIES TIMEOUT 450 SKIP_RETURN_CODE 77)
