@@ -21,6 +21,7 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -183,14 +184,37 @@ fs::path MakeTemporaryFolder(const fs::path& folder, const std::string& name)
   Refuse("no temporary folder could be made in '", folder.string(), "'");
 }
 
+/// Bytes that zlib's raw deflate makes of `data` with this level and strategy.
+std::size_t DeflatedSize(const unsigned char* data, std::size_t size, int level, int strategy)
+{
+  z_stream stream{};
+  if (deflateInit2(&stream, level, Z_DEFLATED, -15, 8, strategy) != Z_OK)
+  {
+    return size;
+  }
+  std::vector<unsigned char> packed(deflateBound(&stream, static_cast<uLong>(size)) + 64);
+  stream.next_in = const_cast<unsigned char*>(data);
+  stream.avail_in = static_cast<uInt>(size);
+  stream.next_out = packed.data();
+  stream.avail_out = static_cast<uInt>(packed.size());
+  deflate(&stream, Z_FINISH);
+  const std::size_t total = stream.total_out;
+  deflateEnd(&stream);
+  return total;
+}
+
 /// Compresses the file `from` into the gzip file `to`, as one gzip member (any gzip reader,
-/// niftilib's included, reads it), at zlib's default level (niftilib's own): the data is cut
-/// into 4 MiB pieces deflated side by side, each ended by a sync flush so that their streams
-/// join into one, as pigz does; the CRC-32s are combined. niftilib's own .nii.gz writing is
-/// one thread and took about 2 s for a thesis-size float volume.
+/// niftilib's included, reads it). The data is cut into 4 MiB pieces deflated side by side,
+/// each ended by a sync flush so that their streams join into one, as pigz does; the CRC-32s
+/// are combined. Each piece is deflated at zlib's default level (niftilib's own), unless a
+/// sample of it (8 slices of 16 KiB) shows it to be noise to deflate (float voxels of a noisy
+/// volume: run-length coding packs the sample within 2 % of level 1), which then takes
+/// Z_RLE, several times faster for the same size. niftilib's own .nii.gz writing (one thread,
+/// level 6 throughout) took about 2 s for the thesis-size fused phantom.
 void GzipFile(const fs::path& from, const fs::path& to)
 {
   constexpr std::size_t kPiece = std::size_t(4) << 20;
+  constexpr std::size_t kSample = std::size_t(128) << 10;
   const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
   std::ifstream in(from, std::ios::binary);
   std::ofstream outFile(to, std::ios::binary | std::ios::trunc);
@@ -220,9 +244,30 @@ void GzipFile(const fs::path& from, const fs::path& to)
     auto deflatePiece = [&](unsigned i)
     {
       const bool finish = last && i + 1 == pieces;
+      int level = Z_DEFAULT_COMPRESSION;
+      int strategy = Z_DEFAULT_STRATEGY;
+      const std::size_t size = input[i].size();
+      if (size >= kSample)
+      {
+        // 8 slices of 16 KiB spread over the piece (its start alone may be background).
+        std::vector<unsigned char> sample;
+        sample.reserve(kSample);
+        for (std::size_t slice = 0; slice < 8; ++slice)
+        {
+          const std::size_t start = std::min(slice * size / 8, size - kSample / 8);
+          sample.insert(sample.end(), input[i].begin() + static_cast<std::ptrdiff_t>(start),
+            input[i].begin() + static_cast<std::ptrdiff_t>(start + kSample / 8));
+        }
+        const std::size_t runs = DeflatedSize(sample.data(), sample.size(), 1, Z_RLE);
+        const std::size_t fast = DeflatedSize(sample.data(), sample.size(), 1, Z_DEFAULT_STRATEGY);
+        if (runs <= fast + fast / 50)
+        {
+          level = 1;
+          strategy = Z_RLE;
+        }
+      }
       z_stream stream{};
-      if (deflateInit2(&stream, Z_DEFAULT_COMPRESSION, Z_DEFLATED, -15, 8,
-            Z_DEFAULT_STRATEGY) != Z_OK)
+      if (deflateInit2(&stream, level, Z_DEFLATED, -15, 8, strategy) != Z_OK)
       {
         failures[i] = "zlib cannot start";
         return;

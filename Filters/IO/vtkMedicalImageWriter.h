@@ -4,9 +4,9 @@
  * @brief   writes one point array of a volume as NIfTI, NRRD or MetaImage through ITK
  *
  * FileName ends in .nii, .nii.gz, .nrrd, .nhdr, .mha or .mhd (any case); the extension
- * picks the format: NIfTI-1 (.nii.gz gzip-compressed at zlib's default level, on every core),
- * NRRD (.nhdr with its voxels in a detached .raw or .raw.gz beside it), MetaImage (.mhd with
- * a detached .raw or .zraw).
+ * picks the format: NIfTI-1 (.nii.gz gzip-compressed on every core, at zlib's default
+ * level or, for pieces of noise, run-length coded), NRRD (.nhdr with its voxels in a
+ * detached .raw or .raw.gz beside it), MetaImage (.mhd with a detached .raw or .zraw).
  *
  * One point array is written: ArrayName, or the active scalars when ArrayName is empty. It
  * must have one component; its VTK type is kept (float, double and the integer types).
