@@ -11,7 +11,8 @@ spacing, origin and direction matrix) and the same physical point for every voxe
 1e-4 mm. Also: NaN and +-inf through the writer, every VTK scalar type ITK stores, a crop
 (an extent not starting at 0), a negative spacing, upper-case extensions, the writer in
 ParaView's factory (File > Save Data). Prints the figures per format and the time to write
-the thesis-size (512 x 512 x 29) fused phantom as .nii.gz (a figure, not an assertion)."""
+the thesis-size (512 x 512 x 29) fused phantom as .nii.gz (a figure, not an assertion).
+Without ../shared/data the real pairs are skipped (exit 77 once the rest passed)."""
 import os
 import shutil
 import time
@@ -182,7 +183,7 @@ def round_trip(label, source, original, array, extension, options, offset=(0, 0,
 
 
 # --- The writer is in ParaView's writer factory for every extension (File > Save Data).
-a = simple.OpenDataFile(os.path.join(args.data, "stroke_T1.nii.gz"))
+a = image_source(np.arange(60, dtype=np.float32), (5, 4, 3), name="probe")
 fetch_image(a)  # the GUI offers writers for an updated source (its arrays decide)
 factory = simple.servermanager.vtkSMProxyManager.GetProxyManager().GetWriterFactory()
 types = factory.GetSupportedFileTypes(a.SMProxy, 0)
@@ -194,11 +195,11 @@ for extension in ("nii", "nii.gz", "nrrd", "nhdr", "mha", "mhd"):
                 f".{extension}: the writer factory picks MedicalImageWriter, not "
                 f"{writer.GetXMLName() if writer else None}")
     if writer is not None:
-        check.check(writer.ArrayName == "stroke_T1", f".{extension}: ArrayName defaults to the "
-                                                     f"active scalars ({writer.ArrayName!r})")
+        check.check(writer.ArrayName == "probe", f".{extension}: ArrayName defaults to the "
+                                                 f"active scalars ({writer.ArrayName!r})")
         simple.Delete(writer)
 
-# --- The two real pairs through the default fusion.
+# --- The three real pairs through the default fusion.
 # spm_SPECT's x axis runs against spm_avg152T1's: SPECT's grid is a rotation (det +1), the
 # template's a reflection (det -1, NIfTI's qfac -1), so both kinds of grid are written.
 pairs = [("stroke", "stroke_T1.nii.gz", "stroke_T2.nii.gz"),
@@ -206,6 +207,8 @@ pairs = [("stroke", "stroke_T1.nii.gz", "stroke_T2.nii.gz"),
          ("template", "spm_avg152T1.nii.gz", "spm_SPECT.nii.gz")]
 directions = {}
 for label, file_a, file_b in pairs:
+    if not check.has_data(args, f"the {label} pair", file_a, file_b):
+        continue
     reader_a = simple.OpenDataFile(os.path.join(args.data, file_a))
     reader_b = simple.OpenDataFile(os.path.join(args.data, file_b))
     fusion = InformationFusion(InputA=reader_a, InputB=reader_b)
@@ -231,10 +234,11 @@ for label, file_a, file_b in pairs:
     for proxy in (crop, fusion, reader_b, reader_a):
         simple.Delete(proxy)
 
-check.check(np.allclose(directions["spect"][:, 0], -directions["template"][:, 0]) and
-            np.linalg.det(directions["spect"]) > 0 > np.linalg.det(directions["template"]),
-            f"spm_SPECT's x axis is mirrored against spm_avg152T1's: {directions['spect'].tolist()}"
-            f" vs {directions['template'].tolist()}")
+if "spect" in directions:
+    check.check(np.allclose(directions["spect"][:, 0], -directions["template"][:, 0]) and
+                np.linalg.det(directions["spect"]) > 0 > np.linalg.det(directions["template"]),
+                f"spm_SPECT's x axis is mirrored against spm_avg152T1's: "
+                f"{directions['spect'].tolist()} vs {directions['template'].tolist()}")
 
 # --- NaN, +-inf and every scalar type, on a small oblique grid with a negative spacing.
 dims = (5, 4, 3)
