@@ -17,7 +17,9 @@
         directions and MetaImage's TransformMatrix in LPS, so the file read back gives the
         same voxels at the same physical points. A 2-D image, a multi-component array, a
         missing array or an unwritable folder gives an error and writes nothing; the files
-        are written beside the target under a temporary name, then renamed into place.
+        are written beside the target under a temporary name, then renamed into place. It
+        writes from one process: ParaView does not offer it when the server runs on several
+        MPI ranks.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection" panel_visibility="never">
         <DataTypeDomain name="input_type" composite_data_supported="0">

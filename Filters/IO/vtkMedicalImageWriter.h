@@ -27,6 +27,9 @@
  * a temporary folder beside the target, then the files are renamed into place (detached
  * voxels first, the header last), so a failure leaves no partial file and an earlier file of
  * that name untouched.
+ *
+ * Serial: it writes the whole extent from one process. Its WriterProxy does not declare
+ * supports_parallel, so ParaView does not offer it on a server of several MPI ranks.
  */
 #ifndef vtkMedicalImageWriter_h
 #define vtkMedicalImageWriter_h

@@ -23,6 +23,9 @@ from paraview import servermanager  # noqa: E402  (after the plugin is loaded)
 
 check = Checker()
 out = os.path.join(args.output, "files")
+if os.path.isdir(os.path.join(out, "locked")):  # a run that died while it was immutable
+    subprocess.run(["chattr", "-i", os.path.join(out, "locked")], capture_output=True)
+    os.chmod(os.path.join(out, "locked"), 0o755)
 shutil.rmtree(out, ignore_errors=True)
 os.makedirs(out)
 rng = np.random.default_rng(3)
