@@ -404,12 +404,11 @@ bool Overlaps(const ImageType* fixed, const ImageType* moving, const TransformT*
   return false;
 }
 
+/// The starting transform: centred by moments or geometry, or the identity about the
+/// fixed image's centre (Initialization None). Throws when the images then do not overlap.
 template <typename TransformT>
-void RunRegistration(const ImageType* fixed,
-  const ImageType* moving,
-  float /*outside*/,
-  const Settings& settings,
-  Result& result)
+typename TransformT::Pointer InitialTransform(
+  const ImageType* fixed, const ImageType* moving, const Settings& settings)
 {
   auto transform = TransformT::New();
   transform->SetIdentity();
@@ -450,6 +449,63 @@ void RunRegistration(const ImageType* fixed,
       "inside the moving image (check their origins, directions and spacings, or use "
       "Initialization 'Geometry' or 'Moments')");
   }
+  return transform;
+}
+
+/// The pyramid: level l shrinks by 2^(levels - 1 - l), smooths by half that (in voxels),
+/// and samples settings.samplingFraction of the voxels, regularly or at random.
+template <typename RegistrationType>
+void SetLevels(RegistrationType* registration, const Settings& settings)
+{
+  const auto levels = static_cast<unsigned>(settings.levels);
+  typename RegistrationType::ShrinkFactorsArrayType shrink(levels);
+  typename RegistrationType::SmoothingSigmasArrayType sigmas(levels);
+  typename RegistrationType::MetricSamplingPercentageArrayType sampling(levels);
+  for (unsigned level = 0; level < levels; ++level)
+  {
+    const unsigned factor = 1u << (levels - 1 - level);
+    shrink[level] = factor;
+    sigmas[level] = factor > 1 ? 0.5 * factor : 0.0;
+    sampling[level] = settings.samplingFraction;
+  }
+  registration->SetNumberOfLevels(levels);
+  registration->SetShrinkFactorsPerLevel(shrink);
+  registration->SetSmoothingSigmasPerLevel(sigmas);
+  registration->SetSmoothingSigmasAreSpecifiedInPhysicalUnits(false);
+  registration->SetMetricSamplingStrategy(
+    settings.samplingStrategy == vtkMultimodalRegistration::Regular
+      ? RegistrationType::MetricSamplingStrategyEnum::REGULAR
+      : RegistrationType::MetricSamplingStrategyEnum::RANDOM);
+  registration->SetMetricSamplingPercentagePerLevel(sampling);
+  registration->MetricSamplingReinitializeSeed(settings.seed);
+}
+
+/// The solved transform as a row-major 4x4 matrix.
+template <typename TransformT>
+void CopyMatrix(const TransformT* solved, double out[16])
+{
+  const auto matrix = solved->GetMatrix();
+  const auto offset = solved->GetOffset();
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      out[4 * r + c] = matrix(r, c);
+    }
+    out[4 * r + 3] = offset[r];
+  }
+  out[12] = out[13] = out[14] = 0.0;
+  out[15] = 1.0;
+}
+
+template <typename TransformT>
+void RunRegistration(const ImageType* fixed,
+  const ImageType* moving,
+  float /*outside*/,
+  const Settings& settings,
+  Result& result)
+{
+  typename TransformT::Pointer transform = InitialTransform<TransformT>(fixed, moving, settings);
 
   auto metric = FixedWorkUnitMattesMetric::New();
   metric->SetNumberOfHistogramBins(static_cast<itk::SizeValueType>(settings.bins));
@@ -481,28 +537,7 @@ void RunRegistration(const ImageType* fixed,
   registration->SetOptimizer(optimizer);
   registration->SetInitialTransform(transform);
   registration->InPlaceOn();
-
-  const auto levels = static_cast<unsigned>(settings.levels);
-  typename RegistrationType::ShrinkFactorsArrayType shrink(levels);
-  typename RegistrationType::SmoothingSigmasArrayType sigmas(levels);
-  typename RegistrationType::MetricSamplingPercentageArrayType sampling(levels);
-  for (unsigned level = 0; level < levels; ++level)
-  {
-    const unsigned factor = 1u << (levels - 1 - level);
-    shrink[level] = factor;
-    sigmas[level] = factor > 1 ? 0.5 * factor : 0.0;
-    sampling[level] = settings.samplingFraction;
-  }
-  registration->SetNumberOfLevels(levels);
-  registration->SetShrinkFactorsPerLevel(shrink);
-  registration->SetSmoothingSigmasPerLevel(sigmas);
-  registration->SetSmoothingSigmasAreSpecifiedInPhysicalUnits(false);
-  registration->SetMetricSamplingStrategy(
-    settings.samplingStrategy == vtkMultimodalRegistration::Regular
-      ? RegistrationType::MetricSamplingStrategyEnum::REGULAR
-      : RegistrationType::MetricSamplingStrategyEnum::RANDOM);
-  registration->SetMetricSamplingPercentagePerLevel(sampling);
-  registration->MetricSamplingReinitializeSeed(settings.seed);
+  SetLevels(registration.GetPointer(), settings);
 
   const auto spacing = fixed->GetSpacing();
   auto observer = RegistrationObserver::New();
@@ -521,19 +556,7 @@ void RunRegistration(const ImageType* fixed,
   result.stopCondition = optimizer->GetStopConditionDescription();
   result.metricValue = optimizer->GetValue();
 
-  const TransformT* solved = registration->GetTransformOutput()->Get();
-  const auto matrix = solved->GetMatrix();
-  const auto offset = solved->GetOffset();
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      result.matrix[4 * r + c] = matrix(r, c);
-    }
-    result.matrix[4 * r + 3] = offset[r];
-  }
-  result.matrix[12] = result.matrix[13] = result.matrix[14] = 0.0;
-  result.matrix[15] = 1.0;
+  CopyMatrix(registration->GetTransformOutput()->Get(), result.matrix);
 }
 
 /// The moving image resampled onto `fixed`'s grid through the affine map of `matrix`

@@ -24,6 +24,46 @@ void FusionVolume::reset(const int dims[3])
   this->MacroRanges.clear();
 }
 
+namespace
+{
+/// Min and max code of each channel over the voxels a trilinear sample in macro cell
+/// (mi, mj, mk) may touch, into out (lo, hi per channel).
+inline void macroCellRange(const uint16_t* voxels, const std::array<int, 3>& dims, int mi, int mj,
+  int mk, uint16_t* out)
+{
+  constexpr int kStride = FusionVolume::kStride;
+  constexpr int kChannels = FusionVolume::kChannels;
+  constexpr int kMacroCell = FusionVolume::kMacroCell;
+  const int nx = dims[0], ny = dims[1], nz = dims[2];
+  uint16_t lo[kChannels] = { 65535, 65535, 65535 };
+  uint16_t hi[kChannels] = { 0, 0, 0 };
+  const int z1 = std::min<int>(nz - 1, mk * kMacroCell + kMacroCell);
+  const int y1 = std::min(ny - 1, mj * kMacroCell + kMacroCell);
+  const int x1 = std::min(nx - 1, mi * kMacroCell + kMacroCell);
+  for (int z = mk * kMacroCell; z <= z1; ++z)
+  {
+    for (int y = mj * kMacroCell; y <= y1; ++y)
+    {
+      const uint16_t* row = voxels + kStride * (int64_t(z) * ny * nx + int64_t(y) * nx);
+      for (int x = mi * kMacroCell; x <= x1; ++x)
+      {
+        for (int c = 0; c < kChannels; ++c)
+        {
+          const uint16_t v = row[kStride * x + c];
+          lo[c] = v < lo[c] ? v : lo[c];
+          hi[c] = v > hi[c] ? v : hi[c];
+        }
+      }
+    }
+  }
+  for (int c = 0; c < kChannels; ++c)
+  {
+    out[2 * c] = lo[c];
+    out[2 * c + 1] = hi[c];
+  }
+}
+} // namespace
+
 void FusionVolume::buildMacroCells()
 {
   // Cells run 0 .. dims-2 per axis; macro cell m holds cells [8m, 8m + 8).
@@ -32,7 +72,6 @@ void FusionVolume::buildMacroCells()
     this->MacroDims[d] = (this->Dims[d] - 2) / kMacroCell + 1;
   }
   const int mx = this->MacroDims[0], my = this->MacroDims[1], mz = this->MacroDims[2];
-  const int nx = this->Dims[0], ny = this->Dims[1], nz = this->Dims[2];
   this->MacroRanges.assign(size_t(mx) * my * mz * 2 * kChannels, 0);
   const uint16_t* voxels = this->Voxels.data();
   uint16_t* ranges = this->MacroRanges.data();
@@ -46,33 +85,8 @@ void FusionVolume::buildMacroCells()
         {
           for (int mi = 0; mi < mx; ++mi)
           {
-            uint16_t lo[kChannels] = { 65535, 65535, 65535 };
-            uint16_t hi[kChannels] = { 0, 0, 0 };
-            const int z1 = std::min<int>(nz - 1, int(mk) * kMacroCell + kMacroCell);
-            const int y1 = std::min(ny - 1, mj * kMacroCell + kMacroCell);
-            const int x1 = std::min(nx - 1, mi * kMacroCell + kMacroCell);
-            for (int z = int(mk) * kMacroCell; z <= z1; ++z)
-            {
-              for (int y = mj * kMacroCell; y <= y1; ++y)
-              {
-                const uint16_t* row = voxels + kStride * (int64_t(z) * ny * nx + int64_t(y) * nx);
-                for (int x = mi * kMacroCell; x <= x1; ++x)
-                {
-                  for (int c = 0; c < kChannels; ++c)
-                  {
-                    const uint16_t v = row[kStride * x + c];
-                    lo[c] = v < lo[c] ? v : lo[c];
-                    hi[c] = v > hi[c] ? v : hi[c];
-                  }
-                }
-              }
-            }
-            uint16_t* out = ranges + 2 * kChannels * ((mk * my + mj) * mx + mi);
-            for (int c = 0; c < kChannels; ++c)
-            {
-              out[2 * c] = lo[c];
-              out[2 * c + 1] = hi[c];
-            }
+            macroCellRange(voxels, this->Dims, mi, mj, int(mk),
+              ranges + 2 * kChannels * ((mk * my + mj) * mx + mi));
           }
         }
       }
