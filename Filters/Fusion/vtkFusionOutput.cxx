@@ -9,17 +9,623 @@
 #include "vtkFieldData.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
+#include "vtkInformationDoubleVectorKey.h"
+#include "vtkInformationInformationVectorKey.h"
 #include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkPointData.h"
 #include "vtkStringArray.h"
+#include "vtkTypeTraits.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <limits>
+#include <type_traits>
 
 namespace vtkFusionOutput
 {
+
+namespace
+{
+// ---------------------------------------------------------------------------------------
+// Ranges as vtkDataArray::ComputeScalarRange / ComputeVectorRange (vtkDataArrayPrivate.txx,
+// VTK 9.2) compute them, in one parallel pass. VTK's per-value update
+// (vtkMathUtilities::UpdateRange) skips NaN and otherwise amounts to min = min(min, v),
+// max = max(max, v) from [vtkTypeTraits<T>::Max(), Min()], the first of equal values
+// kept; its norm loop sums value * value in double from 0.0, component by component, and
+// keeps min/max of the sums (std::min/std::max: NaN sums skipped; the finite kind skips
+// infinite sums too), square-rooted at the end. Here the lanes and chunks compare in the
+// same strict way, so every value agrees; the one thing their order could change, which of
+// -0 and +0 a zero minimum or maximum is, is taken from the first zero of the component
+// afterwards (the first zero is what VTK's sequential loop keeps).
+
+constexpr double kDoubleMax = VTK_DOUBLE_MAX; // vtkTypeTraits<double>::Max()
+constexpr double kDoubleMin = VTK_DOUBLE_MIN;
+constexpr int64_t kMinChunk = 1 << 16;
+
+template <typename T>
+inline bool IsFiniteValue(T x)
+{
+  if constexpr (std::is_floating_point<T>::value)
+  {
+    return std::fabs(x) <= std::numeric_limits<T>::max(); // false for NaN and +-inf
+  }
+  else
+  {
+    (void)x;
+    return true;
+  }
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define INFOFUSION_RANGES_SSE41 1
+#define INFOFUSION_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define INFOFUSION_ALWAYS_INLINE inline
+#endif
+
+/// min/max of v[begin, end) (one component), NaN skipped, in independent lanes.
+template <typename T, bool FiniteOnly>
+INFOFUSION_ALWAYS_INLINE void LaneMinMaxBody(
+  const T* v, int64_t begin, int64_t end, T& outMin, T& outMax)
+{
+  constexpr int L = sizeof(T) >= 8 ? 8 : static_cast<int>(64 / sizeof(T));
+  const T initMin = vtkTypeTraits<T>::Max();
+  const T initMax = vtkTypeTraits<T>::Min();
+  T lo[L], hi[L];
+  for (int k = 0; k < L; ++k)
+  {
+    lo[k] = initMin;
+    hi[k] = initMax;
+  }
+  int64_t i = begin;
+  for (; i + L <= end; i += L)
+  {
+    const T* p = v + i;
+    for (int k = 0; k < L; ++k)
+    {
+      const T x = p[k];
+      if constexpr (FiniteOnly)
+      {
+        // A value left out becomes the starting value, which changes no lane.
+        const bool ok = IsFiniteValue(x);
+        const T forMin = ok ? x : initMin;
+        const T forMax = ok ? x : initMax;
+        lo[k] = forMin < lo[k] ? forMin : lo[k];
+        hi[k] = forMax > hi[k] ? forMax : hi[k];
+      }
+      else
+      {
+        lo[k] = x < lo[k] ? x : lo[k];
+        hi[k] = x > hi[k] ? x : hi[k];
+      }
+    }
+  }
+  T mn = initMin, mx = initMax;
+  for (int k = 0; k < L; ++k)
+  {
+    mn = lo[k] < mn ? lo[k] : mn;
+    mx = hi[k] > mx ? hi[k] : mx;
+  }
+  for (; i < end; ++i)
+  {
+    const T x = v[i];
+    if (!FiniteOnly || IsFiniteValue(x))
+    {
+      mn = x < mn ? x : mn;
+      mx = x > mx ? x : mx;
+    }
+  }
+  outMin = mn;
+  outMax = mx;
+}
+
+/// The squared norm's accumulator: exact integers where VTK's double sum is exact too
+/// (8- and 16-bit components), double (VTK's own arithmetic) otherwise.
+template <typename T, int NC>
+using SquareOf = typename std::conditional<std::is_integral<T>::value && sizeof(T) == 1 &&
+    NC >= 1 && NC <= 4,
+  int32_t,
+  typename std::conditional<std::is_integral<T>::value && sizeof(T) <= 2, int64_t,
+    double>::type>::type;
+
+template <typename T>
+struct TuplePartial
+{
+  std::vector<T> Min, Max, FiniteMin, FiniteMax;
+  double Norm[2] = { kDoubleMax, kDoubleMin };
+  double FiniteNorm[2] = { kDoubleMax, kDoubleMin };
+};
+
+/// Every component's range and finite range and the squared norms' ranges of the tuples
+/// [begin, end), in one loop (NC: the component count, 0 when only known at run time).
+/// The accumulators are locals (MaxNC of them): stores through pointers of a char type
+/// would alias the values read and keep the loop from registers.
+template <typename S, bool ExactSquares>
+INFOFUSION_ALWAYS_INLINE void UpdateNorm(
+  S sum, S& sMin, S& sMax, double& fsMin, double& fsMax)
+{
+  sMin = sum < sMin ? sum : sMin;
+  sMax = sum > sMax ? sum : sMax;
+  if constexpr (!ExactSquares)
+  {
+    const bool ok = !std::isinf(sum);
+    const double forMin = ok ? sum : kDoubleMax, forMax = ok ? sum : kDoubleMin;
+    fsMin = forMin < fsMin ? forMin : fsMin;
+    fsMax = forMax > fsMax ? forMax : fsMax;
+  }
+}
+
+template <typename T, int NC>
+INFOFUSION_ALWAYS_INLINE void TupleRangesBody(
+  const T* v, int components, int64_t begin, int64_t end, TuplePartial<T>& out)
+{
+  constexpr int MaxNC = NC > 0 ? NC : 1;
+  const int nc = NC > 0 ? NC : components;
+  using S = SquareOf<T, NC>;
+  constexpr bool exactSquares = !std::is_same<S, double>::value;
+  constexpr bool floating = std::is_floating_point<T>::value;
+  const T initMin = vtkTypeTraits<T>::Max();
+  const T initMax = vtkTypeTraits<T>::Min();
+  out.Min.assign(nc, initMin);
+  out.Max.assign(nc, initMax);
+  out.FiniteMin.assign(nc, initMin);
+  out.FiniteMax.assign(nc, initMax);
+  S sMin = exactSquares ? std::numeric_limits<S>::max() : static_cast<S>(kDoubleMax);
+  S sMax = exactSquares ? static_cast<S>(-1) : static_cast<S>(kDoubleMin);
+  double fsMin = kDoubleMax, fsMax = kDoubleMin;
+  if constexpr (NC > 0)
+  {
+    T mn[MaxNC], mx[MaxNC], fmn[MaxNC], fmx[MaxNC];
+    for (int c = 0; c < NC; ++c)
+    {
+      mn[c] = fmn[c] = initMin;
+      mx[c] = fmx[c] = initMax;
+    }
+    for (int64_t t = begin; t < end; ++t)
+    {
+      const T* x = v + t * NC;
+      S sum = 0;
+      for (int c = 0; c < NC; ++c)
+      {
+        const T value = x[c];
+        mn[c] = value < mn[c] ? value : mn[c];
+        mx[c] = value > mx[c] ? value : mx[c];
+        if constexpr (floating)
+        {
+          const bool ok = IsFiniteValue(value);
+          const T forMin = ok ? value : initMin, forMax = ok ? value : initMax;
+          fmn[c] = forMin < fmn[c] ? forMin : fmn[c];
+          fmx[c] = forMax > fmx[c] ? forMax : fmx[c];
+        }
+        const S d = static_cast<S>(value);
+        sum += d * d;
+      }
+      UpdateNorm<S, exactSquares>(sum, sMin, sMax, fsMin, fsMax);
+    }
+    for (int c = 0; c < NC; ++c)
+    {
+      out.Min[c] = mn[c];
+      out.Max[c] = mx[c];
+      out.FiniteMin[c] = floating ? fmn[c] : mn[c];
+      out.FiniteMax[c] = floating ? fmx[c] : mx[c];
+    }
+  }
+  else
+  {
+    T* mn = out.Min.data();
+    T* mx = out.Max.data();
+    T* fmn = out.FiniteMin.data();
+    T* fmx = out.FiniteMax.data();
+    for (int64_t t = begin; t < end; ++t)
+    {
+      const T* x = v + t * nc;
+      S sum = 0;
+      for (int c = 0; c < nc; ++c)
+      {
+        const T value = x[c];
+        mn[c] = value < mn[c] ? value : mn[c];
+        mx[c] = value > mx[c] ? value : mx[c];
+        if (IsFiniteValue(value))
+        {
+          fmn[c] = value < fmn[c] ? value : fmn[c];
+          fmx[c] = value > fmx[c] ? value : fmx[c];
+        }
+        const S d = static_cast<S>(value);
+        sum += d * d;
+      }
+      UpdateNorm<S, exactSquares>(sum, sMin, sMax, fsMin, fsMax);
+    }
+  }
+  if constexpr (exactSquares)
+  {
+    // Every tuple has a sum; converted once (exact: below 2^53).
+    out.Norm[0] = out.FiniteNorm[0] = std::min(kDoubleMax, static_cast<double>(sMin));
+    out.Norm[1] = out.FiniteNorm[1] = std::max(kDoubleMin, static_cast<double>(sMax));
+  }
+  else
+  {
+    out.Norm[0] = sMin;
+    out.Norm[1] = sMax;
+    out.FiniteNorm[0] = fsMin;
+    out.FiniteNorm[1] = fsMax;
+  }
+}
+
+// The same loops compiled for SSE4.1 as well, chosen at run time: the baseline x86-64
+// (SSE2) has no byte or 32-bit integer min/max and no widening loads, and the 3-byte
+// tuples of FusedRedGreen run 4x faster with them. Same operations, same results.
+#ifdef INFOFUSION_RANGES_SSE41
+bool HasSse41()
+{
+  static const bool has = __builtin_cpu_supports("sse4.1");
+  return has;
+}
+
+template <typename T, bool FiniteOnly>
+__attribute__((target("sse4.1"))) void LaneMinMaxSse41(
+  const T* v, int64_t begin, int64_t end, T& outMin, T& outMax)
+{
+  LaneMinMaxBody<T, FiniteOnly>(v, begin, end, outMin, outMax);
+}
+
+template <typename T, int NC>
+__attribute__((target("sse4.1"))) void TupleRangesSse41(
+  const T* v, int components, int64_t begin, int64_t end, TuplePartial<T>& out)
+{
+  TupleRangesBody<T, NC>(v, components, begin, end, out);
+}
+#endif
+
+template <typename T, bool FiniteOnly>
+void LaneMinMax(const T* v, int64_t begin, int64_t end, T& outMin, T& outMax)
+{
+#ifdef INFOFUSION_RANGES_SSE41
+  if (HasSse41())
+  {
+    LaneMinMaxSse41<T, FiniteOnly>(v, begin, end, outMin, outMax);
+    return;
+  }
+#endif
+  LaneMinMaxBody<T, FiniteOnly>(v, begin, end, outMin, outMax);
+}
+
+template <typename T, int NC>
+void TupleRanges(const T* v, int components, int64_t begin, int64_t end, TuplePartial<T>& out)
+{
+#ifdef INFOFUSION_RANGES_SSE41
+  if (HasSse41())
+  {
+    TupleRangesSse41<T, NC>(v, components, begin, end, out);
+    return;
+  }
+#endif
+  TupleRangesBody<T, NC>(v, components, begin, end, out);
+}
+
+struct ComputedRanges
+{
+  std::vector<double> Range, FiniteRange;
+  double L2[2] = { 0, 0 }, L2Finite[2] = { 0, 0 };
+};
+
+/// The first zero (either sign) of component `c`; false when there is none.
+template <typename T>
+bool FirstZero(const T* v, int nc, int c, int64_t n, T& zero)
+{
+  for (int64_t t = 0; t < n; ++t)
+  {
+    const T x = v[t * nc + c];
+    if (x == T(0))
+    {
+      zero = x;
+      return true;
+    }
+  }
+  return false;
+}
+
+template <typename T>
+void ComputeTyped(const T* v, int nc, int64_t n, ComputedRanges& out)
+{
+  using infofusion::parallelFor;
+  const int chunks = infofusion::parallelChunkCount(n, kMinChunk);
+  std::vector<T> mn(nc), mx(nc), fmn(nc), fmx(nc);
+  if (nc == 1)
+  {
+    std::vector<T> lo(chunks), hi(chunks);
+    parallelFor(0, n, [&](int64_t b, int64_t e, int chunk) {
+      LaneMinMax<T, false>(v, b, e, lo[chunk], hi[chunk]);
+    }, kMinChunk);
+    T a = vtkTypeTraits<T>::Max(), z = vtkTypeTraits<T>::Min();
+    for (int k = 0; k < chunks; ++k)
+    {
+      a = lo[k] < a ? lo[k] : a;
+      z = hi[k] > z ? hi[k] : z;
+    }
+    mn[0] = fmn[0] = a;
+    mx[0] = fmx[0] = z;
+    if (std::is_floating_point<T>::value && (std::isinf(static_cast<double>(a)) ||
+                                              std::isinf(static_cast<double>(z))))
+    {
+      // Infinities: the finite range is a pass of its own.
+      parallelFor(0, n, [&](int64_t b, int64_t e, int chunk) {
+        LaneMinMax<T, true>(v, b, e, lo[chunk], hi[chunk]);
+      }, kMinChunk);
+      a = vtkTypeTraits<T>::Max();
+      z = vtkTypeTraits<T>::Min();
+      for (int k = 0; k < chunks; ++k)
+      {
+        a = lo[k] < a ? lo[k] : a;
+        z = hi[k] > z ? hi[k] : z;
+      }
+      fmn[0] = a;
+      fmx[0] = z;
+    }
+  }
+  else
+  {
+    std::vector<TuplePartial<T>> partial(chunks);
+    parallelFor(0, n, [&](int64_t b, int64_t e, int chunk) {
+      switch (nc)
+      {
+        case 2:
+          TupleRanges<T, 2>(v, nc, b, e, partial[chunk]);
+          break;
+        case 3:
+          TupleRanges<T, 3>(v, nc, b, e, partial[chunk]);
+          break;
+        case 4:
+          TupleRanges<T, 4>(v, nc, b, e, partial[chunk]);
+          break;
+        default:
+          TupleRanges<T, 0>(v, nc, b, e, partial[chunk]);
+      }
+    }, kMinChunk);
+    std::fill(mn.begin(), mn.end(), vtkTypeTraits<T>::Max());
+    std::fill(fmn.begin(), fmn.end(), vtkTypeTraits<T>::Max());
+    std::fill(mx.begin(), mx.end(), vtkTypeTraits<T>::Min());
+    std::fill(fmx.begin(), fmx.end(), vtkTypeTraits<T>::Min());
+    double norm[2] = { kDoubleMax, kDoubleMin }, finiteNorm[2] = { kDoubleMax, kDoubleMin };
+    for (const TuplePartial<T>& p : partial)
+    {
+      for (int c = 0; c < nc; ++c)
+      {
+        mn[c] = p.Min[c] < mn[c] ? p.Min[c] : mn[c];
+        mx[c] = p.Max[c] > mx[c] ? p.Max[c] : mx[c];
+        fmn[c] = p.FiniteMin[c] < fmn[c] ? p.FiniteMin[c] : fmn[c];
+        fmx[c] = p.FiniteMax[c] > fmx[c] ? p.FiniteMax[c] : fmx[c];
+      }
+      norm[0] = p.Norm[0] < norm[0] ? p.Norm[0] : norm[0];
+      norm[1] = p.Norm[1] > norm[1] ? p.Norm[1] : norm[1];
+      finiteNorm[0] = p.FiniteNorm[0] < finiteNorm[0] ? p.FiniteNorm[0] : finiteNorm[0];
+      finiteNorm[1] = p.FiniteNorm[1] > finiteNorm[1] ? p.FiniteNorm[1] : finiteNorm[1];
+    }
+    out.L2[0] = std::sqrt(norm[0]);
+    out.L2[1] = std::sqrt(norm[1]);
+    out.L2Finite[0] = std::sqrt(finiteNorm[0]);
+    out.L2Finite[1] = std::sqrt(finiteNorm[1]);
+  }
+  if constexpr (std::is_floating_point<T>::value)
+  {
+    for (int c = 0; c < nc; ++c)
+    {
+      T* ends[4] = { &mn[c], &mx[c], &fmn[c], &fmx[c] };
+      bool anyZero = false;
+      for (T* e : ends)
+      {
+        anyZero = anyZero || *e == T(0);
+      }
+      T zero;
+      if (anyZero && FirstZero(v, nc, c, n, zero))
+      {
+        for (T* e : ends)
+        {
+          if (*e == T(0))
+          {
+            *e = zero;
+          }
+        }
+      }
+    }
+  }
+  out.Range.resize(2 * nc);
+  out.FiniteRange.resize(2 * nc);
+  for (int c = 0; c < nc; ++c)
+  {
+    out.Range[2 * c] = static_cast<double>(mn[c]);
+    out.Range[2 * c + 1] = static_cast<double>(mx[c]);
+    out.FiniteRange[2 * c] = static_cast<double>(fmn[c]);
+    out.FiniteRange[2 * c + 1] = static_cast<double>(fmx[c]);
+  }
+}
+
+void RemoveRangeKeys(vtkDataArray* array)
+{
+  if (!array->HasInformation())
+  {
+    return;
+  }
+  vtkInformation* info = array->GetInformation();
+  info->Remove(vtkAbstractArray::PER_COMPONENT());
+  info->Remove(vtkAbstractArray::PER_FINITE_COMPONENT());
+  info->Remove(vtkDataArray::L2_NORM_RANGE());
+  info->Remove(vtkDataArray::L2_NORM_FINITE_RANGE());
+}
+
+bool HasComponentKeys(vtkInformation* info, vtkInformationInformationVectorKey* key, int nc)
+{
+  vtkInformationVector* per = info->Get(key);
+  if (!per || per->GetNumberOfInformationObjects() < nc)
+  {
+    return false;
+  }
+  for (int c = 0; c < nc; ++c)
+  {
+    vtkInformation* ci = per->GetInformationObject(c);
+    if (!ci || !ci->Has(vtkDataArray::COMPONENT_RANGE()))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+} // namespace
+
+bool RangeCachingEnabled()
+{
+  const char* flag = std::getenv("INFOFUSION_RANGE_CACHE");
+  return !(flag && std::strcmp(flag, "0") == 0);
+}
+
+void SetCachedRanges(vtkDataArray* array, const double* range, const double* finiteRange,
+  const double* l2, const double* l2Finite)
+{
+  const int nc = array->GetNumberOfComponents();
+  vtkInformation* info = array->GetInformation();
+  struct
+  {
+    vtkInformationInformationVectorKey* key;
+    const double* values;
+  } kinds[2] = { { vtkAbstractArray::PER_COMPONENT(), range },
+    { vtkAbstractArray::PER_FINITE_COMPONENT(), finiteRange } };
+  for (const auto& kind : kinds)
+  {
+    vtkNew<vtkInformationVector> per;
+    per->SetNumberOfInformationObjects(nc);
+    for (int c = 0; c < nc; ++c)
+    {
+      per->GetInformationObject(c)->Set(vtkDataArray::COMPONENT_RANGE(), kind.values + 2 * c, 2);
+    }
+    info->Set(kind.key, per);
+  }
+  if (nc > 1 && l2 && l2Finite)
+  {
+    info->Set(vtkDataArray::L2_NORM_RANGE(), l2, 2);
+    info->Set(vtkDataArray::L2_NORM_FINITE_RANGE(), l2Finite, 2);
+  }
+}
+
+bool HasCachedRanges(vtkDataArray* array)
+{
+  if (!array || !array->HasInformation())
+  {
+    return false;
+  }
+  vtkInformation* info = array->GetInformation();
+  const int nc = array->GetNumberOfComponents();
+  return HasComponentKeys(info, vtkAbstractArray::PER_COMPONENT(), nc) &&
+    HasComponentKeys(info, vtkAbstractArray::PER_FINITE_COMPONENT(), nc) &&
+    (nc == 1 ||
+      (info->Has(vtkDataArray::L2_NORM_RANGE()) && info->Has(vtkDataArray::L2_NORM_FINITE_RANGE())));
+}
+
+void CacheRanges(vtkDataArray* array)
+{
+  if (!array || !RangeCachingEnabled())
+  {
+    return;
+  }
+  const int nc = array->GetNumberOfComponents();
+  const int64_t n = array->GetNumberOfTuples();
+  RemoveRangeKeys(array);
+  if (n == 0 || nc < 1)
+  {
+    return; // VTK caches nothing for an empty array
+  }
+  ComputedRanges computed;
+  bool typed = array->GetArrayType() == vtkAbstractArray::AoSDataArrayTemplate;
+  if (typed)
+  {
+    switch (array->GetDataType())
+    {
+      vtkTemplateMacro(
+        ComputeTyped(static_cast<const VTK_TT*>(array->GetVoidPointer(0)), nc, n, computed));
+      default:
+        typed = false;
+    }
+  }
+  if (!typed)
+  {
+    // Another layout or type: VTK's own computation, which caches as it goes.
+    double r[2];
+    for (int c = nc > 1 ? -1 : 0; c < nc; ++c)
+    {
+      array->GetRange(r, c);
+      array->GetFiniteRange(r, c);
+    }
+    return;
+  }
+  SetCachedRanges(array, computed.Range.data(), computed.FiniteRange.data(), computed.L2,
+    computed.L2Finite);
+}
+
+void CacheRangesIfMissing(vtkDataArray* array)
+{
+  if (array && !HasCachedRanges(array))
+  {
+    CacheRanges(array);
+  }
+}
+
+void CacheMissingRanges(vtkFieldData* data)
+{
+  if (!data)
+  {
+    return;
+  }
+  for (int i = 0; i < data->GetNumberOfArrays(); ++i)
+  {
+    CacheRangesIfMissing(data->GetArray(i));
+  }
+}
+
+SavedRanges SaveRanges(vtkDataArray* array)
+{
+  SavedRanges saved;
+  if (!HasCachedRanges(array))
+  {
+    return saved;
+  }
+  vtkInformation* info = array->GetInformation();
+  const int nc = array->GetNumberOfComponents();
+  saved.Components = nc;
+  saved.Tuples = array->GetNumberOfTuples();
+  saved.Range.resize(2 * nc);
+  saved.FiniteRange.resize(2 * nc);
+  for (int c = 0; c < nc; ++c)
+  {
+    info->Get(vtkAbstractArray::PER_COMPONENT())
+      ->GetInformationObject(c)
+      ->Get(vtkDataArray::COMPONENT_RANGE(), &saved.Range[2 * c]);
+    info->Get(vtkAbstractArray::PER_FINITE_COMPONENT())
+      ->GetInformationObject(c)
+      ->Get(vtkDataArray::COMPONENT_RANGE(), &saved.FiniteRange[2 * c]);
+  }
+  if (nc > 1)
+  {
+    info->Get(vtkDataArray::L2_NORM_RANGE(), saved.L2Range);
+    info->Get(vtkDataArray::L2_NORM_FINITE_RANGE(), saved.L2FiniteRange);
+  }
+  saved.Valid = true;
+  return saved;
+}
+
+bool RestoreRanges(vtkDataArray* array, const SavedRanges& saved)
+{
+  if (!array || !saved.Valid || !RangeCachingEnabled() ||
+    saved.Components != array->GetNumberOfComponents() ||
+    saved.Tuples != array->GetNumberOfTuples())
+  {
+    return false;
+  }
+  SetCachedRanges(
+    array, saved.Range.data(), saved.FiniteRange.data(), saved.L2Range, saved.L2FiniteRange);
+  return true;
+}
 
 void FillTwoImageInputs(int port, vtkInformation* info)
 {

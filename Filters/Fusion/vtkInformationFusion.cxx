@@ -314,6 +314,12 @@ int vtkInformationFusion::RequestData(
   const vtkIdType n = static_cast<vtkIdType>(modelA.bins.size());
   const std::string nameA = std::string(measureName) + "_A_Normalized";
   const std::string nameB = std::string(measureName) + "_B_Normalized";
+  // A normalized map that is not normalized again keeps its ranges (Reuse's Modified()
+  // drops them from its information).
+  const vtkFusionOutput::SavedRanges normalizedRanges[2] = {
+    vtkFusionOutput::SaveRanges(this->NormalizedA), vtkFusionOutput::SaveRanges(this->NormalizedB)
+  };
+  bool renormalized[2] = { false, false };
   float* normalizedA = Reuse(this->NormalizedA, nameA.c_str(), 1, n)->GetPointer(0);
   float* normalizedB = Reuse(this->NormalizedB, nameB.c_str(), 1, n)->GetPointer(0);
   float* fused = Reuse(this->Fused, "Fused", 1, n)->GetPointer(0);
@@ -387,6 +393,7 @@ int vtkInformationFusion::RequestData(
       this->NormalizedTime[m] = raws[m]->GetMTime();
       this->NormalizedCollapse[m][0] = collapse[m][0];
       this->NormalizedCollapse[m][1] = collapse[m][1];
+      renormalized[m] = true;
     }
     this->UpdateProgress(0.9);
     infofusion::FusionParameters parameters;
@@ -466,6 +473,21 @@ int vtkInformationFusion::RequestData(
   pd->AddArray(outRawB);
   pd->AddArray(this->NormalizedA);
   pd->AddArray(this->NormalizedB);
+  // Every output array carries its ranges, so that ParaView's data information costs no
+  // pass: the arrays written here are measured; the measure maps and the inputs keep theirs
+  // while unchanged (CacheMissingRanges).
+  vtkFusionOutput::CacheRanges(this->Fused);
+  vtkFusionOutput::CacheRanges(this->Source);
+  vtkFusionOutput::CacheRanges(this->FusedRedGreen);
+  vtkFloatArray* normalizedMaps[2] = { this->NormalizedA, this->NormalizedB };
+  for (int m = 0; m < 2; ++m)
+  {
+    if (renormalized[m] || !vtkFusionOutput::RestoreRanges(normalizedMaps[m], normalizedRanges[m]))
+    {
+      vtkFusionOutput::CacheRanges(normalizedMaps[m]);
+    }
+  }
+  vtkFusionOutput::CacheMissingRanges(pd);
 
   vtkFieldData* fd = output->GetFieldData();
   if (cache.SpecificInformationRuns != specificRunsBefore)

@@ -65,6 +65,8 @@ int vtkInformationMeasures::RequestData(
     pd->AddArray(cache.ErasureEntropyA);
     pd->AddArray(cache.ErasureEntropyB);
   }
+  // The maps' ranges for ParaView's data information, measured once per map computation.
+  vtkFusionOutput::CacheMissingRanges(pd);
   this->UpdateProgress(1.0);
   return 1;
 }

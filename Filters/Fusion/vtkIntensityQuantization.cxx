@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkIntensityQuantization.h"
 
+#include "ParallelFor.h"
 #include "Quantization.h"
 #include "vtkFusionDistribution.h"
 #include "vtkFusionInputs.h"
@@ -15,9 +16,11 @@
 #include "vtkPointData.h"
 #include "vtkShortArray.h"
 
+#include <algorithm>
 #include <exception>
 #include <limits>
 #include <string>
+#include <vector>
 
 vtkStandardNewMacro(vtkIntensityQuantization);
 
@@ -32,12 +35,32 @@ void WriteBins(
   bins->SetName(name.c_str());
   bins->SetNumberOfValues(n);
   short* out = bins->GetPointer(0);
-  for (int64_t i = 0; i < n; ++i)
+  // The bins' range comes with the pass that writes them (ParaView's data information
+  // then reads it from the array's information).
+  const int chunks = infofusion::parallelChunkCount(n, 1 << 16);
+  std::vector<short> lows(chunks, VTK_SHORT_MAX), highs(chunks, VTK_SHORT_MIN);
+  infofusion::parallelFor(0, n, [&](int64_t begin, int64_t end, int chunk) {
+    short lo = VTK_SHORT_MAX, hi = VTK_SHORT_MIN;
+    for (int64_t i = begin; i < end; ++i)
+    {
+      const uint16_t b = model.bins[i];
+      const short value = b == infofusion::kInvalidBin ? static_cast<short>(-1) : static_cast<short>(b);
+      out[i] = value;
+      lo = value < lo ? value : lo;
+      hi = value > hi ? value : hi;
+    }
+    lows[chunk] = lo;
+    highs[chunk] = hi;
+  }, 1 << 16);
+  if (n > 0 && vtkFusionOutput::RangeCachingEnabled())
   {
-    const uint16_t b = model.bins[i];
-    out[i] = b == infofusion::kInvalidBin ? static_cast<short>(-1) : static_cast<short>(b);
+    const double range[2] = { static_cast<double>(*std::min_element(lows.begin(), lows.end())),
+      static_cast<double>(*std::max_element(highs.begin(), highs.end())) };
+    vtkFusionOutput::SetCachedRanges(bins, range, range); // shorts: the finite range is the range
   }
   output->GetPointData()->AddArray(bins);
+  // The input's arrays, passed through, keep or get theirs.
+  vtkFusionOutput::CacheMissingRanges(output->GetPointData());
   output->GetPointData()->SetActiveScalars(name.c_str());
   vtkFieldData* fd = output->GetFieldData();
   vtkFusionOutput::SetFieldValue(fd, "Bins", binCount);

@@ -307,7 +307,13 @@ void vtkTwoModelAlgorithm::WriteModels(
   vtkPointData* pd = output->GetPointData();
   pd->Initialize();
   pd->AddArray(this->ToOutput(inputs.ArrayA));
-  pd->AddArray(this->ToOutput(inputs.OutputArrayB()));
+  vtkSmartPointer<vtkDataArray> outB = this->ToOutput(inputs.OutputArrayB());
+  if (outB != inputs.ArrayBOnGridA && !this->OutputIsCropped())
+  {
+    // B renamed (a shallow copy, which has no information) has B's ranges, if B has them.
+    vtkFusionOutput::RestoreRanges(outB, vtkFusionOutput::SaveRanges(inputs.ArrayBOnGridA));
+  }
+  pd->AddArray(outB);
 
   vtkFieldData* fd = output->GetFieldData();
   fd->Initialize();

@@ -2,6 +2,7 @@
 #include "vtkMedicalImageReader.h"
 
 #include "MedicalImageHeader.h"
+#include "vtkFusionOutput.h"
 
 #include "vtkDataArray.h"
 #include "vtkDataObject.h"
@@ -1441,6 +1442,7 @@ int vtkMedicalImageReader::RequestData(vtkInformation*,
   output->SetDirectionMatrix(impl.Direction);
   voxels->SetName(impl.ArrayName.c_str());
   output->GetPointData()->SetScalars(voxels);
+  vtkFusionOutput::CacheRanges(voxels); // ranges for ParaView's data information, one pass
   this->UpdateProgress(1.0);
   return 1;
 }

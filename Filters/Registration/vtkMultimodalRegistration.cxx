@@ -910,6 +910,11 @@ int vtkMultimodalRegistration::RequestData(vtkInformation*,
   output->SetOrigin(fixedImage->GetOrigin());
   output->SetDirectionMatrix(fixedImage->GetDirectionMatrix());
   output->GetPointData()->SetScalars(values);
+  {
+    // The ranges for ParaView's data information, at the filter's thread count.
+    vtkFusionOutput::ThreadScope rangeThreads(this->NumberOfThreads);
+    vtkFusionOutput::CacheRanges(values);
+  }
 
   vtkFieldData* fieldData = output->GetFieldData();
   vtkNew<vtkDoubleArray> transform;

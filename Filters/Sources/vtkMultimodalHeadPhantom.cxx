@@ -330,6 +330,8 @@ int vtkMultimodalHeadPhantom::RequestData(vtkInformation* request,
     pd->SetScalars(output.scalars);
     pd->AddArray(output.arrays->label);
     pd->AddArray(output.arrays->fraction);
+    // Fresh arrays: their ranges for ParaView's data information (shared ones once).
+    vtkFusionOutput::CacheMissingRanges(pd);
   }
   return 1;
 }

@@ -47,6 +47,15 @@ target_link_libraries(TestFusionFilters PRIVATE InfoFusion::Fusion VTK::CommonCo
   VTK::CommonDataModel VTK::CommonExecutionModel GTest::gtest_main)
 gtest_discover_tests(TestFusionFilters TEST_PREFIX "Filters." DISCOVERY_TIMEOUT 60)
 
+# Issue 14: the ranges every output array carries (vtkFusionOutput::CacheRanges) against
+# VTK's own computation, for the helper and for each filter and the reader.
+add_executable(TestOutputRanges TestOutputRanges.cxx)
+target_link_libraries(TestOutputRanges PRIVATE InfoFusion::Fusion InfoFusion::Sources
+  InfoFusion::Registration InfoFusion::IO InfoFusion::Common VTK::CommonCore
+  VTK::CommonDataModel VTK::CommonExecutionModel GTest::gtest_main)
+gtest_discover_tests(TestOutputRanges TEST_PREFIX "Filters." DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "INFOFUSION_DATA_DIR=${INFOFUSION_DATA_DIR}")
+
 # The fused volume mapper in a real render window. Every test runs under its own Xvfb
 # (rendering is X11 only here). Its inputs: the phantom (Sources), the stroke pair (IO),
 # fused (Fusion).
