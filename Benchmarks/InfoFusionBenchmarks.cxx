@@ -6,7 +6,8 @@
 /// are built once, outside the timed loops. Peer: ITK's Mattes mutual information
 /// (GetValue) on the thesis-size pair. The whole InformationFusion filter (VTK) is timed
 /// for MCE and NMER: first execution of a fresh filter, re-execution with every measure
-/// recomputed, and re-execution after only a decision parameter changed.
+/// recomputed, and re-execution after only a decision parameter changed; and what the
+/// ranges cached in the output arrays (issue 14) cost beside VTK's own range passes.
 /// Data: $INFOFUSION_DATA_DIR, default ../shared/data beside the repository.
 /// `--write-workloads` writes both pairs to $INFOFUSION_BENCH_DIR (default /tmp) as raw
 /// int16 for Benchmarks/numpy_peer.py.
@@ -22,10 +23,14 @@
 #include "ParallelFor.h"
 #include "Quantization.h"
 #include "TrilinearResampler.h"
+#include "vtkFusionOutput.h"
 #include "vtkInformationFusion.h"
 
+#include <vtkDataArray.h>
 #include <vtkFieldData.h>
 #include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkInformationDoubleVectorKey.h>
 #include <vtkPointData.h>
 #include <vtkShortArray.h>
 #include <vtkSmartPointer.h>
@@ -680,6 +685,71 @@ void BM_FusionDecisionOnly(benchmark::State& state)
   state.counters["voxels"] = static_cast<double>(workload(static_cast<int>(state.range(0))).shape.voxelCount());
 }
 
+/// What the ranges every output array carries (issue 14: vtkFusionOutput::CacheRanges, so
+/// that ParaView's data information makes no pass) cost at most in an execution: each point
+/// array of a fused output (inputs, raw and normalized maps, Fused, Source, FusedRedGreen)
+/// measured again. An execution measures only the arrays it wrote, and keeps the ranges of
+/// the inputs and unchanged maps. Args: workload, threads, strategy.
+void BM_OutputRanges(benchmark::State& state)
+{
+  const FusionInputs& in = fusionInputs(static_cast<int>(state.range(0)));
+  auto f = makeFusion(in, static_cast<int>(state.range(2)), static_cast<int>(state.range(1)));
+  f->Update();
+  vtkPointData* pd = f->GetOutput()->GetPointData();
+  setThreadCount(static_cast<int>(state.range(1)));
+  double values = 0;
+  for (int i = 0; i < pd->GetNumberOfArrays(); ++i)
+  {
+    values += static_cast<double>(pd->GetArray(i)->GetNumberOfValues());
+  }
+  for (auto _ : state)
+  {
+    for (int i = 0; i < pd->GetNumberOfArrays(); ++i)
+    {
+      vtkFusionOutput::CacheRanges(pd->GetArray(i));
+    }
+  }
+  setThreadCount(0);
+  state.counters["arrays"] = pd->GetNumberOfArrays();
+  state.counters["values"] = values;
+}
+
+/// The peer: what ParaView's data information costs VTK on the same arrays without the
+/// cache (GetRange and GetFiniteRange of every component, and of the magnitude for
+/// several components, on fresh copies; VTK's SMP backend as the environment sets it).
+void BM_OutputRangesVtk(benchmark::State& state)
+{
+  const FusionInputs& in = fusionInputs(static_cast<int>(state.range(0)));
+  auto f = makeFusion(in, static_cast<int>(state.range(1)), 1);
+  f->Update();
+  vtkPointData* pd = f->GetOutput()->GetPointData();
+  for (auto _ : state)
+  {
+    state.PauseTiming();
+    std::vector<vtkSmartPointer<vtkDataArray>> fresh;
+    for (int i = 0; i < pd->GetNumberOfArrays(); ++i)
+    {
+      vtkSmartPointer<vtkDataArray> copy;
+      copy.TakeReference(pd->GetArray(i)->NewInstance());
+      copy->DeepCopy(pd->GetArray(i));
+      copy->Modified(); // no cached range
+      copy->GetInformation()->Remove(vtkDataArray::L2_NORM_FINITE_RANGE());
+      fresh.push_back(copy);
+    }
+    state.ResumeTiming();
+    for (vtkDataArray* array : fresh)
+    {
+      const int nc = array->GetNumberOfComponents();
+      double range[2];
+      for (int c = nc > 1 ? -1 : 0; c < nc; ++c)
+      {
+        array->GetRange(range, c);
+        array->GetFiniteRange(range, c);
+      }
+    }
+  }
+}
+
 /// SPEC 11's foreground alone at thesis size: both models' levels and the fill from the
 /// boundary (what Foreground 'Automatic' adds to a first execution). Args: threads.
 void BM_Foreground(benchmark::State& state)
@@ -815,6 +885,17 @@ BENCHMARK(BM_FusionFirstExecution)
 BENCHMARK(BM_FusionReExecution)->Apply(fusionArgs)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FusionDecisionOnly)
   ->Apply(decisionArgs)
+  ->UseRealTime()
+  ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OutputRanges)
+  ->ArgNames({ "size", "threads", "strategy" })
+  ->ArgsProduct({ { 0, 1 }, { 1, 2 }, { vtkInformationFusion::AUTO } })
+  ->UseRealTime()
+  ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OutputRangesVtk)
+  ->ArgNames({ "size", "strategy" })
+  ->Args({ 0, vtkInformationFusion::AUTO })
+  ->Iterations(1)
   ->UseRealTime()
   ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Foreground)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);

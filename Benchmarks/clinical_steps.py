@@ -1,0 +1,212 @@
+"""Issue 14: the steps a GUI Apply makes, timed through the proxies on a clinical-size pair.
+
+    pvpython Benchmarks/clinical_steps.py --plugin <build>/lib/paraview-5.11/plugins/InfoFusion/InfoFusion.so
+        [--data ../shared/data] [--workload stroke|phantom] [--dimensions 512 512 300]
+        [--work /tmp] [--strategies AUTO NMER] [--threads 2]
+
+Workloads:
+  stroke   stroke_T1 and stroke_FLAIR (124x160x140, uint8) resampled with ParaView's
+           ResampleToImage to --dimensions (default 512x512x300, 78.6 M voxels) and written
+           once as int16 NIfTI (.nii.gz) into --work (kept for later runs; not timed, in a
+           process of its own). The steps then read them with the plugin's
+           MedicalImageReader, as a user would.
+  phantom  the MultimodalHeadPhantom pair at --dimensions (e.g. 256 256 150); its CT and MR
+           ports take the place of the two reads.
+
+Steps, each timed and followed by the process's peak resident memory (ru_maxrss): each read
+(UpdatePipeline), ParaView's data information of each input (vtkSMSourceProxy::
+GetDataInformation, what the GUI asks after every Apply: the range and finite range of every
+array, each component and, for several components, the magnitude), then for each strategy
+a fresh InformationFusion's first execution and the data information of its output (and the
+same asked again, which ParaView keeps). The fusion is deleted before the next strategy.
+
+INFOFUSION_RANGE_CACHE=0 in the environment turns off the ranges the plugin's filters and
+reader leave in their arrays' information (vtkFusionOutput::CacheRanges): the figures from
+before. Each output's data information is summarised by a SHA-256 of its arrays' ranges, so
+that runs with and without the cache can be compared (they must agree).
+The last line is the JSON of every step.
+"""
+import argparse
+import gzip
+import hashlib
+import json
+import os
+import resource
+import struct
+import sys
+import time
+
+from paraview import simple
+
+
+def peak_mib():
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+STEPS = []
+
+
+def step(name, seconds, **extra):
+    record = {"step": name, "seconds": round(seconds, 4), "peak_rss_mib": round(peak_mib(), 1)}
+    record.update(extra)
+    STEPS.append(record)
+    detail = "".join(f", {k} {v}" for k, v in extra.items())
+    print(f"[clinical] {name:<44s} {seconds:8.3f} s   peak RSS {record['peak_rss_mib']:8.1f} MiB"
+          f"{detail}", flush=True)
+
+
+def timed(function):
+    start = time.perf_counter()
+    result = function()
+    return result, time.perf_counter() - start
+
+
+def information_digest(info):
+    """SHA-256 over every point array's name, type and component ranges (range and finite
+    range, the magnitude first) as the data information gives them."""
+    h = hashlib.sha256()
+    pdi = info.GetPointDataInformation()
+    for i in range(pdi.GetNumberOfArrays()):
+        ai = pdi.GetArrayInformation(i)
+        h.update(f"{ai.GetName()}:{ai.GetDataType()}:{ai.GetNumberOfComponents()}".encode())
+        for c in range(-1, ai.GetNumberOfComponents()):
+            h.update(struct.pack("<4d", *ai.GetComponentRange(c), *ai.GetComponentFiniteRange(c)))
+    return h.hexdigest()[:16], pdi.GetNumberOfArrays()
+
+
+def data_information(proxy, port, label):
+    """The GUI's call after an Apply: gathers the output's data information (ranges
+    included); asked once more, ParaView answers from what it gathered."""
+    info, seconds = timed(lambda: proxy.SMProxy.GetDataInformation(port))
+    digest, arrays = information_digest(info)
+    step(f"data information: {label}", seconds, arrays=arrays, points=info.GetNumberOfPoints(),
+         ranges_sha256=digest)
+    return info
+
+
+def write_nifti_int16(path, values, dimensions, spacing, origin):
+    """A NIfTI-1 file (.nii.gz) of int16 voxels (x fastest), an axis-aligned qform."""
+    header = struct.pack(
+        "<i10s18sihbb8h3fhhhh8ffffhbb4fii80s24shh6f4f4f4f16s4s",
+        348, b"", b"", 0, 0, b"r"[0], 0,
+        3, dimensions[0], dimensions[1], dimensions[2], 1, 1, 1, 1,
+        0.0, 0.0, 0.0, 0, 4, 16, 0,
+        1.0, spacing[0], spacing[1], spacing[2], 1.0, 1.0, 1.0, 1.0,
+        352.0, 1.0, 0.0, 0, 0, 2,
+        0.0, 0.0, 0.0, 0.0, 0, 0,
+        b"InfoFusion clinical_steps.py: ResampleToImage of the stroke volume", b"",
+        1, 0, 0.0, 0.0, 0.0, origin[0], origin[1], origin[2],
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        b"", b"n+1\0")
+    assert len(header) == 348, len(header)
+    tmp = path + ".part"
+    with gzip.open(tmp, "wb", compresslevel=6) as f:
+        f.write(header)
+        f.write(b"\0\0\0\0")
+        f.write(values.astype("<i2").tobytes())
+    os.replace(tmp, path)
+
+
+STROKE = ("stroke_T1", "stroke_FLAIR")
+
+
+def stroke_paths(args):
+    d = args.dimensions
+    return [os.path.join(args.work, f"infofusion_{name}_{d[0]}x{d[1]}x{d[2]}_int16.nii.gz")
+            for name in STROKE]
+
+
+def prepare_stroke(args):
+    """Writes the resampled pair into args.work, unless there already."""
+    import numpy as np
+    from vtkmodules.util import numpy_support
+
+    d = args.dimensions
+    for name, path in zip(STROKE, stroke_paths(args)):
+        if os.path.exists(path):
+            continue
+        start = time.perf_counter()
+        reader = MedicalImageReader(FileName=os.path.join(args.data, name + ".nii.gz"))  # noqa: F821
+        resample = simple.ResampleToImage(Input=reader)
+        resample.UseInputBounds = 1
+        resample.SamplingDimensions = list(d)
+        resample.UpdatePipeline()
+        image = resample.GetClientSideObject().GetOutputDataObject(0)
+        pd = image.GetPointData()
+        array = next(pd.GetArray(i) for i in range(pd.GetNumberOfArrays())
+                     if pd.GetArrayName(i) not in ("vtkValidPointMask", "vtkGhostType"))
+        values = np.rint(numpy_support.vtk_to_numpy(array).astype(np.float64))
+        write_nifti_int16(path, np.clip(values, -32768, 32767), d, image.GetSpacing(),
+                          image.GetOrigin())
+        simple.Delete(resample)
+        simple.Delete(reader)
+        print(f"[clinical] prepared {path} (ResampleToImage, "
+              f"{time.perf_counter() - start:.1f} s, not a step)", flush=True)
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--plugin", required=True)
+    parser.add_argument("--data", default=os.path.join(os.path.dirname(__file__), "..", "..",
+                                                       "shared", "data"))
+    parser.add_argument("--workload", choices=("stroke", "phantom"), default="stroke")
+    parser.add_argument("--dimensions", type=int, nargs=3, default=[512, 512, 300])
+    parser.add_argument("--work", default=os.environ.get("INFOFUSION_BENCH_DIR", "/tmp"))
+    parser.add_argument("--strategies", nargs="+", default=["AUTO", "NMER"])
+    parser.add_argument("--threads", type=int, default=2,
+                        help="NumberOfThreads of the plugin's filters (0: all cores)")
+    parser.add_argument("--prepare-only", action="store_true",
+                        help="write the resampled stroke pair and stop (run by the script)")
+    args = parser.parse_args()
+    simple.LoadPlugin(args.plugin, ns=globals())
+    cache = os.environ.get("INFOFUSION_RANGE_CACHE", "1") != "0"
+    d = args.dimensions
+    print(f"[clinical] workload {args.workload} {d[0]}x{d[1]}x{d[2]} = {d[0] * d[1] * d[2]} "
+          f"voxels, strategies {' '.join(args.strategies)}, {args.threads} threads, range cache "
+          f"{'on' if cache else 'off (INFOFUSION_RANGE_CACHE=0)'}; load {os.getloadavg()}",
+          flush=True)
+
+    if args.workload == "stroke":
+        if args.prepare_only:
+            prepare_stroke(args)
+            return 0
+        if not all(os.path.exists(p) for p in stroke_paths(args)):
+            # In a process of its own, so that its memory stays out of the steps' peak RSS.
+            import shutil
+            import subprocess
+            subprocess.run([shutil.which("pvpython") or "pvpython", os.path.abspath(__file__),
+                            "--prepare-only"] + sys.argv[1:], check=True)
+        paths = stroke_paths(args)
+        inputs = []
+        for label, path in zip(("T1", "FLAIR"), paths):
+            reader = MedicalImageReader(FileName=path)  # noqa: F821 (plugin)
+            _, seconds = timed(reader.UpdatePipeline)
+            step(f"read {label} ({os.path.basename(path)})", seconds)
+            inputs.append((reader, 0, label))
+    else:
+        phantom = MultimodalHeadPhantom(Dimensions=d, NumberOfThreads=args.threads)  # noqa: F821
+        _, seconds = timed(phantom.UpdatePipeline)
+        step("phantom (both ports)", seconds)
+        inputs = [(phantom, 0, "CT"), (phantom, 1, "MR")]
+    for proxy, port, label in inputs:
+        data_information(proxy, port, f"input {label}")
+
+    for strategy in args.strategies:
+        fusion = InformationFusion(  # noqa: F821 (plugin)
+            InputA=simple.OutputPort(inputs[0][0], inputs[0][1]),
+            InputB=simple.OutputPort(inputs[1][0], inputs[1][1]),
+            Strategy=strategy, NumberOfThreads=args.threads)
+        _, seconds = timed(fusion.UpdatePipeline)
+        step(f"InformationFusion {strategy}, first execution", seconds)
+        data_information(fusion, 0, f"fusion output ({strategy})")
+        data_information(fusion, 0, f"fusion output ({strategy}), asked again")
+        simple.Delete(fusion)
+        del fusion
+
+    print(json.dumps({"workload": args.workload, "dimensions": d, "range_cache": cache,
+                      "threads": args.threads, "load": os.getloadavg(), "steps": STEPS}),
+          flush=True)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
