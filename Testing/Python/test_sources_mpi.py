@@ -13,7 +13,7 @@ import sys
 import numpy as np
 
 from infofusion_extents import compare_to_crop, digest, piece_extent, point_arrays
-from infofusion_testing import Checker, load_plugin, parse_args
+from infofusion_testing import Checker, load_plugin, parse_args, require_data
 
 
 def extra(parser):
@@ -33,6 +33,8 @@ def extra(parser):
 
 
 args = parse_args(extra)
+# --file and --moving name real volumes of ../shared/data (absolute paths), except "tiny".
+require_data(args, *[f for f in (args.file, args.moving) if f and f != "tiny"])
 simple = load_plugin(args, globals())
 from vtkmodules.vtkIOXML import vtkXMLImageDataReader, vtkXMLPImageDataReader  # noqa: E402
 
