@@ -361,8 +361,10 @@ bool sampleRange(const Context& ctx, int px, int py, Ray& ray)
 
 #if defined(__GNUC__)
 #define INFOFUSION_SAMPLE_INLINE inline __attribute__((always_inline))
+#define INFOFUSION_SAMPLE_NOINLINE __attribute__((noinline))
 #else
 #define INFOFUSION_SAMPLE_INLINE inline
+#define INFOFUSION_SAMPLE_NOINLINE
 #endif
 
 /// The index of the first sample past the transparent macro cell `mc` along the ray, less
@@ -455,7 +457,8 @@ INFOFUSION_SAMPLE_INLINE void shadeSample(const Context& ctx, const uint16_t* c0
 }
 
 /// Front-to-back compositing of the ray's samples, leaping over transparent macro cells.
-void marchRay(const Context& ctx, const Ray& ray, RayResult& result)
+/// Kept out of line (once per ray): its loop gets the registers to itself.
+INFOFUSION_SAMPLE_NOINLINE void marchRay(const Context& ctx, const Ray& ray, RayResult& result)
 {
   const RayCastSettings& s = *ctx.settings;
   const FusionVolume& volume = *ctx.volume;
@@ -485,7 +488,10 @@ void marchRay(const Context& ctx, const Ray& ray, RayResult& result)
   const float step[3] = { float(d[0] * dt), float(d[1] * dt), float(d[2] * dt) };
   const float shift[3] = { float(offset[0]), float(offset[1]), float(offset[2]) };
   const float cellLimit[3] = { float(cellMax[0] + 1), float(cellMax[1] + 1), float(cellMax[2] + 1) };
-  for (int64_t k = ray.firstSample; k <= ray.lastSample;)
+  // Counted here, stored once: the loop keeps them (and its bound) in registers.
+  int64_t samples = 0, leaps = 0;
+  const int64_t lastSample = ray.lastSample;
+  for (int64_t k = ray.firstSample; k <= lastSample;)
   {
     const float kf = static_cast<float>(k);
     const float p[3] = { start[0] + kf * step[0], start[1] + kf * step[1], start[2] + kf * step[2] };
@@ -504,7 +510,7 @@ void marchRay(const Context& ctx, const Ray& ray, RayResult& result)
     if (transparent[(int64_t(mc[2]) * md[1] + mc[1]) * md[0] + mc[0]])
     {
       k = leapOver(ray, offset, mc, k);
-      ++result.leaps;
+      ++leaps;
       continue;
     }
     ++k;
@@ -517,7 +523,7 @@ void marchRay(const Context& ctx, const Ray& ray, RayResult& result)
     float qa, qb, qw;
     interpolate(c000, sy, sz, fx, fy, fz, qa, qb, qw);
     const float w = std::min(1.0f, std::max(0.0f, qw * kInvCode));
-    ++result.samples;
+    ++samples;
     const Classified ca = w < 1.0f ? classify(*ctx.classA, qa) : Classified{ 0, 0, 0, 0 };
     const Classified cb = w > 0.0f ? classify(*ctx.classB, qb) : Classified{ 0, 0, 0, 0 };
     const float alpha = (1 - w) * ca.a + w * cb.a;
@@ -545,6 +551,8 @@ void marchRay(const Context& ctx, const Ray& ray, RayResult& result)
   result.g = accG;
   result.b = accB;
   result.a = accA;
+  result.samples = samples;
+  result.leaps = leaps;
 }
 
 RayResult castOneRay(const Context& ctx, int px, int py)
