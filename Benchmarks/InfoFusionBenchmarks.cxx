@@ -638,6 +638,15 @@ void BM_FusionDecisionOnly(benchmark::State& state)
   auto f = makeFusion(in, strategy, static_cast<int>(state.range(1)));
   touchInputs(in);
   f->Update();
+  if (change == 4)
+  {
+    // AUTO's rule is fitted at the first switch and kept: that switch is timed apart, by
+    // BM_FusionFirstSwitchToAuto.
+    f->SetStrategy(vtkInformationFusion::AUTO);
+    f->Update();
+    f->SetStrategy(strategy);
+    f->Update();
+  }
   const int runs =
     f->GetQuantizationRuns() + f->GetChannelMeasureRuns() + f->GetHigherOrderRuns();
   // The other strategy of the same measure.
@@ -683,6 +692,33 @@ void BM_FusionDecisionOnly(benchmark::State& state)
   }
   setFaults(state, faults);
   state.counters["voxels"] = static_cast<double>(workload(static_cast<int>(state.range(0))).shape.voxelCount());
+}
+
+/// The first switch to AUTO after a first execution with another strategy: the measures
+/// come from the cache, and AUTO's rule is fitted to the cached joint histogram. Each
+/// iteration starts from a fresh filter (not timed). Args: workload, threads, strategy.
+void BM_FusionFirstSwitchToAuto(benchmark::State& state)
+{
+  const FusionInputs& in = fusionInputs(static_cast<int>(state.range(0)));
+  bool allHits = true;
+  for (auto _ : state)
+  {
+    state.PauseTiming();
+    auto f = makeFusion(in, static_cast<int>(state.range(2)), static_cast<int>(state.range(1)));
+    touchInputs(in);
+    f->Update();
+    state.ResumeTiming();
+    f->SetStrategy(vtkInformationFusion::AUTO);
+    f->Update();
+    allHits = allHits && measureCacheHit(f);
+    state.PauseTiming();
+    f = nullptr;
+    state.ResumeTiming();
+  }
+  if (!allHits)
+  {
+    state.SkipWithError("the switch to AUTO recomputed a measure");
+  }
 }
 
 /// What the ranges every output array carries (issue 14: vtkFusionOutput::CacheRanges, so
@@ -795,13 +831,16 @@ void BM_AutoRuleFit(benchmark::State& state)
   {
     cells += n ? 1 : 0;
   }
+  int steps = 0;
   for (auto _ : state)
   {
     AutoFusionRule rule = fitAutoRule(joint);
     benchmark::DoNotOptimize(rule.shareFromB);
+    steps = rule.iterations;
   }
   setThreadCount(0);
   state.counters["cells"] = static_cast<double>(cells);
+  state.counters["steps"] = steps;
 }
 
 void fusionArgs(benchmark::internal::Benchmark* b)
@@ -885,6 +924,11 @@ BENCHMARK(BM_FusionFirstExecution)
 BENCHMARK(BM_FusionReExecution)->Apply(fusionArgs)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FusionDecisionOnly)
   ->Apply(decisionArgs)
+  ->UseRealTime()
+  ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FusionFirstSwitchToAuto)
+  ->ArgNames({ "size", "threads", "strategy" })
+  ->ArgsProduct({ { 0 }, { 1, 2 }, { vtkInformationFusion::MCE } })
   ->UseRealTime()
   ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OutputRanges)

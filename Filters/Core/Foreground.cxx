@@ -9,6 +9,7 @@
 #include <cstring>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 namespace infofusion
 {
@@ -121,6 +122,86 @@ void appendFaceValues(const T* values, const uint8_t* overlap, const GridShape& 
   }
 }
 
+namespace
+{
+/// The level in the values' own type, so that the comparison vectorizes on the native
+/// width: for v of type T, (double(v) > level) == (v > native). Integers of up to 32 bits
+/// convert to double exactly, so v > level is v > floor(level); a float v is above the
+/// level exactly when it is above the largest float not above it. Other types (64-bit
+/// integers) compare as doubles, as the rest of the rule does.
+template <typename T>
+struct NativeLevel
+{
+  static constexpr bool kNative =
+    (std::is_integral<T>::value && sizeof(T) <= 4) || std::is_same<T, float>::value;
+  enum Kind
+  {
+    kNoneAbove,
+    kAllAbove,
+    kCompare
+  } kind = kCompare;
+  T value{};
+
+  explicit NativeLevel(double level)
+  {
+    if constexpr (std::is_integral<T>::value)
+    {
+      const double f = std::floor(level);
+      if (!(f < static_cast<double>(std::numeric_limits<T>::max())))
+      {
+        this->kind = kNoneAbove; // also NaN: nothing compares above it
+      }
+      else if (f < static_cast<double>(std::numeric_limits<T>::lowest()))
+      {
+        this->kind = kAllAbove;
+      }
+      else
+      {
+        this->value = static_cast<T>(f);
+      }
+    }
+    else
+    {
+      const double top = static_cast<double>(std::numeric_limits<T>::max());
+      T v = level > top ? std::numeric_limits<T>::max()
+        : level < -top  ? -std::numeric_limits<T>::infinity()
+                        : static_cast<T>(level); // rounded to nearest
+      if (static_cast<double>(v) > level)
+      {
+        v = std::nextafter(v, -std::numeric_limits<T>::infinity());
+      }
+      this->value = v;
+    }
+  }
+};
+
+/// low[v] &= !(valid and above t), the values compared as U.
+template <typename T, typename U>
+void clearAbove(const T* values, const uint8_t* overlap, int64_t begin, int64_t end, U t, uint8_t* low)
+{
+  constexpr bool finiteCheck = std::numeric_limits<U>::has_infinity;
+  const U inf = finiteCheck ? std::numeric_limits<U>::infinity() : std::numeric_limits<U>::max();
+  if (overlap)
+  {
+    for (int64_t v = begin; v < end; ++v)
+    {
+      const U value = static_cast<U>(values[v]);
+      const bool above = (value > t) & (!finiteCheck | (value < inf));
+      low[v] &= static_cast<uint8_t>(!((overlap[v] != 0) & above));
+    }
+  }
+  else
+  {
+    for (int64_t v = begin; v < end; ++v)
+    {
+      const U value = static_cast<U>(values[v]);
+      const bool above = (value > t) & (!finiteCheck | (value < inf));
+      low[v] &= static_cast<uint8_t>(!above);
+    }
+  }
+}
+} // namespace
+
 template <typename T>
 void clearAboveBackgroundLevel(
   const T* values, const uint8_t* overlap, int64_t count, const BackgroundLevel& level, uint8_t* low)
@@ -130,239 +211,227 @@ void clearAboveBackgroundLevel(
     std::fill(low, low + count, uint8_t(0));
     return;
   }
-  const double t = level.level;
-  constexpr double inf = std::numeric_limits<double>::infinity();
   // Branch-free (it vectorizes): NaN compares false and +inf is excluded, so an invalid
   // voxel stays at the background level.
-  parallelFor(0, count, [&](int64_t begin, int64_t end, int) {
-    if (overlap)
+  if constexpr (NativeLevel<T>::kNative)
+  {
+    const NativeLevel<T> native(level.level);
+    if (native.kind == NativeLevel<T>::kNoneAbove)
     {
-      for (int64_t v = begin; v < end; ++v)
-      {
-        const double value = static_cast<double>(values[v]);
-        low[v] &= static_cast<uint8_t>(!((overlap[v] != 0) & (value > t) & (value < inf)));
-      }
+      return;
     }
-    else
+    if (native.kind == NativeLevel<T>::kAllAbove)
     {
-      for (int64_t v = begin; v < end; ++v)
-      {
-        const double value = static_cast<double>(values[v]);
-        low[v] &= static_cast<uint8_t>(!((value > t) & (value < inf)));
-      }
+      // Below the type's range: every valid voxel is above the level.
+      parallelFor(0, count, [&](int64_t begin, int64_t end, int) {
+        for (int64_t v = begin; v < end; ++v)
+        {
+          low[v] &= static_cast<uint8_t>(overlap ? overlap[v] == 0 : 0);
+        }
+      }, 1 << 16);
+      return;
     }
-  }, 1 << 16);
+    parallelFor(0, count, [&](int64_t begin, int64_t end, int) {
+      clearAbove(values, overlap, begin, end, native.value, low);
+    }, 1 << 16);
+  }
+  else
+  {
+    parallelFor(0, count, [&](int64_t begin, int64_t end, int) {
+      clearAbove(values, overlap, begin, end, level.level, low);
+    }, 1 << 16);
+  }
 }
 
 namespace
 {
-constexpr uint8_t kOpen = 1;       // at the background level, not reached yet
-constexpr uint8_t kBackground = 2; // reached from the boundary
-
-/// A run [x0, x1] of row (y + ny * z) to seed from.
-struct Span
+/// A run of voxels at the background level, [x0, x1) of row y + ny z.
+struct Run
 {
-  int64_t row, x0, x1;
+  int64_t row;
+  int32_t x0, x1;
 };
 
-/// The scanline fill of one slab of z (z0 <= z < z1): each seed grows into its whole run
-/// along x (contiguous memory), and the runs of the neighbouring rows that touch it are
-/// seeded once per run. Rows of the slabs below and above are not touched: their spans go
-/// to `down` and `up`, for the next round.
-class SlabFill
+/// The runs of nonzero bytes of one row, in order. Eight bytes at a time are skipped
+/// inside long runs and long gaps (most of a row is one or the other).
+void appendRuns(const uint8_t* row, int64_t rowIndex, int64_t nx, std::vector<Run>& out)
 {
-public:
-  SlabFill(uint8_t* state, const GridShape& shape, int64_t z0, int64_t z1)
-    : State(state), Shape(shape), Z0(z0), Z1(z1)
+  constexpr uint64_t ones = 0x0101010101010101ull, highs = 0x8080808080808080ull;
+  auto hasZeroByte = [&](uint64_t w) { return ((w - ones) & ~w & highs) != 0; };
+  int64_t x = 0;
+  while (x < nx)
   {
-  }
-
-  /// Seeds every open run of the grid's boundary that lies in the slab.
-  void SeedBoundary()
-  {
-    const int64_t nx = this->Shape.nx, ny = this->Shape.ny;
-    for (int64_t z = this->Z0; z < this->Z1; ++z)
+    // The gap: skip words of zeros, then bytes.
+    while (x + 8 <= nx)
     {
-      for (int64_t y = 0; y < ny; ++y)
+      uint64_t word;
+      std::memcpy(&word, row + x, sizeof word);
+      if (word != 0)
       {
-        const int64_t row = y + ny * z;
-        if (rowOnBoundary(this->Shape, y, z))
-        {
-          this->SeedRuns(row, 0, nx - 1);
-        }
-        else if (hasBoundary(nx))
-        {
-          this->SeedRuns(row, 0, 0);
-          this->SeedRuns(row, nx - 1, nx - 1);
-        }
+        break;
       }
+      x += 8;
     }
-  }
-
-  void Seed(const Span& span) { this->SeedRuns(span.row, span.x0, span.x1); }
-
-  void Run(std::vector<Span>& down, std::vector<Span>& up)
-  {
-    const int64_t nx = this->Shape.nx, ny = this->Shape.ny;
-    while (!this->Stack.empty())
+    while (x < nx && row[x] == 0)
     {
-      const Span s = this->Stack.back();
-      this->Stack.pop_back();
-      uint8_t* r = this->State + s.row * nx;
-      if (r[s.x0] != kOpen)
-      {
-        continue;
-      }
-      int64_t x0 = s.x0, x1 = s.x0;
-      while (x0 > 0 && r[x0 - 1] == kOpen)
-      {
-        --x0;
-      }
-      while (x1 + 1 < nx && r[x1 + 1] == kOpen)
-      {
-        ++x1;
-      }
-      std::fill(r + x0, r + x1 + 1, kBackground);
-      const int64_t y = s.row % ny, z = s.row / ny;
-      if (y > 0)
-      {
-        this->SeedRuns(s.row - 1, x0, x1);
-      }
-      if (y + 1 < ny)
-      {
-        this->SeedRuns(s.row + 1, x0, x1);
-      }
-      if (z > this->Z0)
-      {
-        this->SeedRuns(s.row - ny, x0, x1);
-      }
-      else if (z > 0)
-      {
-        down.push_back({ s.row - ny, x0, x1 });
-      }
-      if (z + 1 < this->Z1)
-      {
-        this->SeedRuns(s.row + ny, x0, x1);
-      }
-      else if (z + 1 < this->Shape.nz)
-      {
-        up.push_back({ s.row + ny, x0, x1 });
-      }
-    }
-  }
-
-private:
-  /// One seed per open run of [x0, x1] in a row. Eight bytes at a time are skipped when
-  /// none is open (most neighbour rows are already background, or tissue).
-  void SeedRuns(int64_t row, int64_t x0, int64_t x1)
-  {
-    const uint8_t* r = this->State + row * this->Shape.nx;
-    constexpr uint64_t ones = 0x0101010101010101ull, highs = 0x8080808080808080ull;
-    for (int64_t x = x0; x <= x1;)
-    {
-      if (x + 8 <= x1 + 1)
-      {
-        uint64_t word;
-        std::memcpy(&word, r + x, sizeof word);
-        const uint64_t diff = word ^ ones; // a zero byte where a byte is kOpen
-        if (((diff - ones) & ~diff & highs) == 0)
-        {
-          x += 8;
-          continue;
-        }
-      }
-      if (r[x] == kOpen)
-      {
-        this->Stack.push_back({ row, x, x });
-        while (x < x1 && r[x + 1] == kOpen)
-        {
-          ++x;
-        }
-      }
       ++x;
     }
+    if (x == nx)
+    {
+      return;
+    }
+    const int64_t x0 = x;
+    // The run: skip words without a zero byte, then bytes.
+    while (x + 8 <= nx)
+    {
+      uint64_t word;
+      std::memcpy(&word, row + x, sizeof word);
+      if (hasZeroByte(word))
+      {
+        break;
+      }
+      x += 8;
+    }
+    while (x < nx && row[x] != 0)
+    {
+      ++x;
+    }
+    out.push_back({ rowIndex, static_cast<int32_t>(x0), static_cast<int32_t>(x) });
   }
+}
 
-  uint8_t* State;
-  GridShape Shape;
-  int64_t Z0, Z1;
-  std::vector<Span> Stack;
+/// Every row's runs (rows y + ny z in order), found in parallel: runs[first[r], first[r + 1]).
+struct RowRuns
+{
+  std::vector<Run> runs;
+  std::vector<int64_t> first;
+
+  RowRuns(const uint8_t* low, const GridShape& shape)
+  {
+    const int64_t nx = shape.nx, rows = shape.ny * shape.nz;
+    const int64_t minRows = std::max<int64_t>(1, (int64_t(1) << 16) / std::max<int64_t>(1, nx));
+    const int chunks = parallelChunkCount(rows, minRows);
+    std::vector<std::vector<Run>> parts(static_cast<size_t>(chunks));
+    std::vector<int64_t> counts(static_cast<size_t>(rows));
+    parallelFor(0, rows, [&](int64_t r0, int64_t r1, int chunk) {
+      std::vector<Run>& part = parts[static_cast<size_t>(chunk)];
+      for (int64_t r = r0; r < r1; ++r)
+      {
+        const size_t before = part.size();
+        appendRuns(low + r * nx, r, nx, part);
+        counts[static_cast<size_t>(r)] = static_cast<int64_t>(part.size() - before);
+      }
+    }, minRows);
+    this->first.resize(static_cast<size_t>(rows) + 1);
+    this->first[0] = 0;
+    for (int64_t r = 0; r < rows; ++r)
+    {
+      this->first[static_cast<size_t>(r) + 1] = this->first[static_cast<size_t>(r)] + counts[static_cast<size_t>(r)];
+    }
+    this->runs.reserve(static_cast<size_t>(this->first.back()));
+    for (const std::vector<Run>& part : parts)
+    {
+      this->runs.insert(this->runs.end(), part.begin(), part.end());
+    }
+  }
 };
 } // namespace
 
 int64_t fillBackgroundFromBoundary(const uint8_t* low, const GridShape& shape, uint8_t* foreground)
 {
-  // The output buffer holds the state meanwhile: kOpen, 0 (not at the level), kBackground.
-  // Each thread fills a slab of z; spans that cross into a neighbouring slab are handed
-  // over after each round, until none is left. The background is the connected component
-  // of the boundary whatever the order, so the result does not depend on the split.
+  // The background is the connected component of the boundary through low voxels, so it
+  // is found on runs rather than voxels: each row's runs of low voxels (in parallel), then
+  // a search over the runs, two runs being neighbours when they overlap in x in rows next
+  // to each other in y or z. The component does not depend on the order of the search,
+  // and the voxels are written from the runs (in parallel), so the result is the same for
+  // any thread count. All of `low` is read before `foreground` is written (in place is
+  // allowed).
+  const int64_t nx = shape.nx, ny = shape.ny, nz = shape.nz;
   const int64_t n = shape.voxelCount();
-  uint8_t* state = foreground;
-  parallelFor(0, n, [&](int64_t begin, int64_t end, int) {
-    for (int64_t v = begin; v < end; ++v)
-    {
-      state[v] = low[v] ? kOpen : 0; // in place when low == foreground
-    }
-  }, 1 << 16);
-  const int slabs = static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(threadCount(),
-    n >= (int64_t(1) << 18) ? shape.nz : 1)));
-  std::vector<SlabFill> fills;
-  for (int k = 0; k < slabs; ++k)
+  if (n == 0)
   {
-    fills.emplace_back(state, shape, shape.nz * k / slabs, shape.nz * (k + 1) / slabs);
+    return 0;
   }
-  std::vector<std::vector<Span>> down(slabs), up(slabs), inbox(slabs);
-  bool first = true;
-  bool pending = true;
-  while (pending)
-  {
-    parallelFor(0, slabs, [&](int64_t k0, int64_t k1, int) {
-      for (int64_t k = k0; k < k1; ++k)
-      {
-        if (first)
-        {
-          fills[k].SeedBoundary();
-        }
-        for (const Span& span : inbox[k])
-        {
-          fills[k].Seed(span);
-        }
-        inbox[k].clear();
-        fills[k].Run(down[k], up[k]);
-      }
-    }, 1);
-    first = false;
-    pending = false;
-    for (int k = 0; k < slabs; ++k)
+  const RowRuns rows(low, shape);
+  const std::vector<Run>& runs = rows.runs;
+  const std::vector<int64_t>& first = rows.first;
+  std::vector<uint8_t> reached(runs.size(), 0);
+  std::vector<int64_t> stack;
+  auto reach = [&](int64_t run) {
+    if (!reached[static_cast<size_t>(run)])
     {
-      if (k > 0)
-      {
-        inbox[k - 1].insert(inbox[k - 1].end(), down[k].begin(), down[k].end());
-      }
-      if (k + 1 < slabs)
-      {
-        inbox[k + 1].insert(inbox[k + 1].end(), up[k].begin(), up[k].end());
-      }
-      down[k].clear();
-      up[k].clear();
+      reached[static_cast<size_t>(run)] = 1;
+      stack.push_back(run);
     }
-    for (int k = 0; k < slabs; ++k)
+  };
+  for (int64_t z = 0; z < nz; ++z)
+  {
+    for (int64_t y = 0; y < ny; ++y)
     {
-      pending = pending || !inbox[k].empty();
+      const int64_t row = y + ny * z;
+      const bool wholeRow = rowOnBoundary(shape, y, z);
+      for (int64_t r = first[static_cast<size_t>(row)]; r < first[static_cast<size_t>(row) + 1]; ++r)
+      {
+        const Run& run = runs[static_cast<size_t>(r)];
+        if (wholeRow || (hasBoundary(nx) && (run.x0 == 0 || run.x1 == nx)))
+        {
+          reach(r);
+        }
+      }
+    }
+  }
+  // The runs of a neighbouring row that overlap [x0, x1): from the first that ends after
+  // x0 (binary search; runs are sorted and disjoint) while they start before x1.
+  auto reachOverlapping = [&](int64_t row, int32_t x0, int32_t x1) {
+    const auto begin = runs.begin() + first[static_cast<size_t>(row)];
+    const auto end = runs.begin() + first[static_cast<size_t>(row) + 1];
+    auto it = std::upper_bound(begin, end, x0, [](int32_t x, const Run& r) { return x < r.x1; });
+    for (; it != end && it->x0 < x1; ++it)
+    {
+      reach(it - runs.begin());
+    }
+  };
+  while (!stack.empty())
+  {
+    const Run run = runs[static_cast<size_t>(stack.back())];
+    stack.pop_back();
+    const int64_t row = run.row, y = row % ny, z = row / ny;
+    if (y > 0)
+    {
+      reachOverlapping(row - 1, run.x0, run.x1);
+    }
+    if (y + 1 < ny)
+    {
+      reachOverlapping(row + 1, run.x0, run.x1);
+    }
+    if (z > 0)
+    {
+      reachOverlapping(row - ny, run.x0, run.x1);
+    }
+    if (z + 1 < nz)
+    {
+      reachOverlapping(row + ny, run.x0, run.x1);
     }
   }
   // Chunk counts are integers: the total is the same for any split.
-  std::vector<int64_t> counts(static_cast<size_t>(parallelChunkCount(n)), 0);
-  parallelFor(0, n, [&](int64_t begin, int64_t end, int chunk) {
-    int64_t c = 0;
-    for (int64_t v = begin; v < end; ++v)
+  const int64_t rowCount = ny * nz;
+  const int64_t minRows = std::max<int64_t>(1, (int64_t(1) << 16) / std::max<int64_t>(1, nx));
+  std::vector<int64_t> counts(static_cast<size_t>(parallelChunkCount(rowCount, minRows)), 0);
+  parallelFor(0, rowCount, [&](int64_t r0, int64_t r1, int chunk) {
+    uint8_t* out = foreground;
+    int64_t background = 0;
+    std::fill(out + r0 * nx, out + r1 * nx, uint8_t(1));
+    for (int64_t r = first[static_cast<size_t>(r0)]; r < first[static_cast<size_t>(r1)]; ++r)
     {
-      const uint8_t f = state[v] != kBackground ? 1 : 0;
-      state[v] = f;
-      c += f;
+      if (reached[static_cast<size_t>(r)])
+      {
+        const Run& run = runs[static_cast<size_t>(r)];
+        std::fill(out + run.row * nx + run.x0, out + run.row * nx + run.x1, uint8_t(0));
+        background += run.x1 - run.x0;
+      }
     }
-    counts[static_cast<size_t>(chunk)] = c;
-  });
+    counts[static_cast<size_t>(chunk)] = (r1 - r0) * nx - background;
+  }, minRows);
   int64_t count = 0;
   for (int64_t c : counts)
   {

@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <exception>
 #include <string>
@@ -62,23 +63,29 @@ void FillBackgroundTyped(const T* a, const uint8_t* foreground, const infofusion
   const double span = modelA.hi - modelA.lo;
   const double scale = span > 0.0 ? 1.0 / span : 0.0; // a constant A shows 0
   infofusion::parallelFor(0, n, [&](int64_t begin, int64_t end, int) {
+    // Locals: the byte stores could alias anything reached through the captures, which
+    // would then be reloaded per voxel.
+    const T* __restrict values = a;
+    const uint8_t* __restrict inForeground = foreground;
+    float* __restrict outFused = fused;
+    uint8_t* __restrict outRedGreen = redGreen;
+    const double low = lo, unit = scale;
     for (int64_t v = begin; v < end; ++v)
     {
-      if (foreground[v])
+      if (inForeground[v])
       {
         continue;
       }
-      const double value = static_cast<double>(a[v]);
+      const double value = static_cast<double>(values[v]);
       if (!(std::fabs(value) <= std::numeric_limits<double>::max()))
       {
         continue; // NaN or inf, not valid in A: Fused stays NaN
       }
-      double f = (value - lo) * scale;
+      double f = (value - low) * unit;
       f = f < 0.0 ? 0.0 : (f > 1.0 ? 1.0 : f);
-      fused[v] = static_cast<float>(f);
-      redGreen[3 * v] = static_cast<uint8_t>(255.0 * f + 0.5); // f >= 0: round half up
-      redGreen[3 * v + 1] = 0;
-      redGreen[3 * v + 2] = 0;
+      outFused[v] = static_cast<float>(f);
+      const uint8_t rgb[3] = { static_cast<uint8_t>(255.0 * f + 0.5), 0, 0 }; // f >= 0: round half up
+      std::memcpy(outRedGreen + 3 * v, rgb, 3);
     }
   }, 1 << 16);
 }
