@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -125,6 +127,46 @@ struct Precomputed
   }
 };
 
+/// Below e^-60 (1e-26) of the best class a class takes nothing: that skips no decision
+/// and bounds the exponentials' range.
+constexpr double kNegligible = -60.0;
+
+/// e^d for kNegligible <= d <= 0, in plain double arithmetic (no call, no branch), so that
+/// a loop of it vectorizes; within 2 ulp of std::exp. d = n ln2 + r with |r| <= ln2 / 2
+/// (n rounded by the 1.5 * 2^52 shift, ln2 split so that n * ln2Hi is exact), e^r by its
+/// Taylor polynomial to degree 13 (remainder below 5e-18), and 2^n put in the exponent.
+inline double expNegative(double d)
+{
+  constexpr double log2e = 1.4426950408889634;
+  constexpr double ln2Hi = 6.93147180369123816490e-01;
+  constexpr double ln2Lo = 1.90821492927058770002e-10;
+  constexpr double shift = 6755399441055744.0; // 1.5 * 2^52
+  const double t = d * log2e + shift;
+  const double n = t - shift;
+  const double r = (d - n * ln2Hi) - n * ln2Lo;
+  double p = 1.0 / 6227020800.0; // 1/13!
+  p = p * r + 1.0 / 479001600.0;
+  p = p * r + 1.0 / 39916800.0;
+  p = p * r + 1.0 / 3628800.0;
+  p = p * r + 1.0 / 362880.0;
+  p = p * r + 1.0 / 40320.0;
+  p = p * r + 1.0 / 5040.0;
+  p = p * r + 1.0 / 720.0;
+  p = p * r + 1.0 / 120.0;
+  p = p * r + 1.0 / 24.0;
+  p = p * r + 1.0 / 6.0;
+  p = p * r + 0.5;
+  p = p * r + 1.0;
+  p = p * r + 1.0;
+  int64_t bits, shiftBits;
+  std::memcpy(&bits, &t, sizeof bits);
+  std::memcpy(&shiftBits, &shift, sizeof shiftBits);
+  const int64_t scaleBits = (bits - shiftBits + 1023) << 52; // 2^n, n >= -87: normal
+  double scale;
+  std::memcpy(&scale, &scaleBits, sizeof scale);
+  return p * scale;
+}
+
 /// Responsibilities of each class for one cell (shared covariance: the normalizing
 /// constants cancel). A class of share 0 takes none.
 void responsibilities(const Mixture& m, const Precomputed& p, double i, double j, double* r)
@@ -143,10 +185,8 @@ void responsibilities(const Mixture& m, const Precomputed& p, double i, double j
   double sum = 0.0;
   for (int c = 0; c < k; ++c)
   {
-    // Below e^-60 (1e-26) of the best class a class takes nothing: that skips most
-    // exponentials and changes no decision.
     const double d = r[c] - top;
-    r[c] = d > -60.0 ? std::exp(d) : 0.0;
+    r[c] = d > kNegligible ? expNegative(d) : 0.0;
     sum += r[c];
   }
   const double inverse = 1.0 / sum;
@@ -156,29 +196,81 @@ void responsibilities(const Mixture& m, const Precomputed& p, double i, double j
   }
 }
 
+/// The E step's arrays, class by class over the cells (r[c * n + cell]), reused by every
+/// step.
+struct EmScratch
+{
+  std::vector<double> r, top, inverse;
+};
+
 /// One EM step: E with the current mixture, then M: shares, means, and the shared variance
 /// around the new means from the same sums (sum w r x^2 - 2 mu sum w r x + mu^2 sum w r).
-/// Serial: at most kAutoFitBins^2 cells, a few milliseconds a step, in one fixed order.
-void emStep(const Cells& cells, Mixture& m, std::vector<double>& r)
+/// Serial: at most kAutoFitBins^2 cells, in one fixed order. Each stage is a loop over the
+/// cells of one class, which vectorizes; the sums run over the cells in order, as
+/// responsibilities() cell by cell would give them.
+void emStep(const Cells& cells, Mixture& m, EmScratch& s)
 {
   const int k = m.size();
   const size_t n = cells.weight.size();
   const Precomputed pre(m);
-  std::vector<double> mass(k, 0.0), sumI(k, 0.0), sumJ(k, 0.0), sumII(k, 0.0), sumJJ(k, 0.0);
-  r.resize(static_cast<size_t>(k));
-  for (size_t c = 0; c < n; ++c)
+  s.r.resize(static_cast<size_t>(k) * n);
+  s.top.assign(n, -std::numeric_limits<double>::infinity());
+  s.inverse.assign(n, 0.0);
+  const double* __restrict ci = cells.i.data();
+  const double* __restrict cj = cells.j.data();
+  const double* __restrict w = cells.weight.data();
+  double* __restrict top = s.top.data();
+  double* __restrict inverse = s.inverse.data();
+  for (int c = 0; c < k; ++c)
   {
-    const double i = cells.i[c], j = cells.j[c];
-    responsibilities(m, pre, i, j, r.data());
-    for (int q = 0; q < k; ++q)
+    double* __restrict r = s.r.data() + static_cast<size_t>(c) * n;
+    const double ma = m.meanA[c], mb = m.meanB[c];
+    const double ha = pre.halfInverseA, hb = pre.halfInverseB;
+    const double logShare =
+      m.share[c] > 0.0 ? pre.logShare[c] : -std::numeric_limits<double>::infinity();
+    for (size_t x = 0; x < n; ++x)
     {
-      const double wr = cells.weight[c] * r[q];
-      mass[q] += wr;
-      sumI[q] += wr * i;
-      sumJ[q] += wr * j;
-      sumII[q] += wr * i * i;
-      sumJJ[q] += wr * j * j;
+      const double di = ci[x] - ma;
+      const double dj = cj[x] - mb;
+      r[x] = logShare - (di * di * ha + dj * dj * hb);
+      top[x] = top[x] > r[x] ? top[x] : r[x];
     }
+  }
+  for (int c = 0; c < k; ++c)
+  {
+    double* __restrict r = s.r.data() + static_cast<size_t>(c) * n;
+    for (size_t x = 0; x < n; ++x)
+    {
+      const double d = r[x] - top[x];
+      const double e = expNegative(d > kNegligible ? d : kNegligible);
+      r[x] = d > kNegligible ? e : 0.0;
+      inverse[x] += r[x]; // the sum over classes, in class order
+    }
+  }
+  for (size_t x = 0; x < n; ++x)
+  {
+    inverse[x] = 1.0 / inverse[x];
+  }
+  std::vector<double> mass(k, 0.0), sumI(k, 0.0), sumJ(k, 0.0), sumII(k, 0.0), sumJJ(k, 0.0);
+  for (int c = 0; c < k; ++c)
+  {
+    double* __restrict r = s.r.data() + static_cast<size_t>(c) * n;
+    double ms = 0.0, si = 0.0, sj = 0.0, sii = 0.0, sjj = 0.0;
+    for (size_t x = 0; x < n; ++x)
+    {
+      const double i = ci[x], j = cj[x];
+      const double wr = w[x] * (r[x] * inverse[x]);
+      ms += wr;
+      si += wr * i;
+      sj += wr * j;
+      sii += wr * i * i;
+      sjj += wr * j * j;
+    }
+    mass[c] = ms;
+    sumI[c] = si;
+    sumJ[c] = sj;
+    sumII[c] = sii;
+    sumJJ[c] = sjj;
   }
   double totalMass = 0.0, va = 0.0, vb = 0.0;
   for (int q = 0; q < k; ++q)
@@ -230,7 +322,7 @@ AutoFusionRule fitAutoRule(const JointHistogram& joint, int classes, int iterati
   }
   const Cells cells = nonEmptyCells(joint);
   Mixture m = farthestPointStart(cells, classes);
-  std::vector<double> scratch; // the responsibilities, reused by every step
+  EmScratch scratch;
   int steps = 0;
   while (steps < iterations)
   {

@@ -20,3 +20,8 @@ target_include_directories(InfoFusionCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(InfoFusionCore PUBLIC InfoFusion::Common Threads::Threads)
 target_compile_options(InfoFusionCore PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+# AUTO's EM step (AutoFusion.cxx) selects with comparisons inside loops of arithmetic; GCC
+# if-converts, and so vectorizes, them only without trapping maths. It changes no result
+# (no reassociation, no contraction): the core never reads the floating-point flags.
+set_source_files_properties(AutoFusion.cxx PROPERTIES
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-fno-trapping-math>")

@@ -460,10 +460,10 @@ inline void storeRedGreen(uint8_t* rgb, uint32_t word, bool last)
 /// Both outputs from the table, a block of voxels at a time: first the table index of
 /// each voxel (a branch-free loop that vectorizes for 8- and 16-bit values, in int32),
 /// then one load of each output per voxel.
-template <typename TA, typename TB>
+template <bool kMasked, typename TA, typename TB>
 void composeTabulated(const TA* valuesA, const TB* valuesB, const uint16_t* binsA,
-  const uint16_t* binsB, const uint8_t* source, int64_t count, const ValueTable& t, float* fused,
-  uint8_t* redGreen)
+  const uint16_t* binsB, const uint8_t* source, const uint8_t* foreground, int64_t count,
+  const ValueTable& t, float* fused, uint8_t* redGreen)
 {
   // int32 index arithmetic is exact when both types have at most 16 bits and |lo| <= 2^30.
   using Wide =
@@ -480,6 +480,7 @@ void composeTabulated(const TA* valuesA, const TB* valuesB, const uint16_t* bins
       const uint16_t* __restrict ba = binsA;
       const uint16_t* __restrict bb = binsB;
       const uint8_t* __restrict s = source;
+      const uint8_t* __restrict inForeground = foreground;
       const float* __restrict tableFused = t.fused.data();
       const uint32_t* __restrict tableRedGreen = t.redGreen.data();
       float* __restrict outFused = fused;
@@ -495,7 +496,10 @@ void composeTabulated(const TA* valuesA, const TB* valuesB, const uint16_t* bins
         {
           const int64_t v = first + k;
           const bool fromB = s[v] != 0;
-          const bool validA = ba[v] != kInvalidBin; // both loaded: no control flow
+          // Both loaded: no control flow. A background voxel shows A (integers are
+          // always finite), normalized and clamped like the foreground.
+          const bool validA = kMasked ? (ba[v] != kInvalidBin) | (inForeground[v] == 0)
+                                      : ba[v] != kInvalidBin;
           const bool validB = bb[v] != kInvalidBin;
           const bool valid = (fromB & validB) | (!fromB & validA);
           Wide ia = static_cast<Wide>(xa[v]) + biasA;
@@ -530,8 +534,8 @@ void composeTabulated(const TA* valuesA, const TB* valuesB, const uint16_t* bins
 /// selected without a branch.
 template <typename TA, typename TB>
 void composeComputed(const TA* valuesA, const TB* valuesB, const uint16_t* binsA,
-  const uint16_t* binsB, const uint8_t* source, int64_t count, const UnitScale& scaleA,
-  const UnitScale& scaleB, float* fused, uint8_t* redGreen)
+  const uint16_t* binsB, const uint8_t* source, const uint8_t* foreground, int64_t count,
+  const UnitScale& scaleA, const UnitScale& scaleB, float* fused, uint8_t* redGreen)
 {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   parallelFor(
@@ -544,13 +548,16 @@ void composeComputed(const TA* valuesA, const TB* valuesB, const uint16_t* binsA
       const uint16_t* __restrict ba = binsA;
       const uint16_t* __restrict bb = binsB;
       const uint8_t* __restrict s = source;
+      const uint8_t* __restrict inForeground = foreground;
       float* __restrict outFused = fused;
       uint8_t* __restrict outRedGreen = redGreen;
       const UnitScale sa = scaleA, sb = scaleB;
       for (int64_t v = begin; v < end; ++v)
       {
         const bool fromB = s[v] != 0;
-        const bool valid = fromB ? bb[v] != kInvalidBin : ba[v] != kInvalidBin;
+        const bool validA = ba[v] != kInvalidBin ||
+          (inForeground && !inForeground[v] && std::isfinite(static_cast<double>(xa[v])));
+        const bool valid = fromB ? bb[v] != kInvalidBin : validA;
         const double x = fromB ? static_cast<double>(xb[v]) : static_cast<double>(xa[v]);
         const UnitScale& scale = fromB ? sb : sa;
         const double unit = valid ? scale(x) : 0.0;
@@ -578,7 +585,8 @@ void composeFused(const TA* valuesA,
   const uint8_t* source,
   int64_t count,
   float* fused,
-  uint8_t* redGreen)
+  uint8_t* redGreen,
+  const uint8_t* foreground)
 {
   if (count < 0 || static_cast<size_t>(count) != a.bins.size() ||
     static_cast<size_t>(count) != b.bins.size())
@@ -601,13 +609,21 @@ void composeFused(const TA* valuesA,
     constexpr bool narrow = sizeof(TA) <= 2 && sizeof(TB) <= 2;
     if (fused && redGreen && tableFits(a, b, count, narrow ? 1073741824.0 : 4294967296.0))
     {
-      composeTabulated(valuesA, valuesB, a.bins.data(), b.bins.data(), source, count,
-        makeTable(a, b), fused, redGreen);
+      if (foreground)
+      {
+        composeTabulated<true>(valuesA, valuesB, a.bins.data(), b.bins.data(), source,
+          foreground, count, makeTable(a, b), fused, redGreen);
+      }
+      else
+      {
+        composeTabulated<false>(valuesA, valuesB, a.bins.data(), b.bins.data(), source,
+          nullptr, count, makeTable(a, b), fused, redGreen);
+      }
       return;
     }
   }
-  composeComputed(valuesA, valuesB, a.bins.data(), b.bins.data(), source, count, UnitScale(a),
-    UnitScale(b), fused, redGreen);
+  composeComputed(valuesA, valuesB, a.bins.data(), b.bins.data(), source, foreground, count,
+    UnitScale(a), UnitScale(b), fused, redGreen);
 }
 
 #define INFOFUSION_COMPOSE_B(TA, TB)                                                               \
@@ -618,7 +634,8 @@ void composeFused(const TA* valuesA,
     const uint8_t*,                                                                                \
     int64_t,                                                                                       \
     float*,                                                                                        \
-    uint8_t*);
+    uint8_t*,                                                                                      \
+    const uint8_t*);
 #define INFOFUSION_COMPOSE_A(TA)                                                                   \
   INFOFUSION_COMPOSE_B(TA, char)                                                                   \
   INFOFUSION_COMPOSE_B(TA, signed char)                                                            \

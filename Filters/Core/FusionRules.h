@@ -68,10 +68,13 @@ void decideSource(const FusionParameters& parameters, const float* measureA,
 /// Red/green levels are round-half-up(255 * Fused): (R, G, B) = (level, 0, 0) where
 /// Source = A, (0, level, 0) where Source = B, black where the chosen model is not
 /// valid. valuesB is B on A's grid (the resampled values when the grids differ).
+/// `foreground` (SPEC 11; null: every voxel is foreground) marks the background with 0:
+/// there a finite A is shown whatever its bin, normalized over A's (foreground) range and
+/// clamped to [0,1], as Source = A asks; a NaN or inf A stays NaN and black.
 /// Throws std::invalid_argument when count differs from the models' size.
 template <typename TA, typename TB>
 void composeFused(const TA* valuesA, const TB* valuesB, const QuantizedModel& a,
   const QuantizedModel& b, const uint8_t* source, int64_t count, float* fused,
-  uint8_t* redGreen);
+  uint8_t* redGreen, const uint8_t* foreground = nullptr);
 
 } // namespace infofusion
