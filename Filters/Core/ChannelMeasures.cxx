@@ -47,9 +47,9 @@ void checkMapArguments(const QuantizedModel& model,
   }
 }
 
-} // namespace
-
-void computeChannelMeasures(const JointHistogram& joint, ChannelMeasures& out)
+/// Refuses a joint histogram whose cells do not match its bin counts, or that is empty
+/// (then `what` is undefined).
+void checkJointHistogram(const JointHistogram& joint, const char* what)
 {
   const int na = joint.binsA;
   const int nb = joint.binsB;
@@ -63,11 +63,28 @@ void computeChannelMeasures(const JointHistogram& joint, ChannelMeasures& out)
   if (joint.total == 0)
   {
     throw std::invalid_argument("InfoFusion: no voxel is valid in both models (the joint "
-                                "histogram is empty); the channel measures are undefined.");
+                                "histogram is empty); the " +
+      std::string(what) + " are undefined.");
   }
+}
 
-  // Marginal counts.
-  std::vector<uint64_t> rowCount(na, 0), colCount(nb, 0);
+/// The joint histogram's marginal counts n_i, n_j, their log2 (0 for an empty bin) and
+/// those of the total T.
+struct Marginals
+{
+  std::vector<uint64_t> rowCount, colCount;
+  std::vector<double> logRow, logCol;
+  double total = 0.0;
+  double logTotal = 0.0;
+};
+
+Marginals marginalsOf(const JointHistogram& joint)
+{
+  const int na = joint.binsA;
+  const int nb = joint.binsB;
+  Marginals m;
+  m.rowCount.assign(na, 0);
+  m.colCount.assign(nb, 0);
   for (int i = 0; i < na; ++i)
   {
     const uint64_t* row = joint.counts.data() + static_cast<size_t>(i) * nb;
@@ -75,103 +92,148 @@ void computeChannelMeasures(const JointHistogram& joint, ChannelMeasures& out)
     for (int j = 0; j < nb; ++j)
     {
       s += row[j];
-      colCount[j] += row[j];
+      m.colCount[j] += row[j];
     }
-    rowCount[i] = s;
+    m.rowCount[i] = s;
   }
-  const double total = static_cast<double>(joint.total);
-  const double logTotal = std::log2(total);
-  std::vector<double> logRow(na, 0.0), logCol(nb, 0.0);
+  m.total = static_cast<double>(joint.total);
+  m.logTotal = std::log2(m.total);
+  m.logRow.assign(na, 0.0);
+  m.logCol.assign(nb, 0.0);
   for (int i = 0; i < na; ++i)
   {
-    logRow[i] = rowCount[i] ? std::log2(static_cast<double>(rowCount[i])) : 0.0;
+    m.logRow[i] = m.rowCount[i] ? std::log2(static_cast<double>(m.rowCount[i])) : 0.0;
   }
   for (int j = 0; j < nb; ++j)
   {
-    logCol[j] = colCount[j] ? std::log2(static_cast<double>(colCount[j])) : 0.0;
+    m.logCol[j] = m.colCount[j] ? std::log2(static_cast<double>(m.colCount[j])) : 0.0;
   }
+  return m;
+}
 
+/// Calls cell(i, j, n_ij) for every non-empty cell of the rows i that wanted(i) accepts,
+/// in a fixed order (row-major), and rowDone(i) after each of those rows.
+template <typename Wanted, typename Cell, typename RowDone>
+void forEachNonEmptyCell(const JointHistogram& joint,
+  Wanted&& wanted,
+  Cell&& cell,
+  RowDone&& rowDone)
+{
+  const int nb = joint.binsB;
+  for (int i = 0; i < joint.binsA; ++i)
+  {
+    if (!wanted(i))
+    {
+      continue;
+    }
+    const uint64_t* row = joint.counts.data() + static_cast<size_t>(i) * nb;
+    for (int j = 0; j < nb; ++j)
+    {
+      if (row[j])
+      {
+        cell(i, j, row[j]);
+      }
+    }
+    rowDone(i);
+  }
+}
+
+/// One pass over the table, one log per non-empty cell:
+///   CE_A(i) = sum_j n_ij (log n_i - log n_ij) / n_i
+///   MI_A(i) = sum_j n_ij (log n_ij + log T - log n_i - log n_j) / n_i
+/// and the same down the columns for B. The sums are left in `out`'s per-bin tables, for
+/// finishPerBin to divide. Returns sum n_ij (log T - log n_ij).
+double accumulatePerBinTerms(const JointHistogram& joint, const Marginals& m, ChannelMeasures& out)
+{
+  double* ceB = out.conditionalEntropyPerBinB.data();
+  double* miB = out.mutualInformationPerBinB.data();
+  double jointSum = 0.0;
+  double ceSum = 0.0;
+  double miSum = 0.0;
+  auto cell = [&](int i, int j, uint64_t n)
+  {
+    const double li = m.logRow[i];
+    const double dn = static_cast<double>(n);
+    const double lij = std::log2(dn);
+    const double pointwise = dn * (lij + m.logTotal - li - m.logCol[j]);
+    ceSum += dn * (li - lij);
+    miSum += pointwise;
+    ceB[j] += dn * (m.logCol[j] - lij);
+    miB[j] += pointwise;
+    jointSum += dn * (m.logTotal - lij);
+  };
+  auto rowDone = [&](int i)
+  {
+    out.conditionalEntropyPerBinA[i] = ceSum;
+    out.mutualInformationPerBinA[i] = miSum;
+    ceSum = 0.0;
+    miSum = 0.0;
+  };
+  auto notEmpty = [&](int i) { return m.rowCount[i] != 0; }; // empty: NaN (finishPerBin)
+  forEachNonEmptyCell(joint, notEmpty, cell, rowDone);
+  return jointSum;
+}
+
+enum class Model
+{
+  A,
+  B
+};
+
+/// One model's p(k) and its per-bin tables: the sums divided by n_k, NaN for an empty
+/// bin. Returns sum n_k (log T - log n_k).
+double finishPerBin(const Marginals& m, Model model, ChannelMeasures& out)
+{
+  const bool a = model == Model::A;
+  const std::vector<uint64_t>& count = a ? m.rowCount : m.colCount;
+  const std::vector<double>& logCount = a ? m.logRow : m.logCol;
+  std::vector<double>& probability = a ? out.probabilityA : out.probabilityB;
+  std::vector<double>& conditionalEntropy =
+    a ? out.conditionalEntropyPerBinA : out.conditionalEntropyPerBinB;
+  std::vector<double>& mutualInformation =
+    a ? out.mutualInformationPerBinA : out.mutualInformationPerBinB;
+  double entropy = 0.0;
+  for (size_t k = 0; k < count.size(); ++k)
+  {
+    const double nk = static_cast<double>(count[k]);
+    probability[k] = nk / m.total;
+    if (count[k])
+    {
+      entropy += nk * (m.logTotal - logCount[k]);
+      conditionalEntropy[k] /= nk;
+      mutualInformation[k] /= nk;
+    }
+    else
+    {
+      conditionalEntropy[k] = kNaN;
+      mutualInformation[k] = kNaN;
+    }
+  }
+  return entropy;
+}
+
+} // namespace
+
+void computeChannelMeasures(const JointHistogram& joint, ChannelMeasures& out)
+{
+  checkJointHistogram(joint, "channel measures");
+  const int na = joint.binsA;
+  const int nb = joint.binsB;
+  const Marginals m = marginalsOf(joint);
   out.probabilityA.resize(na);
   out.probabilityB.resize(nb);
   out.conditionalEntropyPerBinA.assign(na, 0.0);
   out.mutualInformationPerBinA.assign(na, 0.0);
   out.conditionalEntropyPerBinB.assign(nb, 0.0);
   out.mutualInformationPerBinB.assign(nb, 0.0);
-  double* ceB = out.conditionalEntropyPerBinB.data();
-  double* miB = out.mutualInformationPerBinB.data();
 
-  // One pass over the table in a fixed order (row-major), one log per non-empty cell:
-  //   CE_A(i) = sum_j n_ij (log n_i - log n_ij) / n_i
-  //   MI_A(i) = sum_j n_ij (log n_ij + log T - log n_i - log n_j) / n_i
-  // and the same down the columns for B.
-  double jointSum = 0.0; // sum n_ij (log T - log n_ij)
-  for (int i = 0; i < na; ++i)
-  {
-    if (!rowCount[i])
-    {
-      continue;
-    }
-    const uint64_t* row = joint.counts.data() + static_cast<size_t>(i) * nb;
-    const double li = logRow[i];
-    double ceSum = 0.0;
-    double miSum = 0.0;
-    for (int j = 0; j < nb; ++j)
-    {
-      const uint64_t n = row[j];
-      if (!n)
-      {
-        continue;
-      }
-      const double dn = static_cast<double>(n);
-      const double lij = std::log2(dn);
-      const double pointwise = dn * (lij + logTotal - li - logCol[j]);
-      ceSum += dn * (li - lij);
-      miSum += pointwise;
-      ceB[j] += dn * (logCol[j] - lij);
-      miB[j] += pointwise;
-      jointSum += dn * (logTotal - lij);
-    }
-    const double ni = static_cast<double>(rowCount[i]);
-    out.conditionalEntropyPerBinA[i] = ceSum / ni;
-    out.mutualInformationPerBinA[i] = miSum / ni;
-  }
+  const double jointSum = accumulatePerBinTerms(joint, m, out);
+  const double entropyA = finishPerBin(m, Model::A, out);
+  const double entropyB = finishPerBin(m, Model::B, out);
 
-  double entropyA = 0.0;
-  for (int i = 0; i < na; ++i)
-  {
-    const double ni = static_cast<double>(rowCount[i]);
-    out.probabilityA[i] = ni / total;
-    if (rowCount[i])
-    {
-      entropyA += ni * (logTotal - logRow[i]);
-    }
-    else
-    {
-      out.conditionalEntropyPerBinA[i] = kNaN;
-      out.mutualInformationPerBinA[i] = kNaN;
-    }
-  }
-  double entropyB = 0.0;
-  for (int j = 0; j < nb; ++j)
-  {
-    const double nj = static_cast<double>(colCount[j]);
-    out.probabilityB[j] = nj / total;
-    if (colCount[j])
-    {
-      entropyB += nj * (logTotal - logCol[j]);
-      ceB[j] /= nj;
-      miB[j] /= nj;
-    }
-    else
-    {
-      ceB[j] = kNaN;
-      miB[j] = kNaN;
-    }
-  }
-
-  out.entropyA = entropyA / total;
-  out.entropyB = entropyB / total;
-  out.jointEntropy = jointSum / total;
+  out.entropyA = entropyA / m.total;
+  out.entropyB = entropyB / m.total;
+  out.jointEntropy = jointSum / m.total;
   out.conditionalEntropyBgivenA = out.jointEntropy - out.entropyA;
   out.conditionalEntropyAgivenB = out.jointEntropy - out.entropyB;
   out.mutualInformation = out.entropyA + out.entropyB - out.jointEntropy;
@@ -179,20 +241,9 @@ void computeChannelMeasures(const JointHistogram& joint, ChannelMeasures& out)
 
 void computeSpecificInformations(const JointHistogram& joint, ChannelMeasures& out)
 {
+  checkJointHistogram(joint, "specific informations");
   const int na = joint.binsA;
   const int nb = joint.binsB;
-  if (na <= 0 || nb <= 0 ||
-    joint.counts.size() != static_cast<size_t>(na) * static_cast<size_t>(nb))
-  {
-    throw std::invalid_argument("InfoFusion: the joint histogram is malformed (" +
-      std::to_string(joint.counts.size()) + " cells for " + std::to_string(na) + " x " +
-      std::to_string(nb) + " bins).");
-  }
-  if (joint.total == 0)
-  {
-    throw std::invalid_argument("InfoFusion: no voxel is valid in both models (the joint "
-                                "histogram is empty); the specific informations are undefined.");
-  }
   if (out.conditionalEntropyPerBinA.size() != static_cast<size_t>(na) ||
     out.conditionalEntropyPerBinB.size() != static_cast<size_t>(nb))
   {
@@ -218,26 +269,24 @@ void computeSpecificInformations(const JointHistogram& joint, ChannelMeasures& o
   out.specificInformation3PerBinB.assign(nb, 0.0);
   double* i3B = out.specificInformation3PerBinB.data();
   std::vector<uint64_t> colCount(nb, 0);
-  for (int i = 0; i < na; ++i)
+  uint64_t rowCount = 0;
+  double sum = 0.0;
+  auto cell = [&](int i, int j, uint64_t n)
   {
-    const uint64_t* row = joint.counts.data() + static_cast<size_t>(i) * nb;
-    uint64_t rowCount = 0;
-    double sum = 0.0;
-    for (int j = 0; j < nb; ++j)
-    {
-      const uint64_t n = row[j];
-      if (!n)
-      {
-        continue;
-      }
-      const double dn = static_cast<double>(n);
-      rowCount += n;
-      colCount[j] += n;
-      sum += dn * i2B[j];
-      i3B[j] += dn * i2A[i];
-    }
+    const double dn = static_cast<double>(n);
+    rowCount += n;
+    colCount[j] += n;
+    sum += dn * i2B[j];
+    i3B[j] += dn * i2A[i];
+  };
+  auto rowDone = [&](int i)
+  {
     out.specificInformation3PerBinA[i] = rowCount ? sum / static_cast<double>(rowCount) : kNaN;
-  }
+    rowCount = 0;
+    sum = 0.0;
+  };
+  auto everyRow = [](int) { return true; };
+  forEachNonEmptyCell(joint, everyRow, cell, rowDone);
   for (int j = 0; j < nb; ++j)
   {
     i3B[j] = colCount[j] ? i3B[j] / static_cast<double>(colCount[j]) : kNaN;
