@@ -38,130 +38,165 @@ inline bool isFiniteValue(T v)
   }
 }
 
+/// The min and max of one chunk; `any` when some value counted.
+template <typename T>
+struct ChunkRange
+{
+  T lo = std::numeric_limits<T>::max();
+  T hi = std::numeric_limits<T>::lowest();
+  bool any = false;
+};
+
+/// Integers without a mask: plain min/max, which the compiler vectorizes.
+template <typename T>
+ChunkRange<T> integerRange(const T* values, int64_t begin, int64_t end)
+{
+  ChunkRange<T> r;
+  for (int64_t i = begin; i < end; ++i)
+  {
+    const T v = values[i];
+    r.lo = v < r.lo ? v : r.lo;
+    r.hi = v > r.hi ? v : r.hi;
+  }
+  r.any = end > begin;
+  return r;
+}
+
+/// Floating point without a mask: branch-free, in independent lanes so that it
+/// vectorizes. |v| <= max is false for NaN and +-inf.
+template <typename T>
+ChunkRange<T> finiteRange(const T* values, int64_t begin, int64_t end)
+{
+  constexpr int kLanes = 16;
+  const T inf = std::numeric_limits<T>::infinity();
+  const T top = std::numeric_limits<T>::max();
+  T lmn[kLanes], lmx[kLanes];
+  for (int l = 0; l < kLanes; ++l)
+  {
+    lmn[l] = inf;
+    lmx[l] = -inf;
+  }
+  int64_t i = begin;
+  for (; i + kLanes <= end; i += kLanes)
+  {
+    for (int l = 0; l < kLanes; ++l)
+    {
+      const T v = values[i + l];
+      const bool ok = std::fabs(v) <= top;
+      const T forMin = ok ? v : inf;
+      const T forMax = ok ? v : -inf;
+      lmn[l] = forMin < lmn[l] ? forMin : lmn[l];
+      lmx[l] = forMax > lmx[l] ? forMax : lmx[l];
+    }
+  }
+  for (; i < end; ++i)
+  {
+    const T v = values[i];
+    const bool ok = std::fabs(v) <= top;
+    lmn[0] = ok && v < lmn[0] ? v : lmn[0];
+    lmx[0] = ok && v > lmx[0] ? v : lmx[0];
+  }
+  T fmn = inf, fmx = -inf;
+  for (int l = 0; l < kLanes; ++l)
+  {
+    fmn = lmn[l] < fmn ? lmn[l] : fmn;
+    fmx = lmx[l] > fmx ? lmx[l] : fmx;
+  }
+  ChunkRange<T> r;
+  r.any = fmn <= fmx; // some finite value was seen
+  r.lo = fmn;
+  r.hi = fmx;
+  return r;
+}
+
+/// Integers with a mask: a voxel outside the overlap takes the neutral value of each
+/// reduction, selected with a bit mask (GCC does not vectorize the ?: form).
+template <typename T>
+ChunkRange<T> maskedIntegerRange(const T* values,
+  const uint8_t* overlap,
+  int64_t begin,
+  int64_t end)
+{
+  const T top = std::numeric_limits<T>::max();
+  const T bottom = std::numeric_limits<T>::lowest();
+  ChunkRange<T> r;
+  uint8_t seen = 0;
+  for (int64_t i = begin; i < end; ++i)
+  {
+    const T v = values[i];
+    const T inside = static_cast<T>(-static_cast<T>(overlap[i] != 0)); // all ones or 0
+    const T forMin = static_cast<T>((v & inside) | (top & ~inside));
+    const T forMax = static_cast<T>((v & inside) | (bottom & ~inside));
+    r.lo = forMin < r.lo ? forMin : r.lo;
+    r.hi = forMax > r.hi ? forMax : r.hi;
+    seen |= overlap[i];
+  }
+  r.any = seen != 0;
+  return r;
+}
+
+/// Floating point with a mask: the finite values inside the overlap.
+template <typename T>
+ChunkRange<T> maskedFiniteRange(const T* values, const uint8_t* overlap, int64_t begin, int64_t end)
+{
+  ChunkRange<T> r;
+  for (int64_t i = begin; i < end; ++i)
+  {
+    const T v = values[i];
+    if (!overlap[i] || !isFiniteValue(v))
+    {
+      continue;
+    }
+    r.lo = v < r.lo ? v : r.lo;
+    r.hi = v > r.hi ? v : r.hi;
+    r.any = true;
+  }
+  return r;
+}
+
+template <typename T>
+ChunkRange<T> chunkRange(const T* values, const uint8_t* overlap, int64_t begin, int64_t end)
+{
+  if constexpr (std::is_floating_point<T>::value)
+  {
+    return overlap ? maskedFiniteRange(values, overlap, begin, end)
+                   : finiteRange(values, begin, end);
+  }
+  else
+  {
+    return overlap ? maskedIntegerRange(values, overlap, begin, end)
+                   : integerRange(values, begin, end);
+  }
+}
+
 /// Min and max in the value's own type, over the finite, overlapping values.
 template <typename T>
 bool nativeRange(const T* values, const uint8_t* overlap, int64_t count, T& lo, T& hi)
 {
   const int chunks = parallelChunkCount(count, kRangeChunk);
-  std::vector<T> los(chunks), his(chunks);
-  std::vector<char> found(chunks, 0);
+  std::vector<ChunkRange<T>> ranges(chunks);
   parallelFor(
     0,
     count,
-    [&](int64_t begin, int64_t end, int c)
-    {
-      T mn = std::numeric_limits<T>::max();
-      T mx = std::numeric_limits<T>::lowest();
-      bool any = false;
-      if (!overlap && !std::is_floating_point<T>::value)
-      {
-        // Plain min/max: the compiler vectorizes this.
-        for (int64_t i = begin; i < end; ++i)
-        {
-          const T v = values[i];
-          mn = v < mn ? v : mn;
-          mx = v > mx ? v : mx;
-        }
-        any = end > begin;
-      }
-      else if (!overlap)
-      {
-        // Floating point without a mask: branch-free, in independent lanes so that it
-        // vectorizes. |v| <= max is false for NaN and +-inf.
-        constexpr int kLanes = 16;
-        const T inf = std::numeric_limits<T>::infinity();
-        const T top = std::numeric_limits<T>::max();
-        T lmn[kLanes], lmx[kLanes];
-        for (int l = 0; l < kLanes; ++l)
-        {
-          lmn[l] = inf;
-          lmx[l] = -inf;
-        }
-        int64_t i = begin;
-        for (; i + kLanes <= end; i += kLanes)
-        {
-          for (int l = 0; l < kLanes; ++l)
-          {
-            const T v = values[i + l];
-            const bool ok = std::fabs(v) <= top;
-            const T forMin = ok ? v : inf;
-            const T forMax = ok ? v : -inf;
-            lmn[l] = forMin < lmn[l] ? forMin : lmn[l];
-            lmx[l] = forMax > lmx[l] ? forMax : lmx[l];
-          }
-        }
-        for (; i < end; ++i)
-        {
-          const T v = values[i];
-          const bool ok = std::fabs(v) <= top;
-          lmn[0] = ok && v < lmn[0] ? v : lmn[0];
-          lmx[0] = ok && v > lmx[0] ? v : lmx[0];
-        }
-        T fmn = inf, fmx = -inf;
-        for (int l = 0; l < kLanes; ++l)
-        {
-          fmn = lmn[l] < fmn ? lmn[l] : fmn;
-          fmx = lmx[l] > fmx ? lmx[l] : fmx;
-        }
-        any = fmn <= fmx; // some finite value was seen
-        mn = fmn;
-        mx = fmx;
-      }
-      else if constexpr (!std::is_floating_point<T>::value)
-      {
-        // Integers with a mask: a voxel outside the overlap takes the neutral value of
-        // each reduction, selected with a bit mask (GCC does not vectorize the ?: form).
-        const T top = std::numeric_limits<T>::max();
-        const T bottom = std::numeric_limits<T>::lowest();
-        uint8_t seen = 0;
-        for (int64_t i = begin; i < end; ++i)
-        {
-          const T v = values[i];
-          const T inside = static_cast<T>(-static_cast<T>(overlap[i] != 0)); // all ones or 0
-          const T forMin = static_cast<T>((v & inside) | (top & ~inside));
-          const T forMax = static_cast<T>((v & inside) | (bottom & ~inside));
-          mn = forMin < mn ? forMin : mn;
-          mx = forMax > mx ? forMax : mx;
-          seen |= overlap[i];
-        }
-        any = seen != 0;
-      }
-      else
-      {
-        for (int64_t i = begin; i < end; ++i)
-        {
-          const T v = values[i];
-          if (!overlap[i] || !isFiniteValue(v))
-          {
-            continue;
-          }
-          mn = v < mn ? v : mn;
-          mx = v > mx ? v : mx;
-          any = true;
-        }
-      }
-      los[c] = mn;
-      his[c] = mx;
-      found[c] = any ? 1 : 0;
-    },
+    [&](int64_t begin, int64_t end, int c) { ranges[c] = chunkRange(values, overlap, begin, end); },
     kRangeChunk);
   bool any = false;
-  for (int c = 0; c < chunks; ++c)
+  for (const ChunkRange<T>& r : ranges)
   {
-    if (!found[c])
+    if (!r.any)
     {
       continue;
     }
     if (!any)
     {
-      lo = los[c];
-      hi = his[c];
+      lo = r.lo;
+      hi = r.hi;
       any = true;
     }
     else
     {
-      lo = std::min(lo, los[c]);
-      hi = std::max(hi, his[c]);
+      lo = std::min(lo, r.lo);
+      hi = std::max(hi, r.hi);
     }
   }
   return any;
@@ -319,6 +354,28 @@ struct ValidCounts
   }
 };
 
+/// Runs binVoxel(i), which bins voxel i and returns whether it is valid, over [0, count)
+/// in parallel chunks; returns the valid voxels.
+template <typename BinVoxel>
+int64_t countingBinPass(int64_t count, BinVoxel&& binVoxel)
+{
+  ValidCounts valid(count);
+  parallelFor(
+    0,
+    count,
+    [&](int64_t begin, int64_t end, int c)
+    {
+      int64_t n = 0;
+      for (int64_t i = begin; i < end; ++i)
+      {
+        n += binVoxel(i);
+      }
+      valid.partial[c] = n;
+    },
+    kBinChunk);
+  return valid.total();
+}
+
 template <typename T>
 int64_t binPassLookup(const T* values,
   const uint8_t* overlap,
@@ -345,27 +402,17 @@ int64_t binPassLookup(const T* values,
       kBinChunk);
     return count; // integers are always finite
   }
-  ValidCounts valid(count);
-  parallelFor(
-    0,
-    count,
-    [&](int64_t begin, int64_t end, int c)
+  return countingBinPass(count,
+    [&](int64_t i)
     {
-      int64_t n = 0;
-      for (int64_t i = begin; i < end; ++i)
-      {
-        // lo is the minimum over the overlap only: a voxel outside it may lie outside
-        // [lo, hi], beyond the table, so it reads entry 0 instead (found by FuzzCore).
-        const U d = static_cast<U>(static_cast<U>(values[i]) - static_cast<U>(lo));
-        const bool inside = overlap[i] != 0;
-        const uint16_t b = table[inside ? d : U(0)];
-        out[i] = inside ? b : kInvalidBin;
-        n += inside;
-      }
-      valid.partial[c] = n;
-    },
-    kBinChunk);
-  return valid.total();
+      // lo is the minimum over the overlap only: a voxel outside it may lie outside
+      // [lo, hi], beyond the table, so it reads entry 0 instead (found by FuzzCore).
+      const U d = static_cast<U>(static_cast<U>(values[i]) - static_cast<U>(lo));
+      const bool inside = overlap[i] != 0;
+      const uint16_t b = table[inside ? d : U(0)];
+      out[i] = inside ? b : kInvalidBin;
+      return inside;
+    });
 }
 
 #if defined(INFOFUSION_QUANTIZE_SSE2)
@@ -538,23 +585,13 @@ int64_t binPassThresholds(const T* values,
 template <typename T>
 int64_t binPassConstant(const T* values, const uint8_t* overlap, int64_t count, uint16_t* out)
 {
-  ValidCounts valid(count);
-  parallelFor(
-    0,
-    count,
-    [&](int64_t begin, int64_t end, int c)
+  return countingBinPass(count,
+    [&](int64_t i)
     {
-      int64_t n = 0;
-      for (int64_t i = begin; i < end; ++i)
-      {
-        const bool ok = (!overlap || overlap[i]) && isFiniteValue(values[i]);
-        out[i] = ok ? 0 : kInvalidBin;
-        n += ok;
-      }
-      valid.partial[c] = n;
-    },
-    kBinChunk);
-  return valid.total();
+      const bool ok = (!overlap || overlap[i]) && isFiniteValue(values[i]);
+      out[i] = ok ? 0 : kInvalidBin;
+      return ok;
+    });
 }
 
 } // namespace
