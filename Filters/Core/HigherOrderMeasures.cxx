@@ -150,6 +150,64 @@ int64_t modulo(int64_t a, int64_t m)
   return ((a % m) + m) % m;
 }
 
+/// The blocks one row of voxels reads its terms from: x blocks (xb[i] starts at i - 2),
+/// the ring of inner-axis blocks starting at b-2 (end), b-1 (centre) and b (start), and
+/// on the outer axis the end and centre terms kept from earlier planes (NaN where no
+/// block fits) and the blocks starting now.
+struct RowTerms
+{
+  const BlockTerms* xb;           // x axis
+  const BlockTerms *re, *rc, *rs; // ring (inner axis): end, centre, start
+  const double *pe, *pc;          // outer axis, kept: end, centre
+  const BlockTerms* ps;           // outer axis: start
+};
+
+/// Voxel x's ER in a fixed order: x end, x start, y end, y start, z end, z start. A
+/// missing block adds +0.0, which changes no sum.
+template <bool OuterIsZ>
+float entropyRateAt(const RowTerms& t, int64_t x)
+{
+  const bool peFits = t.pe[x] == t.pe[x];
+  const double peTerm = peFits ? t.pe[x] : 0.0;
+  const double peW = peFits ? 1.0 : 0.0;
+  const BlockTerms* xb = t.xb;
+  double sum, k;
+  if constexpr (OuterIsZ)
+  {
+    sum = ((((xb[x].erEnd + xb[x + 2].erStart) + t.re[x].erEnd) + t.rs[x].erStart) + peTerm) +
+      t.ps[x].erStart;
+    k = xb[x].w + xb[x + 2].w + t.re[x].w + t.rs[x].w + peW + t.ps[x].w;
+  }
+  else
+  {
+    sum = ((((xb[x].erEnd + xb[x + 2].erStart) + peTerm) + t.ps[x].erStart) + t.re[x].erEnd) +
+      t.rs[x].erStart;
+    k = xb[x].w + xb[x + 2].w + peW + t.ps[x].w + t.re[x].w + t.rs[x].w;
+  }
+  return finish(sum, k);
+}
+
+/// Voxel x's EE in a fixed order: x, y, z.
+template <bool OuterIsZ>
+float erasureEntropyAt(const RowTerms& t, int64_t x)
+{
+  const bool pcFits = t.pc[x] == t.pc[x];
+  const double pcTerm = pcFits ? t.pc[x] : 0.0;
+  const double pcW = pcFits ? 1.0 : 0.0;
+  double sum, k;
+  if constexpr (OuterIsZ)
+  {
+    sum = (t.xb[x + 1].ee + t.rc[x].ee) + pcTerm;
+    k = t.xb[x + 1].w + t.rc[x].w + pcW;
+  }
+  else
+  {
+    sum = (t.xb[x + 1].ee + pcTerm) + t.rc[x].ee;
+    k = t.xb[x + 1].w + pcW + t.rc[x].w;
+  }
+  return finish(sum, k);
+}
+
 /// The maps over the planes [a0, a1) of the outer axis A (z when OuterIsZ, else y); the
 /// inner axis B (the other of y and z) and x are full. The outer axis is the longer of y
 /// and z, so the buffers below stay a few planes of the shorter cross-section.
@@ -161,6 +219,153 @@ int64_t modulo(int64_t a, int64_t m)
 /// after (3 planes kept), NaN where no block fits. A box recomputes the 2 planes before
 /// its start.
 template <bool OuterIsZ>
+class BoxMapper
+{
+public:
+  BoxMapper(const BlockHistogram::Tables& tables, const uint16_t* bins, const GridShape& shape)
+    : bins_(bins)
+    , nx_(shape.nx)
+    , stepA_(OuterIsZ ? shape.nx * shape.ny : shape.nx)
+    , stepB_(OuterIsZ ? shape.nx : shape.nx * shape.ny)
+    , nA_(OuterIsZ ? shape.nz : shape.ny)
+    , nB_(OuterIsZ ? shape.ny : shape.nz)
+    , blocksAlongA_(nA_ >= 3)
+    , lookX_(tables)
+    , lookA_(tables)
+    , lookB_(tables)
+    , xRow_(nx_ + 2, kNoBlock)
+    , ringB_(3 * nx_)
+    , aRow_(nx_, kNoBlock)
+    , none_(nx_, kNoBlock)
+    , noPending_(nx_, kNaN)
+    , pendingPlane_(blocksAlongA_ ? nx_ * nB_ : 0)
+    , pendingEE_(2 * pendingPlane_, false)
+    , pendingER_(3 * pendingPlane_, false)
+  {
+  }
+
+  void map(int64_t a0, int64_t a1, float* erMap, float* eeMap)
+  {
+    if (blocksAlongA_)
+    {
+      keepPlanesBefore(a0);
+    }
+    for (int64_t a = a0; a < a1; ++a)
+    {
+      for (int64_t b = 0; b < nB_; ++b)
+      {
+        mapRow(a, b, erMap, eeMap);
+      }
+    }
+  }
+
+private:
+  /// What the A blocks starting in the 2 planes before the box give its first planes.
+  void keepPlanesBefore(int64_t a0)
+  {
+    for (int64_t s = a0 - 2; s < a0; ++s)
+    {
+      for (int64_t b = 0; b < nB_; ++b)
+      {
+        keepA(s, b, lookUpA(s, b));
+      }
+    }
+  }
+
+  void mapRow(int64_t a, int64_t b, float* erMap, float* eeMap)
+  {
+    const int64_t nx = nx_;
+    fillRing(b, a);
+    const int64_t voxel0 = a * stepA_ + b * stepB_;
+    const uint16_t* row = bins_ + voxel0;
+    if (nx >= 3)
+    {
+      lookX_.row(row, row + 1, row + 2, nx - 2, xRow_.data() + 2);
+    }
+    RowTerms t;
+    t.xb = xRow_.data();
+    t.re = ringStart(b - 2);
+    t.rc = ringStart(b - 1);
+    t.rs = ringStart(b);
+    t.pe = blocksAlongA_ ? pendingER_.data() + modulo(a - 2, 3) * pendingPlane_ + b * nx
+                         : noPending_.data();
+    t.pc = blocksAlongA_ ? pendingEE_.data() + modulo(a - 1, 2) * pendingPlane_ + b * nx
+                         : noPending_.data();
+    t.ps = lookUpA(a, b);
+    for (int64_t x = 0; x < nx; ++x)
+    {
+      if (erMap)
+      {
+        erMap[voxel0 + x] = entropyRateAt<OuterIsZ>(t, x);
+      }
+      if (eeMap)
+      {
+        eeMap[voxel0 + x] = erasureEntropyAt<OuterIsZ>(t, x);
+      }
+    }
+    if (blocksAlongA_)
+    {
+      keepA(a, b, t.ps);
+    }
+  }
+
+  /// The A blocks starting at plane s, row b (none where they do not fit).
+  const BlockTerms* lookUpA(int64_t s, int64_t b)
+  {
+    if (s < 0 || s + 2 >= nA_)
+    {
+      return none_.data();
+    }
+    const uint16_t* p = bins_ + s * stepA_ + b * stepB_;
+    lookA_.row(p, p + stepA_, p + 2 * stepA_, nx_, aRow_.data());
+    return aRow_.data();
+  }
+
+  /// Keeps what the A blocks starting at plane s give later planes.
+  void keepA(int64_t s, int64_t b, const BlockTerms* blocks)
+  {
+    double* ee = pendingEE_.data() + modulo(s, 2) * pendingPlane_ + b * nx_;
+    double* er = pendingER_.data() + modulo(s, 3) * pendingPlane_ + b * nx_;
+    for (int64_t x = 0; x < nx_; ++x)
+    {
+      const bool fits = blocks[x].w > 0.0;
+      ee[x] = fits ? blocks[x].ee : kNaN;
+      er[x] = fits ? blocks[x].erEnd : kNaN;
+    }
+  }
+
+  const BlockTerms* ringStart(int64_t s) const
+  {
+    return (s >= 0 && s + 2 < nB_) ? ringB_.data() + (s % 3) * nx_ : none_.data();
+  }
+
+  /// The B blocks starting at row s of plane a, into the ring.
+  void fillRing(int64_t s, int64_t a)
+  {
+    if (s >= 0 && s + 2 < nB_)
+    {
+      const uint16_t* p = bins_ + a * stepA_ + s * stepB_;
+      lookB_.row(p, p + stepB_, p + 2 * stepB_, nx_, ringB_.data() + (s % 3) * nx_);
+    }
+  }
+
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  const uint16_t* bins_;
+  const int64_t nx_;
+  const int64_t stepA_;
+  const int64_t stepB_;
+  const int64_t nA_;
+  const int64_t nB_;
+  const bool blocksAlongA_;
+  TermLookup lookX_, lookA_, lookB_;
+  std::vector<BlockTerms> xRow_, ringB_, aRow_;
+  const std::vector<BlockTerms> none_;
+  const std::vector<double> noPending_;
+  const int64_t pendingPlane_;
+  detail::BigBuffer<double> pendingEE_, pendingER_;
+};
+
+template <bool OuterIsZ>
 void mapBox(const BlockHistogram::Tables& tables,
   const uint16_t* bins,
   const GridShape& shape,
@@ -169,137 +374,7 @@ void mapBox(const BlockHistogram::Tables& tables,
   float* erMap,
   float* eeMap)
 {
-  const int64_t nx = shape.nx;
-  const int64_t stepA = OuterIsZ ? nx * shape.ny : nx;
-  const int64_t stepB = OuterIsZ ? nx : nx * shape.ny;
-  const int64_t nA = OuterIsZ ? shape.nz : shape.ny;
-  const int64_t nB = OuterIsZ ? shape.ny : shape.nz;
-  const bool blocksAlongA = nA >= 3;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  TermLookup lookX(tables), lookA(tables), lookB(tables);
-
-  // xRow[i]: the x block starting at i - 2.
-  std::vector<BlockTerms> xRow(nx + 2, kNoBlock);
-  std::vector<BlockTerms> ringB(3 * nx), aRow(nx, kNoBlock);
-  const std::vector<BlockTerms> none(nx, kNoBlock);
-  const std::vector<double> noPending(nx, nan);
-  const int64_t pendingPlane = blocksAlongA ? nx * nB : 0;
-  detail::BigBuffer<double> pendingEE(2 * pendingPlane, false), pendingER(3 * pendingPlane, false);
-
-  // The A blocks starting at plane s, row b (none where they do not fit).
-  auto lookUpA = [&](int64_t s, int64_t b) -> const BlockTerms*
-  {
-    if (s < 0 || s + 2 >= nA)
-    {
-      return none.data();
-    }
-    const uint16_t* p = bins + s * stepA + b * stepB;
-    lookA.row(p, p + stepA, p + 2 * stepA, nx, aRow.data());
-    return aRow.data();
-  };
-  auto keepA = [&](int64_t s, int64_t b, const BlockTerms* blocks)
-  {
-    double* ee = pendingEE.data() + modulo(s, 2) * pendingPlane + b * nx;
-    double* er = pendingER.data() + modulo(s, 3) * pendingPlane + b * nx;
-    for (int64_t x = 0; x < nx; ++x)
-    {
-      const bool fits = blocks[x].w > 0.0;
-      ee[x] = fits ? blocks[x].ee : nan;
-      er[x] = fits ? blocks[x].erEnd : nan;
-    }
-  };
-  auto ringStart = [&](int64_t s) -> const BlockTerms*
-  { return (s >= 0 && s + 2 < nB) ? ringB.data() + (s % 3) * nx : none.data(); };
-  auto fillRing = [&](int64_t s, int64_t a)
-  {
-    if (s >= 0 && s + 2 < nB)
-    {
-      const uint16_t* p = bins + a * stepA + s * stepB;
-      lookB.row(p, p + stepB, p + 2 * stepB, nx, ringB.data() + (s % 3) * nx);
-    }
-  };
-
-  if (blocksAlongA)
-  {
-    for (int64_t s = a0 - 2; s < a0; ++s)
-    {
-      for (int64_t b = 0; b < nB; ++b)
-      {
-        keepA(s, b, lookUpA(s, b));
-      }
-    }
-  }
-  for (int64_t a = a0; a < a1; ++a)
-  {
-    for (int64_t b = 0; b < nB; ++b)
-    {
-      fillRing(b, a);
-      const int64_t voxel0 = a * stepA + b * stepB;
-      const uint16_t* row = bins + voxel0;
-      if (nx >= 3)
-      {
-        lookX.row(row, row + 1, row + 2, nx - 2, xRow.data() + 2);
-      }
-      const BlockTerms* xb = xRow.data();
-      // Ring axis: blocks starting at b-2 (end), b-1 (centre), b (start).
-      const BlockTerms* re = ringStart(b - 2);
-      const BlockTerms* rc = ringStart(b - 1);
-      const BlockTerms* rs = ringStart(b);
-      // Pending axis: end and centre terms from earlier planes, start terms now.
-      const double* pe = blocksAlongA ? pendingER.data() + modulo(a - 2, 3) * pendingPlane + b * nx
-                                      : noPending.data();
-      const double* pc = blocksAlongA ? pendingEE.data() + modulo(a - 1, 2) * pendingPlane + b * nx
-                                      : noPending.data();
-      const BlockTerms* ps = lookUpA(a, b);
-      for (int64_t x = 0; x < nx; ++x)
-      {
-        const bool peFits = pe[x] == pe[x];
-        const bool pcFits = pc[x] == pc[x];
-        const double peTerm = peFits ? pe[x] : 0.0;
-        const double pcTerm = pcFits ? pc[x] : 0.0;
-        const double peW = peFits ? 1.0 : 0.0;
-        const double pcW = pcFits ? 1.0 : 0.0;
-        // Fixed order: x end, x start, y end, y start, z end, z start; EE: x, y, z.
-        // A missing block adds +0.0, which changes no sum.
-        if (erMap)
-        {
-          double sum, k;
-          if (OuterIsZ)
-          {
-            sum = ((((xb[x].erEnd + xb[x + 2].erStart) + re[x].erEnd) + rs[x].erStart) + peTerm) +
-              ps[x].erStart;
-            k = xb[x].w + xb[x + 2].w + re[x].w + rs[x].w + peW + ps[x].w;
-          }
-          else
-          {
-            sum = ((((xb[x].erEnd + xb[x + 2].erStart) + peTerm) + ps[x].erStart) + re[x].erEnd) +
-              rs[x].erStart;
-            k = xb[x].w + xb[x + 2].w + peW + ps[x].w + re[x].w + rs[x].w;
-          }
-          erMap[voxel0 + x] = finish(sum, k);
-        }
-        if (eeMap)
-        {
-          double sum, k;
-          if (OuterIsZ)
-          {
-            sum = (xb[x + 1].ee + rc[x].ee) + pcTerm;
-            k = xb[x + 1].w + rc[x].w + pcW;
-          }
-          else
-          {
-            sum = (xb[x + 1].ee + pcTerm) + rc[x].ee;
-            k = xb[x + 1].w + pcW + rc[x].w;
-          }
-          eeMap[voxel0 + x] = finish(sum, k);
-        }
-      }
-      if (blocksAlongA)
-      {
-        keepA(a, b, ps);
-      }
-    }
-  }
+  BoxMapper<OuterIsZ>(tables, bins, shape).map(a0, a1, erMap, eeMap);
 }
 
 void checkMatch(const QuantizedModel& model,
