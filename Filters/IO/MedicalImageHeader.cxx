@@ -402,18 +402,72 @@ DataCheck ValidateNiftiHeader(
   return check;
 }
 
-/// "Key = Value" lines up to ElementDataFile, as MetaIO reads them.
-DataCheck ValidateMetaImageHeader(const std::string& text, const fs::path& path)
+namespace
 {
-  std::map<std::string, std::string> fields;
-  std::size_t position = 0;
-  bool complete = false;
+/// A text header's fields, by lower-case name.
+struct HeaderFields
+{
+  std::map<std::string, std::string> values;
+
+  /// The field's value, or null when the header does not have it.
+  const std::string* find(const char* key) const
+  {
+    const auto found = values.find(key);
+    return found == values.end() ? nullptr : &found->second;
+  }
+};
+
+/// The line that starts at `position` (without its '\n'); `position` moves past it.
+std::string NextLine(const std::string& text, std::size_t& position)
+{
+  const std::size_t end = text.find('\n', position);
+  std::string line =
+    text.substr(position, end == std::string::npos ? std::string::npos : end - position);
+  position = end == std::string::npos ? text.size() : end + 1;
+  return line;
+}
+
+/// The integer field `key` (`shown` in messages), 0 when absent, refused below `least`.
+long long IntegerField(const HeaderFields& fields,
+  const char* key,
+  const char* shown,
+  long long least)
+{
+  const std::string* text = fields.find(key);
+  if (!text)
+  {
+    return 0;
+  }
+  const long long value = ParseInteger(*text, shown);
+  if (value < least)
+  {
+    Fail("has an invalid ", shown, " ", value);
+  }
+  return value;
+}
+
+/// A detached data file, named relative to the header's folder; it must exist.
+fs::path DetachedDataFile(const std::string& name, const fs::path& headerPath)
+{
+  const fs::path data(name);
+  const fs::path file = data.is_absolute() ? data : headerPath.parent_path() / data;
+  std::error_code error;
+  if (!fs::is_regular_file(file, error))
+  {
+    Fail("its data file '", file.string(), "' does not exist");
+  }
+  return file;
+}
+
+/// MetaIO's "Key = Value" lines up to ElementDataFile; `position` becomes the offset of
+/// the line after it (where local voxels start).
+HeaderFields ReadMetaImageFields(const std::string& text, std::size_t& position)
+{
+  HeaderFields fields;
+  position = 0;
   while (position < text.size())
   {
-    const std::size_t end = text.find('\n', position);
-    const std::string line =
-      Trim(text.substr(position, end == std::string::npos ? std::string::npos : end - position));
-    position = end == std::string::npos ? text.size() : end + 1;
+    const std::string line = Trim(NextLine(text, position));
     if (line.empty())
     {
       continue;
@@ -424,32 +478,61 @@ DataCheck ValidateMetaImageHeader(const std::string& text, const fs::path& path)
       Fail("is not a MetaImage header: the line '", Printable(line), "' is not 'Key = Value'");
     }
     const std::string key = Lower(Trim(line.substr(0, equals)));
-    fields[key] = Trim(line.substr(equals + 1));
+    fields.values[key] = Trim(line.substr(equals + 1));
     if (key == "elementdatafile")
     {
-      complete = true;
-      break;
+      return fields;
     }
   }
-  if (!complete)
-  {
-    Fail("is not a complete MetaImage header (no ElementDataFile field",
-      text.size() >= kMaxHeaderBytes ? " in its first MiB)" : ")");
-  }
-  auto field = [&](const char* key) -> const std::string*
-  {
-    const auto found = fields.find(key);
-    return found == fields.end() ? nullptr : &found->second;
-  };
+  Fail("is not a complete MetaImage header (no ElementDataFile field",
+    text.size() >= kMaxHeaderBytes ? " in its first MiB)" : ")");
+}
 
-  if (const std::string* type = field("objecttype"))
+/// ElementSpacing or ElementSize (`shown`), when present: `ndims` finite, positive values.
+void CheckMetaImageSpacing(const std::string* spacing, const char* shown, long long ndims)
+{
+  if (!spacing)
+  {
+    return;
+  }
+  const std::vector<std::string> words = SplitWords(*spacing);
+  if (words.size() < static_cast<std::size_t>(ndims))
+  {
+    Fail("has ",
+      words.size(),
+      " values in ",
+      shown,
+      " '",
+      Printable(*spacing),
+      "' where ",
+      ndims,
+      " are needed");
+  }
+  for (std::size_t i = 0; i < static_cast<std::size_t>(ndims); ++i)
+  {
+    double value;
+    if (!ParseDouble(words[i], value) || !std::isfinite(value) || value <= 0.0)
+    {
+      Fail("has an invalid ",
+        shown,
+        " '",
+        Printable(*spacing),
+        "' (spacing must be finite and positive)");
+    }
+  }
+}
+
+/// ObjectType, NDims, DimSize and the spacings: the image's sizes.
+std::vector<std::uint64_t> MetaImageSizes(const HeaderFields& fields)
+{
+  if (const std::string* type = fields.find("objecttype"))
   {
     if (Lower(*type) != "image")
     {
       Fail("is a MetaIO '", Printable(*type), "' object, not an Image");
     }
   }
-  const std::string* ndimsText = field("ndims");
+  const std::string* ndimsText = fields.find("ndims");
   if (!ndimsText)
   {
     Fail("is not a complete MetaImage header (no NDims field)");
@@ -459,46 +542,23 @@ DataCheck ValidateMetaImageHeader(const std::string& text, const fs::path& path)
   {
     Fail("has NDims = ", ndims, "; only 1-D to 4-D images are read");
   }
-  const std::string* dimSize = field("dimsize");
+  const std::string* dimSize = fields.find("dimsize");
   if (!dimSize)
   {
     Fail("is not a complete MetaImage header (no DimSize field)");
   }
-  DataCheck check;
-  check.sizes = ParseSizes(*dimSize, static_cast<std::size_t>(ndims), "DimSize");
+  std::vector<std::uint64_t> sizes =
+    ParseSizes(*dimSize, static_cast<std::size_t>(ndims), "DimSize");
+  CheckMetaImageSpacing(fields.find("elementspacing"), "ElementSpacing", ndims);
+  CheckMetaImageSpacing(fields.find("elementsize"), "ElementSize", ndims);
+  return sizes;
+}
 
-  for (const char* key : { "elementspacing", "elementsize" })
-  {
-    if (const std::string* spacing = field(key))
-    {
-      const std::vector<std::string> words = SplitWords(*spacing);
-      if (words.size() < static_cast<std::size_t>(ndims))
-      {
-        Fail("has ",
-          words.size(),
-          " values in ",
-          key == std::string("elementspacing") ? "ElementSpacing" : "ElementSize",
-          " '",
-          Printable(*spacing),
-          "' where ",
-          ndims,
-          " are needed");
-      }
-      for (std::size_t i = 0; i < static_cast<std::size_t>(ndims); ++i)
-      {
-        double value;
-        if (!ParseDouble(words[i], value) || !std::isfinite(value) || value <= 0.0)
-        {
-          Fail("has an invalid ",
-            key == std::string("elementspacing") ? "ElementSpacing" : "ElementSize",
-            " '",
-            Printable(*spacing),
-            "' (spacing must be finite and positive)");
-        }
-      }
-    }
-  }
-  if (const std::string* channels = field("elementnumberofchannels"))
+/// ElementNumberOfChannels and ElementType: the least bytes an element may take (MetaIO's
+/// MET_LONG has varied); ITK's size is final.
+std::uint64_t MetaImageElementBytes(const HeaderFields& fields)
+{
+  if (const std::string* channels = fields.find("elementnumberofchannels"))
   {
     const long long count = ParseInteger(*channels, "ElementNumberOfChannels");
     if (count != 1)
@@ -509,12 +569,11 @@ DataCheck ValidateMetaImageHeader(const std::string& text, const fs::path& path)
         " images are read");
     }
   }
-  const std::string* elementType = field("elementtype");
+  const std::string* elementType = fields.find("elementtype");
   if (!elementType)
   {
     Fail("is not a complete MetaImage header (no ElementType field)");
   }
-  // The least bytes each type may take (MetaIO's MET_LONG has varied); ITK's size is final.
   static const std::map<std::string, std::uint64_t> scalarTypes = { { "MET_CHAR", 1 },
     { "MET_UCHAR", 1 },
     { "MET_SHORT", 2 },
@@ -538,39 +597,30 @@ DataCheck ValidateMetaImageHeader(const std::string& text, const fs::path& path)
     }
     Fail("has an unsupported ElementType '", Printable(*elementType), "'");
   }
-  CheckedVoxelBytes(check.sizes, scalarType->second);
-  if (const std::string* binary = field("binarydata"))
+  return scalarType->second;
+}
+
+/// BinaryData, CompressedData, HeaderSize, CompressedDataSize and ElementDataFile: where
+/// the voxels lie, into `check` (LOCAL voxels start at `position`).
+void LocateMetaImageData(const HeaderFields& fields,
+  const fs::path& path,
+  std::size_t position,
+  DataCheck& check)
+{
+  if (const std::string* binary = fields.find("binarydata"))
   {
     if (Lower(*binary) == "false")
     {
       Fail("stores its voxels as text (BinaryData = False), which this reader does not read");
     }
   }
-  bool compressed = false;
-  if (const std::string* flag = field("compresseddata"))
-  {
-    compressed = Lower(*flag) == "true";
-  }
-  long long headerSize = 0;
-  if (const std::string* skip = field("headersize"))
-  {
-    headerSize = ParseInteger(*skip, "HeaderSize");
-    if (headerSize < -1)
-    {
-      Fail("has an invalid HeaderSize ", headerSize);
-    }
-  }
-  if (const std::string* size = field("compresseddatasize"))
-  {
-    const long long bytes = ParseInteger(*size, "CompressedDataSize");
-    if (bytes < 0)
-    {
-      Fail("has an invalid CompressedDataSize ", bytes);
-    }
-    check.compressedBytes = static_cast<std::uint64_t>(bytes);
-  }
+  const std::string* flag = fields.find("compresseddata");
+  const bool compressed = flag && Lower(*flag) == "true";
+  const long long headerSize = IntegerField(fields, "headersize", "HeaderSize", -1);
+  check.compressedBytes =
+    static_cast<std::uint64_t>(IntegerField(fields, "compresseddatasize", "CompressedDataSize", 0));
 
-  const std::string dataFile = *field("elementdatafile");
+  const std::string dataFile = *fields.find("elementdatafile");
   if (dataFile.empty())
   {
     Fail("has an empty ElementDataFile");
@@ -588,13 +638,7 @@ DataCheck ValidateMetaImageHeader(const std::string& text, const fs::path& path)
   }
   else
   {
-    const fs::path data(dataFile);
-    check.file = data.is_absolute() ? data : path.parent_path() / data;
-    std::error_code error;
-    if (!fs::is_regular_file(check.file, error))
-    {
-      Fail("its data file '", check.file.string(), "' does not exist");
-    }
+    check.file = DetachedDataFile(dataFile, path);
   }
   if (headerSize == -1)
   {
@@ -605,6 +649,18 @@ DataCheck ValidateMetaImageHeader(const std::string& text, const fs::path& path)
     check.offset += static_cast<std::uint64_t>(headerSize);
   }
   check.kind = compressed ? DataCheck::Kind::ZlibStream : DataCheck::Kind::RawFile;
+}
+} // namespace
+
+/// "Key = Value" lines up to ElementDataFile, as MetaIO reads them.
+DataCheck ValidateMetaImageHeader(const std::string& text, const fs::path& path)
+{
+  std::size_t position = 0;
+  const HeaderFields fields = ReadMetaImageFields(text, position);
+  DataCheck check;
+  check.sizes = MetaImageSizes(fields);
+  CheckedVoxelBytes(check.sizes, MetaImageElementBytes(fields));
+  LocateMetaImageData(fields, path, position, check);
   return check;
 }
 
@@ -643,16 +699,13 @@ DataCheck ValidateNrrdHeader(const std::string& text, const fs::path& path)
   {
     Fail("is not a NRRD file (it does not start with NRRD000x)");
   }
-  std::map<std::string, std::string> fields;
-  std::size_t position = text.find('\n');
-  position = position == std::string::npos ? text.size() : position + 1;
+  HeaderFields fields;
+  std::size_t position = 0;
+  NextLine(text, position); // NRRD000x
   bool blankLineEnds = false;
   while (position < text.size())
   {
-    const std::size_t end = text.find('\n', position);
-    std::string line =
-      text.substr(position, end == std::string::npos ? std::string::npos : end - position);
-    position = end == std::string::npos ? text.size() : end + 1;
+    std::string line = NextLine(text, position);
     if (!line.empty() && line.back() == '\r')
     {
       line.pop_back();
@@ -673,20 +726,15 @@ DataCheck ValidateNrrdHeader(const std::string& text, const fs::path& path)
     }
     std::string key = Lower(Trim(line.substr(0, colon)));
     key.erase(std::remove(key.begin(), key.end(), ' '), key.end()); // "data file" == "datafile"
-    fields[key] = Trim(line.substr(colon + 2));
+    fields.values[key] = Trim(line.substr(colon + 2));
   }
   if (!blankLineEnds && text.size() >= kMaxHeaderBytes)
   {
     Fail("has a NRRD header longer than 1 MiB");
   }
-  auto field = [&](const char* key) -> const std::string*
-  {
-    const auto found = fields.find(key);
-    return found == fields.end() ? nullptr : &found->second;
-  };
   auto required = [&](const char* key, const char* shown) -> const std::string&
   {
-    const std::string* value = field(key);
+    const std::string* value = fields.find(key);
     if (!value)
     {
       Fail("is not a complete NRRD header (no '", shown, "' field)");
@@ -716,7 +764,7 @@ DataCheck ValidateNrrdHeader(const std::string& text, const fs::path& path)
   {
     Fail("has an unsupported NRRD encoding '", Printable(encoding), "'");
   }
-  if (const std::string* spacings = field("spacings"))
+  if (const std::string* spacings = fields.find("spacings"))
   {
     const std::vector<std::string> words = SplitWords(*spacings);
     if (words.size() != static_cast<std::size_t>(dimension))
@@ -733,7 +781,7 @@ DataCheck ValidateNrrdHeader(const std::string& text, const fs::path& path)
       }
     }
   }
-  if (const std::string* directions = field("spacedirections"))
+  if (const std::string* directions = fields.find("spacedirections"))
   {
     const std::vector<std::string> words = SplitWords(*directions);
     if (words.size() != static_cast<std::size_t>(dimension))
@@ -771,26 +819,10 @@ DataCheck ValidateNrrdHeader(const std::string& text, const fs::path& path)
       }
     }
   }
-  long long byteSkip = 0;
-  if (const std::string* skip = field("byteskip"))
-  {
-    byteSkip = ParseInteger(*skip, "byte skip");
-    if (byteSkip < -1)
-    {
-      Fail("has an invalid byte skip ", byteSkip);
-    }
-  }
-  long long lineSkip = 0;
-  if (const std::string* skip = field("lineskip"))
-  {
-    lineSkip = ParseInteger(*skip, "line skip");
-    if (lineSkip < 0)
-    {
-      Fail("has an invalid line skip ", lineSkip);
-    }
-  }
+  const long long byteSkip = IntegerField(fields, "byteskip", "byte skip", -1);
+  const long long lineSkip = IntegerField(fields, "lineskip", "line skip", 0);
 
-  if (const std::string* dataFile = field("datafile"))
+  if (const std::string* dataFile = fields.find("datafile"))
   {
     if (dataFile->empty() || *dataFile == "LIST" || dataFile->compare(0, 5, "LIST ") == 0 ||
       dataFile->find_first_of(" \t") != std::string::npos)
@@ -799,13 +831,7 @@ DataCheck ValidateNrrdHeader(const std::string& text, const fs::path& path)
         Printable(*dataFile),
         "), which this reader does not read");
     }
-    const fs::path data(*dataFile);
-    check.file = data.is_absolute() ? data : path.parent_path() / data;
-    std::error_code error;
-    if (!fs::is_regular_file(check.file, error))
-    {
-      Fail("its data file '", check.file.string(), "' does not exist");
-    }
+    check.file = DetachedDataFile(*dataFile, path);
   }
   else
   {
