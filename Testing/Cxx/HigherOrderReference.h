@@ -16,6 +16,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <random>
 #include <vector>
 
 namespace infofusion
@@ -46,18 +47,9 @@ struct HigherOrder
   }
 };
 
-inline long double entropyOf(const std::map<std::array<int, 3>, uint64_t>& m, long double total)
-{
-  long double h = 0;
-  for (const auto& kv : m)
-  {
-    const long double p = kv.second / total;
-    h -= p * std::log2(p);
-  }
-  return h;
-}
-
-inline long double entropyOf(const std::map<std::array<int, 2>, uint64_t>& m, long double total)
+/// -sum p log2 p over a map of counts (P3 or a pair marginal), p = count / total.
+template <typename Key>
+long double entropyOf(const std::map<Key, uint64_t>& m, long double total)
 {
   long double h = 0;
   for (const auto& kv : m)
@@ -216,6 +208,22 @@ inline QuantizedModel makeModel(const std::vector<uint16_t>& bins, int n)
     m.validCount += b != kInvalidBin;
   }
   return m;
+}
+
+/// Uniform random bins in [0, n), each voxel invalid (kInvalidBin) with probability
+/// `invalidFraction`.
+inline std::vector<uint16_t> randomBins(
+  const GridShape& s, int n, double invalidFraction, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> bin(0, n - 1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<uint16_t> bins(static_cast<size_t>(s.voxelCount()));
+  for (auto& b : bins)
+  {
+    b = u(rng) < invalidFraction ? kInvalidBin : static_cast<uint16_t>(bin(rng));
+  }
+  return bins;
 }
 
 } // namespace reference

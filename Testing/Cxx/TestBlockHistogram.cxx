@@ -8,7 +8,9 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
+#include <array>
+#include <map>
+#include <ostream>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -20,6 +22,7 @@ namespace
 {
 
 using reference::makeModel;
+using reference::randomBins;
 
 BlockHistogram buildOf(const std::vector<uint16_t>& bins, int n, const GridShape& s)
 {
@@ -28,14 +31,29 @@ BlockHistogram buildOf(const std::vector<uint16_t>& bins, int n, const GridShape
   return h;
 }
 
-/// Every P3, P12, P13, P23 entry of the histogram equals the brute-force reference.
-void expectMatchesReference(const BlockHistogram& h,
-  const std::vector<uint16_t>& bins,
-  const GridShape& s,
-  int n,
-  const std::string& what)
+/// The tables of a hand case: the non-zero counts of P3 (both directions) and of its
+/// marginals, every other entry 0, and the blocks counted one way.
+reference::HigherOrder handTables(std::map<std::array<int, 3>, uint64_t> p3,
+  std::map<std::array<int, 2>, uint64_t> p12,
+  std::map<std::array<int, 2>, uint64_t> p13,
+  std::map<std::array<int, 2>, uint64_t> p23,
+  uint64_t blocks)
 {
-  const reference::HigherOrder ref = reference::computeHigherOrder(bins, s);
+  reference::HigherOrder t;
+  t.p3 = std::move(p3);
+  t.p12 = std::move(p12);
+  t.p13 = std::move(p13);
+  t.p23 = std::move(p23);
+  t.blocks = blocks;
+  t.total = 2 * blocks;
+  return t;
+}
+
+/// Every P3, P12, P13, P23 entry of the histogram equals the one of `ref` (hand-worked,
+/// or the brute-force reference), zeros included when N is small.
+void expectTables(
+  const BlockHistogram& h, const reference::HigherOrder& ref, int n, const std::string& what)
+{
   ASSERT_EQ(h.total(), ref.total) << what;
   EXPECT_EQ(h.total(), 2 * ref.blocks) << what;
   std::set<std::array<int, 3>> canonical;
@@ -74,177 +92,169 @@ void expectMatchesReference(const BlockHistogram& h,
         for (int w = 0; w < n; ++w)
         {
           ASSERT_EQ(h.tripleCount(u, v, w), ref.P3(u, v, w)) << what;
+          // P3(u,v,w) = P3(w,v,u): every block is read both ways.
+          ASSERT_EQ(h.tripleCount(u, v, w), h.tripleCount(w, v, u)) << what;
         }
       }
   }
 }
 
-std::vector<uint16_t> randomBins(const GridShape& s, int n, double invalidFraction, unsigned seed)
+/// Every entry of the histogram equals the brute-force reference's.
+void expectMatchesReference(const BlockHistogram& h,
+  const std::vector<uint16_t>& bins,
+  const GridShape& s,
+  int n,
+  const std::string& what)
 {
-  std::mt19937 rng(seed);
-  std::uniform_int_distribution<int> bin(0, n - 1);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<uint16_t> bins(static_cast<size_t>(s.voxelCount()));
-  for (auto& b : bins)
+  expectTables(h, reference::computeHigherOrder(bins, s), n, what);
+}
+
+/// The histogram's tables as the reference holds them: its non-zero entries over N bins.
+reference::HigherOrder tablesOf(const BlockHistogram& h, int n)
+{
+  reference::HigherOrder t;
+  auto keep = [](auto& table, const auto& key, uint64_t count)
   {
-    b = u(rng) < invalidFraction ? kInvalidBin : static_cast<uint16_t>(bin(rng));
-  }
-  return bins;
+    if (count)
+    {
+      table[key] = count;
+    }
+  };
+  for (int u = 0; u < n; ++u)
+    for (int v = 0; v < n; ++v)
+    {
+      keep(t.p12, std::array<int, 2>{ u, v }, h.pairCount12(u, v));
+      keep(t.p13, std::array<int, 2>{ u, v }, h.pairCount13(u, v));
+      keep(t.p23, std::array<int, 2>{ u, v }, h.pairCount23(u, v));
+      for (int w = 0; w < n; ++w)
+      {
+        keep(t.p3, std::array<int, 3>{ u, v, w }, h.tripleCount(u, v, w));
+      }
+    }
+  t.total = h.total();
+  t.blocks = h.total() / 2;
+  return t;
+}
+
+/// The same counts in both histograms (of N bins): total, distinct triples, every pair
+/// and triple entry.
+void expectSameCounts(
+  const BlockHistogram& h, const BlockHistogram& expected, int n, const std::string& what)
+{
+  EXPECT_EQ(h.distinctTriples(), expected.distinctTriples()) << what;
+  expectTables(h, tablesOf(expected, n), n, what);
 }
 
 } // namespace
 
-TEST(BlockHistogram, HandCaseFiveVoxels)
+namespace
 {
-  // Bins 0 1 1 0 1 along x, N = 2. Blocks (one direction): s0 = (0,1,1), s1 = (1,1,0),
-  // s2 = (1,0,1). Read both ways: s0 -> (0,1,1), (1,1,0); s1 -> (1,1,0), (0,1,1);
-  // s2 -> (1,0,1) twice. So P3(0,1,1) = 2, P3(1,1,0) = 2, P3(1,0,1) = 2, the rest 0;
-  // total 6 = 2 x 3 blocks.
-  const BlockHistogram h = buildOf({ 0, 1, 1, 0, 1 }, 2, GridShape{ 5, 1, 1 });
+/// A hand case, N = 2: the bins on the grid, and the tables worked out by hand.
+struct HandCase
+{
+  std::string name;
+  std::vector<uint16_t> bins;
+  GridShape shape;
+  reference::HigherOrder tables;
+  uint64_t distinctTriples; // canonical (min(u,w), v, max(u,w))
+};
+
+void PrintTo(const HandCase& c, std::ostream* os)
+{
+  *os << c.name;
+}
+
+class BlockHistogramHandCase : public ::testing::TestWithParam<HandCase>
+{
+};
+} // namespace
+
+TEST_P(BlockHistogramHandCase, TablesAreTheHandWorkedOnes)
+{
+  const HandCase& c = GetParam();
+  const BlockHistogram h = buildOf(c.bins, 2, c.shape);
   EXPECT_EQ(h.binCount(), 2);
-  EXPECT_EQ(h.total(), 6u);
-  const uint64_t p3[2][2][2] = { { { 0, 0 }, { 0, 2 } }, { { 0, 2 }, { 2, 0 } } };
-  for (int u = 0; u < 2; ++u)
-    for (int v = 0; v < 2; ++v)
-      for (int w = 0; w < 2; ++w)
-      {
-        EXPECT_EQ(h.tripleCount(u, v, w), p3[u][v][w]) << u << v << w;
-        EXPECT_EQ(h.tripleCount(u, v, w), h.tripleCount(w, v, u)) << u << v << w;
-      }
-  // P12(u,v) = sum_w P3(u,v,w): P12(0,1) = P3(0,1,1) = 2, P12(1,0) = P3(1,0,1) = 2,
-  // P12(1,1) = P3(1,1,0) = 2, P12(0,0) = 0.
-  EXPECT_EQ(h.pairCount12(0, 0), 0u);
-  EXPECT_EQ(h.pairCount12(0, 1), 2u);
-  EXPECT_EQ(h.pairCount12(1, 0), 2u);
-  EXPECT_EQ(h.pairCount12(1, 1), 2u);
-  // P13(u,w) = sum_v P3(u,v,w): P13(0,1) = P3(0,1,1) = 2, P13(1,0) = P3(1,1,0) = 2,
-  // P13(1,1) = P3(1,0,1) = 2, P13(0,0) = 0.
-  EXPECT_EQ(h.pairCount13(0, 0), 0u);
-  EXPECT_EQ(h.pairCount13(0, 1), 2u);
-  EXPECT_EQ(h.pairCount13(1, 0), 2u);
-  EXPECT_EQ(h.pairCount13(1, 1), 2u);
-  // P23(v,w) = sum_u P3(u,v,w): P23(1,1) = P3(0,1,1) = 2, P23(1,0) = P3(1,1,0) = 2,
-  // P23(0,1) = P3(1,0,1) = 2, P23(0,0) = 0.
-  EXPECT_EQ(h.pairCount23(0, 0), 0u);
-  EXPECT_EQ(h.pairCount23(0, 1), 2u);
-  EXPECT_EQ(h.pairCount23(1, 0), 2u);
-  EXPECT_EQ(h.pairCount23(1, 1), 2u);
-  // Canonical (min(u,w), v, max(u,w)): (0,1,1) stands for (0,1,1) and (1,1,0); (1,0,1).
-  EXPECT_EQ(h.distinctTriples(), 2u);
+  expectTables(h, c.tables, 2, c.name + " by hand");
+  EXPECT_EQ(h.distinctTriples(), c.distinctTriples);
+  expectMatchesReference(h, c.bins, c.shape, 2, c.name + " against the brute force");
 }
 
-TEST(BlockHistogram, HandCaseSevenVoxels)
-{
-  // Bins 0 0 0 1 0 0 0 along x, N = 2. Blocks: s0 = (0,0,0), s1 = (0,0,1), s2 = (0,1,0),
-  // s3 = (1,0,0), s4 = (0,0,0). Both ways: (0,0,0) 4 times (s0, s4), (0,0,1) twice (s1, s3
-  // reversed), (1,0,0) twice, (0,1,0) twice. Total 10.
-  const BlockHistogram h = buildOf({ 0, 0, 0, 1, 0, 0, 0 }, 2, GridShape{ 7, 1, 1 });
-  EXPECT_EQ(h.total(), 10u);
-  EXPECT_EQ(h.tripleCount(0, 0, 0), 4u);
-  EXPECT_EQ(h.tripleCount(0, 0, 1), 2u);
-  EXPECT_EQ(h.tripleCount(1, 0, 0), 2u);
-  EXPECT_EQ(h.tripleCount(0, 1, 0), 2u);
-  EXPECT_EQ(h.tripleCount(0, 1, 1), 0u);
-  EXPECT_EQ(h.tripleCount(1, 1, 0), 0u);
-  EXPECT_EQ(h.tripleCount(1, 0, 1), 0u);
-  EXPECT_EQ(h.tripleCount(1, 1, 1), 0u);
-  // P12(0,0) = P3(0,0,0) + P3(0,0,1) = 6; P12(1,0) = P3(1,0,0) = 2; P12(0,1) = P3(0,1,0) = 2.
-  EXPECT_EQ(h.pairCount12(0, 0), 6u);
-  EXPECT_EQ(h.pairCount12(1, 0), 2u);
-  EXPECT_EQ(h.pairCount12(0, 1), 2u);
-  EXPECT_EQ(h.pairCount12(1, 1), 0u);
-  // P13(0,0) = P3(0,0,0) + P3(0,1,0) = 6; P13(0,1) = P3(0,0,1) = 2; P13(1,0) = 2.
-  EXPECT_EQ(h.pairCount13(0, 0), 6u);
-  EXPECT_EQ(h.pairCount13(0, 1), 2u);
-  EXPECT_EQ(h.pairCount13(1, 0), 2u);
-  EXPECT_EQ(h.pairCount13(1, 1), 0u);
-  // P23(0,0) = P3(0,0,0) + P3(1,0,0) = 6; P23(0,1) = P3(0,0,1) = 2; P23(1,0) = P3(0,1,0) = 2.
-  EXPECT_EQ(h.pairCount23(0, 0), 6u);
-  EXPECT_EQ(h.pairCount23(0, 1), 2u);
-  EXPECT_EQ(h.pairCount23(1, 0), 2u);
-  EXPECT_EQ(h.pairCount23(1, 1), 0u);
-  // Canonical: (0,0,0), (0,0,1) [= (1,0,0)], (0,1,0).
-  EXPECT_EQ(h.distinctTriples(), 3u);
-}
-
-TEST(BlockHistogram, TwoDimensionalImage)
-{
-  // 3x3 image (rows y = 0, 1, 2), N = 2:
-  //   0 0 1
-  //   0 1 1
-  //   1 1 1
-  // x blocks (rows): (0,0,1), (0,1,1), (1,1,1). y blocks (columns): (0,0,1), (0,1,1),
-  // (1,1,1). No z. Both ways: (0,0,1) = 2, (1,0,0) = 2, (0,1,1) = 2, (1,1,0) = 2,
-  // (1,1,1) = 4. Total 12.
-  const std::vector<uint16_t> bins = { 0, 0, 1, 0, 1, 1, 1, 1, 1 };
-  const GridShape s{ 3, 3, 1 };
-  const BlockHistogram h = buildOf(bins, 2, s);
-  EXPECT_EQ(h.total(), 12u);
-  EXPECT_EQ(h.tripleCount(0, 0, 1), 2u);
-  EXPECT_EQ(h.tripleCount(1, 0, 0), 2u);
-  EXPECT_EQ(h.tripleCount(0, 1, 1), 2u);
-  EXPECT_EQ(h.tripleCount(1, 1, 0), 2u);
-  EXPECT_EQ(h.tripleCount(1, 1, 1), 4u);
-  EXPECT_EQ(h.tripleCount(0, 0, 0), 0u);
-  EXPECT_EQ(h.tripleCount(0, 1, 0), 0u);
-  EXPECT_EQ(h.tripleCount(1, 0, 1), 0u);
-  // P12: (0,0) = 2, (1,0) = 2, (0,1) = 2, (1,1) = P3(1,1,0) + P3(1,1,1) = 6.
-  EXPECT_EQ(h.pairCount12(0, 0), 2u);
-  EXPECT_EQ(h.pairCount12(1, 0), 2u);
-  EXPECT_EQ(h.pairCount12(0, 1), 2u);
-  EXPECT_EQ(h.pairCount12(1, 1), 6u);
-  // P13: (0,1) = P3(0,0,1) + P3(0,1,1) = 4, (1,0) = 4, (1,1) = P3(1,1,1) = 4, (0,0) = 0.
-  EXPECT_EQ(h.pairCount13(0, 1), 4u);
-  EXPECT_EQ(h.pairCount13(1, 0), 4u);
-  EXPECT_EQ(h.pairCount13(1, 1), 4u);
-  EXPECT_EQ(h.pairCount13(0, 0), 0u);
-  // P23: (0,0) = P3(1,0,0) = 2, (0,1) = P3(0,0,1) = 2, (1,0) = P3(1,1,0) = 2,
-  // (1,1) = P3(0,1,1) + P3(1,1,1) = 6.
-  EXPECT_EQ(h.pairCount23(0, 0), 2u);
-  EXPECT_EQ(h.pairCount23(0, 1), 2u);
-  EXPECT_EQ(h.pairCount23(1, 0), 2u);
-  EXPECT_EQ(h.pairCount23(1, 1), 6u);
-  EXPECT_EQ(h.distinctTriples(), 3u);
-  expectMatchesReference(h, bins, s, 2, "3x3 image");
-}
+INSTANTIATE_TEST_SUITE_P(BlockHistogram,
+  BlockHistogramHandCase,
+  ::testing::Values(
+    // Bins 0 1 1 0 1 along x. Blocks (one direction): s0 = (0,1,1), s1 = (1,1,0),
+    // s2 = (1,0,1). Read both ways: s0 -> (0,1,1), (1,1,0); s1 -> (1,1,0), (0,1,1);
+    // s2 -> (1,0,1) twice. So P3(0,1,1) = 2, P3(1,1,0) = 2, P3(1,0,1) = 2, the rest 0;
+    // total 6 = 2 x 3 blocks.
+    HandCase{ "FiveVoxels", { 0, 1, 1, 0, 1 }, GridShape{ 5, 1, 1 },
+      handTables({ { { 0, 1, 1 }, 2 }, { { 1, 1, 0 }, 2 }, { { 1, 0, 1 }, 2 } },
+        // P12(u,v) = sum_w P3(u,v,w): P12(0,1) = P3(0,1,1) = 2, P12(1,0) = P3(1,0,1) = 2,
+        // P12(1,1) = P3(1,1,0) = 2, P12(0,0) = 0.
+        { { { 0, 1 }, 2 }, { { 1, 0 }, 2 }, { { 1, 1 }, 2 } },
+        // P13(u,w) = sum_v P3(u,v,w): P13(0,1) = P3(0,1,1) = 2, P13(1,0) = P3(1,1,0) = 2,
+        // P13(1,1) = P3(1,0,1) = 2, P13(0,0) = 0.
+        { { { 0, 1 }, 2 }, { { 1, 0 }, 2 }, { { 1, 1 }, 2 } },
+        // P23(v,w) = sum_u P3(u,v,w): P23(1,1) = P3(0,1,1) = 2, P23(1,0) = P3(1,1,0) = 2,
+        // P23(0,1) = P3(1,0,1) = 2, P23(0,0) = 0.
+        { { { 1, 1 }, 2 }, { { 1, 0 }, 2 }, { { 0, 1 }, 2 } }, 3),
+      // (0,1,1) stands for (0,1,1) and (1,1,0); (1,0,1).
+      2 },
+    // Bins 0 0 0 1 0 0 0 along x. Blocks: s0 = (0,0,0), s1 = (0,0,1), s2 = (0,1,0),
+    // s3 = (1,0,0), s4 = (0,0,0). Both ways: (0,0,0) 4 times (s0, s4), (0,0,1) twice (s1,
+    // s3 reversed), (1,0,0) twice, (0,1,0) twice. Total 10 = 2 x 5 blocks.
+    HandCase{ "SevenVoxels", { 0, 0, 0, 1, 0, 0, 0 }, GridShape{ 7, 1, 1 },
+      handTables({ { { 0, 0, 0 }, 4 }, { { 0, 0, 1 }, 2 }, { { 1, 0, 0 }, 2 }, { { 0, 1, 0 }, 2 } },
+        // P12(0,0) = P3(0,0,0) + P3(0,0,1) = 6; P12(1,0) = P3(1,0,0) = 2;
+        // P12(0,1) = P3(0,1,0) = 2; P12(1,1) = 0.
+        { { { 0, 0 }, 6 }, { { 1, 0 }, 2 }, { { 0, 1 }, 2 } },
+        // P13(0,0) = P3(0,0,0) + P3(0,1,0) = 6; P13(0,1) = P3(0,0,1) = 2; P13(1,0) = 2.
+        { { { 0, 0 }, 6 }, { { 0, 1 }, 2 }, { { 1, 0 }, 2 } },
+        // P23(0,0) = P3(0,0,0) + P3(1,0,0) = 6; P23(0,1) = P3(0,0,1) = 2;
+        // P23(1,0) = P3(0,1,0) = 2.
+        { { { 0, 0 }, 6 }, { { 0, 1 }, 2 }, { { 1, 0 }, 2 } }, 5),
+      // (0,0,0), (0,0,1) [= (1,0,0)], (0,1,0).
+      3 },
+    // 3x3 image (rows y = 0, 1, 2):
+    //   0 0 1
+    //   0 1 1
+    //   1 1 1
+    // x blocks (rows): (0,0,1), (0,1,1), (1,1,1). y blocks (columns): (0,0,1), (0,1,1),
+    // (1,1,1). No z. Both ways: (0,0,1) = 2, (1,0,0) = 2, (0,1,1) = 2, (1,1,0) = 2,
+    // (1,1,1) = 4. Total 12 = 2 x 6 blocks.
+    HandCase{ "TwoDimensionalImage", { 0, 0, 1, 0, 1, 1, 1, 1, 1 }, GridShape{ 3, 3, 1 },
+      handTables({ { { 0, 0, 1 }, 2 }, { { 1, 0, 0 }, 2 }, { { 0, 1, 1 }, 2 }, { { 1, 1, 0 }, 2 },
+                   { { 1, 1, 1 }, 4 } },
+        // P12: (0,0) = 2, (1,0) = 2, (0,1) = 2, (1,1) = P3(1,1,0) + P3(1,1,1) = 6.
+        { { { 0, 0 }, 2 }, { { 1, 0 }, 2 }, { { 0, 1 }, 2 }, { { 1, 1 }, 6 } },
+        // P13: (0,1) = P3(0,0,1) + P3(0,1,1) = 4, (1,0) = 4, (1,1) = P3(1,1,1) = 4,
+        // (0,0) = 0.
+        { { { 0, 1 }, 4 }, { { 1, 0 }, 4 }, { { 1, 1 }, 4 } },
+        // P23: (0,0) = P3(1,0,0) = 2, (0,1) = P3(0,0,1) = 2, (1,0) = P3(1,1,0) = 2,
+        // (1,1) = P3(0,1,1) + P3(1,1,1) = 6.
+        { { { 0, 0 }, 2 }, { { 0, 1 }, 2 }, { { 1, 0 }, 2 }, { { 1, 1 }, 6 } }, 6),
+      // (0,0,1) [= (1,0,0)], (0,1,1) [= (1,1,0)], (1,1,1).
+      3 }),
+  [](const ::testing::TestParamInfo<HandCase>& info) { return info.param.name; });
 
 TEST(BlockHistogram, LineAlongAnyAxisGivesTheSameTables)
 {
   const std::vector<uint16_t> bins = { 0, 0, 0, 1, 0, 0, 0 };
   const BlockHistogram hx = buildOf(bins, 2, GridShape{ 7, 1, 1 });
+  EXPECT_EQ(hx.total(), 10u);
   for (const GridShape& s : { GridShape{ 1, 7, 1 }, GridShape{ 1, 1, 7 } })
   {
-    const BlockHistogram h = buildOf(bins, 2, s);
-    EXPECT_EQ(h.total(), 10u);
-    for (int u = 0; u < 2; ++u)
-      for (int v = 0; v < 2; ++v)
-      {
-        EXPECT_EQ(h.pairCount12(u, v), hx.pairCount12(u, v));
-        EXPECT_EQ(h.pairCount13(u, v), hx.pairCount13(u, v));
-        for (int w = 0; w < 2; ++w)
-        {
-          EXPECT_EQ(h.tripleCount(u, v, w), hx.tripleCount(u, v, w));
-        }
-      }
+    expectSameCounts(buildOf(bins, 2, s), hx, 2,
+      "line along " + std::string(s.ny == 7 ? "y" : "z") + " against x");
   }
 }
 
 TEST(BlockHistogram, VolumesThinnerThanThreeHaveNoBlocksThere)
 {
-  // 2x2x2: no axis is 3 long, so there is no block at all.
+  // 2x2x2: no axis is 3 long, so there is no block at all: every count is 0.
   const BlockHistogram none = buildOf(std::vector<uint16_t>(8, 1), 2, GridShape{ 2, 2, 2 });
+  expectTables(none, handTables({}, {}, {}, {}, 0), 2, "2x2x2");
   EXPECT_EQ(none.total(), 0u);
   EXPECT_EQ(none.distinctTriples(), 0u);
-  for (int u = 0; u < 2; ++u)
-    for (int v = 0; v < 2; ++v)
-    {
-      EXPECT_EQ(none.pairCount12(u, v), 0u);
-      EXPECT_EQ(none.pairCount13(u, v), 0u);
-      for (int w = 0; w < 2; ++w)
-      {
-        EXPECT_EQ(none.tripleCount(u, v, w), 0u);
-      }
-    }
   // 2x2x5: only z is long enough: 4 columns x 3 blocks, all (1,1,1), both ways.
   const BlockHistogram zOnly = buildOf(std::vector<uint16_t>(20, 1), 2, GridShape{ 2, 2, 5 });
   EXPECT_EQ(zOnly.total(), 24u);
@@ -332,19 +342,7 @@ TEST(BlockHistogram, ThreadCountDoesNotChangeCounts)
   for (int threads : { 2, 3, 5 })
   {
     setThreadCount(threads);
-    const BlockHistogram h = buildOf(bins, 12, s);
-    EXPECT_EQ(h.total(), one.total()) << threads;
-    EXPECT_EQ(h.distinctTriples(), one.distinctTriples()) << threads;
-    for (int u = 0; u < 12; ++u)
-      for (int v = 0; v < 12; ++v)
-      {
-        ASSERT_EQ(h.pairCount12(u, v), one.pairCount12(u, v)) << threads;
-        ASSERT_EQ(h.pairCount13(u, v), one.pairCount13(u, v)) << threads;
-        for (int w = 0; w < 12; ++w)
-        {
-          ASSERT_EQ(h.tripleCount(u, v, w), one.tripleCount(u, v, w)) << threads;
-        }
-      }
+    expectSameCounts(buildOf(bins, 12, s), one, 12, std::to_string(threads) + " threads");
   }
   setThreadCount(0);
 }

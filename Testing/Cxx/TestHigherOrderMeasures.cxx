@@ -22,6 +22,7 @@ namespace
 {
 
 using reference::makeModel;
+using reference::randomBins;
 
 struct Maps
 {
@@ -41,19 +42,6 @@ Maps run(const std::vector<uint16_t>& bins, int n, const GridShape& s)
   computeHigherOrderMaps(m, s, h, out.er.data(), out.ee.data(), &out.globals);
   out.tableGlobals = computeHigherOrderGlobals(h);
   return out;
-}
-
-std::vector<uint16_t> randomBins(const GridShape& s, int n, double invalidFraction, unsigned seed)
-{
-  std::mt19937 rng(seed);
-  std::uniform_int_distribution<int> bin(0, n - 1);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<uint16_t> bins(static_cast<size_t>(s.voxelCount()));
-  for (auto& b : bins)
-  {
-    b = u(rng) < invalidFraction ? kInvalidBin : static_cast<uint16_t>(bin(rng));
-  }
-  return bins;
 }
 
 /// Smooth-ish random volume: a few blobs plus noise, so that keys repeat as in images.
