@@ -498,6 +498,66 @@ void ItkCall(const char* what, Call&& call)
     Fail(what, " failed in ITK: ", Trim(error.GetDescription()));
   }
 }
+
+/// The array name of a DICOM folder: its own name, "DICOM" where it has none.
+std::string DicomArrayName(const fs::path& folder)
+{
+  std::error_code error;
+  const fs::path canonicalFolder = fs::weakly_canonical(folder, error);
+  const std::string name = (error ? folder : canonicalFolder).filename().string();
+  return name.empty() || name == "." ? std::string("DICOM") : name;
+}
+
+/// The files of one DICOM series, in GDCM's order.
+std::vector<std::string> SeriesFiles(itk::GDCMSeriesFileNames& names, const std::string& id)
+{
+  std::vector<std::string> files;
+  ItkCall("listing a DICOM series", [&] { files = names.GetFileNames(id); });
+  return files;
+}
+
+/// The first series that holds `chosenFile`.
+std::vector<std::string> SeriesHolding(itk::GDCMSeriesFileNames& names,
+  const std::vector<std::string>& seriesIds,
+  const fs::path& chosenFile)
+{
+  std::error_code error;
+  const fs::path wanted = fs::weakly_canonical(chosenFile, error);
+  for (const std::string& id : seriesIds)
+  {
+    const std::vector<std::string> files = SeriesFiles(names, id);
+    const bool holds = std::any_of(files.begin(),
+      files.end(),
+      [&](const std::string& file)
+      {
+        std::error_code ignored;
+        return fs::weakly_canonical(fs::path(file), ignored) == wanted;
+      });
+    if (holds)
+    {
+      return files;
+    }
+  }
+  Fail("it is a DICOM file, but GDCM found no series holding it in its folder");
+}
+
+/// The series with the most slices (the first of those), and its id.
+std::vector<std::string> LargestSeries(itk::GDCMSeriesFileNames& names,
+  const std::vector<std::string>& seriesIds,
+  std::string& largestId)
+{
+  std::vector<std::string> largest;
+  for (const std::string& id : seriesIds)
+  {
+    std::vector<std::string> files = SeriesFiles(names, id);
+    if (files.size() > largest.size())
+    {
+      largest = std::move(files);
+      largestId = id;
+    }
+  }
+  return largest;
+}
 } // namespace
 
 //-----------------------------------------------------------------------------------------
@@ -528,6 +588,10 @@ struct vtkMedicalImageReader::Internals
   void ReadHeader(const std::string& fileName);
   void AdoptGeometry(const itk::ImageIOBase& io);
   void ReadDicomHeader(const fs::path& folder, const fs::path& chosenFile);
+  /// The slice files of the series holding chosenFile, else of the largest series.
+  std::vector<std::string> ChooseDicomSeries(const fs::path& folder, const fs::path& chosenFile);
+  /// The slice spacing and stacking direction of a series from its first and last slices.
+  void AdoptSliceStack(const itk::ImageIOBase& first, const itk::ImageIOBase& last);
   vtkSmartPointer<vtkDataArray> ReadVoxels(const std::function<void(double)>& progress,
     const std::function<bool()>& aborted);
   /// The voxels of `extent` (inside the whole extent, not empty), x fastest: the whole
@@ -702,74 +766,8 @@ void vtkMedicalImageReader::Internals::ReadDicomHeader(const fs::path& folder,
   const fs::path& chosenFile)
 {
   this->Kind = Format::DICOM;
-  std::error_code error;
-  const fs::path canonicalFolder = fs::weakly_canonical(folder, error);
-  this->ArrayName = (error ? folder : canonicalFolder).filename().string();
-  if (this->ArrayName.empty() || this->ArrayName == ".")
-  {
-    this->ArrayName = "DICOM";
-  }
-
-  auto names = itk::GDCMSeriesFileNames::New();
-  names->SetUseSeriesDetails(true); // split a series whose slices differ in size or orientation
-  std::vector<std::string> seriesIds;
-  ItkCall("scanning the folder for DICOM series",
-    [&]
-    {
-      names->SetDirectory(folder.string());
-      seriesIds = names->GetSeriesUIDs();
-    });
-  if (seriesIds.empty())
-  {
-    Fail("GDCM found no DICOM series in the folder '", folder.string(), "'");
-  }
-  std::vector<std::string> chosen;
-  if (!chosenFile.empty())
-  {
-    const fs::path wanted = fs::weakly_canonical(chosenFile, error);
-    for (const std::string& id : seriesIds)
-    {
-      std::vector<std::string> files;
-      ItkCall("listing a DICOM series", [&] { files = names->GetFileNames(id); });
-      for (const std::string& file : files)
-      {
-        std::error_code ignored;
-        if (fs::weakly_canonical(fs::path(file), ignored) == wanted)
-        {
-          chosen = files;
-        }
-      }
-      if (!chosen.empty())
-      {
-        break;
-      }
-    }
-    if (chosen.empty())
-    {
-      Fail("it is a DICOM file, but GDCM found no series holding it in its folder");
-    }
-  }
-  else
-  {
-    std::string largestId;
-    for (const std::string& id : seriesIds)
-    {
-      std::vector<std::string> files;
-      ItkCall("listing a DICOM series", [&] { files = names->GetFileNames(id); });
-      if (files.size() > chosen.size())
-      {
-        chosen = files;
-        largestId = id;
-      }
-    }
-    if (seriesIds.size() > 1)
-    {
-      this->Warnings.push_back("the folder holds " + std::to_string(seriesIds.size()) +
-        " DICOM series; reading " + largestId + ", which has the most slices (" +
-        std::to_string(chosen.size()) + ")");
-    }
-  }
-  this->SliceFiles = chosen;
+  this->ArrayName = DicomArrayName(folder);
+  this->SliceFiles = this->ChooseDicomSeries(folder, chosenFile);
   if (this->SliceFiles.empty())
   {
     Fail("its DICOM series has no slices");
@@ -799,38 +797,8 @@ void vtkMedicalImageReader::Internals::ReadDicomHeader(const fs::path& folder,
   auto last = itk::GDCMImageIO::New();
   last->SetFileName(this->SliceFiles.back());
   ItkCall("reading the last slice's header", [&] { last->ReadImageInformation(); });
+  this->AdoptSliceStack(*first, *last);
 
-  // Slice spacing and stacking direction from the first and last positions (as ITK's
-  // ImageSeriesReader does), so a tilted stack keeps its true geometry.
-  const std::array<double, 3> p0 = OriginOf(*first);
-  const std::array<double, 3> pn = OriginOf(*last);
-  const double step[3] = { pn[0] - p0[0], pn[1] - p0[1], pn[2] - p0[2] };
-  const double distance = std::sqrt(step[0] * step[0] + step[1] * step[1] + step[2] * step[2]);
-  if (!std::isfinite(distance) || distance < 1e-6)
-  {
-    this->Warnings.push_back("its slices share one position; the slice spacing is taken from "
-                             "the header instead");
-  }
-  else
-  {
-    this->Spacing[2] = distance / static_cast<double>(sliceCount - 1);
-    double alongNormal = 0.0;
-    for (int row = 0; row < 3; ++row)
-    {
-      alongNormal += this->Direction[3 * row + 2] * step[row] / distance;
-      this->Direction[3 * row + 2] = step[row] / distance;
-    }
-    if (std::abs(alongNormal) < 0.9995)
-    {
-      this->Warnings.push_back("its slices are stacked at " +
-        std::to_string(std::acos(std::min(1.0, std::abs(alongNormal))) * 180.0 / kPi) +
-        " degrees from their normal (gantry tilt); the direction matrix follows the stack");
-    }
-    if (std::abs(Determinant(this->Direction)) < 1e-6)
-    {
-      Fail("has a degenerate slice stack (the stacking direction lies in the slice plane)");
-    }
-  }
   if (sliceCount > static_cast<std::size_t>(std::numeric_limits<int>::max()))
   {
     Fail("has too many slices");
@@ -841,6 +809,72 @@ void vtkMedicalImageReader::Internals::ReadDicomHeader(const fs::path& folder,
     std::uint64_t(sliceCount) };
   this->VolumeVoxels = CheckedVoxelBytes(this->ItkSizes, 1);
   CheckedVoxelBytes(this->ItkSizes, this->ComponentBytes);
+}
+
+std::vector<std::string> vtkMedicalImageReader::Internals::ChooseDicomSeries(const fs::path& folder,
+  const fs::path& chosenFile)
+{
+  auto names = itk::GDCMSeriesFileNames::New();
+  names->SetUseSeriesDetails(true); // split a series whose slices differ in size or orientation
+  std::vector<std::string> seriesIds;
+  ItkCall("scanning the folder for DICOM series",
+    [&]
+    {
+      names->SetDirectory(folder.string());
+      seriesIds = names->GetSeriesUIDs();
+    });
+  if (seriesIds.empty())
+  {
+    Fail("GDCM found no DICOM series in the folder '", folder.string(), "'");
+  }
+  if (!chosenFile.empty())
+  {
+    return SeriesHolding(*names, seriesIds, chosenFile);
+  }
+  std::string largestId;
+  std::vector<std::string> chosen = LargestSeries(*names, seriesIds, largestId);
+  if (seriesIds.size() > 1)
+  {
+    this->Warnings.push_back("the folder holds " + std::to_string(seriesIds.size()) +
+      " DICOM series; reading " + largestId + ", which has the most slices (" +
+      std::to_string(chosen.size()) + ")");
+  }
+  return chosen;
+}
+
+void vtkMedicalImageReader::Internals::AdoptSliceStack(const itk::ImageIOBase& first,
+  const itk::ImageIOBase& last)
+{
+  // Slice spacing and stacking direction from the first and last positions (as ITK's
+  // ImageSeriesReader does), so a tilted stack keeps its true geometry.
+  const std::size_t sliceCount = this->SliceFiles.size();
+  const std::array<double, 3> p0 = OriginOf(first);
+  const std::array<double, 3> pn = OriginOf(last);
+  const double step[3] = { pn[0] - p0[0], pn[1] - p0[1], pn[2] - p0[2] };
+  const double distance = std::sqrt(step[0] * step[0] + step[1] * step[1] + step[2] * step[2]);
+  if (!std::isfinite(distance) || distance < 1e-6)
+  {
+    this->Warnings.push_back("its slices share one position; the slice spacing is taken from "
+                             "the header instead");
+    return;
+  }
+  this->Spacing[2] = distance / static_cast<double>(sliceCount - 1);
+  double alongNormal = 0.0;
+  for (int row = 0; row < 3; ++row)
+  {
+    alongNormal += this->Direction[3 * row + 2] * step[row] / distance;
+    this->Direction[3 * row + 2] = step[row] / distance;
+  }
+  if (std::abs(alongNormal) < 0.9995)
+  {
+    this->Warnings.push_back("its slices are stacked at " +
+      std::to_string(std::acos(std::min(1.0, std::abs(alongNormal))) * 180.0 / kPi) +
+      " degrees from their normal (gantry tilt); the direction matrix follows the stack");
+  }
+  if (std::abs(Determinant(this->Direction)) < 1e-6)
+  {
+    Fail("has a degenerate slice stack (the stacking direction lies in the slice plane)");
+  }
 }
 
 void vtkMedicalImageReader::Internals::CheckCompressedStream(
