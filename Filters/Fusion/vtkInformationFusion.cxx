@@ -34,60 +34,24 @@ namespace
 template <typename TA, typename TB>
 void ComposeTyped(const TA* a, const TB* b, const infofusion::QuantizedModel& modelA,
   const infofusion::QuantizedModel& modelB, const uint8_t* source, int64_t n, float* fused,
-  uint8_t* redGreen)
+  uint8_t* redGreen, const uint8_t* foreground)
 {
-  infofusion::composeFused(a, b, modelA, modelB, source, n, fused, redGreen);
+  infofusion::composeFused(a, b, modelA, modelB, source, n, fused, redGreen, foreground);
 }
 
 template <typename TA>
 bool ComposeWithB(const TA* a, vtkDataArray* b, const infofusion::QuantizedModel& modelA,
   const infofusion::QuantizedModel& modelB, const uint8_t* source, int64_t n, float* fused,
-  uint8_t* redGreen)
+  uint8_t* redGreen, const uint8_t* foreground)
 {
   switch (b->GetDataType())
   {
     vtkTemplateMacro(ComposeTyped(a, static_cast<const VTK_TT*>(b->GetVoidPointer(0)), modelA,
-      modelB, source, n, fused, redGreen));
+      modelB, source, n, fused, redGreen, foreground));
     default:
       return false;
   }
   return true;
-}
-
-/// SPEC 11: background voxels show A's value normalized over A's (foreground) range.
-template <typename T>
-void FillBackgroundTyped(const T* a, const uint8_t* foreground, const infofusion::QuantizedModel& modelA,
-  int64_t n, float* fused, uint8_t* redGreen)
-{
-  const double lo = modelA.lo;
-  const double span = modelA.hi - modelA.lo;
-  const double scale = span > 0.0 ? 1.0 / span : 0.0; // a constant A shows 0
-  infofusion::parallelFor(0, n, [&](int64_t begin, int64_t end, int) {
-    // Locals: the byte stores could alias anything reached through the captures, which
-    // would then be reloaded per voxel.
-    const T* __restrict values = a;
-    const uint8_t* __restrict inForeground = foreground;
-    float* __restrict outFused = fused;
-    uint8_t* __restrict outRedGreen = redGreen;
-    const double low = lo, unit = scale;
-    for (int64_t v = begin; v < end; ++v)
-    {
-      if (inForeground[v])
-      {
-        continue;
-      }
-      const double value = static_cast<double>(values[v]);
-      if (!(std::fabs(value) <= std::numeric_limits<double>::max()))
-      {
-        continue; // NaN or inf, not valid in A: Fused stays NaN
-      }
-      double f = (value - low) * unit;
-      f = f < 0.0 ? 0.0 : (f > 1.0 ? 1.0 : f);
-      outFused[v] = static_cast<float>(f);
-      const uint8_t rgb[3] = { static_cast<uint8_t>(255.0 * f + 0.5), 0, 0 }; // f >= 0: round half up
-      std::memcpy(outRedGreen + 3 * v, rgb, 3);
-    }
-  }, 1 << 16);
 }
 
 template <typename ArrayT>
@@ -220,6 +184,34 @@ bool vtkInformationFusion::CheckParameters()
   return true;
 }
 
+/// What one execution works on, handed from stage to stage of RequestData.
+struct vtkInformationFusion::Execution
+{
+  infofusion::FusionStrategy Strategy = infofusion::FusionStrategy::AUTO;
+  infofusion::Measure Measure = infofusion::Measure::MutualInformation;
+  bool HigherOrder = false;
+  vtkFusionInputs Inputs;
+  int SpecificRunsBefore = 0;
+  // The strategy's raw maps (the cache keeps them on the output piece) and their prefix.
+  vtkFloatArray* RawA = nullptr;
+  vtkFloatArray* RawB = nullptr;
+  const char* MeasureName = "CE";
+  // A distributed rank's models cover its piece and ghosts; the decision is made on its
+  // output piece.
+  bool Cropped = false;
+  int64_t OutputBox[6] = { 0, 0, 0, 0, 0, 0 };
+  infofusion::QuantizedModel CroppedA, CroppedB;
+  const infofusion::QuantizedModel* ModelA = nullptr;
+  const infofusion::QuantizedModel* ModelB = nullptr;
+  vtkSmartPointer<vtkDataArray> OutA, OutB;
+  vtkIdType Count = 0;
+  bool Renormalized[2] = { false, false };
+  // The normalized maps' ranges before this execution: a map that is not normalized again
+  // keeps them (Reuse's Modified() drops them from its information).
+  vtkFusionOutput::SavedRanges NormalizedRanges[2];
+  double ThresholdUsed = 0.0;
+};
+
 int vtkInformationFusion::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
@@ -229,29 +221,68 @@ int vtkInformationFusion::RequestData(
     return 0;
   }
   vtkFusionOutput::ThreadScope threads(this->NumberOfThreads);
-  const infofusion::FusionStrategy strategy = infofusion::strategyFromIndex(this->Strategy);
-  const infofusion::Measure measure = infofusion::measureOf(strategy);
-  const bool higherOrder = measure == infofusion::Measure::EntropyRate ||
-    measure == infofusion::Measure::ErasureEntropy;
-
-  vtkFusionInputs inputs;
-  this->HigherOrderMapsWanted = measure == infofusion::Measure::ErasureEntropy ? 2 : 1;
-  if (!this->UpdateMeasures(inputVector, outputVector, !higherOrder, higherOrder, inputs))
+  Execution run;
+  run.Strategy = infofusion::strategyFromIndex(this->Strategy);
+  run.Measure = infofusion::measureOf(run.Strategy);
+  run.HigherOrder = run.Measure == infofusion::Measure::EntropyRate ||
+    run.Measure == infofusion::Measure::ErasureEntropy;
+  run.ThresholdUsed = this->Threshold;
+  if (!this->PrepareMeasures(inputVector, outputVector, run))
   {
     return 0;
   }
+  this->PrepareOutputModels(run);
+  const vtkIdType n = run.Count;
+  const std::string nameA = std::string(run.MeasureName) + "_A_Normalized";
+  const std::string nameB = std::string(run.MeasureName) + "_B_Normalized";
+  run.NormalizedRanges[0] = vtkFusionOutput::SaveRanges(this->NormalizedA);
+  run.NormalizedRanges[1] = vtkFusionOutput::SaveRanges(this->NormalizedB);
+  float* normalized[2] = { Reuse(this->NormalizedA, nameA.c_str(), 1, n)->GetPointer(0),
+    Reuse(this->NormalizedB, nameB.c_str(), 1, n)->GetPointer(0) };
+  float* fused = Reuse(this->Fused, "Fused", 1, n)->GetPointer(0);
+  uint8_t* source = Reuse(this->Source, "Source", 1, n)->GetPointer(0);
+  uint8_t* redGreen = Reuse(this->FusedRedGreen, "FusedRedGreen", 3, n)->GetPointer(0);
+  try
+  {
+    this->NormalizeMaps(run, normalized);
+    this->UpdateProgress(0.9);
+    this->DecideSource(run, normalized, source);
+    if (!this->ComposeOutput(run, source, fused, redGreen))
+    {
+      return 0;
+    }
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< "Fusion failed: " << e.what());
+    return 0;
+  }
+  this->AssembleOutput(output, run);
+  this->WriteFieldData(output->GetFieldData(), run);
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+bool vtkInformationFusion::PrepareMeasures(
+  vtkInformationVector** inputVector, vtkInformationVector* outputVector, Execution& run)
+{
+  this->HigherOrderMapsWanted = run.Measure == infofusion::Measure::ErasureEntropy ? 2 : 1;
+  if (!this->UpdateMeasures(inputVector, outputVector, !run.HigherOrder, run.HigherOrder, run.Inputs))
+  {
+    return false;
+  }
   vtkFusionMeasureCache& cache = *this->Cache;
   vtkFusionDistribution* dist = this->Distribution();
-  const bool distributed = dist->IsDistributed();
   // The specific-information maps (SPEC 11) are a pass of their own, made only for the
   // strategies that read them. Serially both kinds (a later I2 <-> I3 switch costs
   // nothing); a distributed rank only the kind asked, as for ER and EE.
-  const bool second = measure == infofusion::Measure::SpecificInformation2;
-  const bool third = measure == infofusion::Measure::SpecificInformation3;
-  const int specificRunsBefore = cache.SpecificInformationRuns;
+  const bool second = run.Measure == infofusion::Measure::SpecificInformation2;
+  const bool third = run.Measure == infofusion::Measure::SpecificInformation3;
+  run.SpecificRunsBefore = cache.SpecificInformationRuns;
   if (second || third)
   {
     std::string error;
+    const bool distributed = dist->IsDistributed();
     bool ok = cache.EnsureSpecificInformationMaps(
       [this](double p) { this->UpdateProgress(p); }, error, second || !distributed,
       third || !distributed);
@@ -260,224 +291,209 @@ int vtkInformationFusion::RequestData(
     {
       vtkErrorMacro(<< (error.empty() ? std::string("Another MPI rank failed (see its error).")
                                       : error));
-      return 0;
+      return false;
     }
   }
-
-  vtkFloatArray* rawA = nullptr;
-  vtkFloatArray* rawB = nullptr;
-  const char* measureName = "CE";
-  switch (measure)
+  // Each measure's raw maps in the cache, and the prefix of their names.
+  struct RawMaps
   {
-    case infofusion::Measure::ConditionalEntropy:
-      rawA = cache.ConditionalEntropyA;
-      rawB = cache.ConditionalEntropyB;
-      measureName = "CE";
-      break;
-    case infofusion::Measure::MutualInformation:
-      rawA = cache.MutualInformationA;
-      rawB = cache.MutualInformationB;
-      measureName = "MI";
-      break;
-    case infofusion::Measure::EntropyRate:
-      rawA = cache.EntropyRateA;
-      rawB = cache.EntropyRateB;
-      measureName = "ER";
-      break;
-    case infofusion::Measure::ErasureEntropy:
-      rawA = cache.ErasureEntropyA;
-      rawB = cache.ErasureEntropyB;
-      measureName = "EE";
-      break;
-    case infofusion::Measure::SpecificInformation2:
-      rawA = cache.SpecificInformation2A;
-      rawB = cache.SpecificInformation2B;
-      measureName = "I2";
-      break;
-    case infofusion::Measure::SpecificInformation3:
-      rawA = cache.SpecificInformation3A;
-      rawB = cache.SpecificInformation3B;
-      measureName = "I3";
-      break;
-  }
-
-  // A distributed rank's models cover its piece and ghosts; the decision is made on its
-  // output piece, with the normalization's statistics taken over all ranks' owned voxels.
-  const bool cropped = this->OutputIsCropped();
-  int64_t outputBox[6];
-  this->OutputBox(outputBox);
-  infofusion::QuantizedModel croppedA, croppedB;
-  if (cropped)
-  {
-    croppedA = vtkFusionMeasureCache::CropModel(cache.ModelA, cache.Shape, outputBox);
-    croppedB = vtkFusionMeasureCache::CropModel(cache.ModelB, cache.Shape, outputBox);
-  }
-  const infofusion::QuantizedModel& modelA = cropped ? croppedA : cache.ModelA;
-  const infofusion::QuantizedModel& modelB = cropped ? croppedB : cache.ModelB;
-  vtkFloatArray* outRawA = rawA; // the cache keeps the maps on the output piece
-  vtkFloatArray* outRawB = rawB;
-  vtkSmartPointer<vtkDataArray> outA = this->ToOutput(inputs.ArrayA);
-  vtkSmartPointer<vtkDataArray> outB = this->ToOutput(inputs.ArrayBOnGridA);
-  const vtkIdType n = static_cast<vtkIdType>(modelA.bins.size());
-  const std::string nameA = std::string(measureName) + "_A_Normalized";
-  const std::string nameB = std::string(measureName) + "_B_Normalized";
-  // A normalized map that is not normalized again keeps its ranges (Reuse's Modified()
-  // drops them from its information).
-  const vtkFusionOutput::SavedRanges normalizedRanges[2] = {
-    vtkFusionOutput::SaveRanges(this->NormalizedA), vtkFusionOutput::SaveRanges(this->NormalizedB)
+    infofusion::Measure Measure;
+    vtkSmartPointer<vtkFloatArray> vtkFusionMeasureCache::*A;
+    vtkSmartPointer<vtkFloatArray> vtkFusionMeasureCache::*B;
+    const char* Name;
   };
-  bool renormalized[2] = { false, false };
-  float* normalizedA = Reuse(this->NormalizedA, nameA.c_str(), 1, n)->GetPointer(0);
-  float* normalizedB = Reuse(this->NormalizedB, nameB.c_str(), 1, n)->GetPointer(0);
-  float* fused = Reuse(this->Fused, "Fused", 1, n)->GetPointer(0);
-  uint8_t* source = Reuse(this->Source, "Source", 1, n)->GetPointer(0);
-  uint8_t* redGreen = Reuse(this->FusedRedGreen, "FusedRedGreen", 3, n)->GetPointer(0);
-  double thresholdUsed = this->Threshold;
-  try
+  static const RawMaps maps[] = {
+    { infofusion::Measure::ConditionalEntropy, &vtkFusionMeasureCache::ConditionalEntropyA,
+      &vtkFusionMeasureCache::ConditionalEntropyB, "CE" },
+    { infofusion::Measure::MutualInformation, &vtkFusionMeasureCache::MutualInformationA,
+      &vtkFusionMeasureCache::MutualInformationB, "MI" },
+    { infofusion::Measure::EntropyRate, &vtkFusionMeasureCache::EntropyRateA,
+      &vtkFusionMeasureCache::EntropyRateB, "ER" },
+    { infofusion::Measure::ErasureEntropy, &vtkFusionMeasureCache::ErasureEntropyA,
+      &vtkFusionMeasureCache::ErasureEntropyB, "EE" },
+    { infofusion::Measure::SpecificInformation2, &vtkFusionMeasureCache::SpecificInformation2A,
+      &vtkFusionMeasureCache::SpecificInformation2B, "I2" },
+    { infofusion::Measure::SpecificInformation3, &vtkFusionMeasureCache::SpecificInformation3A,
+      &vtkFusionMeasureCache::SpecificInformation3B, "I3" },
+  };
+  for (const RawMaps& m : maps)
   {
-    vtkFloatArray* raws[2] = { outRawA, outRawB };
-    float* normalizedOut[2] = { normalizedA, normalizedB };
-    const void* targets[2] = { this->NormalizedA.GetPointer(), this->NormalizedB.GetPointer() };
-    const double collapse[2][2] = { { this->CollapseMinA, this->CollapseMaxA },
-      { this->CollapseMinB, this->CollapseMaxB } };
-    RawMapStatistics& statistics = *this->Statistics;
-    for (int m = 0; m < 2; ++m)
+    if (m.Measure == run.Measure)
     {
-      infofusion::MapStatistics& of = statistics.Of[m];
-      const bool rawChanged =
-        raws[m] != statistics.From[m] || raws[m]->GetMTime() != statistics.Time[m];
-      // [0]: the normalized map is stale; [1]: the raw map changed; [2]: no statistics;
-      // [3]: statistics without the key histogram. Summed over ranks, so that every rank
-      // normalizes, and keeps or drops its (global) statistics, together (collective).
-      uint64_t flags[4] = { (rawChanged || targets[m] != this->NormalizedInto[m] ||
-                              collapse[m][0] != this->NormalizedCollapse[m][0] ||
-                              collapse[m][1] != this->NormalizedCollapse[m][1] ||
-                              raws[m] != this->NormalizedFrom[m] ||
-                              raws[m]->GetMTime() != this->NormalizedTime[m])
-          ? 1u
-          : 0u,
-        rawChanged ? 1u : 0u, of.valid ? 0u : 1u, of.valid && of.keyHistogram.empty() ? 1u : 0u };
-      const uint64_t ranks = distributed ? static_cast<uint64_t>(dist->processCount()) : 1;
-      if (distributed)
-      {
-        dist->sum(flags, 4);
-      }
-      if (!flags[0])
-      {
-        continue;
-      }
-      this->NormalizedFrom[m] = nullptr; // until it succeeds
-      if (flags[1] || flags[2])
-      {
-        of.clear();
-      }
-      else if (flags[3] > 0 && flags[3] < ranks)
-      {
-        of.keyHistogram.clear();
-      }
-      statistics.From[m] = nullptr;
-      if (!distributed)
-      {
-        const float* raw = raws[m]->GetPointer(0);
-        const auto summary =
-          infofusion::summarizeMap(raw, n, collapse[m][0], collapse[m][1], nullptr, &of);
-        infofusion::applyNormalization(raw, n, summary, normalizedOut[m]);
-      }
-      else
-      {
-        // The statistics over the voxels this rank owns (a copy), applied to its piece.
-        vtkSmartPointer<vtkDataArray> owned = this->ToOwned(raws[m]);
-        const auto summary =
-          infofusion::summarizeMap(static_cast<const float*>(owned->GetVoidPointer(0)),
-            owned->GetNumberOfTuples(), collapse[m][0], collapse[m][1], dist, &of);
-        owned = nullptr;
-        infofusion::applyNormalization(raws[m]->GetPointer(0), n, summary, normalizedOut[m]);
-      }
-      statistics.From[m] = raws[m];
-      statistics.Time[m] = raws[m]->GetMTime();
-      this->NormalizedFrom[m] = raws[m];
-      this->NormalizedInto[m] = targets[m];
-      this->NormalizedTime[m] = raws[m]->GetMTime();
-      this->NormalizedCollapse[m][0] = collapse[m][0];
-      this->NormalizedCollapse[m][1] = collapse[m][1];
-      renormalized[m] = true;
+      run.RawA = cache.*m.A;
+      run.RawB = cache.*m.B;
+      run.MeasureName = m.Name;
     }
-    this->UpdateProgress(0.9);
-    infofusion::FusionParameters parameters;
-    parameters.strategy = strategy;
-    parameters.reference = this->ReferenceModel == 1 ? infofusion::Model::B : infofusion::Model::A;
-    parameters.threshold = this->AutomaticThreshold
-      ? this->GlobalMeasureOf(static_cast<int>(measure), parameters.reference == infofusion::Model::A)
-      : this->Threshold;
-    thresholdUsed = parameters.threshold;
-    const bool normalized = infofusion::isNormalized(strategy);
-    if (strategy == infofusion::FusionStrategy::AUTO)
+  }
+  return true;
+}
+
+void vtkInformationFusion::PrepareOutputModels(Execution& run)
+{
+  const vtkFusionMeasureCache& cache = *this->Cache;
+  run.Cropped = this->OutputIsCropped();
+  this->OutputBox(run.OutputBox);
+  if (run.Cropped)
+  {
+    run.CroppedA = vtkFusionMeasureCache::CropModel(cache.ModelA, cache.Shape, run.OutputBox);
+    run.CroppedB = vtkFusionMeasureCache::CropModel(cache.ModelB, cache.Shape, run.OutputBox);
+  }
+  run.ModelA = run.Cropped ? &run.CroppedA : &cache.ModelA;
+  run.ModelB = run.Cropped ? &run.CroppedB : &cache.ModelB;
+  run.OutA = this->ToOutput(run.Inputs.ArrayA);
+  run.OutB = this->ToOutput(run.Inputs.ArrayBOnGridA);
+  run.Count = static_cast<vtkIdType>(run.ModelA->bins.size());
+}
+
+void vtkInformationFusion::NormalizeMaps(Execution& run, float* normalizedOut[2])
+{
+  vtkFusionDistribution* dist = this->Distribution();
+  const bool distributed = dist->IsDistributed();
+  const vtkIdType n = run.Count;
+  vtkFloatArray* raws[2] = { run.RawA, run.RawB };
+  const void* targets[2] = { this->NormalizedA.GetPointer(), this->NormalizedB.GetPointer() };
+  const double collapse[2][2] = { { this->CollapseMinA, this->CollapseMaxA },
+    { this->CollapseMinB, this->CollapseMaxB } };
+  RawMapStatistics& statistics = *this->Statistics;
+  for (int m = 0; m < 2; ++m)
+  {
+    infofusion::MapStatistics& of = statistics.Of[m];
+    const bool rawChanged =
+      raws[m] != statistics.From[m] || raws[m]->GetMTime() != statistics.Time[m];
+    // [0]: the normalized map is stale; [1]: the raw map changed; [2]: no statistics;
+    // [3]: statistics without the key histogram. Summed over ranks, so that every rank
+    // normalizes, and keeps or drops its (global) statistics, together (collective).
+    const bool stale = rawChanged || targets[m] != this->NormalizedInto[m] ||
+      collapse[m][0] != this->NormalizedCollapse[m][0] ||
+      collapse[m][1] != this->NormalizedCollapse[m][1] || raws[m] != this->NormalizedFrom[m] ||
+      raws[m]->GetMTime() != this->NormalizedTime[m];
+    uint64_t flags[4] = { stale ? 1u : 0u, rawChanged ? 1u : 0u, of.valid ? 0u : 1u,
+      of.valid && of.keyHistogram.empty() ? 1u : 0u };
+    const uint64_t ranks = distributed ? static_cast<uint64_t>(dist->processCount()) : 1;
+    if (distributed)
     {
-      // The rule depends only on the (global) joint histogram: refitted when it changes.
-      if (!this->AutoRule || this->AutoRuleOf != cache.ChannelRuns)
-      {
-        this->AutoRule.reset(new infofusion::AutoFusionRule(infofusion::fitAutoRule(cache.Joint)));
-        this->AutoRuleOf = cache.ChannelRuns;
-      }
-      infofusion::decideAutoSource(*this->AutoRule, modelA, modelB, source);
+      dist->sum(flags, 4);
+    }
+    if (!flags[0])
+    {
+      continue;
+    }
+    this->NormalizedFrom[m] = nullptr; // until it succeeds
+    if (flags[1] || flags[2])
+    {
+      of.clear();
+    }
+    else if (flags[3] > 0 && flags[3] < ranks)
+    {
+      of.keyHistogram.clear();
+    }
+    statistics.From[m] = nullptr;
+    if (!distributed)
+    {
+      const float* raw = raws[m]->GetPointer(0);
+      const auto summary =
+        infofusion::summarizeMap(raw, n, collapse[m][0], collapse[m][1], nullptr, &of);
+      infofusion::applyNormalization(raw, n, summary, normalizedOut[m]);
     }
     else
     {
-      infofusion::decideSource(parameters, normalized ? normalizedA : outRawA->GetPointer(0),
-        normalized ? normalizedB : outRawB->GetPointer(0), modelA, modelB, source);
+      // The statistics over the voxels this rank owns (a copy), applied to its piece.
+      vtkSmartPointer<vtkDataArray> owned = this->ToOwned(raws[m]);
+      const auto summary =
+        infofusion::summarizeMap(static_cast<const float*>(owned->GetVoidPointer(0)),
+          owned->GetNumberOfTuples(), collapse[m][0], collapse[m][1], dist, &of);
+      owned = nullptr;
+      infofusion::applyNormalization(raws[m]->GetPointer(0), n, summary, normalizedOut[m]);
     }
-    vtkDataArray* a = outA;
-    vtkDataArray* b = outB;
-    bool typed = false;
-    switch (a->GetDataType())
+    statistics.From[m] = raws[m];
+    statistics.Time[m] = raws[m]->GetMTime();
+    this->NormalizedFrom[m] = raws[m];
+    this->NormalizedInto[m] = targets[m];
+    this->NormalizedTime[m] = raws[m]->GetMTime();
+    this->NormalizedCollapse[m][0] = collapse[m][0];
+    this->NormalizedCollapse[m][1] = collapse[m][1];
+    run.Renormalized[m] = true;
+  }
+}
+
+void vtkInformationFusion::DecideSource(Execution& run, float* const normalized[2], uint8_t* source)
+{
+  vtkFusionMeasureCache& cache = *this->Cache;
+  infofusion::FusionParameters parameters;
+  parameters.strategy = run.Strategy;
+  parameters.reference = this->ReferenceModel == 1 ? infofusion::Model::B : infofusion::Model::A;
+  parameters.threshold = this->AutomaticThreshold
+    ? this->GlobalMeasureOf(static_cast<int>(run.Measure), parameters.reference == infofusion::Model::A)
+    : this->Threshold;
+  run.ThresholdUsed = parameters.threshold;
+  if (run.Strategy == infofusion::FusionStrategy::AUTO)
+  {
+    // The rule depends only on the (global) joint histogram: refitted when it changes.
+    if (!this->AutoRule || this->AutoRuleOf != cache.ChannelRuns)
     {
-      vtkTemplateMacro(typed = ComposeWithB(static_cast<const VTK_TT*>(a->GetVoidPointer(0)), b,
-                         modelA, modelB, source, n, fused, redGreen));
+      this->AutoRule.reset(new infofusion::AutoFusionRule(infofusion::fitAutoRule(cache.Joint)));
+      this->AutoRuleOf = cache.ChannelRuns;
     }
-    if (!typed)
+    infofusion::decideAutoSource(*this->AutoRule, *run.ModelA, *run.ModelB, source);
+    return;
+  }
+  const bool useNormalized = infofusion::isNormalized(run.Strategy);
+  infofusion::decideSource(parameters, useNormalized ? normalized[0] : run.RawA->GetPointer(0),
+    useNormalized ? normalized[1] : run.RawB->GetPointer(0), *run.ModelA, *run.ModelB, source);
+}
+
+bool vtkInformationFusion::ComposeOutput(
+  const Execution& run, const uint8_t* source, float* fused, uint8_t* redGreen)
+{
+  vtkFusionMeasureCache& cache = *this->Cache;
+  // SPEC 11: background voxels show A normalized over A's (foreground) range, written by
+  // the composition itself (one pass over the outputs).
+  std::vector<uint8_t> croppedMask;
+  const uint8_t* foreground = nullptr;
+  if (cache.ForegroundIsAutomatic)
+  {
+    const std::vector<uint8_t>& mask = cache.ForegroundMask();
+    foreground = mask.data();
+    if (run.Cropped)
     {
-      vtkErrorMacro(<< "The inputs' array types are not numeric.");
-      return 0;
-    }
-    if (cache.ForegroundIsAutomatic)
-    {
-      const std::vector<uint8_t>& mask = cache.ForegroundMask();
-      std::vector<uint8_t> croppedMask;
-      if (cropped)
+      const int64_t* box = run.OutputBox;
+      croppedMask.resize(static_cast<size_t>(run.Count));
+      uint8_t* dst = croppedMask.data();
+      for (int64_t z = box[4]; z < box[5]; ++z)
       {
-        croppedMask.resize(static_cast<size_t>(n));
-        uint8_t* dst = croppedMask.data();
-        for (int64_t z = outputBox[4]; z < outputBox[5]; ++z)
+        for (int64_t y = box[2]; y < box[3]; ++y)
         {
-          for (int64_t y = outputBox[2]; y < outputBox[3]; ++y)
-          {
-            const uint8_t* row = mask.data() + cache.Shape.index(outputBox[0], y, z);
-            dst = std::copy(row, row + (outputBox[1] - outputBox[0]), dst);
-          }
+          const uint8_t* row = mask.data() + cache.Shape.index(box[0], y, z);
+          dst = std::copy(row, row + (box[1] - box[0]), dst);
         }
       }
-      const uint8_t* foreground = cropped ? croppedMask.data() : mask.data();
-      switch (a->GetDataType())
-      {
-        vtkTemplateMacro(FillBackgroundTyped(static_cast<const VTK_TT*>(a->GetVoidPointer(0)),
-          foreground, modelA, n, fused, redGreen));
-      }
+      foreground = croppedMask.data();
     }
   }
-  catch (const std::exception& e)
+  bool typed = false;
+  switch (run.OutA->GetDataType())
   {
-    vtkErrorMacro(<< "Fusion failed: " << e.what());
-    return 0;
+    vtkTemplateMacro(typed = ComposeWithB(static_cast<const VTK_TT*>(run.OutA->GetVoidPointer(0)),
+                       run.OutB, *run.ModelA, *run.ModelB, source, run.Count, fused, redGreen,
+                       foreground));
   }
+  if (!typed)
+  {
+    vtkErrorMacro(<< "The inputs' array types are not numeric.");
+  }
+  return typed;
+}
 
-  this->WriteModels(output, inputs, !higherOrder, higherOrder);
+void vtkInformationFusion::AssembleOutput(vtkImageData* output, const Execution& run)
+{
+  this->WriteModels(output, run.Inputs, !run.HigherOrder, run.HigherOrder);
   vtkPointData* pd = output->GetPointData();
   pd->AddArray(this->Fused);
   pd->SetActiveScalars("Fused");
   pd->AddArray(this->Source);
   pd->AddArray(this->FusedRedGreen);
-  pd->AddArray(outRawA);
-  pd->AddArray(outRawB);
+  pd->AddArray(run.RawA);
+  pd->AddArray(run.RawB);
   pd->AddArray(this->NormalizedA);
   pd->AddArray(this->NormalizedB);
   // Every output array carries its ranges, so that ParaView's data information costs no
@@ -489,38 +505,41 @@ int vtkInformationFusion::RequestData(
   vtkFloatArray* normalizedMaps[2] = { this->NormalizedA, this->NormalizedB };
   for (int m = 0; m < 2; ++m)
   {
-    if (renormalized[m] || !vtkFusionOutput::RestoreRanges(normalizedMaps[m], normalizedRanges[m]))
+    if (run.Renormalized[m] ||
+      !vtkFusionOutput::RestoreRanges(normalizedMaps[m], run.NormalizedRanges[m]))
     {
       vtkFusionOutput::CacheRanges(normalizedMaps[m]);
     }
   }
   vtkFusionOutput::CacheMissingRanges(pd);
+}
 
-  vtkFieldData* fd = output->GetFieldData();
-  if (cache.SpecificInformationRuns != specificRunsBefore)
+void vtkInformationFusion::WriteFieldData(vtkFieldData* fd, const Execution& run)
+{
+  if (this->Cache->SpecificInformationRuns != run.SpecificRunsBefore)
   {
     // WriteModels counts the other stages; the I2/I3 maps were computed here.
     vtkFusionOutput::SetFieldValue(fd, "MeasureCacheHit", 0);
   }
   vtkFusionOutput::SetFieldString(fd, "Strategy", this->GetStrategyName());
-  if (strategy == infofusion::FusionStrategy::AUTO && this->AutoRule)
+  if (run.Strategy == infofusion::FusionStrategy::AUTO && this->AutoRule)
   {
     vtkFusionOutput::SetFieldString(fd, "AutoRule", this->AutoRule->describe().c_str());
   }
-  if (infofusion::isAsymmetric(strategy) && this->AutomaticThreshold && this->ThresholdWasSet)
+  if (!infofusion::isAsymmetric(run.Strategy))
+  {
+    return;
+  }
+  if (this->AutomaticThreshold && this->ThresholdWasSet)
   {
     vtkWarningMacro(<< "Threshold = " << this->Threshold
                     << " is not used: AutomaticThreshold is on, so T is the reference model's "
                        "global measure ("
-                    << thresholdUsed << " bits). Turn AutomaticThreshold off to use Threshold.");
+                    << run.ThresholdUsed
+                    << " bits). Turn AutomaticThreshold off to use Threshold.");
   }
-  if (infofusion::isAsymmetric(strategy))
-  {
-    vtkFusionOutput::SetFieldValue(fd, "ThresholdUsed", thresholdUsed);
-    vtkFusionOutput::SetFieldString(fd, "ReferenceModel", this->ReferenceModel == 1 ? "B" : "A");
-  }
-  this->UpdateProgress(1.0);
-  return 1;
+  vtkFusionOutput::SetFieldValue(fd, "ThresholdUsed", run.ThresholdUsed);
+  vtkFusionOutput::SetFieldString(fd, "ReferenceModel", this->ReferenceModel == 1 ? "B" : "A");
 }
 
 void vtkInformationFusion::PrintSelf(ostream& os, vtkIndent indent)

@@ -26,7 +26,9 @@
 
 #include <memory> // for std::unique_ptr
 
+class vtkFieldData;
 class vtkFloatArray;
+class vtkImageData;
 namespace infofusion
 {
 struct AutoFusionRule;
@@ -121,6 +123,26 @@ private:
   void operator=(const vtkInformationFusion&) = delete;
 
   bool CheckParameters();
+
+  /// RequestData's stages, in order (one execution's state is an Execution):
+  /// the measures (from the cache, or computed) and the strategy's raw maps;
+  struct Execution;
+  bool PrepareMeasures(vtkInformationVector** inputVector, vtkInformationVector* outputVector,
+    Execution& run);
+  /// the models and input arrays on the output piece;
+  void PrepareOutputModels(Execution& run);
+  /// the normalized maps that are stale (collective under MPI); throws on failure;
+  void NormalizeMaps(Execution& run, float* normalizedOut[2]);
+  /// Source, by AUTO's rule (fitted when the joint histogram changed) or the strategy's;
+  void DecideSource(Execution& run, float* const normalized[2], unsigned char* source);
+  /// Fused and FusedRedGreen, the background (SPEC 11) included; false for non-numeric input;
+  bool ComposeOutput(
+    const Execution& run, const unsigned char* source, float* fused, unsigned char* redGreen);
+  /// the output's point arrays and their cached ranges;
+  void AssembleOutput(vtkImageData* output, const Execution& run);
+  /// the field data (Strategy, AutoRule, ThresholdUsed, ...) and the unused-Threshold warning.
+  void WriteFieldData(vtkFieldData* fieldData, const Execution& run);
+
   /// The reference model's global value of a measure (the automatic threshold);
   /// `measure` is an infofusion::Measure (kept out of this wrapped header).
   double GlobalMeasureOf(int measure, bool referenceIsA) const;
