@@ -3,6 +3,8 @@
 #include "vtkInformationFusion.h"
 #include "vtkInformationMeasures.h"
 
+#include "TwoModelInputs.h"
+
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
@@ -21,21 +23,9 @@
 
 namespace
 {
-vtkSmartPointer<vtkImageData> MakeVolume(int n, double phase, const char* name)
-{
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->SetDimensions(n, n, n);
-  vtkNew<vtkFloatArray> values;
-  values->SetName(name);
-  values->SetNumberOfValues(static_cast<vtkIdType>(n) * n * n);
-  for (vtkIdType i = 0; i < values->GetNumberOfValues(); ++i)
-  {
-    const double x = i % n, y = (i / n) % n, z = i / (n * n);
-    values->SetValue(i, static_cast<float>(std::sin(0.3 * x + phase) + 0.2 * y * std::cos(0.1 * z)));
-  }
-  image->GetPointData()->SetScalars(values);
-  return image;
-}
+using two_model_inputs::ConnectedTo;
+using two_model_inputs::SmoothPair;
+using two_model_inputs::SmoothVolume;
 
 /// Captures vtkErrorMacro text for the lifetime of the object.
 struct Messages
@@ -55,16 +45,26 @@ struct Messages
   }
   std::string text() { return window->GetOutput(); }
 };
+
+/// The named point arrays of both outputs hold the same bytes.
+void ExpectSameArrays(vtkImageData* mine, vtkImageData* theirs, const std::vector<std::string>& names)
+{
+  for (const std::string& name : names)
+  {
+    vtkDataArray* x = mine->GetPointData()->GetArray(name.c_str());
+    vtkDataArray* y = theirs->GetPointData()->GetArray(name.c_str());
+    ASSERT_TRUE(x && y) << name;
+    ASSERT_EQ(x->GetNumberOfValues(), y->GetNumberOfValues()) << name;
+    const size_t bytes = static_cast<size_t>(x->GetNumberOfValues()) * x->GetDataTypeSize();
+    EXPECT_EQ(0, std::memcmp(x->GetVoidPointer(0), y->GetVoidPointer(0), bytes)) << name;
+  }
+}
 } // namespace
 
 TEST(FusionFilter, CacheIsUsedAndInvalidated)
 {
-  vtkNew<vtkTrivialProducer> a, b;
-  a->SetOutput(MakeVolume(16, 0.0, "a"));
-  b->SetOutput(MakeVolume(16, 1.0, "b"));
-  vtkNew<vtkInformationFusion> fusion;
-  fusion->SetInputAConnection(a->GetOutputPort());
-  fusion->SetInputBConnection(b->GetOutputPort());
+  SmoothPair inputs(16);
+  auto fusion = ConnectedTo<vtkInformationFusion>(inputs);
   fusion->SetStrategyName("NMCE");
   fusion->Update();
   EXPECT_EQ(fusion->GetQuantizationRuns(), 1);
@@ -94,7 +94,7 @@ TEST(FusionFilter, CacheIsUsedAndInvalidated)
   fusion->Update();
   EXPECT_EQ(fusion->GetQuantizationRuns(), 2);
   EXPECT_EQ(fusion->GetHigherOrderRuns(), 2);
-  b->SetOutput(MakeVolume(16, 2.0, "b"));
+  inputs.b->SetOutput(SmoothVolume(16, 2.0, "b"));
   fusion->Update();
   EXPECT_EQ(fusion->GetQuantizationRuns(), 3);
   EXPECT_EQ(fusion->GetHigherOrderRuns(), 3);
@@ -112,9 +112,7 @@ TEST(FusionFilter, RefusesUnknownStrategyNameAndKeepsTheOldOne)
 
 TEST(FusionFilter, RefusesBadParametersAtExecution)
 {
-  vtkNew<vtkTrivialProducer> a, b;
-  a->SetOutput(MakeVolume(8, 0.0, "a"));
-  b->SetOutput(MakeVolume(8, 1.0, "b"));
+  SmoothPair inputs(8);
   struct Case
   {
     const char* expected;
@@ -132,9 +130,7 @@ TEST(FusionFilter, RefusesBadParametersAtExecution)
   };
   for (const Case& c : cases)
   {
-    vtkNew<vtkInformationFusion> fusion;
-    fusion->SetInputAConnection(a->GetOutputPort());
-    fusion->SetInputBConnection(b->GetOutputPort());
+    auto fusion = ConnectedTo<vtkInformationFusion>(inputs);
     c.apply(fusion);
     Messages messages;
     fusion->Update();
@@ -145,12 +141,8 @@ TEST(FusionFilter, RefusesBadParametersAtExecution)
 
 TEST(MeasuresFilter, NamedArrayMustExist)
 {
-  vtkNew<vtkTrivialProducer> a, b;
-  a->SetOutput(MakeVolume(8, 0.0, "a"));
-  b->SetOutput(MakeVolume(8, 1.0, "b"));
-  vtkNew<vtkInformationMeasures> measures;
-  measures->SetInputAConnection(a->GetOutputPort());
-  measures->SetInputBConnection(b->GetOutputPort());
+  SmoothPair inputs(8);
+  auto measures = ConnectedTo<vtkInformationMeasures>(inputs);
   measures->SetArrayNameB("nope");
   Messages messages;
   measures->Update();
@@ -163,14 +155,13 @@ TEST(FusionFilter, ReusedNormalizedMapsEqualAFreshFilter)
   // The filter keeps each normalized map until its raw map or collapse changes, and each
   // raw map's statistics until the raw map changes; every re-execution must give what a new
   // filter gives, including after model A's data changes under an unchanged collapse.
-  vtkSmartPointer<vtkImageData> volumesA[2] = { MakeVolume(20, 0.0, "a"),
-    MakeVolume(20, 0.35, "a") };
-  vtkNew<vtkTrivialProducer> a, b;
-  a->SetOutput(volumesA[0]);
-  b->SetOutput(MakeVolume(20, 1.0, "b"));
-  vtkNew<vtkInformationFusion> kept;
-  kept->SetInputAConnection(a->GetOutputPort());
-  kept->SetInputBConnection(b->GetOutputPort());
+  SmoothPair inputs(20);
+  vtkTrivialProducer* a = inputs.a;
+  // Model A's two volumes: the pair's own, and one of another phase.
+  vtkSmartPointer<vtkImageData> volumesA[2] = {
+    vtkImageData::SafeDownCast(a->GetOutputDataObject(0)), SmoothVolume(20, 0.35, "a")
+  };
+  auto kept = ConnectedTo<vtkInformationFusion>(inputs);
   struct Step
   {
     const char* strategy;
@@ -207,9 +198,7 @@ TEST(FusionFilter, ReusedNormalizedMapsEqualAFreshFilter)
     {
       a->SetOutput(volumesA[step.volumeA]);
     }
-    vtkNew<vtkInformationFusion> fresh;
-    fresh->SetInputAConnection(a->GetOutputPort());
-    fresh->SetInputBConnection(b->GetOutputPort());
+    auto fresh = ConnectedTo<vtkInformationFusion>(inputs);
     for (vtkInformationFusion* f : { kept.GetPointer(), fresh.GetPointer() })
     {
       f->SetStrategyName(step.strategy);
@@ -219,8 +208,6 @@ TEST(FusionFilter, ReusedNormalizedMapsEqualAFreshFilter)
       f->SetAutomaticThreshold(0);
       f->Update();
     }
-    vtkPointData* mine = kept->GetOutput()->GetPointData();
-    vtkPointData* theirs = fresh->GetOutput()->GetPointData();
     const std::string code = std::string(step.strategy).substr(2, 2);
     const std::string measure = code == "ER" ? "ER"
       : code == "EE"                         ? "EE"
@@ -233,15 +220,7 @@ TEST(FusionFilter, ReusedNormalizedMapsEqualAFreshFilter)
     std::vector<std::string> names(arrays, arrays + 3);
     names.push_back(normalizedA);
     names.push_back(normalizedB);
-    for (const std::string& name : names)
-    {
-      vtkDataArray* x = mine->GetArray(name.c_str());
-      vtkDataArray* y = theirs->GetArray(name.c_str());
-      ASSERT_TRUE(x && y) << name;
-      ASSERT_EQ(x->GetNumberOfValues(), y->GetNumberOfValues()) << name;
-      const size_t bytes = static_cast<size_t>(x->GetNumberOfValues()) * x->GetDataTypeSize();
-      EXPECT_EQ(0, std::memcmp(x->GetVoidPointer(0), y->GetVoidPointer(0), bytes)) << name;
-    }
+    ExpectSameArrays(kept->GetOutput(), fresh->GetOutput(), names);
   }
 }
 
@@ -266,12 +245,8 @@ double Mean(vtkDataArray* array)
 
 TEST(FusionFilter, SpecificInformationStrategies)
 {
-  vtkNew<vtkTrivialProducer> a, b;
-  a->SetOutput(MakeVolume(16, 0.0, "a"));
-  b->SetOutput(MakeVolume(16, 1.0, "b"));
-  vtkNew<vtkInformationFusion> fusion;
-  fusion->SetInputAConnection(a->GetOutputPort());
-  fusion->SetInputBConnection(b->GetOutputPort());
+  SmoothPair inputs(16);
+  auto fusion = ConnectedTo<vtkInformationFusion>(inputs);
   fusion->SetStrategyName("MCE");
   fusion->Update();
   vtkImageData* out = fusion->GetOutput();
@@ -333,39 +308,24 @@ TEST(FusionFilter, SpecificInformationStrategies)
   }
 
   // A new input makes the maps stale: the next I2 strategy recomputes them.
-  b->SetOutput(MakeVolume(16, 2.0, "b"));
+  inputs.b->SetOutput(SmoothVolume(16, 2.0, "b"));
   fusion->SetStrategyName("MI2");
   fusion->Update();
   EXPECT_EQ(FieldValue(fusion->GetOutput(), "MeasureCacheHit"), 0);
   EXPECT_NEAR(Mean(fusion->GetOutput()->GetPointData()->GetArray("I2_A")),
     FieldValue(fusion->GetOutput(), "MI_AB"),
     1e-5);
-  vtkNew<vtkInformationFusion> fresh;
-  fresh->SetInputAConnection(a->GetOutputPort());
-  fresh->SetInputBConnection(b->GetOutputPort());
+  auto fresh = ConnectedTo<vtkInformationFusion>(inputs);
   fresh->SetStrategyName("MI2");
   fresh->Update();
-  for (const char* name : { "I2_A", "I2_B", "I2_A_Normalized", "Source", "Fused" })
-  {
-    vtkDataArray* x = fusion->GetOutput()->GetPointData()->GetArray(name);
-    vtkDataArray* y = fresh->GetOutput()->GetPointData()->GetArray(name);
-    ASSERT_TRUE(x && y) << name;
-    EXPECT_EQ(0,
-      std::memcmp(x->GetVoidPointer(0),
-        y->GetVoidPointer(0),
-        static_cast<size_t>(x->GetNumberOfValues()) * x->GetDataTypeSize()))
-      << name;
-  }
+  ExpectSameArrays(
+    fusion->GetOutput(), fresh->GetOutput(), { "I2_A", "I2_B", "I2_A_Normalized", "Source", "Fused" });
 }
 
 TEST(MeasuresFilter, OutputsTheSpecificInformations)
 {
-  vtkNew<vtkTrivialProducer> a, b;
-  a->SetOutput(MakeVolume(12, 0.0, "a"));
-  b->SetOutput(MakeVolume(12, 1.0, "b"));
-  vtkNew<vtkInformationMeasures> measures;
-  measures->SetInputAConnection(a->GetOutputPort());
-  measures->SetInputBConnection(b->GetOutputPort());
+  SmoothPair inputs(12);
+  auto measures = ConnectedTo<vtkInformationMeasures>(inputs);
   measures->Update();
   vtkImageData* out = measures->GetOutput();
   EXPECT_EQ(FieldValue(out, "MeasureCacheHit"), 0);

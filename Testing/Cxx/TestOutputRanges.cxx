@@ -12,6 +12,8 @@
 #include "vtkMultimodalHeadPhantom.h"
 #include "vtkMultimodalRegistration.h"
 
+#include "TwoModelInputs.h"
+
 #include "ParallelFor.h"
 
 #include "vtkCharArray.h"
@@ -45,6 +47,9 @@
 
 namespace
 {
+using two_model_inputs::ConnectedTo;
+using two_model_inputs::InputPair;
+
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
@@ -199,33 +204,26 @@ void ExpectAtThreadCounts(vtkDataArray* array, const std::string& what)
   infofusion::setThreadCount(0);
 }
 
-/// A float volume with NaN, +inf and -inf voxels (and the rest a smooth pattern).
+/// TwoModelInputs' smooth float volume with NaN, +inf and -inf voxels.
 vtkSmartPointer<vtkImageData> NonFiniteVolume(int n, double phase, const char* name)
 {
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->SetDimensions(n, n, n);
-  vtkNew<vtkFloatArray> values;
-  values->SetName(name);
-  values->SetNumberOfValues(static_cast<vtkIdType>(n) * n * n);
+  auto image = two_model_inputs::SmoothVolume(n, phase, name);
+  vtkDataArray* values = image->GetPointData()->GetScalars();
   for (vtkIdType i = 0; i < values->GetNumberOfValues(); ++i)
   {
-    const double x = i % n, y = (i / n) % n, z = i / (n * n);
-    float v = static_cast<float>(std::sin(0.3 * x + phase) + 0.2 * y * std::cos(0.1 * z));
     if (i % 97 == 5)
     {
-      v = std::numeric_limits<float>::quiet_NaN();
+      values->SetComponent(i, 0, std::numeric_limits<float>::quiet_NaN());
     }
     else if (i % 131 == 7)
     {
-      v = std::numeric_limits<float>::infinity();
+      values->SetComponent(i, 0, std::numeric_limits<float>::infinity());
     }
     else if (i % 149 == 11)
     {
-      v = -std::numeric_limits<float>::infinity();
+      values->SetComponent(i, 0, -std::numeric_limits<float>::infinity());
     }
-    values->SetValue(i, v);
   }
-  image->GetPointData()->SetScalars(values);
   return image;
 }
 
@@ -459,9 +457,7 @@ TEST(OutputRanges, FusionOfThePhantomOverStrategies)
 {
   vtkNew<vtkMultimodalHeadPhantom> phantom;
   phantom->SetDimensions(40, 36, 30);
-  vtkNew<vtkInformationFusion> fusion;
-  fusion->SetInputAConnection(phantom->GetOutputPort(0));
-  fusion->SetInputBConnection(phantom->GetOutputPort(1));
+  auto fusion = ConnectedTo<vtkInformationFusion>(phantom->GetOutputPort(0), phantom->GetOutputPort(1));
   fusion->SetNumberOfThreads(2);
   fusion->Update(); // the default strategy (AUTO)
   ExpectEveryPointArray(fusion->GetOutput(), std::string("fusion ") + fusion->GetStrategyName(), 9);
@@ -488,17 +484,13 @@ TEST(OutputRanges, FusionOfNonFiniteInputs)
 {
   // A: float with NaN, +inf and -inf voxels; B: int16 on another grid, resampled, and of
   // the same array name (renamed in the output).
-  vtkNew<vtkTrivialProducer> a, b;
-  a->SetOutput(NonFiniteVolume(24, 0.0, "scalars"));
-  b->SetOutput(ShortVolume(22, "scalars"));
+  InputPair inputs(NonFiniteVolume(24, 0.0, "scalars"), ShortVolume(22, "scalars"));
   int round = 0;
   for (const char* strategy : { "AUTO", "NMER", "MMI", "NMCE" })
   {
     const int foreground = round++ % 2 ? vtkTwoModelAlgorithm::ForegroundAll
                                        : vtkTwoModelAlgorithm::ForegroundAutomatic;
-    vtkNew<vtkInformationFusion> fusion;
-    fusion->SetInputAConnection(a->GetOutputPort());
-    fusion->SetInputBConnection(b->GetOutputPort());
+    auto fusion = ConnectedTo<vtkInformationFusion>(inputs);
     fusion->SetStrategyName(strategy);
     fusion->SetForeground(foreground);
     fusion->Update();
@@ -516,21 +508,15 @@ TEST(OutputRanges, FusionOfNonFiniteInputs)
   // Both inputs with NaN and infinities, on the same grid (B passed through).
   vtkNew<vtkTrivialProducer> c;
   c->SetOutput(NonFiniteVolume(24, 1.3, "other"));
-  vtkNew<vtkInformationFusion> fusion;
-  fusion->SetInputAConnection(a->GetOutputPort());
-  fusion->SetInputBConnection(c->GetOutputPort());
+  auto fusion = ConnectedTo<vtkInformationFusion>(inputs.a->GetOutputPort(), c->GetOutputPort());
   fusion->Update();
   ExpectEveryPointArray(fusion->GetOutput(), "non-finite fusion, same grid", 9);
 }
 
 TEST(OutputRanges, MeasuresAndQuantization)
 {
-  vtkNew<vtkTrivialProducer> a, b;
-  a->SetOutput(NonFiniteVolume(20, 0.0, "a"));
-  b->SetOutput(ShortVolume(20, "b"));
-  vtkNew<vtkInformationMeasures> measures;
-  measures->SetInputAConnection(a->GetOutputPort());
-  measures->SetInputBConnection(b->GetOutputPort());
+  InputPair inputs(NonFiniteVolume(20, 0.0, "a"), ShortVolume(20, "b"));
+  auto measures = ConnectedTo<vtkInformationMeasures>(inputs);
   measures->SetHigherOrder(true);
   measures->Update();
   ExpectEveryPointArray(measures->GetOutput(), "measures", 14);
@@ -540,7 +526,7 @@ TEST(OutputRanges, MeasuresAndQuantization)
 
   vtkNew<vtkMultimodalHeadPhantom> phantom;
   phantom->SetDimensions(32, 32, 24);
-  for (vtkAlgorithm* source : std::vector<vtkAlgorithm*>{ a, phantom })
+  for (vtkAlgorithm* source : std::vector<vtkAlgorithm*>{ inputs.a, phantom })
   {
     vtkNew<vtkIntensityQuantization> quantization;
     quantization->SetInputConnection(source->GetOutputPort());
