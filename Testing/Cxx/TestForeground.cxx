@@ -93,11 +93,47 @@ void rician(std::mt19937_64& r, float& out, double signal, double sigma)
   const double re = signal + noise(r), im = noise(r);
   out = static_cast<float>(std::sqrt(re * re + im * im));
 }
+
+/// A voxel of a CT (A: `hounsfield` plus Gaussian noise of 6 HU) and an MR (B: Rician
+/// magnitude of `signal` with sigma 0.02).
+auto ctAndMr(double hounsfield, double signal)
+{
+  return [hounsfield, signal](std::mt19937_64& r, float& a, float& b)
+  {
+    a = static_cast<float>(hounsfield + std::normal_distribution<double>(0.0, 6.0)(r));
+    rician(r, b, signal, 0.02);
+  };
+}
+
+/// Air in both: CT -1000 HU, MR noise only.
+const auto kCtMrAir = ctAndMr(-1000.0, 0.0);
+
+/// A constant voxel in both models.
+auto constant(float a, float b)
+{
+  return [a, b](std::mt19937_64&, float& va, float& vb)
+  {
+    va = a;
+    vb = b;
+  };
+}
+
+/// Every tissue voxel of the scene is foreground.
+void expectTissueIsForeground(const std::vector<uint8_t>& fg, const Pair& p)
+{
+  for (size_t v = 0; v < fg.size(); ++v)
+  {
+    if (p.truth[v])
+    {
+      ASSERT_EQ(fg[v], 1) << "tissue voxel " << v << " taken for background";
+    }
+  }
+}
 } // namespace
 
 TEST(Foreground, ZeroBackgroundOfSkullStrippedData)
 {
-  const Pair p = makeScene([](std::mt19937_64&, float& a, float& b) { a = 0.0f; b = 0.0f; },
+  const Pair p = makeScene(constant(0.0f, 0.0f),
     [](std::mt19937_64& r, float& a, float& b) {
       a = static_cast<float>(50 + r() % 100);
       b = static_cast<float>(20 + r() % 200);
@@ -112,16 +148,7 @@ TEST(Foreground, ZeroBackgroundOfSkullStrippedData)
 
 TEST(Foreground, CtAirWithNoiseAndRicianMrNoise)
 {
-  const Pair p = makeScene(
-    [](std::mt19937_64& r, float& a, float& b) {
-      a = static_cast<float>(-1000.0 + std::normal_distribution<double>(0.0, 6.0)(r));
-      rician(r, b, 0.0, 0.02);
-    },
-    [](std::mt19937_64& r, float& a, float& b) {
-      a = static_cast<float>(40.0 + std::normal_distribution<double>(0.0, 6.0)(r));
-      rician(r, b, 0.7, 0.02);
-    },
-    false);
+  const Pair p = makeScene(kCtMrAir, ctAndMr(40.0, 0.7), false);
   BackgroundLevel levels[2];
   const std::vector<uint8_t> fg = foregroundOf(p, nullptr, levels);
   ASSERT_TRUE(levels[0].found && levels[1].found);
@@ -133,38 +160,17 @@ TEST(Foreground, CtAirWithNoiseAndRicianMrNoise)
   EXPECT_LT(levels[1].level, 0.3);
   // Background noise above the level makes isolated foreground specks at most.
   EXPECT_LE(mismatches(fg, p.truth), p.shape.voxelCount() / 1000);
-  for (size_t v = 0; v < fg.size(); ++v)
-  {
-    if (p.truth[v])
-    {
-      ASSERT_EQ(fg[v], 1) << "tissue voxel " << v << " taken for background";
-    }
-  }
+  expectTissueIsForeground(fg, p);
 }
 
 TEST(Foreground, EnclosedAirCavityStaysForeground)
 {
-  const Pair p = makeScene(
-    [](std::mt19937_64& r, float& a, float& b) {
-      a = static_cast<float>(-1000.0 + std::normal_distribution<double>(0.0, 6.0)(r));
-      rician(r, b, 0.0, 0.02);
-    },
-    [](std::mt19937_64& r, float& a, float& b) {
-      a = static_cast<float>(1100.0 + std::normal_distribution<double>(0.0, 6.0)(r));
-      rician(r, b, 0.6, 0.02);
-    },
-    true);
+  const Pair p = makeScene(kCtMrAir, ctAndMr(1100.0, 0.6), true);
   const std::vector<uint8_t> fg = foregroundOf(p);
   const int64_t centre = p.shape.index(kN / 2, kN / 2, kN / 2);
   EXPECT_EQ(fg[centre], 1) << "the enclosed cavity must stay foreground";
   EXPECT_EQ(fg[0], 0);
-  for (size_t v = 0; v < fg.size(); ++v)
-  {
-    if (p.truth[v])
-    {
-      ASSERT_EQ(fg[v], 1);
-    }
-  }
+  expectTissueIsForeground(fg, p);
 }
 
 TEST(Foreground, FacesThatAreTissueGiveNoBackground)
@@ -187,8 +193,7 @@ TEST(Foreground, FacesThatAreTissueGiveNoBackground)
 TEST(Foreground, BothModelsMustBeAtTheBackgroundLevel)
 {
   // A is zero outside the sphere, but B has tissue in a shell around it: the shell stays.
-  Pair p = makeScene([](std::mt19937_64&, float& a, float& b) { a = 0.0f; b = 0.0f; },
-    [](std::mt19937_64&, float& a, float& b) { a = 100.0f; b = 100.0f; }, false);
+  Pair p = makeScene(constant(0.0f, 0.0f), constant(100.0f, 100.0f), false);
   std::vector<uint8_t> expected = p.truth;
   for (int64_t z = 0; z < kN; ++z)
     for (int64_t y = 0; y < kN; ++y)
@@ -207,8 +212,7 @@ TEST(Foreground, BothModelsMustBeAtTheBackgroundLevel)
 TEST(Foreground, InvalidVoxelsArePassedThrough)
 {
   // A ring of NaN in A (and outside B's overlap) around the sphere does not stop the fill.
-  Pair p = makeScene([](std::mt19937_64&, float& a, float& b) { a = 0.0f; b = 0.0f; },
-    [](std::mt19937_64&, float& a, float& b) { a = 100.0f; b = 100.0f; }, false);
+  Pair p = makeScene(constant(0.0f, 0.0f), constant(100.0f, 100.0f), false);
   std::vector<uint8_t> overlap(p.a.size(), 1);
   for (int64_t v = 0; v < p.shape.voxelCount(); ++v)
   {
@@ -243,16 +247,7 @@ TEST(Foreground, ATwoDimensionalImageFillsFromItsEdges)
 
 TEST(Foreground, SameForAnyThreadCount)
 {
-  const Pair p = makeScene(
-    [](std::mt19937_64& r, float& a, float& b) {
-      a = static_cast<float>(-1000.0 + std::normal_distribution<double>(0.0, 6.0)(r));
-      rician(r, b, 0.0, 0.02);
-    },
-    [](std::mt19937_64& r, float& a, float& b) {
-      a = static_cast<float>(40.0 + std::normal_distribution<double>(0.0, 6.0)(r));
-      rician(r, b, 0.7, 0.02);
-    },
-    true);
+  const Pair p = makeScene(kCtMrAir, ctAndMr(40.0, 0.7), true);
   setThreadCount(1);
   const std::vector<uint8_t> one = foregroundOf(p);
   setThreadCount(3);
