@@ -3,7 +3,9 @@
     <!-- ParaView's UniformGridVolumeRepresentation (every property of the "Volume" type:
          LookupTable, ScalarOpacityFunction, Shade, UseCropping, ...) drawn by
          vtkFusionVolumeMapper, plus the second model's transfer functions. -->
-    <RepresentationProxy name="FusionVolumeRepresentation"
+    <!-- The tag names the client-side class vtkSMFusionVolumeRepresentationProxy, which
+         colours by A's array and sets B's transfer functions when the type is picked. -->
+    <FusionVolumeRepresentationProxy name="FusionVolumeRepresentation"
                          class="vtkFusionVolumeRepresentation"
                          processes="client|renderserver|dataserver"
                          base_proxygroup="representations"
@@ -16,14 +18,20 @@
         array, 0 = A, 1 = B) trilinearly, classifies A with the representation's
         LookupTable and ScalarOpacityFunction and B with LookupTableB and
         ScalarOpacityFunctionB, mixes (1-w) A + w B and composites front to back.
-        Colour by A's array (e.g. ColorBy(rep, ('POINTS', 'CT'))) so that A's own transfer
-        functions are the ones used; like the "Volume" type, nothing is drawn until a
-        colour array is chosen. Shading (Shade, Ambient, Diffuse, Specular,
-        SpecularPower) and cropping (UseCropping with CroppingOrigin and CroppingScale:
-        only the box's inside is drawn) are the "Volume" type's properties. Interactive
-        renders (a mouse drag) use the FusionInteractive* settings. In Python:
-        rep.SetRepresentationType('Fusion Volume');
-        rep.LookupTableB = GetColorTransferFunction('MR_T1');
+        It draws as soon as it is picked: with no colour array chosen, picking it colours
+        by A's array (FusionArrayA, else the field data string ArrayA), as the "Volume"
+        type colours by the first point array, so that LookupTable and
+        ScalarOpacityFunction are ParaView's transfer functions of A's array, rescaled to
+        its range; and an unset LookupTableB or ScalarOpacityFunctionB becomes ParaView's
+        transfer function of B's array, rescaled to B's range. With the colour array
+        cleared afterwards, A is drawn with a grey ramp and a linear opacity ramp over
+        A's range. Colouring by another array than A's classifies A with that array's
+        transfer functions (a warning says so). Shading (Shade, Ambient, Diffuse,
+        Specular, SpecularPower) and cropping (UseCropping with CroppingOrigin and
+        CroppingScale: only the box's inside is drawn) are the "Volume" type's properties.
+        Interactive renders (a mouse drag) use the FusionInteractive* settings. In Python:
+        rep.SetRepresentationType('Fusion Volume') is enough; to choose B's maps
+        yourself: rep.LookupTableB = GetColorTransferFunction('MR_T1');
         rep.ScalarOpacityFunctionB = GetOpacityTransferFunction('MR_T1').
       </Documentation>
 
@@ -64,21 +72,26 @@
           <Group name="transfer_functions"/>
         </ProxyGroupDomain>
         <Documentation>Colour transfer function of model B (component 1 of the volume
-          property), usually ParaView's one for B's array:
-          rep.LookupTableB = GetColorTransferFunction('MR_T1'), the one the colour map
-          editor edits while colouring by MR_T1. ParaView rescales only the colouring
-          array's transfer function to the data, so rescale this one yourself
-          (RescaleTransferFunction) when it was never used for colouring. Unset: a grey
-          ramp from black at B's minimum to white at its maximum.</Documentation>
+          property). Picking Fusion Volume sets it, when unset, to ParaView's one for B's
+          array (GetColorTransferFunction('MR_T1'), the one the colour map editor edits
+          while colouring by MR_T1), rescaled to B's range and locked there
+          (AutomaticRescaleRangeMode Never: ParaView's automatic rescale would give it the
+          range of A, the array the fused volume is coloured by). The panel's Model B
+          button opens it in a colour map editor. Set another one yourself
+          (rep.LookupTableB = ...) and rescale it with RescaleTransferFunction. Unset
+          (None): a grey ramp from black at B's minimum to white at its
+          maximum.</Documentation>
       </ProxyProperty>
       <ProxyProperty name="ScalarOpacityFunctionB" command="SetScalarOpacityFunctionB">
         <ProxyGroupDomain name="groups">
           <Group name="piecewise_functions"/>
         </ProxyGroupDomain>
-        <Documentation>Opacity transfer function of model B, usually
-          GetOpacityTransferFunction('MR_T1'). Its unit distance is the representation's
-          ScalarOpacityUnitDistance, as for A. Unset: opacity rising linearly from 0 at
-          B's minimum to 1 at its maximum.</Documentation>
+        <Documentation>Opacity transfer function of model B. Picking Fusion Volume sets
+          it, when unset, to ParaView's one for B's array
+          (GetOpacityTransferFunction('MR_T1'), the opacity of B's colour map), rescaled
+          to B's range. Its unit distance is the representation's
+          ScalarOpacityUnitDistance, as for A. Unset (None): opacity rising linearly from
+          0 at B's minimum to 1 at its maximum.</Documentation>
       </ProxyProperty>
 
       <DoubleVectorProperty name="FusionSampleDistance" command="SetSampleDistance"
@@ -153,7 +166,7 @@
         information_only="1">
         <Documentation>Seconds the last render spent casting rays.</Documentation>
       </DoubleVectorProperty>
-    </RepresentationProxy>
+    </FusionVolumeRepresentationProxy>
 
     <!-- Adds "Fusion Volume" to the representation types of image data. -->
     <Extension name="UniformGridRepresentation">
@@ -170,10 +183,19 @@
           <Exception name="Representation"/>
         </ShareProperties>
         <ExposedProperties>
-          <PropertyGroup label="Fusion Volume">
-            <Property name="FusionColorMode"/>
+          <!-- B's colour map and opacity: InfoFusionWorkspace's group widget (a button
+               that opens ParaView's colour map editor on them); without that GUI plugin,
+               ParaView's own widgets. -->
+          <PropertyGroup label="Fusion Volume: Model B" panel_widget="InfoFusionModelB">
             <Property name="LookupTableB"/>
             <Property name="ScalarOpacityFunctionB"/>
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                property="Representation" value="Fusion Volume"/>
+            </Hints>
+          </PropertyGroup>
+          <PropertyGroup label="Fusion Volume">
+            <Property name="FusionColorMode"/>
             <Property name="FusionArrayA"/>
             <Property name="FusionArrayB"/>
             <Property name="FusionWeightArray"/>
@@ -195,6 +217,52 @@
           </PropertyGroup>
         </ExposedProperties>
       </SubProxy>
+      <!-- The "Volume" type's shading and cropping widgets under "Fusion Volume" too. The
+           panel shows a property in the last group that holds it, so these groups (same
+           labels, same properties, later than ParaView's) replace ParaView's groups of
+           UniformGridRepresentation (views_and_representations.xml), whose decorators
+           show them for "Volume" and "NVIDIA IndeX" only. The other properties of
+           ParaView's "Volume Rendering" group (2-D transfer functions, blend modes,
+           isosurfaces, ...) are not the fused mapper's and stay "Volume" only. -->
+      <PropertyGroup label="Volume Rendering">
+        <Property name="ScalarOpacityUnitDistance"/>
+        <Property name="ScalarOpacityFunction"/>
+        <Property name="Shade"/>
+        <Property name="UseCropping"/>
+        <Hints>
+          <PropertyWidgetDecorator type="CompositeDecorator">
+            <Expression type="or">
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                property="Representation" value="Volume"/>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                property="Representation" value="NVIDIA IndeX"/>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                property="Representation" value="Fusion Volume"/>
+            </Expression>
+          </PropertyWidgetDecorator>
+        </Hints>
+      </PropertyGroup>
+      <PropertyGroup label="Cropping Parameters" panel_widget="InteractiveBox">
+        <Property function="Position" name="CroppingOrigin"/>
+        <Property function="Scale" name="CroppingScale"/>
+        <Property function="Input" name="DummyInput"/>
+        <Hints>
+          <PropertyWidgetDecorator type="CompositeDecorator">
+            <Expression type="and">
+              <Expression type="or">
+                <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                  property="Representation" value="Volume"/>
+                <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                  property="Representation" value="NVIDIA IndeX"/>
+                <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                  property="Representation" value="Fusion Volume"/>
+              </Expression>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                property="UseCropping" value="1"/>
+            </Expression>
+          </PropertyWidgetDecorator>
+        </Hints>
+      </PropertyGroup>
     </Extension>
   </ProxyGroup>
 </ServerManagerConfiguration>

@@ -43,6 +43,47 @@ bool IsSet(const char* name)
 {
   return name != nullptr && name[0] != '\0';
 }
+
+/// The range a model's default transfer functions span: over all ranks when `global` is
+/// set (lo <= hi), else the array's own; [lo, lo + 1] when empty or not finite.
+void DefaultRange(const double global[2], vtkDataArray* array, double range[2])
+{
+  range[0] = 0.0;
+  range[1] = 1.0;
+  if (global[0] <= global[1])
+  {
+    range[0] = global[0]; // distributed: the model's range over all ranks
+    range[1] = global[1];
+  }
+  else if (array)
+  {
+    array->GetRange(range, 0);
+  }
+  if (!(std::isfinite(range[0]) && std::isfinite(range[1])) || range[1] <= range[0])
+  {
+    range[1] = range[0] + 1.0;
+  }
+}
+
+/// The documented defaults over `range`: a grey ramp from black to white and an opacity
+/// rising linearly from 0 to 1. Rebuilt only when the range changes (`built`), so the
+/// mapper's classification tables stay valid between renders.
+void FillDefaultRamps(
+  const double range[2], double built[2], vtkColorTransferFunction* color, vtkPiecewiseFunction* opacity)
+{
+  if (range[0] == built[0] && range[1] == built[1])
+  {
+    return;
+  }
+  built[0] = range[0];
+  built[1] = range[1];
+  color->RemoveAllPoints();
+  color->AddRGBPoint(range[0], 0.0, 0.0, 0.0);
+  color->AddRGBPoint(range[1], 1.0, 1.0, 1.0);
+  opacity->RemoveAllPoints();
+  opacity->AddPoint(range[0], 0.0);
+  opacity->AddPoint(range[1], 1.0);
+}
 }
 
 vtkStandardNewMacro(vtkFusionVolumeRepresentation);
@@ -98,6 +139,26 @@ void vtkFusionVolumeRepresentation::SetColorMode(int mode)
     return;
   }
   this->FusionMapper->SetColorMode(mode);
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::SetColor(vtkColorTransferFunction* lut)
+{
+  this->LookupTableA = lut;
+  if (!this->UsingDefaultsA)
+  {
+    this->Superclass::SetColor(lut);
+  }
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::SetScalarOpacity(vtkPiecewiseFunction* pwf)
+{
+  this->ScalarOpacityFunctionA = pwf;
+  if (!this->UsingDefaultsA)
+  {
+    this->Superclass::SetScalarOpacity(pwf);
+  }
 }
 
 //----------------------------------------------------------------------------
@@ -274,37 +335,13 @@ void vtkFusionVolumeRepresentation::UpdateTransferFunctionsB()
 {
   if (!this->LookupTableB || !this->ScalarOpacityFunctionB)
   {
-    // The defaults span B's data range; rebuilt only when that range changes, so the
-    // mapper's classification tables stay valid between renders.
-    double range[2] = { 0.0, 1.0 };
     auto image = vtkImageData::SafeDownCast(this->FusionMapper->GetInputDataObject(0, 0));
     const std::string nameB = this->ResolveArrayNameB();
     vtkDataArray* arrayB =
       image && !nameB.empty() ? image->GetPointData()->GetArray(nameB.c_str()) : nullptr;
-    if (this->GlobalRangeB[0] <= this->GlobalRangeB[1])
-    {
-      range[0] = this->GlobalRangeB[0]; // distributed: B's range over all ranks
-      range[1] = this->GlobalRangeB[1];
-    }
-    else if (arrayB)
-    {
-      arrayB->GetRange(range, 0);
-    }
-    if (!(std::isfinite(range[0]) && std::isfinite(range[1])) || range[1] <= range[0])
-    {
-      range[1] = range[0] + 1.0;
-    }
-    if (range[0] != this->DefaultRangeB[0] || range[1] != this->DefaultRangeB[1])
-    {
-      this->DefaultRangeB[0] = range[0];
-      this->DefaultRangeB[1] = range[1];
-      this->DefaultLookupTableB->RemoveAllPoints();
-      this->DefaultLookupTableB->AddRGBPoint(range[0], 0.0, 0.0, 0.0);
-      this->DefaultLookupTableB->AddRGBPoint(range[1], 1.0, 1.0, 1.0);
-      this->DefaultOpacityB->RemoveAllPoints();
-      this->DefaultOpacityB->AddPoint(range[0], 0.0);
-      this->DefaultOpacityB->AddPoint(range[1], 1.0);
-    }
+    double range[2];
+    DefaultRange(this->GlobalRangeB, arrayB, range);
+    FillDefaultRamps(range, this->DefaultRangeB, this->DefaultLookupTableB, this->DefaultOpacityB);
   }
 
   vtkColorTransferFunction* color =
@@ -325,6 +362,46 @@ void vtkFusionVolumeRepresentation::UpdateTransferFunctionsB()
   {
     this->Property->SetScalarOpacityUnitDistance(1, unit);
   }
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::UpdateTransferFunctionsA(bool colored)
+{
+  if (colored)
+  {
+    if (this->UsingDefaultsA)
+    {
+      // ParaView's transfer functions again (those set while the defaults stood in, too).
+      this->UsingDefaultsA = false;
+      this->Superclass::SetColor(this->LookupTableA);
+      this->Superclass::SetScalarOpacity(this->ScalarOpacityFunctionA);
+    }
+    return;
+  }
+  auto image = vtkImageData::SafeDownCast(this->FusionMapper->GetInputDataObject(0, 0));
+  const std::string nameA = IsSet(this->FusionMapper->GetArrayNameA())
+    ? std::string(this->FusionMapper->GetArrayNameA())
+    : FieldString(image, "ArrayA");
+  vtkDataArray* arrayA =
+    image && !nameA.empty() ? image->GetPointData()->GetArray(nameA.c_str()) : nullptr;
+  if (!arrayA)
+  {
+    return; // nothing to draw A from: the mapper reports the missing array
+  }
+  double range[2];
+  DefaultRange(this->GlobalRangeA, arrayA, range);
+  FillDefaultRamps(range, this->DefaultRangeA, this->DefaultLookupTableA, this->DefaultOpacityA);
+  if (!this->UsingDefaultsA)
+  {
+    this->UsingDefaultsA = true;
+    this->Superclass::SetColor(this->DefaultLookupTableA);
+    this->Superclass::SetScalarOpacity(this->DefaultOpacityA);
+  }
+  // The superclass hides the volume while no colour array is chosen, and vtkPVLODVolume
+  // draws only a mapper whose selected scalars exist: A's array is the one.
+  this->VolumeMapper->SelectScalarArray(nameA.c_str());
+  this->VolumeMapper->SetScalarMode(VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
+  this->Actor->SetVisibility(this->GetVisibility());
 }
 
 //----------------------------------------------------------------------------
@@ -370,7 +447,8 @@ void vtkFusionVolumeRepresentation::UpdateCroppingPlanes()
 void vtkFusionVolumeRepresentation::UpdateMapperParameters()
 {
   // Scalar array selection, cropping planes from CroppingOrigin/CroppingScale, the actor's
-  // mapper and visibility (off while no colour array is chosen, as for "Volume").
+  // mapper and visibility (off while no colour array is chosen, as for "Volume";
+  // UpdateTransferFunctionsA turns it on again with A's defaults).
   this->Superclass::UpdateMapperParameters();
   if (!this->InputIsImage)
   {
@@ -400,15 +478,17 @@ void vtkFusionVolumeRepresentation::UpdateMapperParameters()
     }
     this->FusionMapper->SetCroppingRegionPlanes(planes);
   }
-  this->UpdateTransferFunctionsB();
-  this->UpdateCroppingPlanes();
-
-  // A is classified with the colouring array's transfer functions; say so once when the
-  // colouring array is not A's, since the picture is then rarely what was meant.
+  // A is classified with the colouring array's transfer functions; with none, with A's
+  // defaults. Say so once when the colouring array is not A's, since the picture is then
+  // rarely what was meant.
   vtkInformation* info = this->GetInputArrayInformation(0);
   const char* colorName = info && info->Has(vtkDataObject::FIELD_NAME())
     ? info->Get(vtkDataObject::FIELD_NAME())
     : nullptr;
+  this->UpdateTransferFunctionsA(IsSet(colorName));
+  this->UpdateTransferFunctionsB();
+  this->UpdateCroppingPlanes();
+
   std::string nameA = IsSet(this->FusionMapper->GetArrayNameA())
     ? std::string(this->FusionMapper->GetArrayNameA())
     : FieldString(this->FusionMapper->GetInputDataObject(0, 0), "ArrayA");
@@ -429,6 +509,9 @@ void vtkFusionVolumeRepresentation::UpdateMapperParameters()
 void vtkFusionVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
+  os << indent << "LookupTableA: " << this->LookupTableA.Get() << endl;
+  os << indent << "ScalarOpacityFunctionA: " << this->ScalarOpacityFunctionA.Get() << endl;
+  os << indent << "UsingDefaultsA: " << this->UsingDefaultsA << endl;
   os << indent << "LookupTableB: " << this->LookupTableB.Get() << endl;
   os << indent << "ScalarOpacityFunctionB: " << this->ScalarOpacityFunctionB.Get() << endl;
   os << indent << "DefaultRangeB: " << this->DefaultRangeB[0] << ", " << this->DefaultRangeB[1]

@@ -13,6 +13,13 @@
  * component 1, set here through SetLookupTableB / SetScalarOpacityFunctionB; where either is unset,
  * a grey ramp and a linear opacity ramp over B's data range stand in.
  *
+ * With no colour array chosen, "Volume" draws nothing; "Fusion Volume" draws model A (its
+ * array from ArrayNameA or the field data "ArrayA") with the same kind of defaults over A's
+ * range: a grey ramp and a linear opacity ramp. On the client, picking the type already
+ * colours by A's array with ParaView's per-array transfer functions
+ * (vtkSMFusionVolumeRepresentationProxy), so these defaults are for a representation whose
+ * colour array was cleared (ColorBy(rep, None)) or never set.
+ *
  * Distributed rendering (mpiexec pvbatch, or a pvserver on several ranks): each rank draws its
  * piece of the image and ParaView's ordered compositing (IceT) blends the ranks' pictures in
  * visibility order, as for "Volume". The pieces must share their boundary layer of points
@@ -63,6 +70,14 @@ public:
   void SetColorMode(int mode);
 
   ///@{
+  /// Model A's transfer functions (the LookupTable and ScalarOpacityFunction properties):
+  /// kept here as well as in the volume property, so that they come back when a colour
+  /// array is chosen again after A's defaults stood in (see the class comment).
+  void SetColor(vtkColorTransferFunction* lut);
+  void SetScalarOpacity(vtkPiecewiseFunction* pwf);
+  ///@}
+
+  ///@{
   /// Colour and opacity transfer functions of model B (component 1 of the volume
   /// property). nullptr: a grey ramp, or a linear opacity ramp, over B's data range.
   void SetLookupTableB(vtkColorTransferFunction* lut);
@@ -103,6 +118,9 @@ private:
   std::string ResolveArrayNameB() const;
   /// Installs component 1's transfer functions, building the defaults over B's range.
   void UpdateTransferFunctionsB();
+  /// With no colour array: draws A with its defaults (grey and linear ramps over A's
+  /// range); with one: component 0's transfer functions are ParaView's again.
+  void UpdateTransferFunctionsA(bool colored);
   /// Turns the superclass's physical cropping box into the mapper's pre-direction planes.
   void UpdateCroppingPlanes();
   /// Distributed rendering: the finite ranges of A and B over all ranks (a collective call,
@@ -115,6 +133,13 @@ private:
   vtkFusionVolumeMapper* FusionMapper; // owned by the superclass's VolumeMapper
   bool InputIsImage = true;
   std::string LastColorWarning;
+
+  vtkSmartPointer<vtkColorTransferFunction> LookupTableA;
+  vtkSmartPointer<vtkPiecewiseFunction> ScalarOpacityFunctionA;
+  vtkNew<vtkColorTransferFunction> DefaultLookupTableA;
+  vtkNew<vtkPiecewiseFunction> DefaultOpacityA;
+  double DefaultRangeA[2] = { 0.0, -1.0 };
+  bool UsingDefaultsA = false;
 
   vtkSmartPointer<vtkColorTransferFunction> LookupTableB;
   vtkSmartPointer<vtkPiecewiseFunction> ScalarOpacityFunctionB;
