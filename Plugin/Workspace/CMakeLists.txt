@@ -1,5 +1,6 @@
-# InfoFusionWorkspace: a client-only Qt plugin (a toolbar button), kept apart from the
-# InfoFusion plugin so pvpython, pvbatch and pvserver never need Qt to load the filters.
+# InfoFusionWorkspace: a client-only Qt plugin (a toolbar button, and the Fusion Volume's
+# model B widget in the properties panel), kept apart from the InfoFusion plugin so
+# pvpython, pvbatch and pvserver never need Qt to load the filters.
 # The top level asks ParaView for the server-side modules only; the Qt ones (and the
 # packages their link interfaces name) are found here, as global targets because the
 # top level's imported ParaView targets name them.
@@ -16,17 +17,30 @@ paraview_plugin_add_action_group(
   INTERFACES workspace_interfaces
   SOURCES workspace_sources)
 
+# The properties panel's "Fusion Volume: Model B" group (panel_widget="InfoFusionModelB" in
+# xml/FusionVolumeRepresentation.xml): B's colour map editor.
+paraview_plugin_add_property_widget(
+  KIND GROUP_WIDGET
+  TYPE "InfoFusionModelB"
+  CLASS_NAME pqFusionModelBWidget
+  INTERFACES model_b_interfaces
+  SOURCES model_b_sources)
+
 paraview_add_plugin(InfoFusionWorkspace
   VERSION "${PROJECT_VERSION}"
   REQUIRED_ON_CLIENT
-  UI_INTERFACES ${workspace_interfaces}
+  UI_INTERFACES ${workspace_interfaces} ${model_b_interfaces}
   SOURCES
     pqInfoFusionWorkspaceActions.cxx
     pqInfoFusionWorkspaceActions.h
+    pqFusionModelBWidget.cxx
+    pqFusionModelBWidget.h
     ${workspace_sources}
+    ${model_b_sources}
   XML_DOCUMENTATION OFF)
 target_link_libraries(InfoFusionWorkspace
-  PRIVATE ParaView::pqApplicationComponents ParaView::pqPython ParaView::RemotingCore Qt5::Widgets)
+  PRIVATE ParaView::pqApplicationComponents ParaView::pqPython ParaView::RemotingCore
+    ParaView::RemotingViews Qt5::Widgets)
 
 # The Python module sits in python/ beside the plugin library: the button finds it there,
 # and ParaView does not try to load it as a plugin (it loads *.py files of PV_PLUGIN_PATH).
