@@ -36,3 +36,14 @@ include("${CMAKE_CURRENT_SOURCE_DIR}/WorkspaceTests.cmake")
 include("${CMAKE_CURRENT_SOURCE_DIR}/ParallelTests.cmake")
 include("${CMAKE_CURRENT_SOURCE_DIR}/SourcesTests.cmake")
 include("${CMAKE_CURRENT_SOURCE_DIR}/ParallelRenderingTests.cmake")
+
+# "Fusion Volume" draws as soon as it is picked, with B's per-array transfer functions, and
+# its properties panel (issue 12, items 1-3): from pvpython, and in the real paraview, where
+# the representation toolbar picks it (gui_fusion_volume/).
+infofusion_add_pvpython_test(FusionVolumeDefaults test_fusion_volume_defaults.py RENDERING)
+add_test(NAME Gui.FusionVolumePanel
+  COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/gui_fusion_volume/run_panel_test.py"
+          --paraview "${PARAVIEW_EXECUTABLE}" --xvfb-run "${INFOFUSION_XVFB_RUN}"
+          --plugin-dir "${CMAKE_BINARY_DIR}/${INFOFUSION_PLUGIN_DIR}"
+          --output "${CMAKE_CURRENT_BINARY_DIR}/Gui.FusionVolumePanel" --timeout 300)
+set_tests_properties(Gui.FusionVolumePanel PROPERTIES TIMEOUT 360)
