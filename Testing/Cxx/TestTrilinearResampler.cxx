@@ -52,6 +52,35 @@ std::vector<float> randomValues(int64_t n, unsigned seed)
   }
   return v;
 }
+
+/// `g` with the given direction (row-major 3 x 3).
+GridGeometry withDirection(GridGeometry g, const double (&direction)[9])
+{
+  std::memcpy(g.direction, direction, sizeof direction);
+  return g;
+}
+
+/// Random values (seeded) on grid s, and their resampling onto grid t.
+struct RandomResampling
+{
+  GridGeometry s, t;
+  std::vector<float> src;
+  ResampleResult r;
+};
+
+RandomResampling resampleRandom(const GridGeometry& s, const GridGeometry& t, unsigned seed)
+{
+  RandomResampling x{ s, t, randomValues(s.shape.voxelCount(), seed), {} };
+  resampleTrilinear(x.src.data(), x.s, x.t, x.r);
+  return x;
+}
+
+/// Target voxel v lies outside the source grid: no overlap, and NaN.
+void expectOutside(const ResampleResult& r, size_t v)
+{
+  EXPECT_EQ(r.overlap[v], 0) << v;
+  EXPECT_TRUE(std::isnan(r.values[v])) << v;
+}
 } // namespace
 
 TEST(TrilinearResampler, IdentityGridReproducesValuesExactly)
@@ -76,10 +105,9 @@ TEST(TrilinearResampler, IdentityGridReproducesValuesExactly)
     }
   }
   // Same for an oblique direction (a rotation about z by 30 degrees).
-  GridGeometry o = g;
   const double c = std::cos(std::acos(-1.0) / 6), s = std::sin(std::acos(-1.0) / 6);
   const double rot[9] = { c, -s, 0, s, c, 0, 0, 0, 1 };
-  std::memcpy(o.direction, rot, sizeof rot);
+  const GridGeometry o = withDirection(g, rot);
   resampleTrilinear(src.data(), o, o, r);
   EXPECT_EQ(r.overlapCount, 60);
   for (size_t v = 0; v < src.size(); ++v)
@@ -94,11 +122,8 @@ TEST(TrilinearResampler, IdentityGridReproducesValuesExactly)
 TEST(TrilinearResampler, HalfVoxelShiftGivesTheAverage)
 {
   // Source 4x3x2, spacing 2; target shifted by half a voxel (1 mm) along x, 3 wide.
-  const GridGeometry s = grid(4, 3, 2, 2, 2, 2);
-  const GridGeometry t = grid(3, 3, 2, 2, 2, 2, 1.0, 0, 0);
-  const std::vector<float> src = randomValues(s.shape.voxelCount(), 2);
-  ResampleResult r;
-  resampleTrilinear(src.data(), s, t, r);
+  auto [s, t, src, r] =
+    resampleRandom(grid(4, 3, 2, 2, 2, 2), grid(3, 3, 2, 2, 2, 2, 1.0, 0, 0), 2);
   EXPECT_EQ(r.overlapCount, 18);
   for (int64_t z = 0; z < 2; ++z)
   {
@@ -139,27 +164,18 @@ TEST(TrilinearResampler, HalfVoxelShiftGivesTheAverage)
 
 TEST(TrilinearResampler, NonOverlappingGridsGiveZeroOverlap)
 {
-  const GridGeometry s = grid(4, 4, 4);
-  const GridGeometry t = grid(4, 4, 4, 1, 1, 1, 100, 0, 0);
-  const std::vector<float> src = randomValues(64, 3);
-  ResampleResult r;
-  resampleTrilinear(src.data(), s, t, r);
+  const auto [s, t, src, r] = resampleRandom(grid(4, 4, 4), grid(4, 4, 4, 1, 1, 1, 100, 0, 0), 3);
   EXPECT_EQ(r.overlapCount, 0);
   for (size_t v = 0; v < 64; ++v)
   {
-    EXPECT_EQ(r.overlap[v], 0);
-    EXPECT_TRUE(std::isnan(r.values[v]));
+    expectOutside(r, v);
   }
 }
 
 TEST(TrilinearResampler, PartialOverlapAndUpperEdge)
 {
   // Target shifted by one voxel along +x: its last column falls outside.
-  const GridGeometry s = grid(4, 2, 2);
-  const GridGeometry t = grid(4, 2, 2, 1, 1, 1, 1, 0, 0);
-  const std::vector<float> src = randomValues(16, 4);
-  ResampleResult r;
-  resampleTrilinear(src.data(), s, t, r);
+  auto [s, t, src, r] = resampleRandom(grid(4, 2, 2), grid(4, 2, 2, 1, 1, 1, 1, 0, 0), 4);
   EXPECT_EQ(r.overlapCount, 12);
   for (int64_t z = 0; z < 2; ++z)
     for (int64_t y = 0; y < 2; ++y)
@@ -173,8 +189,7 @@ TEST(TrilinearResampler, PartialOverlapAndUpperEdge)
         }
         else
         {
-          EXPECT_EQ(r.overlap[v], 0);
-          EXPECT_TRUE(std::isnan(r.values[v]));
+          expectOutside(r, v);
         }
       }
   // Within 1e-6 voxels of the edge counts as inside; beyond it does not.
@@ -190,10 +205,8 @@ TEST(TrilinearResampler, PartialOverlapAndUpperEdge)
 TEST(TrilinearResampler, SizeOneDimensionNeedsIndexZero)
 {
   // A 3x3x1 slice: a target at z = 0 overlaps, at z = 0.5 it does not.
-  const GridGeometry s = grid(3, 3, 1, 1, 1, 4);
-  const std::vector<float> src = randomValues(9, 5);
-  ResampleResult r;
-  resampleTrilinear(src.data(), s, s, r);
+  const GridGeometry slice = grid(3, 3, 1, 1, 1, 4);
+  auto [s, t, src, r] = resampleRandom(slice, slice, 5);
   EXPECT_EQ(r.overlapCount, 9);
   EXPECT_EQ(r.values[4], src[4]);
   const GridGeometry off = grid(3, 3, 1, 1, 1, 4, 0, 0, 2.0);
@@ -229,12 +242,9 @@ TEST(TrilinearResampler, MirroredDirectionMapsCorrectly)
 {
   // Source stored with x mirrored: direction diag(-1, 1, 1), origin at the far end, so
   // source index i sits at physical x = 3 - i. Target index x sits at physical x.
-  GridGeometry s = grid(4, 2, 1, 1, 1, 1, 3.0, 0, 0);
-  s.direction[0] = -1.0;
-  const GridGeometry t = grid(4, 2, 1);
-  const std::vector<float> src = randomValues(8, 6);
-  ResampleResult r;
-  resampleTrilinear(src.data(), s, t, r);
+  const double mirrorX[9] = { -1, 0, 0, 0, 1, 0, 0, 0, 1 };
+  auto [s, t, src, r] =
+    resampleRandom(withDirection(grid(4, 2, 1, 1, 1, 1, 3.0, 0, 0), mirrorX), grid(4, 2, 1), 6);
   EXPECT_EQ(r.overlapCount, 8);
   for (int64_t y = 0; y < 2; ++y)
     for (int64_t x = 0; x < 4; ++x)
@@ -243,8 +253,7 @@ TEST(TrilinearResampler, MirroredDirectionMapsCorrectly)
     }
   // Mirrored with spacing 2 and a half-voxel shift: target x = 1 mm lies between source
   // indices (6 - 1)/2 = 2.5, i.e. the mean of source 2 and 3.
-  GridGeometry s2 = grid(4, 1, 1, 2, 1, 1, 6.0, 0, 0);
-  s2.direction[0] = -1.0;
+  const GridGeometry s2 = withDirection(grid(4, 1, 1, 2, 1, 1, 6.0, 0, 0), mirrorX);
   const GridGeometry t2 = grid(1, 1, 1, 1, 1, 1, 1.0, 0, 0);
   const std::vector<float> line = { 10, 20, 30, 40 };
   resampleTrilinear(line.data(), s2, t2, r);
@@ -256,13 +265,9 @@ TEST(TrilinearResampler, RotatedDirectionMapsCorrectly)
   // Source direction rotates +90 degrees about z: index (i, j) sits at physical (-j, i).
   // Target (axis-aligned, 3 x 4, origin (-2, 0)): (x, y) at physical (x - 2, y), so it
   // reads source (i, j) = (y, 2 - x).
-  GridGeometry s = grid(4, 3, 1);
   const double rot[9] = { 0, -1, 0, 1, 0, 0, 0, 0, 1 };
-  std::memcpy(s.direction, rot, sizeof rot);
-  const GridGeometry t = grid(3, 4, 1, 1, 1, 1, -2.0, 0, 0);
-  const std::vector<float> src = randomValues(12, 7);
-  ResampleResult r;
-  resampleTrilinear(src.data(), s, t, r);
+  const auto [s, t, src, r] =
+    resampleRandom(withDirection(grid(4, 3, 1), rot), grid(3, 4, 1, 1, 1, 1, -2.0, 0, 0), 7);
   EXPECT_EQ(r.overlapCount, 12);
   for (int64_t y = 0; y < 4; ++y)
     for (int64_t x = 0; x < 3; ++x)
@@ -292,10 +297,9 @@ TEST(TrilinearResampler, IntegerSourceAndErrors)
 
 TEST(TrilinearResampler, ThreadCountDoesNotChangeTheResult)
 {
-  GridGeometry s = grid(40, 30, 20, 1.1, 0.9, 1.3, -3, 2, 1);
   const double c = std::cos(0.3), sn = std::sin(0.3);
   const double rot[9] = { c, 0, sn, 0, 1, 0, -sn, 0, c };
-  std::memcpy(s.direction, rot, sizeof rot);
+  const GridGeometry s = withDirection(grid(40, 30, 20, 1.1, 0.9, 1.3, -3, 2, 1), rot);
   const GridGeometry t = grid(50, 35, 25, 0.8, 0.8, 0.8, -4, 1, 0);
   std::vector<float> src = randomValues(s.shape.voxelCount(), 8);
   src[1234] = kNaNf;
