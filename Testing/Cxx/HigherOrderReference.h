@@ -212,8 +212,10 @@ inline QuantizedModel makeModel(const std::vector<uint16_t>& bins, int n)
 
 /// Uniform random bins in [0, n), each voxel invalid (kInvalidBin) with probability
 /// `invalidFraction`.
-inline std::vector<uint16_t> randomBins(
-  const GridShape& s, int n, double invalidFraction, unsigned seed)
+inline std::vector<uint16_t> randomBins(const GridShape& s,
+  int n,
+  double invalidFraction,
+  unsigned seed)
 {
   std::mt19937 rng(seed);
   std::uniform_int_distribution<int> bin(0, n - 1);

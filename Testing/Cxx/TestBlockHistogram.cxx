@@ -51,8 +51,10 @@ reference::HigherOrder handTables(std::map<std::array<int, 3>, uint64_t> p3,
 
 /// Every P3, P12, P13, P23 entry of the histogram equals the one of `ref` (hand-worked,
 /// or the brute-force reference), zeros included when N is small.
-void expectTables(
-  const BlockHistogram& h, const reference::HigherOrder& ref, int n, const std::string& what)
+void expectTables(const BlockHistogram& h,
+  const reference::HigherOrder& ref,
+  int n,
+  const std::string& what)
 {
   ASSERT_EQ(h.total(), ref.total) << what;
   EXPECT_EQ(h.total(), 2 * ref.blocks) << what;
@@ -138,8 +140,10 @@ reference::HigherOrder tablesOf(const BlockHistogram& h, int n)
 
 /// The same counts in both histograms (of N bins): total, distinct triples, every pair
 /// and triple entry.
-void expectSameCounts(
-  const BlockHistogram& h, const BlockHistogram& expected, int n, const std::string& what)
+void expectSameCounts(const BlockHistogram& h,
+  const BlockHistogram& expected,
+  int n,
+  const std::string& what)
 {
   EXPECT_EQ(h.distinctTriples(), expected.distinctTriples()) << what;
   expectTables(h, tablesOf(expected, n), n, what);
@@ -179,6 +183,8 @@ TEST_P(BlockHistogramHandCase, TablesAreTheHandWorkedOnes)
   expectMatchesReference(h, c.bins, c.shape, 2, c.name + " against the brute force");
 }
 
+// The tables as worked out by hand, one line a table (clang-format would split them).
+// clang-format off
 INSTANTIATE_TEST_SUITE_P(BlockHistogram,
   BlockHistogramHandCase,
   ::testing::Values(
@@ -235,6 +241,7 @@ INSTANTIATE_TEST_SUITE_P(BlockHistogram,
       // (0,0,1) [= (1,0,0)], (0,1,1) [= (1,1,0)], (1,1,1).
       3 }),
   [](const ::testing::TestParamInfo<HandCase>& info) { return info.param.name; });
+// clang-format on
 
 TEST(BlockHistogram, LineAlongAnyAxisGivesTheSameTables)
 {
@@ -243,7 +250,9 @@ TEST(BlockHistogram, LineAlongAnyAxisGivesTheSameTables)
   EXPECT_EQ(hx.total(), 10u);
   for (const GridShape& s : { GridShape{ 1, 7, 1 }, GridShape{ 1, 1, 7 } })
   {
-    expectSameCounts(buildOf(bins, 2, s), hx, 2,
+    expectSameCounts(buildOf(bins, 2, s),
+      hx,
+      2,
       "line along " + std::string(s.ny == 7 ? "y" : "z") + " against x");
   }
 }

@@ -133,8 +133,10 @@ void expectTissueIsForeground(const std::vector<uint8_t>& fg, const Pair& p)
 
 TEST(Foreground, ZeroBackgroundOfSkullStrippedData)
 {
-  const Pair p = makeScene(constant(0.0f, 0.0f),
-    [](std::mt19937_64& r, float& a, float& b) {
+  const Pair p = makeScene(
+    constant(0.0f, 0.0f),
+    [](std::mt19937_64& r, float& a, float& b)
+    {
       a = static_cast<float>(50 + r() % 100);
       b = static_cast<float>(20 + r() % 200);
     },

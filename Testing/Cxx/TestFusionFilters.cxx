@@ -47,7 +47,9 @@ struct Messages
 };
 
 /// The named point arrays of both outputs hold the same bytes.
-void ExpectSameArrays(vtkImageData* mine, vtkImageData* theirs, const std::vector<std::string>& names)
+void ExpectSameArrays(vtkImageData* mine,
+  vtkImageData* theirs,
+  const std::vector<std::string>& names)
 {
   for (const std::string& name : names)
   {
@@ -318,8 +320,9 @@ TEST(FusionFilter, SpecificInformationStrategies)
   auto fresh = ConnectedTo<vtkInformationFusion>(inputs);
   fresh->SetStrategyName("MI2");
   fresh->Update();
-  ExpectSameArrays(
-    fusion->GetOutput(), fresh->GetOutput(), { "I2_A", "I2_B", "I2_A_Normalized", "Source", "Fused" });
+  ExpectSameArrays(fusion->GetOutput(),
+    fresh->GetOutput(),
+    { "I2_A", "I2_B", "I2_A_Normalized", "Source", "Fused" });
 }
 
 TEST(MeasuresFilter, OutputsTheSpecificInformations)

@@ -457,7 +457,8 @@ TEST(OutputRanges, FusionOfThePhantomOverStrategies)
 {
   vtkNew<vtkMultimodalHeadPhantom> phantom;
   phantom->SetDimensions(40, 36, 30);
-  auto fusion = ConnectedTo<vtkInformationFusion>(phantom->GetOutputPort(0), phantom->GetOutputPort(1));
+  auto fusion =
+    ConnectedTo<vtkInformationFusion>(phantom->GetOutputPort(0), phantom->GetOutputPort(1));
   fusion->SetNumberOfThreads(2);
   fusion->Update(); // the default strategy (AUTO)
   ExpectEveryPointArray(fusion->GetOutput(), std::string("fusion ") + fusion->GetStrategyName(), 9);

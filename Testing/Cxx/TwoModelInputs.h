@@ -28,7 +28,8 @@ inline vtkSmartPointer<vtkImageData> SmoothVolume(int n, double phase, const cha
   for (vtkIdType i = 0; i < values->GetNumberOfValues(); ++i)
   {
     const double x = i % n, y = (i / n) % n, z = i / (n * n);
-    values->SetValue(i, static_cast<float>(std::sin(0.3 * x + phase) + 0.2 * y * std::cos(0.1 * z)));
+    values->SetValue(
+      i, static_cast<float>(std::sin(0.3 * x + phase) + 0.2 * y * std::cos(0.1 * z)));
   }
   image->GetPointData()->SetScalars(values);
   return image;
