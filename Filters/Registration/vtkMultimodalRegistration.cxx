@@ -12,6 +12,7 @@
 #include "vtkInformationVector.h"
 #include "vtkMatrix3x3.h"
 #include "vtkMultiProcessController.h"
+#include "vtkMultiProcessStream.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
@@ -708,7 +709,7 @@ struct vtkMultimodalRegistration::Solution
 
 namespace
 {
-/// Rank 0's solution to every rank: numbers, then the three strings.
+/// Rank 0's solution to every rank, in one stream (doubles travel bit for bit).
 void BroadcastSolution(vtkMultiProcessController* controller,
   bool& ok,
   double matrix[16],
@@ -716,24 +717,31 @@ void BroadcastSolution(vtkMultiProcessController* controller,
   bool& aborted,
   std::string* strings[3])
 {
-  double numbers[19];
-  numbers[0] = ok ? 1.0 : 0.0;
-  numbers[1] = aborted ? 1.0 : 0.0;
-  numbers[2] = metricValue;
-  std::copy(matrix, matrix + 16, numbers + 3);
-  controller->Broadcast(numbers, 19, 0);
-  ok = numbers[0] != 0.0;
-  aborted = numbers[1] != 0.0;
-  metricValue = numbers[2];
-  std::copy(numbers + 3, numbers + 19, matrix);
-  for (int i = 0; i < 3; ++i)
+  vtkMultiProcessStream stream;
+  if (controller->GetLocalProcessId() == 0)
   {
-    vtkIdType length = static_cast<vtkIdType>(strings[i]->size());
-    controller->Broadcast(&length, 1, 0);
-    std::vector<char> text(strings[i]->begin(), strings[i]->end());
-    text.resize(static_cast<std::size_t>(length) + 1, '\0');
-    controller->Broadcast(text.data(), length + 1, 0);
-    strings[i]->assign(text.data(), static_cast<std::size_t>(length));
+    stream << ok << aborted << metricValue;
+    for (int i = 0; i < 16; ++i)
+    {
+      stream << matrix[i];
+    }
+    for (int i = 0; i < 3; ++i)
+    {
+      stream << *strings[i];
+    }
+  }
+  controller->Broadcast(stream, 0);
+  if (controller->GetLocalProcessId() != 0)
+  {
+    stream >> ok >> aborted >> metricValue;
+    for (int i = 0; i < 16; ++i)
+    {
+      stream >> matrix[i];
+    }
+    for (int i = 0; i < 3; ++i)
+    {
+      stream >> *strings[i];
+    }
   }
 }
 } // namespace
