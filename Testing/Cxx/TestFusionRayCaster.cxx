@@ -79,6 +79,38 @@ std::vector<float> RampTable(int n, float top, double zeroFraction, int channel)
   return t;
 }
 
+/// A fused volume of A, B and w, each model classified by one colour and opacity (a
+/// ConstantTable) over the transfer function range [0, top], cast along AxialView.
+struct ConstantModels
+{
+  int dims[3];
+  render::FusionVolume volume;
+  render::ModelClassification classA, classB;
+  ConstantModels(const int grid[3],
+    const float* a,
+    const float* b,
+    const float* w,
+    const std::vector<float>& tableA,
+    double topA,
+    const std::vector<float>& tableB,
+    double topB)
+    : dims{ grid[0], grid[1], grid[2] }
+  {
+    Fill(volume, dims, a, b, w);
+    classA.assign(tableA, 0.0, topA, volume.rangeA());
+    classB.assign(tableB, 0.0, topB, volume.rangeB());
+  }
+
+  std::vector<uint8_t> CastAxial(const render::RayCastSettings& s,
+    render::RayCastStatistics* stats = nullptr) const
+  {
+    std::vector<uint8_t> image(size_t(dims[0]) * dims[1] * 4);
+    const auto view = AxialView(dims[0], dims[1], dims[2]);
+    render::castRays(volume, classA, classB, view, s, image.data(), stats);
+    return image;
+  }
+};
+
 uint8_t ExpectedByte(double v)
 {
   return static_cast<uint8_t>(std::lround(std::min(1.0, std::max(0.0, v)) * 255.0));
@@ -90,11 +122,14 @@ struct Scene
   std::vector<float> a, b, w;
   render::FusionVolume volume;
   render::ModelClassification classA, classB;
+  render::RayCastSettings settings; ///< what Render casts with
 
   /// A: a bright sphere in a dark (transparent) background; B: a smooth wave; w: B in
-  /// the upper half of x, with a soft transition.
-  Scene()
+  /// the upper half of x, with a soft transition. Rendered with the default settings but
+  /// for the sample distance.
+  explicit Scene(double sampleDistance = render::RayCastSettings().sampleDistance)
   {
+    settings.sampleDistance = sampleDistance;
     const int64_t n = int64_t(dims[0]) * dims[1] * dims[2];
     a.resize(n);
     b.resize(n);
@@ -119,11 +154,15 @@ struct Scene
     classB.assign(RampTable(256, 0.15f, 0.5, 1), 0.0, 90.0, volume.rangeB());
   }
 
-  std::vector<uint8_t> Render(const render::RayCastView& view, const render::RayCastSettings& s,
+  /// The views of the whole scene: ObliqueView's perspective, or AxialView's down +z.
+  render::RayCastView Oblique() const { return ObliqueView(dims[0], dims[1], dims[2]); }
+  render::RayCastView Axial() const { return AxialView(dims[0], dims[1], dims[2]); }
+
+  std::vector<uint8_t> Render(const render::RayCastView& view,
     render::RayCastStatistics* stats = nullptr) const
   {
     std::vector<uint8_t> image(size_t(view.rect[2]) * view.rect[3] * 4, 7);
-    render::castRays(volume, classA, classB, view, s, image.data(), stats);
+    render::castRays(volume, classA, classB, view, settings, image.data(), stats);
     return image;
   }
 };
@@ -150,18 +189,15 @@ TEST(FusionRayCaster, ConstantSlabMatchesClosedForm)
   for (double weight : { 0.0, 1.0, 0.5 })
   {
     std::vector<float> w(n, static_cast<float>(weight));
-    render::FusionVolume volume;
-    Fill(volume, dims, a.data(), b.data(), w.data());
-    render::ModelClassification classA, classB;
-    classA.assign(ConstantTable(0.2f, 0.4f, 0.6f, 0.1f), 0.0, 200.0, volume.rangeA());
-    classB.assign(ConstantTable(0.9f, 0.1f, 0.0f, 0.3f), 0.0, 20.0, volume.rangeB());
+    const auto tableA = ConstantTable(0.2f, 0.4f, 0.6f, 0.1f);
+    const auto tableB = ConstantTable(0.9f, 0.1f, 0.0f, 0.3f);
+    const ConstantModels slab(dims, a.data(), b.data(), w.data(), tableA, 200.0, tableB, 20.0);
     render::RayCastSettings settings;
     settings.sampleDistance = 0.5;
     settings.unitDistanceA = 1.0;
     settings.unitDistanceB = 1.0;
     settings.terminationOpacity = 2.0f; // never: the closed form has no termination
-    std::vector<uint8_t> image(4 * 3 * 4);
-    render::castRays(volume, classA, classB, AxialView(4, 3, 9), settings, image.data());
+    const std::vector<uint8_t> image = slab.CastAxial(settings);
 
     const double alpha = (1 - weight) * 0.1 + weight * 0.3;
     const int samples = 17; // z = 0, 0.5, ..., 8
@@ -184,16 +220,12 @@ TEST(FusionRayCaster, EarlyTerminationStopsAtThreshold)
 {
   const int dims[3] = { 2, 2, 50 };
   std::vector<float> a(200, 1.0f), w(200, 0.0f);
-  render::FusionVolume volume;
-  Fill(volume, dims, a.data(), a.data(), w.data());
-  render::ModelClassification classA, classB;
-  classA.assign(ConstantTable(1, 1, 1, 0.5f), 0.0, 2.0, volume.rangeA());
-  classB.assign(ConstantTable(1, 1, 1, 0.5f), 0.0, 2.0, volume.rangeB());
+  const auto halfOpaque = ConstantTable(1, 1, 1, 0.5f);
+  const ConstantModels column(dims, a.data(), a.data(), w.data(), halfOpaque, 2.0, halfOpaque, 2.0);
   render::RayCastSettings settings;
   settings.terminationOpacity = 0.9f;
   render::RayCastStatistics stats;
-  std::vector<uint8_t> image(2 * 2 * 4);
-  render::castRays(volume, classA, classB, AxialView(2, 2, 50), settings, image.data(), &stats);
+  const std::vector<uint8_t> image = column.CastAxial(settings, &stats);
   // 1 - 0.5^k >= 0.9 first at k = 4 samples.
   EXPECT_EQ(stats.samples, 4 * 4);
   EXPECT_EQ(image[3], ExpectedByte(1 - std::pow(0.5, 4)));
@@ -201,18 +233,16 @@ TEST(FusionRayCaster, EarlyTerminationStopsAtThreshold)
 
 TEST(FusionRayCaster, IdenticalForAnyThreadCount)
 {
-  Scene scene;
-  render::RayCastSettings settings;
-  settings.sampleDistance = 0.7;
-  settings.shade = true;
-  const auto view = ObliqueView(scene.dims[0], scene.dims[1], scene.dims[2]);
-  settings.threads = 1;
-  const auto reference = scene.Render(view, settings);
+  Scene scene(0.7);
+  scene.settings.shade = true;
+  const auto view = scene.Oblique();
+  scene.settings.threads = 1;
+  const auto reference = scene.Render(view);
   ASSERT_GT(CountOpaquePixels(reference), 500);
   for (int threads : { 2, 3, 7 })
   {
-    settings.threads = threads;
-    EXPECT_EQ(scene.Render(view, settings), reference) << threads << " threads";
+    scene.settings.threads = threads;
+    EXPECT_EQ(scene.Render(view), reference) << threads << " threads";
   }
 }
 
@@ -220,17 +250,14 @@ TEST(FusionRayCaster, IdenticalForAnyThreadCount)
 // with fewer samples classified.
 TEST(FusionRayCaster, MacroCellLeapingChangesNoPixel)
 {
-  Scene scene;
-  render::RayCastSettings settings;
-  settings.sampleDistance = 0.5;
-  for (const auto& view : { ObliqueView(scene.dims[0], scene.dims[1], scene.dims[2]),
-         AxialView(scene.dims[0], scene.dims[1], scene.dims[2]) })
+  Scene scene(0.5);
+  for (const auto& view : { scene.Oblique(), scene.Axial() })
   {
     render::RayCastStatistics leaping, marching;
-    settings.leapEmptySpace = true;
-    const auto withLeaps = scene.Render(view, settings, &leaping);
-    settings.leapEmptySpace = false;
-    const auto without = scene.Render(view, settings, &marching);
+    scene.settings.leapEmptySpace = true;
+    const auto withLeaps = scene.Render(view, &leaping);
+    scene.settings.leapEmptySpace = false;
+    const auto without = scene.Render(view, &marching);
     EXPECT_EQ(withLeaps, without);
     EXPECT_GT(leaping.leapedMacroCells, 0);
     EXPECT_LT(leaping.samples, marching.samples);
@@ -243,15 +270,13 @@ TEST(FusionRayCaster, MacroCellLeapingChangesNoPixel)
 // outside it.
 TEST(FusionRayCaster, CroppingPathsAgree)
 {
-  Scene scene;
-  const auto view = AxialView(scene.dims[0], scene.dims[1], scene.dims[2]);
-  render::RayCastSettings settings;
-  settings.sampleDistance = 0.5;
-  const auto full = scene.Render(view, settings);
-  settings.cropping = true;
-  settings.croppingPlanes = { { 10.0, 24.0, -1.0, 100.0, -1.0, 100.0 } };
-  settings.croppingFlags = 0x2000;
-  const auto subVolume = scene.Render(view, settings);
+  Scene scene(0.5);
+  const auto view = scene.Axial();
+  const auto full = scene.Render(view);
+  scene.settings.cropping = true;
+  scene.settings.croppingPlanes = { { 10.0, 24.0, -1.0, 100.0, -1.0, 100.0 } };
+  scene.settings.croppingFlags = 0x2000;
+  const auto subVolume = scene.Render(view);
   int general = 0;
   for (int z = 0; z < 3; ++z)
   {
@@ -260,8 +285,8 @@ TEST(FusionRayCaster, CroppingPathsAgree)
       general |= 1 << (1 + 3 * y + 9 * z);
     }
   }
-  settings.croppingFlags = general;
-  const auto regions = scene.Render(view, settings);
+  scene.settings.croppingFlags = general;
+  const auto regions = scene.Render(view);
   EXPECT_EQ(subVolume, regions);
   int64_t kept = 0;
   for (int y = 0; y < scene.dims[1]; ++y)
@@ -285,8 +310,8 @@ TEST(FusionRayCaster, CroppingPathsAgree)
   }
   EXPECT_GT(kept, 100);
   // Inverting the mask keeps the complement: together they cover what the full image shows.
-  settings.croppingFlags = 0x7FFFFFF & ~general;
-  const auto outside = scene.Render(view, settings);
+  scene.settings.croppingFlags = 0x7FFFFFF & ~general;
+  const auto outside = scene.Render(view);
   for (int x = 10; x <= 24; ++x)
   {
     EXPECT_EQ(outside[4 * x + 3], 0);
@@ -306,7 +331,7 @@ TEST(FusionRayCaster, WeightSelectsTheModel)
     render::ModelClassification other;
     other.assign(ConstantTable(1, 0, 1, 0.9f), 0.0, 1.0, weight == 0 ? volume.rangeB() : volume.rangeA());
     render::RayCastSettings settings;
-    const auto view = ObliqueView(scene.dims[0], scene.dims[1], scene.dims[2]);
+    const auto view = scene.Oblique();
     std::vector<uint8_t> one(64 * 64 * 4), two(64 * 64 * 4);
     render::castRays(volume, scene.classA, scene.classB, view, settings, one.data());
     if (weight == 0)
@@ -326,19 +351,17 @@ TEST(FusionRayCaster, WeightSelectsTheModel)
 // image of the same coverage, still identical for any thread count and with leaping.
 TEST(FusionRayCaster, JitterIsDeterministic)
 {
-  Scene scene;
-  const auto view = ObliqueView(scene.dims[0], scene.dims[1], scene.dims[2]);
-  render::RayCastSettings settings;
-  settings.sampleDistance = 0.8;
-  const auto regular = scene.Render(view, settings);
-  settings.jitter = true;
-  settings.threads = 1;
-  const auto jittered = scene.Render(view, settings);
+  Scene scene(0.8);
+  const auto view = scene.Oblique();
+  const auto regular = scene.Render(view);
+  scene.settings.jitter = true;
+  scene.settings.threads = 1;
+  const auto jittered = scene.Render(view);
   EXPECT_NE(regular, jittered);
-  settings.threads = 3;
-  EXPECT_EQ(scene.Render(view, settings), jittered);
-  settings.leapEmptySpace = false;
-  EXPECT_EQ(scene.Render(view, settings), jittered);
+  scene.settings.threads = 3;
+  EXPECT_EQ(scene.Render(view), jittered);
+  scene.settings.leapEmptySpace = false;
+  EXPECT_EQ(scene.Render(view), jittered);
   const int64_t a = CountOpaquePixels(regular), b = CountOpaquePixels(jittered);
   EXPECT_NEAR(double(a), double(b), 0.02 * a);
 }
@@ -346,11 +369,10 @@ TEST(FusionRayCaster, JitterIsDeterministic)
 TEST(FusionRayCaster, ShadingDarkensAndBrightensButKeepsCoverage)
 {
   Scene scene;
-  const auto view = ObliqueView(scene.dims[0], scene.dims[1], scene.dims[2]);
-  render::RayCastSettings settings;
-  const auto flat = scene.Render(view, settings);
-  settings.shade = true;
-  const auto shaded = scene.Render(view, settings);
+  const auto view = scene.Oblique();
+  const auto flat = scene.Render(view);
+  scene.settings.shade = true;
+  const auto shaded = scene.Render(view);
   EXPECT_NE(flat, shaded);
   // Shading changes colour, never opacity.
   for (size_t i = 3; i < flat.size(); i += 4)
@@ -471,19 +493,18 @@ render::FusionVolume MakePiece(const Scene& scene, int axis, int lo, int hi)
 // up to the rounding of the two 8-bit pictures.
 TEST(FusionRayCaster, PiecesCompositeToTheWholeImage)
 {
-  Scene scene;
+  Scene scene(0.5);
+  render::RayCastSettings& settings = scene.settings;
+  settings.leapEmptySpace = false;    // so that sample counts add up
+  settings.terminationOpacity = 2.0f; // no early termination either
   for (int axis : { 2, 0 }) // across the rays (+z), and along them (some rays in the face)
   {
     for (bool jitter : { false, true })
     {
-      const render::RayCastView view = AxialView(scene.dims[0], scene.dims[1], scene.dims[2]);
-      render::RayCastSettings settings;
-      settings.sampleDistance = 0.5;
+      const render::RayCastView view = scene.Axial();
       settings.jitter = jitter;
-      settings.leapEmptySpace = false;  // so that sample counts add up
-      settings.terminationOpacity = 2.0f; // no early termination either
       render::RayCastStatistics wholeStats;
-      const std::vector<uint8_t> whole = scene.Render(view, settings, &wholeStats);
+      const std::vector<uint8_t> whole = scene.Render(view, &wholeStats);
 
       const int split = 15;
       const render::FusionVolume front = MakePiece(scene, axis, 0, split);
