@@ -205,58 +205,37 @@ TEST(FusionRules, ThresholdValueMatters)
 
 TEST(FusionRules, NamesAndProperties)
 {
-  const char* names[kStrategyCount] = { "MCE",
-    "NMCE",
-    "MMI",
-    "NMMI",
-    "MER",
-    "NMER",
-    "MEE",
-    "NMEE",
-    "CEMTT",
-    "CELTT",
-    "MIMTT",
-    "MILTT",
-    "ERMTT",
-    "ERLTT",
-    "EEMTT",
-    "EELTT",
-    "MI2",
-    "NMI2",
-    "MI3",
-    "NMI3",
-    "AUTO" };
-  const Measure measures[kStrategyCount] = { Measure::ConditionalEntropy,
-    Measure::ConditionalEntropy,
-    Measure::MutualInformation,
-    Measure::MutualInformation,
-    Measure::EntropyRate,
-    Measure::EntropyRate,
-    Measure::ErasureEntropy,
-    Measure::ErasureEntropy,
-    Measure::ConditionalEntropy,
-    Measure::ConditionalEntropy,
-    Measure::MutualInformation,
-    Measure::MutualInformation,
-    Measure::EntropyRate,
-    Measure::EntropyRate,
-    Measure::ErasureEntropy,
-    Measure::ErasureEntropy,
-    Measure::SpecificInformation2,
-    Measure::SpecificInformation2,
-    Measure::SpecificInformation3,
-    Measure::SpecificInformation3,
-    Measure::MutualInformation };
+  // In strategyFromIndex order: each name and the measure it decides on.
+  const struct
+  {
+    const char* name;
+    Measure measure;
+  } strategies[kStrategyCount] = {
+    // clang-format off
+    { "MCE", Measure::ConditionalEntropy },    { "NMCE", Measure::ConditionalEntropy },
+    { "MMI", Measure::MutualInformation },     { "NMMI", Measure::MutualInformation },
+    { "MER", Measure::EntropyRate },           { "NMER", Measure::EntropyRate },
+    { "MEE", Measure::ErasureEntropy },        { "NMEE", Measure::ErasureEntropy },
+    { "CEMTT", Measure::ConditionalEntropy },  { "CELTT", Measure::ConditionalEntropy },
+    { "MIMTT", Measure::MutualInformation },   { "MILTT", Measure::MutualInformation },
+    { "ERMTT", Measure::EntropyRate },         { "ERLTT", Measure::EntropyRate },
+    { "EEMTT", Measure::ErasureEntropy },      { "EELTT", Measure::ErasureEntropy },
+    { "MI2", Measure::SpecificInformation2 },  { "NMI2", Measure::SpecificInformation2 },
+    { "MI3", Measure::SpecificInformation3 },  { "NMI3", Measure::SpecificInformation3 },
+    { "AUTO", Measure::MutualInformation },
+    // clang-format on
+  };
   static_assert(kStrategyCount == 21, "16 of SPEC 6, MI2 NMI2 MI3 NMI3 and AUTO (SPEC 11)");
   for (int i = 0; i < kStrategyCount; ++i)
   {
-    const FusionStrategy s = parseStrategy(names[i]);
+    const char* name = strategies[i].name;
+    const FusionStrategy s = parseStrategy(name);
     EXPECT_EQ(s, strategyFromIndex(i));
-    EXPECT_STREQ(strategyName(s), names[i]);
-    EXPECT_EQ(measureOf(s), measures[i]) << names[i];
+    EXPECT_STREQ(strategyName(s), name);
+    EXPECT_EQ(measureOf(s), strategies[i].measure) << name;
     const bool normalized = (i < 8 && i % 2 == 1) || i == 17 || i == 19;
-    EXPECT_EQ(isNormalized(s), normalized) << names[i];
-    EXPECT_EQ(isAsymmetric(s), i >= 8 && i < 16) << names[i];
+    EXPECT_EQ(isNormalized(s), normalized) << name;
+    EXPECT_EQ(isAsymmetric(s), i >= 8 && i < 16) << name;
   }
   EXPECT_EQ(decidedStrategies().size(), 20u);
   EXPECT_THROW(strategyFromIndex(-1), std::invalid_argument);
