@@ -254,19 +254,29 @@ TEST(FusionVolumeMapper, SourceOneMatchesVtkFixedPointOnB)
   ExpectCloseToFixedPoint(1);
 }
 
+namespace
+{
+/// The largest of f(rgb) over the shot's pixels.
+template <typename F>
+int MaxOverPixels(vtkImageData* shot, F f)
+{
+  const unsigned char* p = testing_images::Bytes(shot);
+  int largest = 0;
+  for (int i = 0; i < kSize * kSize; ++i)
+  {
+    largest = std::max(largest, f(p + 3 * i));
+  }
+  return largest;
+}
+} // namespace
+
 TEST(FusionVolumeMapper, PhantomRedGreenBaseline)
 {
   Scene scene(PhantomFusion());
   scene.mapper->SetColorMode(vtkFusionVolumeMapper::RED_GREEN);
   const auto shot = scene.Shot();
   // Red/green: no blue at all.
-  const unsigned char* p = testing_images::Bytes(shot);
-  int blue = 0;
-  for (int i = 0; i < kSize * kSize; ++i)
-  {
-    blue = std::max<int>(blue, p[3 * i + 2]);
-  }
-  EXPECT_EQ(blue, 0);
+  EXPECT_EQ(MaxOverPixels(shot, [](const unsigned char* rgb) { return int(rgb[2]); }), 0);
   testing_images::ExpectMatchesBaseline(shot, "Mapper_PhantomRedGreen");
 }
 
@@ -275,13 +285,9 @@ TEST(FusionVolumeMapper, PhantomGreyBaseline)
   Scene scene(PhantomFusion());
   scene.mapper->SetColorMode(vtkFusionVolumeMapper::GREY);
   const auto shot = scene.Shot();
-  const unsigned char* p = testing_images::Bytes(shot);
-  int spread = 0;
-  for (int i = 0; i < kSize * kSize; ++i)
-  {
-    spread = std::max(spread, std::abs(int(p[3 * i]) - int(p[3 * i + 1])));
-    spread = std::max(spread, std::abs(int(p[3 * i + 1]) - int(p[3 * i + 2])));
-  }
+  const int spread = MaxOverPixels(shot,
+    [](const unsigned char* rgb)
+    { return std::max(std::abs(int(rgb[0]) - int(rgb[1])), std::abs(int(rgb[1]) - int(rgb[2]))); });
   EXPECT_LE(spread, 1); // grey: r = g = b
   testing_images::ExpectMatchesBaseline(shot, "Mapper_PhantomGrey");
 }
