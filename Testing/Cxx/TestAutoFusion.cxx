@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <initializer_list>
 #include <stdexcept>
 
 using namespace infofusion;
@@ -31,6 +33,18 @@ JointHistogram emptyHistogram(int bins)
   JointHistogram h;
   h.binsA = h.binsB = bins;
   h.counts.assign(static_cast<size_t>(bins) * bins, 0);
+  return h;
+}
+
+/// A bins x bins histogram of the given cells, each {i (A's bin), j (B's bin), count}.
+JointHistogram histogramOfCells(int bins, std::initializer_list<std::array<uint64_t, 3>> cells)
+{
+  JointHistogram h = emptyHistogram(bins);
+  for (const auto& c : cells)
+  {
+    h.counts[static_cast<size_t>(c[0] * bins + c[1])] = c[2];
+    h.total += c[2];
+  }
   return h;
 }
 
@@ -86,16 +100,9 @@ TEST(AutoFusion, SameRuleForAnyThreadCount)
 
 TEST(AutoFusion, FewerDistinctCellsThanClasses)
 {
-  JointHistogram h = emptyHistogram(8);
-  h.counts[1 * 8 + 2] = 10;
-  h.counts[5 * 8 + 6] = 30;
-  h.total = 40;
-  const AutoFusionRule rule = fitAutoRule(h);
+  const AutoFusionRule rule = fitAutoRule(histogramOfCells(8, { { 1, 2, 10 }, { 5, 6, 30 } }));
   EXPECT_EQ(rule.classes.size(), 2u);
-  JointHistogram one = emptyHistogram(8);
-  one.counts[3] = 5;
-  one.total = 5;
-  const AutoFusionRule single = fitAutoRule(one);
+  const AutoFusionRule single = fitAutoRule(histogramOfCells(8, { { 0, 3, 5 } }));
   ASSERT_EQ(single.classes.size(), 1u);
   EXPECT_EQ(single.classes[0].shows, 0); // alone, no overlap in either model: ties go to A
 }
@@ -107,11 +114,7 @@ TEST(AutoFusion, EmptyHistogramIsRefused)
 
 TEST(AutoFusion, VoxelsValidInOneModelTakeThatModel)
 {
-  JointHistogram h = emptyHistogram(4);
-  h.counts[0 * 4 + 3] = 10;
-  h.counts[3 * 4 + 0] = 10;
-  h.total = 20;
-  const AutoFusionRule rule = fitAutoRule(h);
+  const AutoFusionRule rule = fitAutoRule(histogramOfCells(4, { { 0, 3, 10 }, { 3, 0, 10 } }));
   QuantizedModel a, b;
   a.binCount = b.binCount = 4;
   a.bins = { 0, kInvalidBin, 3, kInvalidBin };
