@@ -208,6 +208,12 @@ struct EmScratch
 /// Serial: at most kAutoFitBins^2 cells, in one fixed order. Each stage is a loop over the
 /// cells of one class, which vectorizes; the sums run over the cells in order, as
 /// responsibilities() cell by cell would give them.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(INFOFUSION_NO_TARGET_CLONES)
+// An AVX2 copy where the processor has it (4 lanes instead of SSE2's 2), chosen at load
+// time. AVX2 brings no FMA here, so both copies round every operation alike: the same
+// result on every machine.
+__attribute__((target_clones("avx2", "default")))
+#endif
 void emStep(const Cells& cells, Mixture& m, EmScratch& s)
 {
   const int k = m.size();
