@@ -18,27 +18,12 @@ namespace
 
 constexpr int64_t kChunk = 1 << 15;
 
-const char* const kNames[kStrategyCount] = { "MCE",
-  "NMCE",
-  "MMI",
-  "NMMI",
-  "MER",
-  "NMER",
-  "MEE",
-  "NMEE",
-  "CEMTT",
-  "CELTT",
-  "MIMTT",
-  "MILTT",
-  "ERMTT",
-  "ERLTT",
-  "EEMTT",
-  "EELTT",
-  "MI2",
-  "NMI2",
-  "MI3",
-  "NMI3",
-  "AUTO" };
+// clang-format off
+const char* const kNames[kStrategyCount] = {
+  "MCE", "NMCE", "MMI", "NMMI", "MER", "NMER", "MEE", "NMEE",            // SPEC 6, symmetric
+  "CEMTT", "CELTT", "MIMTT", "MILTT", "ERMTT", "ERLTT", "EEMTT", "EELTT", // asymmetric
+  "MI2", "NMI2", "MI3", "NMI3", "AUTO" };                                  // SPEC 11
+// clang-format on
 
 std::string knownNames()
 {
