@@ -9,6 +9,7 @@
 #include "ParallelFor.h"
 #include "Quantization.h"
 
+#include "ChannelIdentities.h"
 #include "RealDataVolume.h"
 
 #include <gtest/gtest.h>
@@ -68,7 +69,7 @@ void checkIdentities(const std::string& nameA, const std::string& nameB)
     const Pair p = measure(va, vb, bins);
     const ChannelMeasures& m = p.measures;
     EXPECT_EQ(p.joint.total, static_cast<uint64_t>(std::min(p.a.validCount, p.b.validCount)));
-    double sumPA = 0, sumPB = 0, ceA = 0, miA = 0, ceB = 0, miB = 0;
+    double sumPA = 0, sumPB = 0;
     double minCe = 0, minMi = 0;
     int usedA = 0;
     for (int i = 0; i < bins; ++i)
@@ -78,8 +79,6 @@ void checkIdentities(const std::string& nameA, const std::string& nameB)
       if (m.probabilityA[i] > 0)
       {
         ++usedA;
-        ceA += m.probabilityA[i] * m.conditionalEntropyPerBinA[i];
-        miA += m.probabilityA[i] * m.mutualInformationPerBinA[i];
         minCe = std::min(minCe, m.conditionalEntropyPerBinA[i]);
         minMi = std::min(minMi, m.mutualInformationPerBinA[i]);
       }
@@ -89,8 +88,6 @@ void checkIdentities(const std::string& nameA, const std::string& nameB)
       }
       if (m.probabilityB[i] > 0)
       {
-        ceB += m.probabilityB[i] * m.conditionalEntropyPerBinB[i];
-        miB += m.probabilityB[i] * m.mutualInformationPerBinB[i];
         minCe = std::min(minCe, m.conditionalEntropyPerBinB[i]);
         minMi = std::min(minMi, m.mutualInformationPerBinB[i]);
       }
@@ -98,12 +95,7 @@ void checkIdentities(const std::string& nameA, const std::string& nameB)
     EXPECT_NEAR(sumPA, 1.0, 1e-12);
     EXPECT_NEAR(sumPB, 1.0, 1e-12);
     // SPEC section 3.
-    EXPECT_NEAR(ceA, m.conditionalEntropyBgivenA, 1e-9);
-    EXPECT_NEAR(miA, m.mutualInformation, 1e-9);
-    EXPECT_NEAR(m.mutualInformation, m.entropyB - m.conditionalEntropyBgivenA, 1e-9);
-    EXPECT_NEAR(ceB, m.conditionalEntropyAgivenB, 1e-9);
-    EXPECT_NEAR(miB, m.mutualInformation, 1e-9);
-    EXPECT_NEAR(m.mutualInformation, m.entropyA - m.conditionalEntropyAgivenB, 1e-9);
+    channel_identities::expectChannelIdentities(m, 1e-9);
     // Bounds.
     EXPECT_GE(minCe, -1e-12);
     EXPECT_GE(minMi, -1e-12);
@@ -112,14 +104,13 @@ void checkIdentities(const std::string& nameA, const std::string& nameB)
     EXPECT_LE(m.entropyA, std::log2(static_cast<double>(bins)) + 1e-12);
     EXPECT_GE(m.jointEntropy, std::max(m.entropyA, m.entropyB) - 1e-12);
     EXPECT_GT(usedA, 1);
-    // SPEC 11: sum_x p(x) I_k(x) = I(A;B) for k = 1 (MI above), 2 and 3, both directions.
-    double i2A = 0, i3A = 0, i2B = 0, i3B = 0;
+    // SPEC 11: sum_x p(x) I_k(x) = I(A;B) for k = 1 (MI above), 2 and 3, both directions;
+    // I2_A(i) = H(B) - CE_A(i); I2 and I3 NaN on the empty bins.
+    channel_identities::expectSpecificInformationIdentities(m, 1e-9);
     for (int i = 0; i < bins; ++i)
     {
       if (m.probabilityA[i] > 0)
       {
-        i2A += m.probabilityA[i] * m.specificInformation2PerBinA[i];
-        i3A += m.probabilityA[i] * m.specificInformation3PerBinA[i];
         EXPECT_NEAR(
           m.specificInformation2PerBinA[i], m.entropyB - m.conditionalEntropyPerBinA[i], 1e-12);
       }
@@ -128,21 +119,12 @@ void checkIdentities(const std::string& nameA, const std::string& nameB)
         EXPECT_TRUE(std::isnan(m.specificInformation2PerBinA[i]));
         EXPECT_TRUE(std::isnan(m.specificInformation3PerBinA[i]));
       }
-      if (m.probabilityB[i] > 0)
-      {
-        i2B += m.probabilityB[i] * m.specificInformation2PerBinB[i];
-        i3B += m.probabilityB[i] * m.specificInformation3PerBinB[i];
-      }
-      else
+      if (m.probabilityB[i] == 0)
       {
         EXPECT_TRUE(std::isnan(m.specificInformation2PerBinB[i]));
         EXPECT_TRUE(std::isnan(m.specificInformation3PerBinB[i]));
       }
     }
-    EXPECT_NEAR(i2A, m.mutualInformation, 1e-9);
-    EXPECT_NEAR(i3A, m.mutualInformation, 1e-9);
-    EXPECT_NEAR(i2B, m.mutualInformation, 1e-9);
-    EXPECT_NEAR(i3B, m.mutualInformation, 1e-9);
   }
 }
 

@@ -4,6 +4,8 @@
 #include "ChannelMeasures.h"
 #include "ParallelFor.h"
 
+#include "ChannelIdentities.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +16,9 @@
 #include <vector>
 
 using namespace infofusion;
+using channel_identities::average;
+using channel_identities::expectChannelIdentities;
+using channel_identities::expectSpecificInformationIdentities;
 
 namespace
 {
@@ -31,6 +36,21 @@ QuantizedModel quantized(const std::vector<float>& v, int bins)
   QuantizedModel m;
   quantize(v.data(), nullptr, static_cast<int64_t>(v.size()), bins, m);
   return m;
+}
+
+/// 20000 voxels: A standard normal, B = f(A, standard normal noise), drawn in that order.
+template <typename F>
+void correlatedPair(unsigned seed, F f, std::vector<float>& a, std::vector<float>& b)
+{
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  a.resize(20000);
+  b.resize(20000);
+  for (size_t v = 0; v < a.size(); ++v)
+  {
+    a[v] = normal(rng);
+    b[v] = f(a[v], normal(rng));
+  }
 }
 
 struct HandCase
@@ -219,40 +239,17 @@ TEST(ChannelMeasures, EmptyOrMalformedHistogramThrows)
 
 TEST(ChannelMeasures, IdentitiesOnRandomData)
 {
-  std::mt19937 rng(3);
-  std::normal_distribution<float> normal(0.0f, 1.0f);
-  std::vector<float> a(20000), b(20000);
-  for (size_t v = 0; v < a.size(); ++v)
-  {
-    a[v] = normal(rng);
-    b[v] = 0.6f * a[v] + 0.4f * normal(rng);
-  }
+  std::vector<float> a, b;
+  correlatedPair(
+    3, [](float x, float noise) { return 0.6f * x + 0.4f * noise; }, a, b);
   for (int bins : { 2, 17, 256 })
   {
     JointHistogram h;
     computeJointHistogram(quantized(a, bins), quantized(b, bins), h);
     ChannelMeasures m;
     computeChannelMeasures(h, m);
-    double ceA = 0, miA = 0, ceB = 0, miB = 0;
-    for (int i = 0; i < bins; ++i)
-    {
-      if (m.probabilityA[i] > 0)
-      {
-        ceA += m.probabilityA[i] * m.conditionalEntropyPerBinA[i];
-        miA += m.probabilityA[i] * m.mutualInformationPerBinA[i];
-      }
-      if (m.probabilityB[i] > 0)
-      {
-        ceB += m.probabilityB[i] * m.conditionalEntropyPerBinB[i];
-        miB += m.probabilityB[i] * m.mutualInformationPerBinB[i];
-      }
-    }
-    EXPECT_NEAR(ceA, m.conditionalEntropyBgivenA, 1e-9);
-    EXPECT_NEAR(miA, m.mutualInformation, 1e-9);
-    EXPECT_NEAR(m.mutualInformation, m.entropyB - m.conditionalEntropyBgivenA, 1e-9);
-    EXPECT_NEAR(ceB, m.conditionalEntropyAgivenB, 1e-9);
-    EXPECT_NEAR(miB, m.mutualInformation, 1e-9);
-    EXPECT_NEAR(m.mutualInformation, m.entropyA - m.conditionalEntropyAgivenB, 1e-9);
+    SCOPED_TRACE(std::to_string(bins) + " bins");
+    expectChannelIdentities(m, 1e-9);
     EXPECT_GT(m.mutualInformation, 0.1); // strongly correlated
   }
 }
@@ -284,18 +281,59 @@ JointHistogram histogramOf(int binsA, int binsB, const std::vector<uint64_t>& co
   return h;
 }
 
-/// sum_x p(x) table(x) over the non-empty bins.
-double average(const std::vector<double>& p, const std::vector<double>& table)
+/// One model's side of the channel: its bins' probabilities, I2 and I3, and its entropy.
+struct Side
 {
-  double s = 0.0;
-  for (size_t i = 0; i < p.size(); ++i)
+  const std::vector<double>& p;
+  const std::vector<double>& i2;
+  const std::vector<double>& i3;
+  double entropy;
+};
+
+Side sideA(const ChannelMeasures& m)
+{
+  return {
+    m.probabilityA, m.specificInformation2PerBinA, m.specificInformation3PerBinA, m.entropyA
+  };
+}
+
+Side sideB(const ChannelMeasures& m)
+{
+  return {
+    m.probabilityB, m.specificInformation2PerBinB, m.specificInformation3PerBinB, m.entropyB
+  };
+}
+
+/// SPEC 11's definitions for every bin x of model X against the other model Y, from the
+/// joint counts count(x, y) of `total` voxels: I2(x) = H(Y) - H(Y|x) and
+/// I3(x) = sum_y p(y|x) I2(y), both NaN on an empty bin. Returns how many bins it checked.
+template <typename Count>
+int expectSpecificInformationDefinitions(const Side& x, const Side& y, Count count, double total)
+{
+  int checked = 0;
+  for (size_t i = 0; i < x.p.size(); ++i)
   {
-    if (p[i] > 0)
+    if (x.p[i] == 0)
     {
-      s += p[i] * table[i];
+      EXPECT_TRUE(std::isnan(x.i2[i])) << i;
+      EXPECT_TRUE(std::isnan(x.i3[i])) << i;
+      continue;
     }
+    double hYgivenX = 0.0, i3 = 0.0;
+    for (size_t j = 0; j < y.p.size(); ++j)
+    {
+      const double pyx = static_cast<double>(count(int(i), int(j))) / (x.p[i] * total);
+      if (pyx > 0)
+      {
+        hYgivenX -= pyx * lg(pyx);
+        i3 += pyx * y.i2[j];
+      }
+    }
+    EXPECT_NEAR(x.i2[i], y.entropy - hYgivenX, 1e-9) << i;
+    EXPECT_NEAR(x.i3[i], i3, 1e-9) << i;
+    ++checked;
   }
-  return s;
+  return checked;
 }
 } // namespace
 
@@ -371,10 +409,7 @@ TEST(ChannelMeasures, SpecificInformation2CanBeNegative)
   EXPECT_GE(m.mutualInformationPerBinA[1], 0.0);
   EXPECT_GT(m.specificInformation2PerBinA[0], 0.0); // H(B | a=0) = 0
   // The identity holds with the negative term.
-  EXPECT_NEAR(average(m.probabilityA, m.specificInformation2PerBinA), m.mutualInformation, 1e-12);
-  EXPECT_NEAR(average(m.probabilityA, m.specificInformation3PerBinA), m.mutualInformation, 1e-12);
-  EXPECT_NEAR(average(m.probabilityB, m.specificInformation2PerBinB), m.mutualInformation, 1e-12);
-  EXPECT_NEAR(average(m.probabilityB, m.specificInformation3PerBinB), m.mutualInformation, 1e-12);
+  expectSpecificInformationIdentities(m, 1e-12);
   // The map carries the negative value.
   const QuantizedModel a = quantized({ 0, 1, 1 }, 2);
   const QuantizedModel b = quantized({ 0, 0, 1 }, 2);
@@ -480,56 +515,14 @@ TEST(ChannelMeasures, SpecificInformationIdentitiesOnRandomHistograms)
       "trial " + std::to_string(trial) + ": " + std::to_string(na) + " x " + std::to_string(nb));
     const double mi = m.mutualInformation;
     EXPECT_NEAR(average(m.probabilityA, m.mutualInformationPerBinA), mi, 1e-9);
-    EXPECT_NEAR(average(m.probabilityA, m.specificInformation2PerBinA), mi, 1e-9);
-    EXPECT_NEAR(average(m.probabilityA, m.specificInformation3PerBinA), mi, 1e-9);
     EXPECT_NEAR(average(m.probabilityB, m.mutualInformationPerBinB), mi, 1e-9);
-    EXPECT_NEAR(average(m.probabilityB, m.specificInformation2PerBinB), mi, 1e-9);
-    EXPECT_NEAR(average(m.probabilityB, m.specificInformation3PerBinB), mi, 1e-9);
+    expectSpecificInformationIdentities(m, 1e-9);
     // Against the definitions, bin by bin, from the probabilities.
     const double total = static_cast<double>(h.total);
-    for (int i = 0; i < na; ++i)
-    {
-      if (m.probabilityA[i] == 0)
-      {
-        EXPECT_TRUE(std::isnan(m.specificInformation2PerBinA[i]));
-        EXPECT_TRUE(std::isnan(m.specificInformation3PerBinA[i]));
-        continue;
-      }
-      double hYgivenX = 0.0, i3 = 0.0;
-      for (int j = 0; j < nb; ++j)
-      {
-        const double pyx = static_cast<double>(h.at(i, j)) / (m.probabilityA[i] * total);
-        if (pyx > 0)
-        {
-          hYgivenX -= pyx * lg(pyx);
-          i3 += pyx * m.specificInformation2PerBinB[j];
-        }
-      }
-      EXPECT_NEAR(m.specificInformation2PerBinA[i], m.entropyB - hYgivenX, 1e-9);
-      EXPECT_NEAR(m.specificInformation3PerBinA[i], i3, 1e-9);
-      ++checked;
-    }
-    for (int j = 0; j < nb; ++j)
-    {
-      if (m.probabilityB[j] == 0)
-      {
-        EXPECT_TRUE(std::isnan(m.specificInformation2PerBinB[j]));
-        EXPECT_TRUE(std::isnan(m.specificInformation3PerBinB[j]));
-        continue;
-      }
-      double hXgivenY = 0.0, i3 = 0.0;
-      for (int i = 0; i < na; ++i)
-      {
-        const double pxy = static_cast<double>(h.at(i, j)) / (m.probabilityB[j] * total);
-        if (pxy > 0)
-        {
-          hXgivenY -= pxy * lg(pxy);
-          i3 += pxy * m.specificInformation2PerBinA[i];
-        }
-      }
-      EXPECT_NEAR(m.specificInformation2PerBinB[j], m.entropyA - hXgivenY, 1e-9);
-      EXPECT_NEAR(m.specificInformation3PerBinB[j], i3, 1e-9);
-    }
+    checked += expectSpecificInformationDefinitions(
+      sideA(m), sideB(m), [&](int i, int j) { return h.at(i, j); }, total);
+    expectSpecificInformationDefinitions(
+      sideB(m), sideA(m), [&](int j, int i) { return h.at(i, j); }, total);
   }
   EXPECT_GT(checked, 1000);
 }
@@ -538,14 +531,9 @@ TEST(ChannelMeasures, SpecificInformationIdentitiesOnRandomData)
 {
   // The same identities on histograms of correlated random volumes, with the maps:
   // the voxel mean of each map is I(A;B) too.
-  std::mt19937 rng(5);
-  std::normal_distribution<float> normal(0.0f, 1.0f);
-  std::vector<float> a(20000), b(20000);
-  for (size_t v = 0; v < a.size(); ++v)
-  {
-    a[v] = normal(rng);
-    b[v] = 0.6f * a[v] + 0.2f * a[v] * a[v] + 0.4f * normal(rng);
-  }
+  std::vector<float> a, b;
+  correlatedPair(
+    5, [](float x, float noise) { return 0.6f * x + 0.2f * x * x + 0.4f * noise; }, a, b);
   for (int bins : { 2, 17, 256 })
   {
     const QuantizedModel qa = quantized(a, bins);
@@ -553,14 +541,8 @@ TEST(ChannelMeasures, SpecificInformationIdentitiesOnRandomData)
     JointHistogram h;
     computeJointHistogram(qa, qb, h);
     const ChannelMeasures m = measuresOf(h);
-    for (const auto* t : { &m.specificInformation2PerBinA, &m.specificInformation3PerBinA })
-    {
-      EXPECT_NEAR(average(m.probabilityA, *t), m.mutualInformation, 1e-9) << bins;
-    }
-    for (const auto* t : { &m.specificInformation2PerBinB, &m.specificInformation3PerBinB })
-    {
-      EXPECT_NEAR(average(m.probabilityB, *t), m.mutualInformation, 1e-9) << bins;
-    }
+    SCOPED_TRACE(std::to_string(bins) + " bins");
+    expectSpecificInformationIdentities(m, 1e-9);
     std::vector<float> maps[4];
     for (auto& x : maps)
     {
