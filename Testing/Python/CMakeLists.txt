@@ -47,3 +47,4 @@ add_test(NAME Gui.FusionVolumePanel
           --plugin-dir "${CMAKE_BINARY_DIR}/${INFOFUSION_PLUGIN_DIR}"
           --output "${CMAKE_CURRENT_BINARY_DIR}/Gui.FusionVolumePanel" --timeout 300)
 set_tests_properties(Gui.FusionVolumePanel PROPERTIES TIMEOUT 360)
+include("${CMAKE_CURRENT_SOURCE_DIR}/GuiTests.cmake")
