@@ -3,6 +3,8 @@
 #include "Normalization.h"
 #include "ParallelFor.h"
 
+#include "RandomSamples.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -34,6 +36,22 @@ std::vector<float> run(const std::vector<float>& m,
     *summary = s;
   }
   return out;
+}
+
+/// The summary normalizeAndCollapse gives for m at these collapse percentages.
+NormalizationSummary summaryOf(const std::vector<float>& m, double lowPercent, double highPercent)
+{
+  NormalizationSummary s;
+  run(m, lowPercent, highPercent, &s);
+  return s;
+}
+
+/// 1, 2, ..., n.
+std::vector<float> oneTo(int n)
+{
+  std::vector<float> v(static_cast<size_t>(n));
+  std::iota(v.begin(), v.end(), 1.0f);
+  return v;
 }
 
 void expectMap(const std::vector<float>& got, const std::vector<double>& expected)
@@ -133,8 +151,7 @@ TEST(Normalization, OverlappingCollapsesMaxWins)
 TEST(Normalization, QuantileRankIsGuardedAgainstFloatingError)
 {
   // 10% of 1000 is exactly k = 100 (0.1 * 1000 in floating point must not become 101).
-  std::vector<float> m(1000);
-  std::iota(m.begin(), m.end(), 1.0f);
+  std::vector<float> m = oneTo(1000);
   std::shuffle(m.begin(), m.end(), std::mt19937(5));
   NormalizationSummary s;
   std::vector<float> out = run(m, 10, 10, &s);
@@ -149,25 +166,19 @@ TEST(Normalization, QuantileRankIsGuardedAgainstFloatingError)
   EXPECT_EQ(zeros, 100);
   EXPECT_EQ(ones, 101); // 900 ... 1000
   // 7% of 100: 0.07 * 100 = 7.000000000000001 in doubles; k must be 7.
-  std::vector<float> h(100);
-  std::iota(h.begin(), h.end(), 1.0f);
-  run(h, 7, 0, &s);
-  EXPECT_EQ(s.lowCut, 7.0);
+  const std::vector<float> h = oneTo(100);
+  EXPECT_EQ(summaryOf(h, 7, 0).lowCut, 7.0);
   // 29% of 100 and 57% of 100 (0.29 * 100 = 28.999999999999996).
-  run(h, 29, 57, &s);
-  EXPECT_EQ(s.lowCut, 29.0);
-  EXPECT_EQ(s.highCut, 43.0);
+  const NormalizationSummary s2957 = summaryOf(h, 29, 57);
+  EXPECT_EQ(s2957.lowCut, 29.0);
+  EXPECT_EQ(s2957.highCut, 43.0);
   // 0.07% of 10000 is k = 7 and 0.28% is 28, though 0.07 * 10000 / 100 evaluates to
   // 7.000000000000001 and 0.28 * 10000 / 100 to 28.000000000000004.
-  std::vector<float> t(10000);
-  std::iota(t.begin(), t.end(), 1.0f);
-  run(t, 0.07, 0, &s);
-  EXPECT_EQ(s.lowCut, 7.0);
-  run(t, 0.28, 0, &s);
-  EXPECT_EQ(s.lowCut, 28.0);
+  const std::vector<float> t = oneTo(10000);
+  EXPECT_EQ(summaryOf(t, 0.07, 0).lowCut, 7.0);
+  EXPECT_EQ(summaryOf(t, 0.28, 0).lowCut, 28.0);
   // A genuine fraction still rounds up: 10.5% of 100 -> k = 11.
-  run(h, 10.5, 0, &s);
-  EXPECT_EQ(s.lowCut, 11.0);
+  EXPECT_EQ(summaryOf(h, 10.5, 0).lowCut, 11.0);
 }
 
 TEST(Normalization, NegativeValuesAndSignedZeros)
@@ -200,12 +211,10 @@ TEST(Normalization, AllNaNGivesNaN)
 
 TEST(Normalization, CutsMatchNthElementAndAreThreadIndependent)
 {
-  std::mt19937 rng(99);
-  std::normal_distribution<float> normal(0.0f, 3.0f);
-  std::vector<float> m(500001);
+  std::vector<float> m = randomSamples(500001, 99, std::normal_distribution<float>(0.0f, 3.0f));
   for (auto& v : m)
   {
-    v = std::round(normal(rng) * 16.0f) / 16.0f; // many ties
+    v = std::round(v * 16.0f) / 16.0f; // many ties
   }
   m[3] = kNaNf;
   m[10] = -kInff;
@@ -326,13 +335,7 @@ TEST(Normalization, EveryNonFiniteKindBesideTheExtremeFiniteValues)
 
 TEST(Normalization, KeptStatisticsGiveTheSameSummaryForAnyCollapseSequence)
 {
-  std::mt19937 rng(5);
-  std::gamma_distribution<float> gamma(2.0f, 1.5f);
-  std::vector<float> m(300007);
-  for (auto& v : m)
-  {
-    v = gamma(rng);
-  }
+  std::vector<float> m = randomSamples(300007, 5, std::gamma_distribution<float>(2.0f, 1.5f));
   for (size_t i = 0; i < m.size(); i += 97)
   {
     m[i] = kNaNf;

@@ -3,6 +3,8 @@
 #include "ParallelFor.h"
 #include "Quantization.h"
 
+#include "RandomSamples.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -457,13 +459,7 @@ TEST(Quantization, FloatsAtEveryBoundaryOfManyBinCounts)
 
 TEST(Quantization, ReusesStorageAndIsIndependentOfThreadCount)
 {
-  std::mt19937 rng(7);
-  std::normal_distribution<float> normal(0.0f, 100.0f);
-  std::vector<float> v(300001);
-  for (auto& x : v)
-  {
-    x = normal(rng);
-  }
+  std::vector<float> v = randomSamples(300001, 7, std::normal_distribution<float>(0.0f, 100.0f));
   v[17] = kNaNf;
   QuantizedModel one;
   setThreadCount(1);

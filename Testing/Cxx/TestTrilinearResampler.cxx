@@ -3,6 +3,8 @@
 #include "ParallelFor.h"
 #include "TrilinearResampler.h"
 
+#include "RandomSamples.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -43,14 +45,8 @@ GridGeometry grid(int64_t nx,
 
 std::vector<float> randomValues(int64_t n, unsigned seed)
 {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-50.0f, 50.0f);
-  std::vector<float> v(n);
-  for (auto& x : v)
-  {
-    x = u(rng);
-  }
-  return v;
+  return randomSamples(
+    static_cast<size_t>(n), seed, std::uniform_real_distribution<float>(-50.0f, 50.0f));
 }
 
 /// `g` with the given direction (row-major 3 x 3).
