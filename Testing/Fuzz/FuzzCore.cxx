@@ -153,6 +153,33 @@ void Append(std::vector<float>& to, const std::vector<float>& from)
   to.insert(to.end(), from.begin(), from.end());
 }
 
+/// Among one model's maps, the one of measure m.
+const std::vector<float>& MapOf(Measure m,
+  const std::vector<float>& ce,
+  const std::vector<float>& mi,
+  const std::vector<float>& er,
+  const std::vector<float>& ee,
+  const std::vector<float>& i2,
+  const std::vector<float>& i3)
+{
+  switch (m)
+  {
+    case Measure::ConditionalEntropy:
+      return ce;
+    case Measure::MutualInformation:
+      return mi;
+    case Measure::EntropyRate:
+      return er;
+    case Measure::SpecificInformation2:
+      return i2;
+    case Measure::SpecificInformation3:
+      return i3;
+    case Measure::ErasureEntropy:
+    default:
+      return ee;
+  }
+}
+
 Result Run(const Case& c)
 {
   Result r;
@@ -227,18 +254,8 @@ Result Run(const Case& c)
 
     const FusionStrategy s = c.parameters.strategy;
     const Measure m = measureOf(s);
-    const std::vector<float>& rawA = m == Measure::ConditionalEntropy ? ceA
-      : m == Measure::MutualInformation                               ? miA
-      : m == Measure::EntropyRate                                     ? erA
-      : m == Measure::SpecificInformation2                            ? i2A
-      : m == Measure::SpecificInformation3                            ? i3A
-                                                                      : eeA;
-    const std::vector<float>& rawB = m == Measure::ConditionalEntropy ? ceB
-      : m == Measure::MutualInformation                               ? miB
-      : m == Measure::EntropyRate                                     ? erB
-      : m == Measure::SpecificInformation2                            ? i2B
-      : m == Measure::SpecificInformation3                            ? i3B
-                                                                      : eeB;
+    const std::vector<float>& rawA = MapOf(m, ceA, miA, erA, eeA, i2A, i3A);
+    const std::vector<float>& rawB = MapOf(m, ceB, miB, erB, eeB, i2B, i3B);
     std::vector<float> normA(n), normB(n), fused(n);
     normalizeAndCollapse(rawA.data(), n, c.collapse[0], c.collapse[1], normA.data());
     normalizeAndCollapse(rawB.data(), n, c.collapse[2], c.collapse[3], normB.data());
