@@ -7,7 +7,14 @@
 All five views show the InformationFusion output, which carries A, B (resampled onto A's
 grid) and the measure maps on one grid, so one slice index means the same voxels in every
 view. Cameras are linked (AddCameraLink) and the four slice representations share their
-Slice property (a vtkSMPropertyLink), so the same part of the model shows everywhere.
+Slice property (a vtkSMPropertyLink), so the same part of the model shows everywhere; the
+slices start at the volume's middle.
+
+Each view is titled at its top (a Text source, "InfoFusion title <key>"): "A: <array>",
+"B: <array>", "Fused (<strategy>)" and the two maps' names. The maps' colour legends lie
+flat along the bottom of their views, with one decimal on their labels; the common camera
+is zoomed so that the image fills the middle IMAGE_FRACTION of each view's height, leaving
+the top to the title and the bottom to the legend, at any view size.
 
     from paraview.simple import *
     LoadPlugin(".../plugins/InfoFusion/InfoFusion.so", ns=globals())
@@ -30,12 +37,31 @@ SLICE_LINK = "InfoFusionWorkspaceSlice"
 
 # Cells of a vtkSMViewLayoutProxy: a split of cell i makes cells 2i+1 and 2i+2.
 CELL_A, CELL_B, CELL_FUSED, CELL_MAP_A, CELL_MAP_B = 3, 4, 5, 13, 14
+KEYS = ("A", "B", "fused", "map_A", "map_B")
+
+# The image's share of a view's height (parallel projection: the same share at any view
+# size); the margins above and below hold the title and the legend.
+IMAGE_FRACTION = 0.6
+TITLE_FONT_SIZE = 14
+LEGEND = {  # the measure maps' colour legends (ScalarBarWidgetRepresentation properties)
+    "Orientation": "Horizontal",
+    "WindowLocation": "Lower Center",
+    "ScalarBarLength": 0.5,
+    "ScalarBarThickness": 8,
+    "TitleFontSize": 12,
+    "LabelFontSize": 11,
+    "AutomaticLabelFormat": 1,
+    "AddRangeLabels": 1,
+    "RangeLabelFormat": "%.1f",   # "0.0" and "1.0", not ParaView's "0.0e+00" / "1.0e+00"
+    "DrawTickMarks": 1,
+}
 
 
 class Workspace:
     """What build_workspace made: the layout, its five views, the fusion and the links."""
 
-    def __init__(self, layout, views, representations, fusion, measure, camera_links, slice_link):
+    def __init__(self, layout, views, representations, fusion, measure, camera_links, slice_link,
+                 titles=None, legends=None):
         self.layout = layout
         self.views = views                     # keys: "A", "B", "fused", "map_A", "map_B"
         self.representations = representations  # same keys
@@ -43,6 +69,8 @@ class Workspace:
         self.measure = measure                 # "CE", "MI", "ER" or "EE"
         self.camera_links = camera_links       # names registered with the proxy manager
         self.slice_link = slice_link
+        self.titles = titles or {}             # same keys: the Text sources of the titles
+        self.legends = legends or {}           # "map_A", "map_B": their scalar bars
 
     @property
     def fused_representation_type(self):
@@ -133,6 +161,43 @@ def _show_slice(fusion, view, array, middle):
     return rep
 
 
+def _show_title(view, text, name):
+    """The view's title, centred at its top: a Text source shown in that view only."""
+    source = simple.Text(registrationName=name, Text=text)
+    rep = simple.Show(source, view)
+    rep.WindowLocation = "Upper Center"
+    rep.FontSize = TITLE_FONT_SIZE
+    rep.Justification = "Center"
+    return source
+
+
+def _style_legend(rep, view):
+    """A measure map's colour legend: flat along the view's bottom, below the image."""
+    rep.SetScalarBarVisibility(view, True)
+    bar = simple.GetScalarBar(rep.LookupTable, view)
+    for name, value in LEGEND.items():
+        setattr(bar, name, value)
+    bar.Title = rep.ColorArrayName[1]
+    bar.ComponentTitle = ""
+    return bar
+
+
+def _frame_camera(views, bounds):
+    """One camera for all views (they are linked): looking down z at the volume's centre,
+    zoomed so that the larger of its x and y extents fills IMAGE_FRACTION of a view's
+    height. (The views' sizes are not known for sure while the layout is being built; the
+    workspace's views are no narrower than 0.7 of their height, so the image fits their
+    width too.)"""
+    centre = [0.5 * (bounds[2 * i] + bounds[2 * i + 1]) for i in range(3)]
+    half = max(0.5 * (bounds[1] - bounds[0]), 0.5 * (bounds[3] - bounds[2]), 1e-6)
+    distance = 4.0 * max(half, 0.5 * (bounds[5] - bounds[4]))
+    for view in views:
+        view.CameraFocalPoint = centre
+        view.CameraPosition = [centre[0], centre[1], centre[2] + distance]
+        view.CameraViewUp = [0.0, 1.0, 0.0]
+        view.CameraParallelScale = half / IMAGE_FRACTION
+
+
 def _show_fused(fusion, view, name_a, name_b, range_a, range_b):
     """Fusion Volume (SPEC 8, both models with their own TFs) where the plugin has it."""
     rep = simple.Show(fusion, view)
@@ -193,7 +258,12 @@ def build_workspace(a=None, b=None, fusion=None, strategy=None, layout_name=LAYO
             raise RuntimeError(f"InfoFusion workspace: the fusion output lacks model array "
                                f"{name!r}; its point arrays are {arrays}")
     measure = _measure_of(arrays)
+    strategy_info = info.GetFieldDataInformation().GetArrayInformation("Strategy")
+    strategy_used = (strategy_info.GetStringValue(0)
+                     if strategy_info is not None and strategy_info.GetNumberOfStringValues() > 0
+                     else fusion.GetProperty("Strategy").GetData())
     extent = info.GetExtent()
+    # Slice counts from the first slice along the slice axis (z for "XY Plane").
     middle = (extent[5] - extent[4]) // 2
     range_a = fusion.PointData[name_a].GetRange()
     range_b = fusion.PointData[name_b].GetRange()
@@ -234,7 +304,17 @@ def build_workspace(a=None, b=None, fusion=None, strategy=None, layout_name=LAYO
             raise RuntimeError(f"InfoFusion workspace: preset {PRESET!r} is not registered")
         lut.AutomaticRescaleRangeMode = "Never"
         lut.RescaleTransferFunction(0.0, 1.0)   # normalized maps: blue 0, red 1 (SPEC 7)
-        reps[key].SetScalarBarVisibility(views[key], True)
+
+    legends = {}
+    for key in ("map_A", "map_B"):
+        legends[key] = _style_legend(reps[key], views[key])
+
+    text = {"A": f"A: {name_a}", "B": f"B: {name_b}", "fused": f"Fused ({strategy_used})",
+            "map_A": f"{measure}_A_Normalized", "map_B": f"{measure}_B_Normalized"}
+    titles = {}
+    for key in KEYS:
+        titles[key] = _show_title(views[key], text[key],
+                                  _numbered(f"InfoFusion title {key}", number, " "))
 
     for key, cell in (("A", CELL_A), ("B", CELL_B), ("fused", CELL_FUSED),
                       ("map_A", CELL_MAP_A), ("map_B", CELL_MAP_B)):
@@ -258,8 +338,14 @@ def build_workspace(a=None, b=None, fusion=None, strategy=None, layout_name=LAYO
     simple.SetActiveSource(fusion)
     simple.SetActiveView(views["fused"])
     for view in views.values():
+        simple.Render(view)   # a session's first render resets its camera: frame after it
+    _frame_camera(list(views.values()), info.GetBounds())
+    for key in ("A", "B", "map_A", "map_B"):
+        reps[key].Slice = middle
+    for view in views.values():
         simple.Render(view)
-    return Workspace(layout, views, reps, fusion, measure, camera_links, _numbered(SLICE_LINK, number))
+    return Workspace(layout, views, reps, fusion, measure, camera_links, _numbered(SLICE_LINK, number),
+                     titles, legends)
 
 
 def _selected_sources():

@@ -48,3 +48,5 @@ add_test(NAME Gui.FusionVolumePanel
           --output "${CMAKE_CURRENT_BINARY_DIR}/Gui.FusionVolumePanel" --timeout 300)
 set_tests_properties(Gui.FusionVolumePanel PROPERTIES TIMEOUT 360)
 include("${CMAKE_CURRENT_SOURCE_DIR}/GuiTests.cmake")
+# The workspace's titles, legends and middle slices, from their pixels (issue 12, item 4).
+infofusion_add_pvpython_test(WorkspaceLook test_workspace_look.py RENDERING)
