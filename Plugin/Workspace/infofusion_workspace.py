@@ -40,8 +40,9 @@ CELL_A, CELL_B, CELL_FUSED, CELL_MAP_A, CELL_MAP_B = 3, 4, 5, 13, 14
 KEYS = ("A", "B", "fused", "map_A", "map_B")
 
 # The image's share of a view's height (parallel projection: the same share at any view
-# size); the margins above and below hold the title and the legend.
-IMAGE_FRACTION = 0.6
+# size); the margins above and below, 22 % of the height each, hold the title and the
+# legend (about 48 pixels: enough in views from 220 pixels tall).
+IMAGE_FRACTION = 0.56
 TITLE_FONT_SIZE = 14
 LEGEND = {  # the measure maps' colour legends (ScalarBarWidgetRepresentation properties)
     "Orientation": "Horizontal",

@@ -1,7 +1,7 @@
 """The five-view workspace looks right (issue 12, item 4), on the phantom: every view is
 titled at its top ("A: CT", "B: MR_T1", "Fused (<strategy>)", the two maps' names), the
 measure maps' colour legends lie flat at the bottom of their views with one-decimal labels,
-and, in the rendered 1200 x 600 layout, each title and legend is drawn inside its view,
+and, in the rendered layout at 1200 x 600 and at 960 x 480 (maps 240 pixels tall), each title and legend is drawn inside its view,
 whole, and off the image (the pixels each one adds lie in rows the image does not
 occupy); the four slice views start at the volume's middle slice."""
 import os
@@ -97,45 +97,53 @@ def differs(a, b):
     return np.abs(a - b).max(axis=-1) > 16
 
 
-for key in ws.views:
-    view = ws.views[key]
-    data_rep = ws.representations[key]
-    title_rep = servermanager.GetRepresentation(ws.titles[key], view)
-    bar = ws.legends.get(key)
+def check_pixels(size):
+    ws.layout.SetSize(*size)
+    label = f"{size[0]}x{size[1]}"
+    for key in ws.views:
+        view = ws.views[key]
+        data_rep = ws.representations[key]
+        title_rep = servermanager.GetRepresentation(ws.titles[key], view)
+        bar = ws.legends.get(key)
 
-    def parts(data, title, legend, name):
-        data_rep.Visibility = int(data)
-        title_rep.Visibility = int(title)
+        def parts(data, title, legend, name):
+            data_rep.Visibility = int(data)
+            title_rep.Visibility = int(title)
+            if bar is not None:
+                bar.Visibility = int(legend)
+            return shot(key, f"{label}_{name}")
+
+        empty = parts(False, False, False, "empty")
+        image = rows_and_columns(differs(parts(True, False, False, "image"), empty))
+        title = rows_and_columns(differs(parts(False, True, False, "title"), empty))
+        legend = rows_and_columns(differs(parts(False, False, True, "legend"), empty)) if bar else None
+        full = parts(True, True, True, "full")
+        height, width = full.shape[:2]
+        print(f"{label} {key}: {width}x{height}, rows/columns of the image {image}, title {title}, legend {legend}")
+        check.check(image is not None and title is not None, f"view {key} draws its image and its title")
+        if image is None or title is None:
+            continue
+        check.check(title[1] < image[0], f"{key}'s title (rows {title[0]}-{title[1]}) is above the image "
+                    f"(from row {image[0]})")
+        check.check(title[0] > 0 and title[2] > 0 and title[3] < width - 1,
+                    f"{key}'s title is whole inside its view (rows from {title[0]}, columns {title[2]}-{title[3]})")
         if bar is not None:
-            bar.Visibility = int(legend)
-        return shot(key, name)
+            check.check(legend is not None, f"{key}'s legend is drawn")
+            if legend is not None:
+                check.check(legend[0] > image[1], f"{key}'s legend (rows {legend[0]}-{legend[1]}) is below the "
+                            f"image (to row {image[1]})")
+                check.check(legend[1] < height - 1 and legend[2] > 0 and legend[3] < width - 1,
+                            f"{key}'s legend is whole inside its view (rows to {legend[1]}, columns "
+                            f"{legend[2]}-{legend[3]} of {width})")
+                check.check(legend[3] - legend[2] > 0.3 * width, f"{key}'s legend is wide enough to read "
+                            f"({legend[3] - legend[2]} of {width} columns)")
+                check.check(legend[1] - legend[0] >= 20, f"{key}'s legend has room for its labels and title "
+                            f"({legend[1] - legend[0] + 1} rows)")
 
-    empty = parts(False, False, False, "empty")
-    image = rows_and_columns(differs(parts(True, False, False, "image"), empty))
-    title = rows_and_columns(differs(parts(False, True, False, "title"), empty))
-    legend = rows_and_columns(differs(parts(False, False, True, "legend"), empty)) if bar else None
-    full = parts(True, True, True, "full")
-    height, width = full.shape[:2]
-    print(f"{key}: {width}x{height}, rows/columns of the image {image}, title {title}, legend {legend}")
-    check.check(image is not None and title is not None, f"view {key} draws its image and its title")
-    if image is None or title is None:
-        continue
-    check.check(title[1] < image[0], f"{key}'s title (rows {title[0]}-{title[1]}) is above the image "
-                f"(from row {image[0]})")
-    check.check(title[0] > 0 and title[2] > 0 and title[3] < width - 1,
-                f"{key}'s title is whole inside its view (rows from {title[0]}, columns {title[2]}-{title[3]})")
-    if bar is not None:
-        check.check(legend is not None, f"{key}'s legend is drawn")
-        if legend is not None:
-            check.check(legend[0] > image[1], f"{key}'s legend (rows {legend[0]}-{legend[1]}) is below the "
-                        f"image (to row {image[1]})")
-            check.check(legend[1] < height - 1 and legend[2] > 0 and legend[3] < width - 1,
-                        f"{key}'s legend is whole inside its view (rows to {legend[1]}, columns "
-                        f"{legend[2]}-{legend[3]} of {width})")
-            check.check(legend[3] - legend[2] > 0.3 * width, f"{key}'s legend is wide enough to read "
-                        f"({legend[3] - legend[2]} of {width} columns)")
-            check.check(legend[1] - legend[0] >= 20, f"{key}'s legend has room for its labels and title "
-                        f"({legend[1] - legend[0] + 1} rows)")
+
+
+for size in ([1200, 600], [960, 480]):
+    check_pixels(size)
 
 simple.SaveScreenshot(os.path.join(args.output, "workspace.png"), ws.layout, ImageResolution=[1200, 600])
 # pvpython crashes in its exit-time teardown after rendering unless the session is closed.
