@@ -38,6 +38,12 @@ inline bool isFiniteValue(T v)
   }
 }
 
+/// The unsigned type of an integer T, for differences that wrap instead of overflowing
+/// (char counts as signed char).
+template <typename T>
+using UnsignedOf = typename std::make_unsigned<
+  typename std::conditional<std::is_same<T, char>::value, signed char, T>::type>::type;
+
 /// The min and max of one chunk; `any` when some value counted.
 template <typename T>
 struct ChunkRange
@@ -249,6 +255,75 @@ inline double fromOrderedKey(uint64_t k)
   return d;
 }
 
+/// A bracket of ordered keys around thresholds[k]: f(bad) < k <= f(good).
+struct KeyBracket
+{
+  uint64_t bad;
+  uint64_t good;
+};
+
+/// From `guess` with f(guess) >= k, gallops down towards keyLo in doubling steps until
+/// f drops below k (or keyLo is reached).
+KeyBracket gallopDown(const BinFormula& formula, int k, uint64_t guess, uint64_t keyLo)
+{
+  KeyBracket b{ guess, guess };
+  uint64_t step = 1;
+  for (;;)
+  {
+    const uint64_t candidate = (b.good - keyLo > step) ? b.good - step : keyLo;
+    if (candidate == keyLo || formula(fromOrderedKey(candidate)) < k)
+    {
+      b.bad = candidate;
+      break;
+    }
+    b.good = candidate;
+    step *= 2;
+  }
+  if (b.bad == keyLo && formula(fromOrderedKey(b.bad)) >= k)
+  {
+    b.good = b.bad; // cannot happen for k >= 1 (f(lo) = 0), kept for safety
+  }
+  return b;
+}
+
+/// From `guess` with f(guess) < k, gallops up towards keyHi in doubling steps until f
+/// reaches k (or keyHi is reached).
+KeyBracket gallopUp(const BinFormula& formula, int k, uint64_t guess, uint64_t keyHi)
+{
+  KeyBracket b{ guess, guess };
+  uint64_t step = 1;
+  for (;;)
+  {
+    const uint64_t candidate = (keyHi - b.bad > step) ? b.bad + step : keyHi;
+    if (candidate == keyHi || formula(fromOrderedKey(candidate)) >= k)
+    {
+      b.good = candidate;
+      break;
+    }
+    b.bad = candidate;
+    step *= 2;
+  }
+  return b;
+}
+
+/// Halves the bracket down to adjacent keys; returns the smallest key with f >= k.
+uint64_t bisectBracket(const BinFormula& formula, int k, KeyBracket b)
+{
+  while (b.good - b.bad > 1)
+  {
+    const uint64_t mid = b.bad + (b.good - b.bad) / 2;
+    if (formula(fromOrderedKey(mid)) >= k)
+    {
+      b.good = mid;
+    }
+    else
+    {
+      b.bad = mid;
+    }
+  }
+  return b.good;
+}
+
 /// thresholds[k] = the smallest double x in [lo, hi] with formula(x) >= k, for
 /// k = 1..N-1; thresholds[0] = -inf and thresholds[N] = +inf. The formula is monotone
 /// in x, so formula(x) = max{k : thresholds[k] <= x}: a cheap estimate corrected
@@ -270,65 +345,14 @@ std::vector<double> binThresholds(const BinFormula& formula)
       : formula.lo + (formula.hi - formula.lo) * (double(k) / n);
     uint64_t guess = orderedKey(std::min(std::max(estimate, formula.lo), formula.hi));
     guess = std::max(guess, previous);
-    uint64_t good, bad;
-    if (formula(fromOrderedKey(guess)) >= k)
+    KeyBracket bracket = formula(fromOrderedKey(guess)) >= k
+      ? gallopDown(formula, k, guess, keyLo)
+      : gallopUp(formula, k, guess, keyHi);
+    if (formula(fromOrderedKey(bracket.good)) < k)
     {
-      good = guess;
-      uint64_t step = 1;
-      for (;;)
-      {
-        const uint64_t candidate = (good - keyLo > step) ? good - step : keyLo;
-        if (candidate == keyLo || formula(fromOrderedKey(candidate)) < k)
-        {
-          bad = candidate;
-          break;
-        }
-        good = candidate;
-        step *= 2;
-      }
-      if (bad == keyLo && formula(fromOrderedKey(bad)) >= k)
-      {
-        good = bad; // cannot happen for k >= 1 (f(lo) = 0), kept for safety
-      }
+      bracket.good = keyHi; // f(hi) = N-1 >= k always
     }
-    else
-    {
-      bad = guess;
-      uint64_t step = 1;
-      for (;;)
-      {
-        const uint64_t candidate = (keyHi - bad > step) ? bad + step : keyHi;
-        if (candidate == keyHi || formula(fromOrderedKey(candidate)) >= k)
-        {
-          good = candidate;
-          break;
-        }
-        bad = candidate;
-        step *= 2;
-      }
-    }
-    if (formula(fromOrderedKey(good)) < k)
-    {
-      good = keyHi; // f(hi) = N-1 >= k always
-    }
-    if (good == keyLo)
-    {
-      thr[k] = fromOrderedKey(good);
-      previous = good;
-      continue;
-    }
-    while (good - bad > 1)
-    {
-      const uint64_t mid = bad + (good - bad) / 2;
-      if (formula(fromOrderedKey(mid)) >= k)
-      {
-        good = mid;
-      }
-      else
-      {
-        bad = mid;
-      }
-    }
+    const uint64_t good = bracket.good == keyLo ? keyLo : bisectBracket(formula, k, bracket);
     thr[k] = fromOrderedKey(good);
     previous = good;
   }
@@ -384,8 +408,7 @@ int64_t binPassLookup(const T* values,
   const std::vector<uint16_t>& lut,
   uint16_t* out)
 {
-  using U = typename std::make_unsigned<
-    typename std::conditional<std::is_same<T, char>::value, signed char, T>::type>::type;
+  using U = UnsignedOf<T>;
   const uint16_t* table = lut.data();
   if (!overlap)
   {
@@ -415,7 +438,30 @@ int64_t binPassLookup(const T* values,
     });
 }
 
+/// The formula's bin of v from an estimate b off by at most one: one step each way
+/// against the thresholds (thr[0] = -inf and thr[N] = inf keep it within [0, N-1]).
+inline int correctedBin(double v, int b, const double* thr)
+{
+  b -= v < thr[b];
+  b += v >= thr[b + 1];
+  return b;
+}
+
 #if defined(INFOFUSION_QUANTIZE_SSE2)
+/// The lanes of a 4-voxel step whose t lay within 1e-9 of an integer (the set bits of
+/// nearBits) take the formula's bin instead of the estimate's.
+template <typename T>
+inline void correctNearLanes(const T* in, int nearBits, const double* thr, uint16_t* dst)
+{
+  for (int l = 0; l < 4; ++l)
+  {
+    if (nearBits & (1 << l))
+    {
+      dst[l] = static_cast<uint16_t>(correctedBin(static_cast<double>(in[l]), dst[l], thr));
+    }
+  }
+}
+
 /// SSE2 version of the estimate-and-correct bin pass for float and double input, four
 /// voxels per step; the same arithmetic as the scalar loop below (any t within 1e-9 of
 /// an integer is corrected against the thresholds, so the bins are the formula's).
@@ -500,17 +546,7 @@ int64_t binBlockSse2(const T* in,
     const int nearBits = (_mm_movemask_pd(near0) | (_mm_movemask_pd(near1) << 2)) & validBits;
     if (nearBits)
     {
-      for (int l = 0; l < 4; ++l)
-      {
-        if (nearBits & (1 << l))
-        {
-          const double v = static_cast<double>(in[i + l]);
-          int b = dst[i + l];
-          b -= v < thr[b];
-          b += v >= thr[b + 1];
-          dst[i + l] = static_cast<uint16_t>(b);
-        }
-      }
+      correctNearLanes(in + i, nearBits, thr, dst + i);
     }
   }
   valid += n;
@@ -571,8 +607,7 @@ int64_t binPassThresholds(const T* values,
         const double frac = t - static_cast<double>(b);
         if (frac > 1.0 - 1e-9 || (frac < 1e-9 && t > 0.0))
         {
-          b -= v < thr[b];
-          b += v >= thr[b + 1];
+          b = correctedBin(v, b, thr);
         }
         dst[i] = static_cast<uint16_t>(b);
       }
@@ -625,6 +660,48 @@ bool validRange(const T* values, const uint8_t* overlap, int64_t count, double& 
 
 namespace
 {
+/// Integers spanning few distinct values are binned through a table: the span nhi - nlo
+/// is under 2^16, or under 2^22 and a quarter of the voxel count.
+template <typename T>
+bool fitsLookupTable(T nlo, T nhi, int64_t count, uint64_t& span)
+{
+  using U = UnsignedOf<T>;
+  span = static_cast<U>(static_cast<U>(nhi) - static_cast<U>(nlo));
+  return span < (uint64_t(1) << 16) || (span < (uint64_t(1) << 22) && span < uint64_t(count) / 4);
+}
+
+/// The formula evaluated once per value nlo + d, d = 0..span.
+template <typename T>
+std::vector<uint16_t> binLookupTable(const BinFormula& formula, T nlo, uint64_t span)
+{
+  using U = UnsignedOf<T>;
+  std::vector<uint16_t> lut(static_cast<size_t>(span) + 1);
+  for (uint64_t d = 0; d <= span; ++d)
+  {
+    const T v = static_cast<T>(static_cast<U>(static_cast<U>(nlo) + static_cast<U>(d)));
+    lut[d] = static_cast<uint16_t>(formula(static_cast<double>(v)));
+  }
+  return lut;
+}
+
+/// Bins every voxel over [nlo, nhi] (nlo < nhi) with the cheapest exact pass: a table of
+/// every value for integers of few distinct values, estimate and correct otherwise.
+/// Returns the valid voxels.
+template <typename T>
+int64_t binPass(const T* values, const uint8_t* overlap, int64_t count, const BinFormula& formula,
+  T nlo, [[maybe_unused]] T nhi, uint16_t* out)
+{
+  if constexpr (std::is_integral<T>::value)
+  {
+    uint64_t span = 0;
+    if (fitsLookupTable(nlo, nhi, count, span))
+    {
+      return binPassLookup(values, overlap, count, nlo, binLookupTable(formula, nlo, span), out);
+    }
+  }
+  return binPassThresholds(values, overlap, count, formula, out);
+}
+
 /// Bins every voxel over [nlo, nhi], which must hold every valid value.
 template <typename T>
 void quantizeInRange(
@@ -640,38 +717,9 @@ void quantizeInRange(
     out.validCount = 0;
     return;
   }
-
-  if (out.lo == out.hi)
-  {
-    out.validCount = binPassConstant(values, overlap, count, dst);
-  }
-  else
-  {
-    const BinFormula formula(out.lo, out.hi, bins);
-    bool lookup = false;
-    if constexpr (std::is_integral<T>::value)
-    {
-      using U = typename std::make_unsigned<
-        typename std::conditional<std::is_same<T, char>::value, signed char, T>::type>::type;
-      const uint64_t span = static_cast<U>(static_cast<U>(nhi) - static_cast<U>(nlo));
-      if (span < (uint64_t(1) << 16) || (span < (uint64_t(1) << 22) && span < uint64_t(count) / 4))
-      {
-        // Few distinct values: evaluate the formula once per value.
-        std::vector<uint16_t> lut(static_cast<size_t>(span) + 1);
-        for (uint64_t d = 0; d <= span; ++d)
-        {
-          const T v = static_cast<T>(static_cast<U>(static_cast<U>(nlo) + static_cast<U>(d)));
-          lut[d] = static_cast<uint16_t>(formula(static_cast<double>(v)));
-        }
-        out.validCount = binPassLookup(values, overlap, count, nlo, lut, dst);
-        lookup = true;
-      }
-    }
-    if (!lookup)
-    {
-      out.validCount = binPassThresholds(values, overlap, count, formula, dst);
-    }
-  }
+  out.validCount = out.lo == out.hi
+    ? binPassConstant(values, overlap, count, dst)
+    : binPass(values, overlap, count, BinFormula(out.lo, out.hi, bins), nlo, nhi, dst);
 }
 
 void checkValues(const void* values, int64_t count)
