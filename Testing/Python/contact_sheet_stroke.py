@@ -13,14 +13,12 @@ measure cache makes a strategy change re-run the decision only.
 import os
 
 import numpy as np
-from vtkmodules.util import numpy_support
-from vtkmodules.vtkCommonDataModel import vtkImageData
-from vtkmodules.vtkIOImage import vtkPNGReader, vtkPNGWriter
-from vtkmodules.vtkRenderingCore import vtkTextProperty, vtkTextRenderer
-import vtkmodules.vtkRenderingFreeType  # noqa: F401  (the text renderer's implementation)
 
-from infofusion_testing import (Checker, fetch_image, load_plugin, parse_args,
-                                point_array, require_data)
+from infofusion_contact_sheet import (BACKGROUND, LABEL_HEIGHT, PAD, Sheet, covered_fraction,
+                                      look_obliquely, middle_slice, render_view, show_fused,
+                                      text_image)
+from infofusion_images import read_png
+from infofusion_testing import Checker, fetch_image, load_plugin, parse_args, require_data
 
 STRATEGIES = ["MCE", "NMCE", "MMI", "NMMI", "MER", "NMER", "MEE", "NMEE",
               "CEMTT", "CELTT", "MIMTT", "MILTT", "ERMTT", "ERLTT", "EEMTT", "EELTT",
@@ -28,10 +26,6 @@ STRATEGIES = ["MCE", "NMCE", "MMI", "NMMI", "MER", "NMER", "MEE", "NMEE",
 COLUMNS = 4
 ZOOM = 2                 # slice pixels per voxel
 RENDER = 320             # the 3D render's side, pixels
-LABEL_HEIGHT = 40
-PAD = 8
-BACKGROUND = (32, 32, 40)
-RENDER_BACKGROUND = (0.0, 0.0, 0.0)
 
 args = parse_args(lambda p: p.add_argument("--fused-representation", default="auto",
                                            choices=["auto", "Fusion Volume", "Volume"]))
@@ -43,63 +37,8 @@ a = simple.OpenDataFile(os.path.join(args.data, "stroke_T1.nii.gz"))
 b = simple.OpenDataFile(os.path.join(args.data, "stroke_FLAIR.nii.gz"))
 fusion = InformationFusion(InputA=a, InputB=b)  # noqa: F821
 
-
-def png_to_array(path):
-    reader = vtkPNGReader()
-    reader.SetFileName(path)
-    reader.Update()
-    image = reader.GetOutput()
-    w, h, _ = image.GetDimensions()
-    scalars = numpy_support.vtk_to_numpy(image.GetPointData().GetScalars())
-    rgb = scalars.reshape(h, w, -1)[:, :, :3]
-    return rgb[::-1].copy()          # VTK's rows run bottom-up
-
-
-def write_png(rgb, path):
-    h, w = rgb.shape[:2]
-    image = vtkImageData()
-    image.SetDimensions(w, h, 1)
-    array = numpy_support.numpy_to_vtk(np.ascontiguousarray(rgb[::-1].reshape(-1, 3)), deep=True)
-    array.SetName("rgb")
-    image.GetPointData().SetScalars(array)
-    writer = vtkPNGWriter()
-    writer.SetFileName(path)
-    writer.SetInputData(image)
-    writer.Write()
-
-
-def text_image(text, size=24):
-    """The label as an RGB numpy image, white on the sheet's background (vtkTextRenderer)."""
-    prop = vtkTextProperty()
-    prop.SetFontSize(size)
-    prop.SetBold(True)
-    prop.SetColor(1.0, 1.0, 1.0)
-    prop.SetFontFamilyToArial()
-    image = vtkImageData()
-    renderer = vtkTextRenderer.GetInstance()
-    if not renderer.RenderString(prop, text, image, [0, 0], 72):
-        raise RuntimeError(f"could not render the label {text!r}")
-    w, h, _ = image.GetDimensions()
-    rgba = numpy_support.vtk_to_numpy(image.GetPointData().GetScalars()).reshape(h, w, 4)[::-1]
-    alpha = rgba[:, :, 3:4].astype(np.float64) / 255.0
-    back = np.array(BACKGROUND, dtype=np.float64)
-    return (alpha * rgba[:, :, :3] + (1.0 - alpha) * back).round().astype(np.uint8)
-
-
-def middle_slice(image, name):
-    dims = image.GetDimensions()
-    values = point_array(image, name)
-    comps = image.GetPointData().GetArray(name).GetNumberOfComponents()
-    volume = values.reshape(dims[2], dims[1], dims[0], comps)
-    return volume[dims[2] // 2][::-1]      # image rows top-down: flip y
-
-
-# The 3D view, shared by the 16 renders.
-view = simple.CreateView("RenderView")
-view.ViewSize = [RENDER, RENDER]
-view.OrientationAxesVisibility = 0
-view.Background = list(RENDER_BACKGROUND)
-view.UseColorPaletteForBackground = 0
+# The 3D view, shared by the renders.
+view = render_view(simple, RENDER)
 rep = simple.Show(fusion, view)
 available = list(rep.GetProperty("Representation").Available)
 wanted = args.fused_representation
@@ -114,35 +53,8 @@ def field_string(name):
     return info.GetFieldDataInformation().GetArrayInformation(name).GetStringValue(0)
 
 
-name_a, name_b = field_string("ArrayA"), field_string("ArrayB")
-if wanted == "Fusion Volume":
-    rep.SetRepresentationType("Fusion Volume")
-    rep.FusionColorMode = "Red-Green"     # the thesis's 3D figures: A red, B green
-    simple.ColorBy(rep, ("POINTS", name_a))
-    rep.LookupTableB = simple.GetColorTransferFunction(name_b)
-    rep.ScalarOpacityFunctionB = simple.GetOpacityTransferFunction(name_b)
-    for name in (name_a, name_b):
-        low, high = fusion.PointData[name].GetRange()
-        simple.GetColorTransferFunction(name).RescaleTransferFunction(low, high)
-        simple.GetOpacityTransferFunction(name).RescaleTransferFunction(low, high)
-else:
-    rep.SetRepresentationType("Volume")
-    simple.ColorBy(rep, ("POINTS", "Fused"))
-    lut = simple.GetColorTransferFunction("Fused")
-    lut.ApplyPreset("Grayscale", True)
-    lut.RescaleTransferFunction(0.0, 1.0)
-    simple.GetOpacityTransferFunction("Fused").RescaleTransferFunction(0.0, 1.0)
-# An oblique parallel view from the front, above and the lesion's side (+x, +y, +z here),
-# filling the render.
-bounds = info.GetBounds()
-centre = np.array([(bounds[0] + bounds[1]) / 2, (bounds[2] + bounds[3]) / 2, (bounds[4] + bounds[5]) / 2])
-size = max(bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4])
-direction = np.array([0.55, 0.65, 0.52]) / np.linalg.norm([0.55, 0.65, 0.52])
-view.CameraParallelProjection = 1
-view.CameraFocalPoint = list(centre)
-view.CameraPosition = list(centre + 3 * size * direction)
-view.CameraViewUp = [0.0, 0.0, 1.0]
-view.CameraParallelScale = 0.42 * size
+show_fused(simple, rep, fusion, wanted, field_string("ArrayA"), field_string("ArrayB"))
+look_obliquely(view, info.GetBounds())  # from the lesion's side (+x here)
 
 cells = []
 render_path = os.path.join(args.output, "render.png")
@@ -153,46 +65,33 @@ for strategy in STRATEGIES:
     rg = np.repeat(np.repeat(rg, ZOOM, axis=0), ZOOM, axis=1)
     check.check(rg[:, :, 0].max() > 0 or rg[:, :, 1].max() > 0, f"{strategy}: the red/green slice is not black")
     simple.SaveScreenshot(render_path, view, ImageResolution=[RENDER, RENDER])
-    render = png_to_array(render_path)
-    back = np.array(RENDER_BACKGROUND) * 255
-    covered = np.mean(np.any(np.abs(render.astype(int) - back) > 10, axis=2))
+    render = read_png(render_path)
+    covered = covered_fraction(render)
     check.check(covered > 0.05, f"{strategy}: the 3D render covers {covered:.1%} of its pixels (> 5%)")
     cells.append((strategy, rg, render))
     print(f"{strategy}: slice {rg.shape[1]}x{rg.shape[0]}, render covers {covered:.1%}")
 
 # The sheet: COLUMNS x rows cells of [label / slice | render].
 slice_h, slice_w = cells[0][1].shape[:2]
-cell_h = LABEL_HEIGHT + max(slice_h, RENDER)
-cell_w = slice_w + PAD + RENDER
-rows = (len(cells) + COLUMNS - 1) // COLUMNS
-title_h = 56
-sheet = np.empty((title_h + rows * (cell_h + PAD) + PAD, COLUMNS * (cell_w + PAD) + PAD, 3), np.uint8)
-sheet[:] = BACKGROUND
-title = text_image(f"InfoFusion, stroke pair: A = T1 (red), B = FLAIR (green); middle axial slice "
-                   f"and 3D ({wanted}); Bins {int(fusion.Bins[0]) if hasattr(fusion.Bins, '__len__') else int(fusion.Bins)}",
-                   size=26)
-sheet[PAD:PAD + title.shape[0], PAD:PAD + min(title.shape[1], sheet.shape[1] - PAD)] = \
-    title[:, :sheet.shape[1] - PAD - PAD]
+bins = int(fusion.Bins[0]) if hasattr(fusion.Bins, '__len__') else int(fusion.Bins)
+sheet = Sheet(len(cells), COLUMNS, LABEL_HEIGHT + max(slice_h, RENDER), slice_w + PAD + RENDER,
+              f"InfoFusion, stroke pair: A = T1 (red), B = FLAIR (green); middle axial slice "
+              f"and 3D ({wanted}); Bins {bins}")
 label_pixels = []
 for index, (strategy, rg, render) in enumerate(cells):
-    top = title_h + (index // COLUMNS) * (cell_h + PAD)
-    left = PAD + (index % COLUMNS) * (cell_w + PAD)
+    top, left = sheet.cell_corner(index)
     label = text_image(strategy, size=28)
     label_pixels.append(int(np.count_nonzero(np.any(label != BACKGROUND, axis=2))))
-    sheet[top:top + label.shape[0], left:left + label.shape[1]] = label
-    y = top + LABEL_HEIGHT
-    sheet[y:y + slice_h, left:left + slice_w] = rg
-    sheet[y:y + RENDER, left + slice_w + PAD:left + slice_w + PAD + RENDER] = render
-    check.check(label.shape[0] <= LABEL_HEIGHT and label.shape[1] <= cell_w,
+    sheet.paste(top, left, label)
+    sheet.paste(top + LABEL_HEIGHT, left, rg)
+    sheet.paste(top + LABEL_HEIGHT, left + slice_w + PAD, render)
+    check.check(label.shape[0] <= LABEL_HEIGHT and label.shape[1] <= sheet.cell_w,
                 f"{strategy}: the label fits its strip")
 check.check(min(label_pixels) > 100, f"every label has drawn pixels (fewest {min(label_pixels)})")
 
 path = os.path.join(args.output, "contact_sheet_stroke.png")
-write_png(sheet, path)
+sheet.write(path, check)
 os.remove(render_path)
-written = png_to_array(path)
-check.check(written.shape == sheet.shape, f"the sheet reads back at {written.shape}")
-check.check(np.array_equal(written, sheet), "the sheet reads back unchanged")
 # Different strategies choose different voxels, so the cells must not all be one picture.
 distinct = len({cell[1].tobytes() for cell in cells})
 check.check(distinct >= 8, f"{distinct} distinct red/green slices among {len(cells)} strategies (>= 8)")

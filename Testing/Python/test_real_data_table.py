@@ -2,7 +2,8 @@
 (Foreground Automatic, ReferenceModel A, AutomaticThreshold on, Bins 256) on
 
     stroke_T1 / stroke_FLAIR, spm_avg152T1 / spm_PET, spm_avg152T1 / spm_SPECT (SPECT is
-    stored x-mirrored: B is resampled onto A's grid) and the default phantom (CT / MR-T1).
+    stored x-mirrored: B is resampled onto A's grid) and the default phantom (CT / MR-T1),
+    as infofusion_pairs.py lists them.
 
 For each pair and strategy: the share of the foreground taken from B (Source == 1 over the
 foreground voxels), ThresholdUsed (asymmetric strategies) and the wall time of the
@@ -20,17 +21,14 @@ import time
 import numpy as np
 
 import infofusion_rules as rules
+from infofusion_pairs import PAIRS, open_pair, pair_files
 from infofusion_testing import (Checker, fetch_image, field_value, load_plugin, parse_args,
                                 point_array, require_data)
 
 STRATEGIES = rules.STRATEGIES + ["AUTO"]
-PAIRS = [("stroke T1 / FLAIR", "stroke_T1.nii.gz", "stroke_FLAIR.nii.gz"),
-         ("avg152T1 / PET", "spm_avg152T1.nii.gz", "spm_PET.nii.gz"),
-         ("avg152T1 / SPECT", "spm_avg152T1.nii.gz", "spm_SPECT.nii.gz"),
-         ("phantom CT / MR", None, None)]
 
 args = parse_args()
-require_data(args, *sorted({name for _, a, b in PAIRS for name in (a, b) if name}))
+require_data(args, *pair_files())
 simple = load_plugin(args, globals())
 check = Checker()
 
@@ -53,11 +51,7 @@ phantom = MultimodalHeadPhantom()  # noqa: F821
 results = {}  # (pair, strategy) -> (share from B, threshold or None, seconds)
 summary = {}
 for label, file_a, file_b in PAIRS:
-    if file_a:
-        a_port = simple.OpenDataFile(os.path.join(args.data, file_a))
-        b_port = simple.OpenDataFile(os.path.join(args.data, file_b))
-    else:
-        a_port, b_port = simple.OutputPort(phantom, 0), simple.OutputPort(phantom, 1)
+    a_port, b_port = open_pair(simple, args.data, file_a, file_b, phantom)
     for port in (a_port, b_port):
         port.UpdatePipeline()  # read (or generate) before any timing
 
