@@ -91,80 +91,85 @@ constexpr int kCopies = 4;
 // Each uint32 copy gets at most a quarter of a segment, far below 2^32.
 constexpr int64_t kSegment = int64_t(1) << 32;
 
-/// Range and finite count in independent lanes, branch-free so that it vectorizes
-/// (|v| <= max is false for NaN and +-inf; min and max do not depend on order).
+/// The finite values' range and count over a chunk.
+struct FiniteRange
+{
+  float minimum = std::numeric_limits<float>::infinity();
+  float maximum = -std::numeric_limits<float>::infinity();
+  int64_t finite = 0;
+};
+
+/// Range and finite count of map[begin, end) in independent lanes, branch-free so that it
+/// vectorizes (|v| <= max is false for NaN and +-inf; min and max do not depend on order).
+FiniteRange finiteRangeOfChunk(const float* map, int64_t begin, int64_t end)
+{
+  constexpr int kLanes = 16;
+  const float inf = std::numeric_limits<float>::infinity();
+  const float top = std::numeric_limits<float>::max();
+  float lmn[kLanes], lmx[kLanes];
+  int32_t lfinite[kLanes];
+  for (int l = 0; l < kLanes; ++l)
+  {
+    lmn[l] = inf;
+    lmx[l] = -inf;
+    lfinite[l] = 0;
+  }
+  FiniteRange r;
+  // Lanes count in int32: flushed every 2^30 voxels.
+  for (int64_t segment = begin; segment < end; segment += int64_t(1) << 30)
+  {
+    const int64_t segmentEnd = std::min(end, segment + (int64_t(1) << 30));
+    int64_t i = segment;
+    for (; i + kLanes <= segmentEnd; i += kLanes)
+    {
+      for (int l = 0; l < kLanes; ++l)
+      {
+        const float v = map[i + l];
+        const bool ok = std::fabs(v) <= top;
+        const float forMin = ok ? v : inf;
+        const float forMax = ok ? v : -inf;
+        lmn[l] = forMin < lmn[l] ? forMin : lmn[l];
+        lmx[l] = forMax > lmx[l] ? forMax : lmx[l];
+        lfinite[l] += ok ? 1 : 0;
+      }
+    }
+    for (; i < segmentEnd; ++i)
+    {
+      const float v = map[i];
+      if (std::fabs(v) <= top)
+      {
+        lmn[0] = v < lmn[0] ? v : lmn[0];
+        lmx[0] = v > lmx[0] ? v : lmx[0];
+        ++lfinite[0];
+      }
+    }
+    for (int l = 0; l < kLanes; ++l)
+    {
+      r.finite += lfinite[l];
+      lfinite[l] = 0;
+    }
+  }
+  for (int l = 0; l < kLanes; ++l)
+  {
+    r.minimum = lmn[l] < r.minimum ? lmn[l] : r.minimum;
+    r.maximum = lmx[l] > r.maximum ? lmx[l] : r.maximum;
+  }
+  return r;
+}
+
+/// Range and finite count of the map (collective when distributed).
 void rangeOfFinite(const float* map, int64_t count, MapStatistics& statistics,
   Reduction* reduction)
 {
-  struct Range
-  {
-    float minimum = std::numeric_limits<float>::infinity();
-    float maximum = -std::numeric_limits<float>::infinity();
-    int64_t finite = 0;
-  };
   const int chunks = parallelChunkCount(count, kChunk);
-  std::vector<Range> partial(chunks);
+  std::vector<FiniteRange> partial(chunks);
   parallelFor(
     0,
     count,
-    [&](int64_t begin, int64_t end, int c)
-    {
-      constexpr int kLanes = 16;
-      const float inf = std::numeric_limits<float>::infinity();
-      const float top = std::numeric_limits<float>::max();
-      float lmn[kLanes], lmx[kLanes];
-      int32_t lfinite[kLanes];
-      for (int l = 0; l < kLanes; ++l)
-      {
-        lmn[l] = inf;
-        lmx[l] = -inf;
-        lfinite[l] = 0;
-      }
-      Range r;
-      // Lanes count in int32: flushed every 2^30 voxels.
-      for (int64_t segment = begin; segment < end; segment += int64_t(1) << 30)
-      {
-        const int64_t segmentEnd = std::min(end, segment + (int64_t(1) << 30));
-        int64_t i = segment;
-        for (; i + kLanes <= segmentEnd; i += kLanes)
-        {
-          for (int l = 0; l < kLanes; ++l)
-          {
-            const float v = map[i + l];
-            const bool ok = std::fabs(v) <= top;
-            const float forMin = ok ? v : inf;
-            const float forMax = ok ? v : -inf;
-            lmn[l] = forMin < lmn[l] ? forMin : lmn[l];
-            lmx[l] = forMax > lmx[l] ? forMax : lmx[l];
-            lfinite[l] += ok ? 1 : 0;
-          }
-        }
-        for (; i < segmentEnd; ++i)
-        {
-          const float v = map[i];
-          if (std::fabs(v) <= top)
-          {
-            lmn[0] = v < lmn[0] ? v : lmn[0];
-            lmx[0] = v > lmx[0] ? v : lmx[0];
-            ++lfinite[0];
-          }
-        }
-        for (int l = 0; l < kLanes; ++l)
-        {
-          r.finite += lfinite[l];
-          lfinite[l] = 0;
-        }
-      }
-      for (int l = 0; l < kLanes; ++l)
-      {
-        r.minimum = lmn[l] < r.minimum ? lmn[l] : r.minimum;
-        r.maximum = lmx[l] > r.maximum ? lmx[l] : r.maximum;
-      }
-      partial[c] = r;
-    },
+    [&](int64_t begin, int64_t end, int c) { partial[c] = finiteRangeOfChunk(map, begin, end); },
     kChunk);
-  Range all;
-  for (const Range& r : partial)
+  FiniteRange all;
+  for (const FiniteRange& r : partial)
   {
     all.minimum = std::min(all.minimum, r.minimum);
     all.maximum = std::max(all.maximum, r.maximum);
@@ -183,6 +188,56 @@ void rangeOfFinite(const float* map, int64_t count, MapStatistics& statistics,
   statistics.maximum = statistics.finiteCount > 0 ? hi : 0.0;
 }
 
+/// Counts the top 16 bits of m keys, spread over the kCopies interleaved tables h.
+inline void countTopKeyBits(const uint32_t* keys, int m, uint32_t* const* h)
+{
+  int j = 0;
+  for (; j + kCopies <= m; j += kCopies)
+  {
+    for (int k = 0; k < kCopies; ++k)
+    {
+      ++h[k][keys[j + k] >> 16];
+    }
+  }
+  for (; j < m; ++j)
+  {
+    ++h[0][keys[j] >> 16];
+  }
+}
+
+/// The top-key histogram of map[begin, end) into `part`. The uint32 tables are added into
+/// it and cleared after every segment, before they could overflow.
+void topKeyHistogramOfChunk(const float* map, int64_t begin, int64_t end,
+  std::vector<uint64_t>& part)
+{
+  std::vector<uint32_t> copies(static_cast<size_t>(kCopies) * kRadix, 0);
+  uint32_t* h[kCopies];
+  for (int k = 0; k < kCopies; ++k)
+  {
+    h[k] = copies.data() + static_cast<size_t>(k) * kRadix;
+  }
+  part.assign(kRadix, 0);
+  uint32_t keys[kKeyBlock];
+  for (int64_t segment = begin; segment < end; segment += kSegment)
+  {
+    const int64_t segmentEnd = std::min(end, segment + kSegment);
+    for (int64_t i = segment; i < segmentEnd; i += kKeyBlock)
+    {
+      const int m = static_cast<int>(std::min<int64_t>(kKeyBlock, segmentEnd - i));
+      orderedKeys(map + i, m, keys);
+      countTopKeyBits(keys, m, h);
+    }
+    for (int b = 0; b < kRadix; ++b)
+    {
+      for (int k = 0; k < kCopies; ++k)
+      {
+        part[b] += h[k][b];
+        h[k][b] = 0;
+      }
+    }
+  }
+}
+
 /// The histogram of the top 16 key bits of the finite values (collective when distributed).
 std::vector<uint64_t> topKeyHistogram(const float* map, int64_t count, Reduction* reduction)
 {
@@ -192,46 +247,7 @@ std::vector<uint64_t> topKeyHistogram(const float* map, int64_t count, Reduction
     0,
     count,
     [&](int64_t begin, int64_t end, int c)
-    {
-      std::vector<uint32_t> copies(static_cast<size_t>(kCopies) * kRadix, 0);
-      uint32_t* h[kCopies];
-      for (int k = 0; k < kCopies; ++k)
-      {
-        h[k] = copies.data() + static_cast<size_t>(k) * kRadix;
-      }
-      std::vector<uint64_t>& part = parts[c];
-      part.assign(kRadix, 0);
-      uint32_t keys[kKeyBlock];
-      for (int64_t segment = begin; segment < end; segment += kSegment)
-      {
-        const int64_t segmentEnd = std::min(end, segment + kSegment);
-        for (int64_t i = segment; i < segmentEnd; i += kKeyBlock)
-        {
-          const int m = static_cast<int>(std::min<int64_t>(kKeyBlock, segmentEnd - i));
-          orderedKeys(map + i, m, keys);
-          int j = 0;
-          for (; j + kCopies <= m; j += kCopies)
-          {
-            for (int k = 0; k < kCopies; ++k)
-            {
-              ++h[k][keys[j + k] >> 16];
-            }
-          }
-          for (; j < m; ++j)
-          {
-            ++h[0][keys[j] >> 16];
-          }
-        }
-        for (int b = 0; b < kRadix; ++b)
-        {
-          for (int k = 0; k < kCopies; ++k)
-          {
-            part[b] += h[k][b];
-            h[k][b] = 0;
-          }
-        }
-      }
-    },
+    { topKeyHistogramOfChunk(map, begin, end, parts[c]); },
     kChunk);
   std::vector<uint64_t> merged(kRadix, 0);
   for (const auto& part : parts)
@@ -249,6 +265,40 @@ std::vector<uint64_t> topKeyHistogram(const float* map, int64_t count, Reduction
     reduction->sum(merged.data(), kRadix);
   }
   return merged;
+}
+
+/// Counts the low 16 bits of the m keys whose top bits are bucketLow (into lo) or
+/// bucketHigh (into hi). Most runs of 32 voxels hold none of either bucket: a vectorized
+/// test skips them.
+inline void countBucketKeys(const uint32_t* keys, int m, uint32_t bucketLow, uint32_t bucketHigh,
+  uint64_t* lo, uint64_t* hi)
+{
+  for (int first = 0; first < m; first += 32)
+  {
+    const int last = std::min(m, first + 32);
+    uint32_t any = 0;
+    for (int j = first; j < last; ++j)
+    {
+      const uint32_t top = keys[j] >> 16;
+      any |= static_cast<uint32_t>(top == bucketLow) | static_cast<uint32_t>(top == bucketHigh);
+    }
+    if (!any)
+    {
+      continue;
+    }
+    for (int j = first; j < last; ++j)
+    {
+      const uint32_t top = keys[j] >> 16;
+      if (top == bucketLow)
+      {
+        ++lo[keys[j] & 0xFFFFu];
+      }
+      if (top == bucketHigh)
+      {
+        ++hi[keys[j] & 0xFFFFu];
+      }
+    }
+  }
 }
 
 /// The low 16 key bits of the finite values whose top bits are `bucketLow` or
@@ -274,33 +324,7 @@ void bucketHistograms(const float* map, int64_t count, uint32_t bucketLow, uint3
       {
         const int m = static_cast<int>(std::min<int64_t>(kKeyBlock, end - i));
         orderedKeys(map + i, m, keys);
-        // Most runs of 32 voxels hold none of either bucket: a vectorized test skips them.
-        for (int first = 0; first < m; first += 32)
-        {
-          const int last = std::min(m, first + 32);
-          uint32_t any = 0;
-          for (int j = first; j < last; ++j)
-          {
-            const uint32_t top = keys[j] >> 16;
-            any |= static_cast<uint32_t>(top == bucketLow) | static_cast<uint32_t>(top == bucketHigh);
-          }
-          if (!any)
-          {
-            continue;
-          }
-          for (int j = first; j < last; ++j)
-          {
-            const uint32_t top = keys[j] >> 16;
-            if (top == bucketLow)
-            {
-              ++lo[keys[j] & 0xFFFFu];
-            }
-            if (top == bucketHigh)
-            {
-              ++hi[keys[j] & 0xFFFFu];
-            }
-          }
-        }
+        countBucketKeys(keys, m, bucketLow, bucketHigh, lo, hi);
       }
     },
     kChunk);
