@@ -3,11 +3,13 @@ known transforms, a moving image resampled through one (numpy trilinear, written
 the ground truth does not depend on the code under test), and the target registration
 error. Not a test by itself."""
 import math
+import os
 import time
 
 import numpy as np
 
-from infofusion_testing import fetch_image, image_source, point_array
+from infofusion_testing import (Checker, fetch_image, image_source, load_plugin, parse_args,
+                                point_array, require_data)
 
 
 class Volume:
@@ -86,6 +88,18 @@ def read_volume(simple, path):
     return reader, Volume(values, image.GetSpacing(), image.GetOrigin(), direction, name)
 
 
+def start_pair_test(namespace, fixed_name, moving_name):
+    """The set-up of a registration test on two volumes of ../shared/data: the arguments,
+    the skip (SKIP_RETURN_CODE) unless --data holds both, the plugin loaded into `namespace`
+    (the test's globals()), a Checker, and both volumes read. Returns (args, simple, check,
+    (fixed reader, fixed Volume), (moving reader, moving Volume))."""
+    args = parse_args()
+    require_data(args, fixed_name, moving_name)
+    simple = load_plugin(args, namespace)
+    return (args, simple, Checker(), read_volume(simple, os.path.join(args.data, fixed_name)),
+            read_volume(simple, os.path.join(args.data, moving_name)))
+
+
 def rotation(degrees_x, degrees_y, degrees_z):
     ax, ay, az = (math.radians(a) for a in (degrees_x, degrees_y, degrees_z))
     rx = np.array([[1, 0, 0], [0, math.cos(ax), -math.sin(ax)], [0, math.sin(ax), math.cos(ax)]])
@@ -126,6 +140,14 @@ def moving_image(source, true_transform, spacing, direction=np.eye(3), margin=10
     return grid
 
 
+def pet_moved(t1, pet):
+    """The PET tests' known motion (test_registration_pet, test_registration_reproducible):
+    a rigid transform about the T1's centre, and the PET moved through it onto a grid of
+    2.2 x 2.0 x 2.4 mm. Returns (transform, moving Volume)."""
+    truth = transform_about(rotation(5.0, -4.0, 6.0), (6.0, -7.0, 5.0), t1.centre())
+    return truth, moving_image(pet, truth, spacing=(2.2, 2.0, 2.4))
+
+
 def transform_of(image):
     array = image.GetFieldData().GetArray("Transform")
     assert array is not None and array.GetNumberOfComponents() == 16, "no 16-value Transform"
@@ -148,6 +170,18 @@ def register(make, fixed, moving, **properties):
     seconds = time.perf_counter() - start
     image = fetch_image(registration)
     return registration, image, transform_of(image), seconds
+
+
+def report_run(check, label, errors, run, fixed):
+    """Prints a registration run (label: its errors, as text; its time, metric value and
+    iterations per level; its transform) and checks that its output lies on the fixed
+    image's grid. run = register()'s (proxy, output, transform, seconds)."""
+    _, output, estimated, seconds = run
+    field = output.GetFieldData()
+    print(f"{label}: {errors}; {seconds:.1f} s; metric {field.GetArray('MetricValue').GetTuple1(0):.5f}; "
+          f"iterations per level {field.GetAbstractArray('IterationsPerLevel').GetValue(0)}")
+    print(f"{label}: transform {matrix_text(estimated)}")
+    check.check(tuple(output.GetDimensions()) == fixed.dims, f"{label}: output is not on the fixed grid")
 
 
 def matrix_text(t):

@@ -25,21 +25,14 @@ than the optimum's) and gives 2.5 mm against the known transform. The test there
   - the absolute error against the known transform: mean below 3 mm (what holds),
 over the head voxels (T1 > 0.1; the template's background is not 0, so T1 > 0 is the
 whole box)."""
-import os
 
 import numpy as np
 
-from infofusion_testing import Checker, field_value, load_plugin, parse_args, require_data
-from infofusion_registration import (apply, matrix_text, moving_image, read_volume, register,
-                                     rotation, target_registration_error, transform_about)
+from infofusion_registration import (apply, pet_moved, register, report_run, start_pair_test,
+                                     target_registration_error)
 
-args = parse_args()
-require_data(args, "spm_avg152T1.nii.gz", "spm_PET.nii.gz")
-simple = load_plugin(args, globals())
-check = Checker()
-
-t1_reader, t1 = read_volume(simple, os.path.join(args.data, "spm_avg152T1.nii.gz"))
-pet_reader, pet = read_volume(simple, os.path.join(args.data, "spm_PET.nii.gz"))
+args, simple, check, (t1_reader, t1), (pet_reader, pet) = start_pair_test(
+    globals(), "spm_avg152T1.nii.gz", "spm_PET.nii.gz")
 head = t1.points(t1.values > 0.1)
 box = t1.points()
 print(f"T1 > 0.1 on {len(head)} of {t1.values.size} voxels")
@@ -51,24 +44,19 @@ offset = target_registration_error(optimum, np.eye(4), head)
 print(f"PET untransformed: optimum {np.round(optimum[:3, 3], 2)} mm translation, "
       f"{offset.mean():.3f} mm mean from identity; {seconds:.1f} s")
 
-truth = transform_about(rotation(5.0, -4.0, 6.0), (6.0, -7.0, 5.0), t1.centre())
-moving = moving_image(pet, truth, spacing=(2.2, 2.0, 2.4))
-_, output, estimated, seconds = register(MultimodalRegistration, t1_reader, moving.source(),
-                                         **SETTINGS)
+truth, moving = pet_moved(t1, pet)
+run = register(MultimodalRegistration, t1_reader, moving.source(), **SETTINGS)
+estimated = run[2]
 expected = truth @ optimum
 relative = np.linalg.norm(apply(estimated, head) - apply(expected, head), axis=1)
 absolute = target_registration_error(estimated, truth, head)
 start = target_registration_error(np.eye(4), truth, head)
 whole = target_registration_error(estimated, truth, box)
-print(f"PET: TRE before mean {start.mean():.2f} max {start.max():.2f} mm; after, against the "
-      f"known transform: mean {absolute.mean():.3f} max {absolute.max():.3f} mm (whole box mean "
-      f"{whole.mean():.3f}); against known transform x own optimum: mean {relative.mean():.3f} "
-      f"max {relative.max():.3f} mm; {seconds:.1f} s; metric "
-      f"{field_value(output, 'MetricValue'):.5f}; iterations per level "
-      f"{output.GetFieldData().GetAbstractArray('IterationsPerLevel').GetValue(0)}")
-print(f"PET: transform {matrix_text(estimated)}")
+report_run(check, "PET", f"TRE before mean {start.mean():.2f} max {start.max():.2f} mm; after, against "
+           f"the known transform: mean {absolute.mean():.3f} max {absolute.max():.3f} mm (whole box "
+           f"mean {whole.mean():.3f}); against known transform x own optimum: mean "
+           f"{relative.mean():.3f} max {relative.max():.3f} mm", run, t1)
 check.check(relative.mean() < 1.0, f"PET: mean error to the pair's optimum {relative.mean():.3f} mm >= 1")
 check.check(relative.max() < 2.0, f"PET: max error to the pair's optimum {relative.max():.3f} mm >= 2")
 check.check(absolute.mean() < 3.0, f"PET: mean TRE {absolute.mean():.3f} mm >= 3 mm")
-check.check(tuple(output.GetDimensions()) == t1.dims, "PET: output is not on the fixed grid")
 check.close()

@@ -1,25 +1,16 @@
 """Reproducibility: the same inputs give the same transform, to the last printed digit
 (17 significant digits), on two runs and with 1 and 2 threads, for both transform types.
 Also: progress is reported per iteration, and an abort stops the run early."""
-import os
 import time
 
 import numpy as np
 
-from infofusion_testing import (Checker, MessageCapture, load_plugin, parse_args,
-                                point_array, require_data)
-from infofusion_registration import (matrix_text, moving_image, read_volume, register,
-                                     rotation, transform_about)
+from infofusion_testing import MessageCapture, point_array
+from infofusion_registration import matrix_text, pet_moved, register, start_pair_test
 
-args = parse_args()
-require_data(args, "spm_avg152T1.nii.gz", "spm_PET.nii.gz")
-simple = load_plugin(args, globals())
-check = Checker()
-
-t1_reader, t1 = read_volume(simple, os.path.join(args.data, "spm_avg152T1.nii.gz"))
-_, pet = read_volume(simple, os.path.join(args.data, "spm_PET.nii.gz"))
-truth = transform_about(rotation(5.0, -4.0, 6.0), (6.0, -7.0, 5.0), t1.centre())
-moving = moving_image(pet, truth, spacing=(2.2, 2.0, 2.4)).source()
+args, simple, check, (t1_reader, t1), (_, pet) = start_pair_test(
+    globals(), "spm_avg152T1.nii.gz", "spm_PET.nii.gz")
+moving = pet_moved(t1, pet)[1].source()
 SETTINGS = dict(Levels=3, Iterations=60, SamplingPercentage=10.0)
 
 for kind in ("Rigid", "Affine"):

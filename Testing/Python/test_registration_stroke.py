@@ -8,17 +8,12 @@ import os
 
 import numpy as np
 
-from infofusion_testing import Checker, fetch_image, field_value, load_plugin, parse_args, require_data
-from infofusion_registration import (matrix_text, moving_image, read_volume, register,
-                                     rotation, target_registration_error, transform_about)
+from infofusion_testing import fetch_image, field_value
+from infofusion_registration import (moving_image, register, report_run, rotation, start_pair_test,
+                                     target_registration_error, transform_about)
 
-args = parse_args()
-require_data(args, "stroke_T1.nii.gz", "stroke_FLAIR.nii.gz")
-simple = load_plugin(args, globals())
-check = Checker()
-
-t1_reader, t1 = read_volume(simple, os.path.join(args.data, "stroke_T1.nii.gz"))
-_, flair = read_volume(simple, os.path.join(args.data, "stroke_FLAIR.nii.gz"))
+args, simple, check, (t1_reader, t1), (_, flair) = start_pair_test(
+    globals(), "stroke_T1.nii.gz", "stroke_FLAIR.nii.gz")
 brain = t1.points(t1.values > 0)
 centre = t1.centre()
 
@@ -34,19 +29,15 @@ cases = {
 for kind, truth in cases.items():
     moving = moving_image(flair, truth, spacing=(1.1, 1.0, 1.2))
     moving_source = moving.source()
-    registration, output, estimated, seconds = register(
-        MultimodalRegistration, t1_reader, moving_source, TransformType=kind, **SETTINGS)
+    run = register(MultimodalRegistration, t1_reader, moving_source, TransformType=kind, **SETTINGS)
+    registration, estimated = run[0], run[2]
     error = target_registration_error(estimated, truth, brain)
     start_error = target_registration_error(np.eye(4), truth, brain)
-    print(f"{kind}: moving grid {moving.dims} spacing {tuple(moving.spacing)}; "
-          f"TRE before mean {start_error.mean():.2f} max {start_error.max():.2f} mm; "
-          f"after mean {error.mean():.3f} mm, max {error.max():.3f} mm; {seconds:.1f} s; "
-          f"metric {field_value(output, 'MetricValue'):.5f}; iterations per level "
-          f"{output.GetFieldData().GetAbstractArray('IterationsPerLevel').GetValue(0)}")
-    print(f"{kind}: transform {matrix_text(estimated)}")
+    report_run(check, kind, f"moving grid {moving.dims} spacing {tuple(moving.spacing)}; TRE before "
+               f"mean {start_error.mean():.2f} max {start_error.max():.2f} mm; after mean "
+               f"{error.mean():.3f} mm, max {error.max():.3f} mm", run, t1)
     check.check(error.mean() < 1.0, f"{kind}: mean TRE {error.mean():.3f} mm >= 1 mm")
     check.check(error.max() < 2.0, f"{kind}: max TRE {error.max():.3f} mm >= 2 mm")
-    check.check(tuple(output.GetDimensions()) == t1.dims, f"{kind}: output is not on the fixed grid")
 
     if kind == "Rigid":
         # The registered FLAIR goes straight into the fusion: same grid, no resampling.
