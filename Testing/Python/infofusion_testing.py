@@ -146,6 +146,30 @@ class MessageCapture:
         return self._window.GetOutput() if not hasattr(self, "text") else self.text
 
 
+def expect_error(check, make, expected, label, kind="ERROR"):
+    """Builds a pipeline with make(), updates it, and checks that the messages it gave (VTK's,
+    or the exception pvpython raises for a domain violation) contain `expected`, and for
+    kind "ERROR" that it produced no output. Prints the message's line; returns the
+    output's number of points."""
+    with MessageCapture() as capture:
+        try:
+            proxy = make()
+            proxy.UpdatePipeline()
+            output = fetch_image(proxy)
+            points = output.GetNumberOfPoints() if output is not None else 0
+        except Exception as error:  # pvpython raises for domain violations
+            capture.python_error = str(error)
+            points = 0
+    text = capture.output + getattr(capture, "python_error", "")
+    check.check(expected.lower() in text.lower(),
+                f"{label}: message contains {expected!r}; got: {text.strip()[:400]!r}")
+    if kind == "ERROR":
+        check.check(points == 0, f"{label}: no output produced")
+    lines = [line for line in text.splitlines() if expected.lower() in line.lower()]
+    print(f"{label}: {lines[0].strip() if lines else '(no message)'}")
+    return points
+
+
 def image_source(values, dims, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), name="values",
                  components=1, direction=None):
     """A pipeline source producing a vtkImageData with the given point array (numpy)."""

@@ -4,8 +4,8 @@ import os
 
 import numpy as np
 
-from infofusion_testing import (Checker, MessageCapture, fetch_image, image_source, load_plugin,
-                                parse_args)
+from infofusion_testing import (Checker, MessageCapture, expect_error, fetch_image, image_source,
+                                load_plugin, parse_args)
 
 args = parse_args()
 simple = load_plugin(args, globals())
@@ -17,44 +17,23 @@ good_a = image_source(rng.normal(size=dims[::-1]).astype(np.float32), dims, name
 good_b = image_source(rng.normal(size=dims[::-1]).astype(np.float32), dims, name="b")
 
 
-def expect_error(make, expected, label, kind="ERROR"):
-    """Builds a pipeline with make(), updates it, and checks the captured messages."""
-    with MessageCapture() as capture:
-        try:
-            proxy = make()
-            proxy.UpdatePipeline()
-            output = fetch_image(proxy)
-            points = output.GetNumberOfPoints() if output is not None else 0
-        except Exception as error:  # pvpython raises for domain violations
-            capture.python_error = str(error)
-            points = 0
-    text = capture.output + getattr(capture, "python_error", "")
-    found = expected.lower() in text.lower()
-    check.check(found, f"{label}: message contains {expected!r}; got: {text.strip()[:400]!r}")
-    if kind == "ERROR":
-        check.check(points == 0, f"{label}: no output produced")
-    lines = [line for line in text.splitlines() if expected.lower() in line.lower()]
-    print(f"{label}: {lines[0].strip() if lines else '(no message)'}")
-    return points
-
-
 for filter_name in ("InformationFusion", "InformationMeasures"):
     make = globals()[filter_name]
-    expect_error(lambda: make(InputA=good_a), "has 0 connections", f"{filter_name}, input B missing")
-    expect_error(lambda: make(InputA=good_a, InputB=good_b, Bins=1), "from 2 to 4096",
+    expect_error(check, lambda: make(InputA=good_a), "has 0 connections", f"{filter_name}, input B missing")
+    expect_error(check, lambda: make(InputA=good_a, InputB=good_b, Bins=1), "from 2 to 4096",
                  f"{filter_name}, Bins = 1")
-    expect_error(lambda: make(InputA=good_a, InputB=good_b, Bins=5000), "from 2 to 4096",
+    expect_error(check, lambda: make(InputA=good_a, InputB=good_b, Bins=5000), "from 2 to 4096",
                  f"{filter_name}, Bins = 5000")
     vector = image_source(rng.normal(size=(np.prod(dims), 3)), dims, name="vec", components=3)
-    expect_error(lambda: make(InputA=vector, InputB=good_b), "components", f"{filter_name}, 3-component A")
+    expect_error(check, lambda: make(InputA=vector, InputB=good_b), "components", f"{filter_name}, 3-component A")
     empty = image_source(None, (0, 0, 0))
-    expect_error(lambda: make(InputA=good_a, InputB=empty), "empty image", f"{filter_name}, empty B")
+    expect_error(check, lambda: make(InputA=good_a, InputB=empty), "empty image", f"{filter_name}, empty B")
     nan = image_source(np.full(dims[::-1], np.nan, dtype=np.float32), dims, name="nan")
-    expect_error(lambda: make(InputA=nan, InputB=good_b), "no valid voxel", f"{filter_name}, all-NaN A")
+    expect_error(check, lambda: make(InputA=nan, InputB=good_b), "no valid voxel", f"{filter_name}, all-NaN A")
     far = image_source(rng.normal(size=dims[::-1]).astype(np.float32), dims, origin=(1000, 0, 0), name="far")
-    expect_error(lambda: make(InputA=good_a, InputB=far), "do not overlap", f"{filter_name}, non-overlapping grids")
+    expect_error(check, lambda: make(InputA=good_a, InputB=far), "do not overlap", f"{filter_name}, non-overlapping grids")
     constant = image_source(np.full(dims[::-1], 3.0, dtype=np.float32), dims, name="constant")
-    points = expect_error(lambda: make(InputA=constant, InputB=good_b), "constant",
+    points = expect_error(check, lambda: make(InputA=constant, InputB=good_b), "constant",
                           f"{filter_name}, constant A (a warning; the output is still defined)", kind="WARNING")
     check.check(points == np.prod(dims), f"{filter_name}, constant A: the output is produced")
 
@@ -93,12 +72,12 @@ left = image_source(head, big, name="left")
 inside = np.zeros(dims[::-1], np.float32)
 inside[2:6, 3:7, 4:8] = 50.0 + rng.normal(size=(4, 4, 4))
 right = image_source(inside, dims, origin=(12, 0, 0), name="right")
-points = expect_error(lambda: InformationFusion(InputA=left, InputB=right), "foreground voxels inside the overlap",  # noqa: F821
+points = expect_error(check, lambda: InformationFusion(InputA=left, InputB=right), "foreground voxels inside the overlap",  # noqa: F821
                       "no foreground overlap (a warning; the output is still defined)", kind="WARNING")
 check.check(points == np.prod(big), "no foreground overlap: the output is produced")
 
 # A threshold set while the automatic threshold is on is reported, not silently ignored.
-points = expect_error(lambda: InformationFusion(InputA=good_a, InputB=good_b, Strategy="MILTT",  # noqa: F821
+points = expect_error(check, lambda: InformationFusion(InputA=good_a, InputB=good_b, Strategy="MILTT",  # noqa: F821
                                                 AutomaticThreshold=1, Threshold=2.5),
                       "Threshold = 2.5 is not used", "Threshold set under AutomaticThreshold (a warning)",
                       kind="WARNING")
@@ -109,7 +88,7 @@ with MessageCapture() as capture:
 check.check("is not used" not in capture.output, "Threshold with AutomaticThreshold off: no warning")
 
 # An unknown strategy: the enumeration domain refuses it in pvpython ...
-expect_error(lambda: InformationFusion(InputA=good_a, InputB=good_b, Strategy="MAXENT"),  # noqa: F821
+expect_error(check, lambda: InformationFusion(InputA=good_a, InputB=good_b, Strategy="MAXENT"),  # noqa: F821
              "MAXENT", "unknown strategy string")
 # (SetStrategyName on the VTK class is covered by the C++ test TestFusionFilters.)
 
@@ -124,13 +103,13 @@ def open_missing():
     return reader
 
 
-expect_error(open_missing, "does_not_exist", "missing file")
+expect_error(check, open_missing, "does_not_exist", "missing file")
 if check.has_data(args, "truncated .nii.gz", "stroke_T1.nii.gz"):
     truncated = os.path.join(args.output, "cut5000.nii.gz")  # the name must not contain the expected word
     with open(os.path.join(args.data, "stroke_T1.nii.gz"), "rb") as f:
         head = f.read(5000)
     with open(truncated, "wb") as f:
         f.write(head)
-    expect_error(lambda: simple.OpenDataFile(truncated), "truncated", "truncated .nii.gz")
+    expect_error(check, lambda: simple.OpenDataFile(truncated), "truncated", "truncated .nii.gz")
 
 check.close()

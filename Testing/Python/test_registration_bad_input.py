@@ -1,7 +1,7 @@
 """Bad inputs to MultimodalRegistration: a clear error message, no output, no crash."""
 import numpy as np
 
-from infofusion_testing import (Checker, MessageCapture, fetch_image, image_source, load_plugin,
+from infofusion_testing import (Checker, expect_error, fetch_image, image_source, load_plugin,
                                 parse_args)
 
 args = parse_args()
@@ -23,48 +23,30 @@ fixed = image_source(blob(dims), dims, name="fixed")
 moving = image_source(blob(dims, 1.5), dims, name="moving")
 
 
-def expect_error(make, expected, label):
-    with MessageCapture() as capture:
-        try:
-            proxy = make()
-            proxy.UpdatePipeline()
-            output = fetch_image(proxy)
-            points = output.GetNumberOfPoints() if output is not None else 0
-        except Exception as error:  # pvpython raises for some property errors
-            capture.python_error = str(error)
-            points = 0
-    text = capture.output + getattr(capture, "python_error", "")
-    check.check(expected.lower() in text.lower(),
-                f"{label}: message contains {expected!r}; got: {text.strip()[:400]!r}")
-    check.check(points == 0, f"{label}: no output produced")
-    lines = [line for line in text.splitlines() if expected.lower() in line.lower()]
-    print(f"{label}: {lines[0].strip() if lines else '(no message)'}")
-
-
 R = MultimodalRegistration  # noqa: F821 (LoadPlugin put it in globals)
 fast = dict(Levels=1, Iterations=5, SamplingPercentage=50.0)
 
 far = image_source(blob(dims), dims, origin=(1000.0, 0.0, 0.0), name="far")
-expect_error(lambda: R(FixedImage=fixed, MovingImage=far, Initialization="None", **fast),
+expect_error(check, lambda: R(FixedImage=fixed, MovingImage=far, Initialization="None", **fast),
              "do not overlap", "no overlap after initialization")
 flat = image_source(rng.normal(size=(1, 20, 24)).astype(np.float32), (24, 20, 1), name="slice")
-expect_error(lambda: R(FixedImage=fixed, MovingImage=flat, **fast), "3-D volume", "2-D moving image")
-expect_error(lambda: R(FixedImage=flat, MovingImage=moving, **fast), "3-D volume", "2-D fixed image")
+expect_error(check, lambda: R(FixedImage=fixed, MovingImage=flat, **fast), "3-D volume", "2-D moving image")
+expect_error(check, lambda: R(FixedImage=flat, MovingImage=moving, **fast), "3-D volume", "2-D fixed image")
 empty = image_source(None, (0, 0, 0))
-expect_error(lambda: R(FixedImage=fixed, MovingImage=empty, **fast), "empty", "empty moving image")
-expect_error(lambda: R(FixedImage=empty, MovingImage=moving, **fast), "empty", "empty fixed image")
+expect_error(check, lambda: R(FixedImage=fixed, MovingImage=empty, **fast), "empty", "empty moving image")
+expect_error(check, lambda: R(FixedImage=empty, MovingImage=moving, **fast), "empty", "empty fixed image")
 constant = image_source(np.full(dims[::-1], 7.0, dtype=np.float32), dims, name="constant")
-expect_error(lambda: R(FixedImage=fixed, MovingImage=constant, **fast), "constant",
+expect_error(check, lambda: R(FixedImage=fixed, MovingImage=constant, **fast), "constant",
              "constant moving image")
 nan = image_source(np.full(dims[::-1], np.nan, dtype=np.float32), dims, name="nan")
-expect_error(lambda: R(FixedImage=fixed, MovingImage=nan, **fast), "no finite voxel",
+expect_error(check, lambda: R(FixedImage=fixed, MovingImage=nan, **fast), "no finite voxel",
              "all-NaN moving image")
 vector = image_source(rng.normal(size=(int(np.prod(dims)), 3)), dims, name="vec", components=3)
-expect_error(lambda: R(FixedImage=fixed, MovingImage=vector, **fast), "components",
+expect_error(check, lambda: R(FixedImage=fixed, MovingImage=vector, **fast), "components",
              "3-component moving image")
-expect_error(lambda: R(FixedImage=fixed, MovingImage=moving, Levels=1, Iterations=5,
+expect_error(check, lambda: R(FixedImage=fixed, MovingImage=moving, Levels=1, Iterations=5,
                        SamplingPercentage=0.0), "SamplingPercentage", "SamplingPercentage = 0")
-expect_error(lambda: R(FixedImage=fixed), "connections", "moving image missing")
+expect_error(check, lambda: R(FixedImage=fixed), "connections", "moving image missing")
 
 # And the good pair still registers after all that.
 good = R(FixedImage=fixed, MovingImage=moving, Levels=2, Iterations=20, SamplingPercentage=50.0)
