@@ -384,37 +384,12 @@ public:
       const uint64_t w = slots_[i];
       if (w == 0)
       {
-        if (count < kSaturated)
-        {
-          slots_[i] = (count << KeyBits) | key;
-        }
-        else
-        {
-          slots_[i] = (kSaturated << KeyBits) | key;
-          overflow_[key] = count;
-        }
-        if (++size_ > growAt_)
-        {
-          grow();
-        }
+        insertAt(i, key, count);
         return;
       }
       if ((w & kKeyMask) == key)
       {
-        const uint64_t c = w >> KeyBits;
-        if (c != kSaturated && count < kSaturated - c)
-        {
-          slots_[i] = w + (count << KeyBits);
-        }
-        else
-        {
-          if (c != kSaturated)
-          {
-            slots_[i] = (kSaturated << KeyBits) | key;
-            overflow_[key] = c;
-          }
-          overflow_[key] += count;
-        }
+        addAt(i, w, count);
         return;
       }
       i = (i + 1) & mask_;
@@ -472,6 +447,44 @@ public:
   }
 
 private:
+  /// A new key in the empty slot i; a count that does not fit the field saturates it and
+  /// lives in overflow_.
+  void insertAt(uint64_t i, uint64_t key, uint64_t count)
+  {
+    if (count < kSaturated)
+    {
+      slots_[i] = (count << KeyBits) | key;
+    }
+    else
+    {
+      slots_[i] = (kSaturated << KeyBits) | key;
+      overflow_[key] = count;
+    }
+    if (++size_ > growAt_)
+    {
+      grow();
+    }
+  }
+
+  /// Adds `count` to the key held in slot i (word w); a sum that does not fit the field
+  /// saturates it and moves to overflow_.
+  void addAt(uint64_t i, uint64_t w, uint64_t count)
+  {
+    const uint64_t c = w >> KeyBits;
+    if (c != kSaturated && count < kSaturated - c)
+    {
+      slots_[i] = w + (count << KeyBits);
+      return;
+    }
+    const uint64_t key = w & kKeyMask;
+    if (c != kSaturated)
+    {
+      slots_[i] = (kSaturated << KeyBits) | key;
+      overflow_[key] = c;
+    }
+    overflow_[key] += count;
+  }
+
   void reset(int log2Capacity)
   {
     log2Capacity = std::max(log2Capacity, 4);
