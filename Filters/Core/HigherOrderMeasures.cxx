@@ -377,6 +377,48 @@ void mapBox(const BlockHistogram::Tables& tables,
   BoxMapper<OuterIsZ>(tables, bins, shape).map(a0, a1, erMap, eeMap);
 }
 
+/// One box of the thread split, mapped along its outer axis.
+void mapOneBox(const BlockHistogram::Tables& tables,
+  const uint16_t* bins,
+  const GridShape& shape,
+  const Box& box,
+  bool outerIsZ,
+  float* erMap,
+  float* eeMap)
+{
+  if (outerIsZ)
+  {
+    mapBox<true>(tables, bins, shape, box.z0, box.z1, erMap, eeMap);
+  }
+  else
+  {
+    mapBox<false>(tables, bins, shape, box.y0, box.y1, erMap, eeMap);
+  }
+}
+
+/// Both maps (either may be null), box by box in parallel.
+void mapBoxes(const BlockHistogram::Tables& tables,
+  const uint16_t* bins,
+  const GridShape& shape,
+  float* erMap,
+  float* eeMap)
+{
+  // splitBoxes cuts along the longer of y and z: that is the outer axis of every box.
+  const std::vector<Box> boxes = detail::splitBoxes(shape, threadCount());
+  const bool outerIsZ = shape.nz >= shape.ny;
+  parallelFor(
+    0,
+    static_cast<int64_t>(boxes.size()),
+    [&](int64_t b, int64_t e, int)
+    {
+      for (int64_t c = b; c < e; ++c)
+      {
+        mapOneBox(tables, bins, shape, boxes[c], outerIsZ, erMap, eeMap);
+      }
+    },
+    1);
+}
+
 void checkMatch(const QuantizedModel& model,
   const GridShape& shape,
   const BlockHistogram& histogram)
@@ -423,30 +465,7 @@ void computeHigherOrderMaps(const QuantizedModel& model,
   const BlockHistogram::Tables& tables = histogram.tables();
   if (entropyRateMap || erasureEntropyMap)
   {
-    // splitBoxes cuts along the longer of y and z: that is the outer axis of every box.
-    const std::vector<Box> boxes = detail::splitBoxes(shape, threadCount());
-    const bool outerIsZ = shape.nz >= shape.ny;
-    parallelFor(
-      0,
-      static_cast<int64_t>(boxes.size()),
-      [&](int64_t b, int64_t e, int)
-      {
-        for (int64_t c = b; c < e; ++c)
-        {
-          const Box& box = boxes[c];
-          if (outerIsZ)
-          {
-            mapBox<true>(
-              tables, model.bins.data(), shape, box.z0, box.z1, entropyRateMap, erasureEntropyMap);
-          }
-          else
-          {
-            mapBox<false>(
-              tables, model.bins.data(), shape, box.y0, box.y1, entropyRateMap, erasureEntropyMap);
-          }
-        }
-      },
-      1);
+    mapBoxes(tables, model.bins.data(), shape, entropyRateMap, erasureEntropyMap);
   }
   if (globals)
   {
