@@ -45,15 +45,19 @@ def channel_maps(qa, qb, bins):
     p = joint / joint.sum()
     pa, pb = p.sum(axis=1), p.sum(axis=0)
 
-    def per_row(pj, marg_other):
-        ce = np.full(pj.shape[0], np.nan)
-        mi = np.full(pj.shape[0], np.nan)
+    def conditional_rows(pj):
+        """Each non-empty row i of pj as (i, p(.|i), where p(.|i) > 0)."""
         for i in range(pj.shape[0]):
             row = pj[i]
             if row.sum() == 0:
                 continue
             cond = row / row.sum()
-            nz = cond > 0
+            yield i, cond, cond > 0
+
+    def per_row(pj, marg_other):
+        ce = np.full(pj.shape[0], np.nan)
+        mi = np.full(pj.shape[0], np.nan)
+        for i, cond, nz in conditional_rows(pj):
             ce[i] = -np.sum(cond[nz] * np.log2(cond[nz]))
             mi[i] = np.sum(cond[nz] * np.log2(cond[nz] / marg_other[nz]))
         return ce, mi
@@ -76,12 +80,7 @@ def channel_maps(qa, qb, bins):
 
     def specific3(pj, i2_other):
         out = np.full(pj.shape[0], np.nan)
-        for i in range(pj.shape[0]):
-            row = pj[i]
-            if row.sum() == 0:
-                continue
-            cond = row / row.sum()
-            nz = cond > 0
+        for i, cond, nz in conditional_rows(pj):
             out[i] = np.sum(cond[nz] * i2_other[nz])
         return out
 
