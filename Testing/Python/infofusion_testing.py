@@ -170,6 +170,19 @@ def expect_error(check, make, expected, label, kind="ERROR"):
     return points
 
 
+def check_same_hashes(check, where, got, expected, got_name, expected_name):
+    """Checks that the output hashed in `got` ({array name: hash}, from `got_name`) has the
+    arrays of `expected` (from `expected_name`) and the same hash for each. Returns how many
+    hashes it compared."""
+    check.check(sorted(got) == sorted(expected),
+                f"{where}: {got_name} gives the arrays {sorted(got)}, {expected_name} {sorted(expected)}")
+    for name in sorted(expected):
+        check.check(got.get(name) == expected[name],
+                    f"{where} {name}: {got_name} gives {got.get(name)} where {expected_name} gives "
+                    f"{expected[name]}")
+    return len(expected)
+
+
 def image_source(values, dims, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), name="values",
                  components=1, direction=None):
     """A pipeline source producing a vtkImageData with the given point array (numpy)."""

@@ -13,7 +13,7 @@ import os
 import numpy as np
 
 import infofusion_rules as rules
-from infofusion_testing import Checker, fetch_image, load_plugin, parse_args
+from infofusion_testing import Checker, check_same_hashes, fetch_image, load_plugin, parse_args
 
 args = parse_args()
 simple = load_plugin(args, globals())
@@ -72,14 +72,8 @@ for label, (a, b) in datasets.items():
         first = results[(1, 0, strategy)]
         check.check(len(first) >= 8, f"{label} {strategy}: only {len(first)} arrays hashed")
         for threads, run in runs[1:]:
-            other = results[(threads, run, strategy)]
-            check.check(sorted(other) == sorted(first),
-                        f"{label} {strategy}: the arrays differ at {threads} threads, run {run}")
-            for name in sorted(first):
-                compared += 1
-                check.check(other.get(name) == first[name],
-                            f"{label} {strategy} {name}: {threads} threads, run {run} gives "
-                            f"{other.get(name)} where 1 thread, run 0 gives {first[name]}")
+            compared += check_same_hashes(check, f"{label} {strategy}", results[(threads, run, strategy)],
+                                          first, f"{threads} threads, run {run}", "1 thread, run 0")
         print(f"{label} {strategy}: {len(first)} arrays, identical over "
               f"{', '.join(f'{t} thread(s) run {r}' for t, r in runs)}")
         for name in sorted(first):

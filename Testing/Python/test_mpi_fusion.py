@@ -21,7 +21,7 @@ import subprocess
 import sys
 import time
 
-from infofusion_testing import Checker, fetch_image, parse_args
+from infofusion_testing import Checker, check_same_hashes, fetch_image, parse_args
 import infofusion_rules as rules
 
 # (label, ranks, dataset): dataset is "stroke", "wavelet" or phantom dimensions.
@@ -201,14 +201,8 @@ def main():
                 continue
             reader = simple.OpenDataFile(path)
             gathered = fetch_image(reader)
-            mine, theirs = hashes(serial), hashes(gathered)
-            check.check(sorted(mine) == sorted(theirs),
-                        f"{label} {strategy}: arrays {sorted(theirs)} instead of {sorted(mine)}")
-            for name in sorted(mine):
-                compared += 1
-                check.check(theirs.get(name) == mine[name],
-                            f"{label} {strategy} {name}: the {ranks}-rank output differs from "
-                            f"the serial one ({theirs.get(name)} vs {mine[name]})")
+            compared += check_same_hashes(check, f"{label} {strategy}", hashes(gathered), hashes(serial),
+                                          f"the {ranks}-rank output", "the serial one")
             serial_fields, gathered_fields = fields(serial), fields(gathered)
             for name, value in serial_fields.items():
                 compared += 1
