@@ -205,6 +205,39 @@ def voxels(image, name):
     return point_array(image, name).reshape(nz, ny, nx)
 
 
+def open_image(simple, check, label, path, proxy="MedicalImageReader"):
+    """Opens `path` with OpenDataFile, checks that it picks `proxy`, and returns its output."""
+    from infofusion_testing import fetch_image
+
+    reader = simple.OpenDataFile(path)
+    check.check(reader is not None and reader.GetXMLName() == proxy,
+                f"{label}: OpenDataFile picks {proxy}, not {reader.GetXMLName() if reader else None}")
+    return fetch_image(reader)
+
+
+def check_volume(check, label, image, array_name, dims, dtype, spacing, origin, direction,
+                 atol=(1e-6, 1e-5, 1e-6)):
+    """Checks an image read back against what was written: its dimensions, its spacing,
+    origin and direction to within atol (one tolerance each), and the type of its array
+    `array_name`. Returns that array as [z, y, x], or None (a failed check) when there is
+    none."""
+    got_dims, got_spacing, got_origin, got_direction = geometry(image)
+    check.check(got_dims == tuple(dims), f"{label}: dimensions {got_dims}, expected {tuple(dims)}")
+    check.check(np.allclose(got_spacing, spacing, atol=atol[0]),
+                f"{label}: spacing {got_spacing}, expected {spacing}")
+    check.check(np.allclose(got_origin, origin, atol=atol[1]),
+                f"{label}: origin {got_origin}, expected {origin}")
+    check.check(np.allclose(got_direction, direction, atol=atol[2]),
+                f"{label}: direction {got_direction.tolist()}, expected {np.asarray(direction).tolist()}")
+    try:
+        got = voxels(image, array_name)
+    except KeyError as error:
+        check.check(False, f"{label}: {error}")
+        return None
+    check.check(got.dtype == dtype, f"{label}: type {got.dtype}, expected {np.dtype(dtype)}")
+    return got
+
+
 # --- Inputs that must fail: child pvpython runs, so that a crash is seen as one ---------
 
 CHILD_FLAG = "--reader-child"

@@ -6,8 +6,8 @@ import shutil
 
 import numpy as np
 
-from infofusion_testing import Checker, fetch_image, load_plugin, parse_args
-from infofusion_reader import geometry, voxels
+from infofusion_testing import Checker, load_plugin, parse_args
+from infofusion_reader import check_volume, open_image
 
 
 def extra(parser):
@@ -33,27 +33,13 @@ values = (100 * k + 10 * j + i - 250).astype(np.int16)
 
 
 def check_series(label, path, array_name, slices, offset=0, proxy="MedicalImageReader"):
-    reader = simple.OpenDataFile(path)
-    check.check(reader is not None and reader.GetXMLName() == proxy,
-                f"{label}: OpenDataFile picks {proxy}, not {reader and reader.GetXMLName()}")
-    image = fetch_image(reader)
-    got_dims, got_spacing, got_origin, got_direction = geometry(image)
-    check.check(got_dims == (dims[0], dims[1], slices), f"{label}: dimensions {got_dims}")
-    check.check(np.allclose(got_spacing, spacing, atol=1e-4),
-                f"{label}: spacing {got_spacing}, expected {spacing}")
-    check.check(np.allclose(got_origin, origin, atol=1e-4),
-                f"{label}: origin {got_origin}, expected {origin}")
-    check.check(np.allclose(got_direction, direction, atol=1e-5),
-                f"{label}: direction {got_direction.tolist()}, expected {direction.tolist()}")
-    try:
-        got = voxels(image, array_name)
-    except KeyError as error:
-        check.check(False, f"{label}: {error}")
-        return
-    check.check(got.dtype == np.int16, f"{label}: int16 voxels, got {got.dtype}")
-    check.check(np.array_equal(got, values[:slices] + offset),
-                f"{label}: values in slice-position order (first voxel of each slice: "
-                f"{got[:, 0, 0].tolist()})")
+    image = open_image(simple, check, label, path, proxy)
+    got = check_volume(check, label, image, array_name, (dims[0], dims[1], slices), np.int16,
+                       spacing, origin, direction, atol=(1e-4, 1e-4, 1e-5))
+    if got is not None:
+        check.check(np.array_equal(got, values[:slices] + offset),
+                    f"{label}: values in slice-position order (first voxel of each slice: "
+                    f"{got[:, 0, 0].tolist()})")
 
 
 series = os.path.join(args.dicom, "series")

@@ -4,8 +4,8 @@ import os
 
 import numpy as np
 
-from infofusion_testing import Checker, fetch_image, load_plugin, parse_args, require_data
-from infofusion_reader import geometry, nifti_lps_geometry, read_nifti, voxels
+from infofusion_testing import Checker, load_plugin, parse_args, require_data
+from infofusion_reader import geometry, nifti_lps_geometry, open_image, read_nifti, voxels
 
 args = parse_args()
 require_data(args, "stroke_T1.nii.gz",
@@ -20,10 +20,7 @@ check = Checker()
 
 def open_volume(name):
     path = os.path.join(args.data, name + ".nii.gz")
-    reader = simple.OpenDataFile(path)
-    check.check(reader is not None and reader.GetXMLName() == "MedicalImageReader",
-                f"{name}: OpenDataFile picks the MedicalImageReader")
-    image = fetch_image(reader)
+    image = open_image(simple, check, name, path)
     header, raw = read_nifti(path)
     return image, header, raw
 

@@ -7,7 +7,7 @@ import os
 import numpy as np
 
 from infofusion_testing import Checker, fetch_image, load_plugin, parse_args
-from infofusion_reader import (geometry, rotation, voxels, write_metaimage, write_nifti,
+from infofusion_reader import (check_volume, open_image, rotation, write_metaimage, write_nifti,
                                write_nrrd)
 
 args = parse_args()
@@ -23,32 +23,14 @@ direction = rotation(25.0, -40.0)
 assert abs(np.linalg.det(direction) - 1.0) < 1e-12
 
 
-def read_back(path):
-    reader = simple.OpenDataFile(path)
-    name = os.path.basename(path)
-    check.check(reader is not None and reader.GetXMLName() == "MedicalImageReader",
-                f"{name}: OpenDataFile picks the MedicalImageReader, not "
-                f"{reader.GetXMLName() if reader else None}")
-    return fetch_image(reader)
-
-
 def expect(path, values, array_name, spacing=spacing, origin=origin, direction=direction):
     name = os.path.basename(path)
-    image = read_back(path)
-    dims, got_spacing, got_origin, got_direction = geometry(image)
-    check.check(dims == values.shape[::-1], f"{name}: dimensions {dims}")
-    check.check(np.allclose(got_spacing, spacing, atol=1e-6), f"{name}: spacing {got_spacing}")
-    check.check(np.allclose(got_origin, origin, atol=1e-5), f"{name}: origin {got_origin}")
-    check.check(np.allclose(got_direction, direction, atol=1e-6),
-                f"{name}: direction {got_direction.tolist()} vs {np.asarray(direction).tolist()}")
-    try:
-        got = voxels(image, array_name)
-    except KeyError as error:
-        check.check(False, f"{name}: {error}")
-        return
-    check.check(got.dtype == values.dtype, f"{name}: type {got.dtype}, expected {values.dtype}")
-    check.check(got.shape == values.shape and np.allclose(got, values, atol=1e-4),
-                f"{name}: values differ (max {np.abs(got.astype(float) - values).max()})")
+    image = open_image(simple, check, name, path)
+    got = check_volume(check, name, image, array_name, values.shape[::-1], values.dtype, spacing,
+                       origin, direction)
+    if got is not None:
+        check.check(got.shape == values.shape and np.allclose(got, values, atol=1e-4),
+                    f"{name}: values differ (max {np.abs(got.astype(float) - values).max()})")
 
 
 out = args.output
