@@ -4,6 +4,7 @@
 # libqt5opengl5-dev and libboost-dev: the InfoFusionWorkspace GUI plugin (Plugin/Workspace) links
 # ParaView's Qt components, whose link interfaces name Qt5::OpenGL and Boost::boost.
 # clang and libclang-rt-14-dev: scripts/sanitize.sh's libFuzzer targets (Testing/Fuzz).
+# x11-apps: xwd, the whole-window screen captures of Gui.FirstHour (Testing/Python/gui_first_hour).
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
@@ -16,7 +17,7 @@ packages=(
   libexpat1-dev libfreetype-dev libjpeg-dev libpng-dev libtiff-dev libxml2-dev liblzma-dev
   libdouble-conversion-dev libgl2ps-dev libgdal-dev libeigen3-dev libjsoncpp-dev
   libpugixml-dev libcgns-dev python3-dev libgl-dev libxt-dev libtbb-dev libsdl2-dev
-  zlib1g-dev xvfb xauth x11-utils libgl1-mesa-dri openmpi-bin
+  zlib1g-dev xvfb xauth x11-utils x11-apps libgl1-mesa-dri openmpi-bin
   clang libclang-rt-14-dev
 )
 missing=()
