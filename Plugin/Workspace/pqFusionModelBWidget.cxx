@@ -62,9 +62,9 @@ pqFusionModelBWidget::pqFusionModelBWidget(
   vtkSMProxy* proxy, vtkSMPropertyGroup* group, QWidget* parent)
   : Superclass(proxy, parent)
   , Connector(vtkEventQtSlotConnect::New())
+  , LutConnector(vtkEventQtSlotConnect::New())
 {
   Q_UNUSED(group);
-  this->setShowLabel(false);
   this->setChangeAvailableAsChangeFinished(true);
 
   auto layout = new QVBoxLayout(this);
@@ -105,6 +105,7 @@ pqFusionModelBWidget::pqFusionModelBWidget(
 pqFusionModelBWidget::~pqFusionModelBWidget()
 {
   this->Connector->Delete();
+  this->LutConnector->Delete();
 }
 
 //-----------------------------------------------------------------------------
@@ -152,25 +153,39 @@ void pqFusionModelBWidget::updateState()
   const QString name = this->arrayNameB();
   vtkSMProxy* lut = vtkSMPropertyHelper(repr, "LookupTableB").GetAsProxy();
   vtkSMProxy* sof = vtkSMPropertyHelper(repr, "ScalarOpacityFunctionB").GetAsProxy();
-  QString text = name.isEmpty() ? tr("Model B: no array (the input is not an Information "
-                                     "Fusion output; set FusionArrayB).")
+  QString text = name.isEmpty() ? tr("No array for model B: the input is not an Information "
+                                     "Fusion output; set Fusion Array B.")
                                 : tr("Model B: %1.").arg(name);
   double range[2];
   if (lut && ControlPointRange(lut, range))
   {
+    // ParaView registers the per-array map of X as "X.PVLookupTable".
     vtkSMSessionProxyManager* pxm = repr->GetSessionProxyManager();
     const char* registered = pxm ? pxm->GetProxyName("lookup_tables", lut) : nullptr;
-    text += tr(" Colour map %1 over [%2, %3]")
-              .arg(registered ? QString::fromUtf8(registered) : tr("(unregistered)"))
-              .arg(pqCoreUtilities::number(range[0]))
-              .arg(pqCoreUtilities::number(range[1]));
-    text += sof ? tr(", with its opacity.") : tr("; opacity unset (a linear ramp).");
+    const QString perArray = name + ".PVLookupTable";
+    const QString which = !registered ? tr("an unregistered colour map")
+      : QString::fromUtf8(registered) == perArray
+      ? tr("%1's colour map").arg(name)
+      : tr("colour map %1").arg(QString::fromUtf8(registered));
+    text += tr(" Drawn with %1 over [%2, %3]%4")
+              .arg(which)
+              .arg(QString::number(range[0], 'g', 4))
+              .arg(QString::number(range[1], 'g', 4))
+              .arg(sof ? tr(", and its opacity.") : tr("; opacity unset (a linear ramp)."));
   }
   else
   {
     text += tr(" Transfer functions unset: a grey ramp and a linear opacity over B's range.");
   }
   this->Description->setText(text);
+  // Follow the map's range (the editor's rescales); queued, since this slot may be the
+  // one the connection calls.
+  this->LutConnector->Disconnect();
+  if (lut && lut->GetProperty("RGBPoints"))
+  {
+    this->LutConnector->Connect(lut->GetProperty("RGBPoints"), vtkCommand::ModifiedEvent, this,
+      SLOT(updateState()), nullptr, 0.0, Qt::QueuedConnection);
+  }
   this->EditButton->setEnabled(!name.isEmpty());
   this->RescaleButton->setEnabled(!name.isEmpty() && (lut || sof));
 }

@@ -68,7 +68,8 @@ private:
   QPushButton* EditButton;
   QPushButton* RescaleButton;
   QPointer<QDialog> Editor;
-  vtkEventQtSlotConnect* Connector;
+  vtkEventQtSlotConnect* Connector;    // the representation's B properties
+  vtkEventQtSlotConnect* LutConnector; // the range of B's colour map in use (queued)
 };
 
 #endif
