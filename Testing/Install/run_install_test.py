@@ -20,13 +20,14 @@ import glob
 import json
 import os
 import shutil
-import socket
 import subprocess
 import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CHILD = os.path.join(HERE, "installed_plugins_check.py")
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "Python"))
+from infofusion_pvserver import free_port, start_pvserver, stop_pvserver  # noqa: E402
 PLUGINS = ("InfoFusion", "InfoFusionWorkspace")
 
 parser = argparse.ArgumentParser()
@@ -149,37 +150,18 @@ run_case("pvpython with PV_PLUGIN_CONFIG_FILE", pvpython,
          clean_environment(PV_PLUGIN_CONFIG_FILE=conf))
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("localhost", 0))
-        return s.getsockname()[1]
-
-
 port = free_port()
 server_log = open(os.path.join(output, "pvserver.log"), "w")
-server = subprocess.Popen([args.pvserver, f"--server-port={port}", "--force-offscreen-rendering"],
-                          env=clean_environment(PV_PLUGIN_PATH=plugin_dir), cwd=output,
-                          stdout=server_log, stderr=subprocess.STDOUT)
+server, listening = start_pvserver([args.pvserver, f"--server-port={port}", "--force-offscreen-rendering"],
+                                   port, server_log, env=clean_environment(PV_PLUGIN_PATH=plugin_dir),
+                                   cwd=output)
 try:
-    deadline = time.time() + 60
-    listening = False
-    while time.time() < deadline and server.poll() is None and not listening:
-        try:
-            with socket.create_connection(("localhost", port), timeout=1):
-                listening = True
-        except OSError:
-            time.sleep(0.2)
     check(listening, f"pvserver listens on port {port}")
     if listening:
         run_case("pvserver with PV_PLUGIN_PATH, pvpython client", pvpython,
                  clean_environment(PV_PLUGIN_PATH=plugin_dir, INFOFUSION_SERVER_PORT=str(port)))
 finally:
-    if server.poll() is None:
-        server.terminate()
-        try:
-            server.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            server.kill()
+    stop_pvserver(server)
     server_log.close()
 
 gui = [args.xvfb_run, args.paraview, "--dr", f"--script={CHILD}", "--exit"]

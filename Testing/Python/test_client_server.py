@@ -6,39 +6,24 @@ Run by ctest under a private Xvfb (the server renders). The test starts its own 
 on a free port and stops it at the end.
 """
 import os
-import socket
-import subprocess
 import sys
-import time
 
 import numpy as np
 
+from infofusion_pvserver import free_port, start_pvserver, stop_pvserver
 from infofusion_testing import Checker, parse_args, point_array
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("localhost", 0))
-        return s.getsockname()[1]
-
-
 def start_server(port, log_path):
-    log = open(log_path, "w")
-    server = subprocess.Popen(
+    server, listening = start_pvserver(
         ["pvserver", f"--server-port={port}", "--force-offscreen-rendering", "--multi-clients"],
-        stdout=log, stderr=subprocess.STDOUT)
-    deadline = time.time() + 60
-    while time.time() < deadline:
-        if server.poll() is not None:
-            raise RuntimeError(f"pvserver exited with {server.returncode}; see {log_path}")
-        try:
-            with socket.create_connection(("localhost", port), timeout=1):
-                pass
-            return server
-        except OSError:
-            time.sleep(0.2)
-    server.kill()
-    raise RuntimeError(f"pvserver did not listen on port {port} within 60 s; see {log_path}")
+        port, open(log_path, "w"))
+    if not listening:
+        exited = server.poll()
+        server.kill()
+        raise RuntimeError(f"pvserver exited with {exited}; see {log_path}" if exited is not None
+                           else f"pvserver did not listen on port {port} within 60 s; see {log_path}")
+    return server
 
 
 def main():
@@ -102,11 +87,7 @@ def main():
                     "both red (A) and green (B) show")
         simple.Disconnect()
     finally:
-        server.terminate()
-        try:
-            server.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            server.kill()
+        stop_pvserver(server)
     check.close()
 
 
