@@ -69,6 +69,24 @@ BackgroundLevel backgroundLevelFromFaces(std::vector<double>& faceValues, double
   return level;
 }
 
+namespace
+{
+/// The valid values of a row that lies wholly on the boundary.
+template <typename T>
+void appendValidRow(
+  const T* row, const uint8_t* rowOverlap, int64_t length, std::vector<double>& out)
+{
+  for (int64_t x = 0; x < length; ++x)
+  {
+    const double value = static_cast<double>(row[x]);
+    if ((!rowOverlap || rowOverlap[x]) && std::isfinite(value))
+    {
+      out.push_back(value);
+    }
+  }
+}
+} // namespace
+
 template <typename T>
 void appendFaceValues(const T* values, const uint8_t* overlap, const GridShape& whole,
   const int64_t local[6], const int64_t box[6], std::vector<double>& out)
@@ -97,16 +115,8 @@ void appendFaceValues(const T* values, const uint8_t* overlap, const GridShape& 
     {
       if (rowOnBoundary(whole, y, z))
       {
-        const T* row = values + at(box[0], y, z);
         const uint8_t* rowOverlap = overlap ? overlap + at(box[0], y, z) : nullptr;
-        for (int64_t x = 0; x < bx; ++x)
-        {
-          const double value = static_cast<double>(row[x]);
-          if ((!rowOverlap || rowOverlap[x]) && std::isfinite(value))
-          {
-            out.push_back(value);
-          }
-        }
+        appendValidRow(values + at(box[0], y, z), rowOverlap, bx, out);
         continue;
       }
       // Inside a row only its two ends lie on the boundary.
@@ -200,6 +210,18 @@ void clearAbove(const T* values, const uint8_t* overlap, int64_t begin, int64_t 
     }
   }
 }
+
+/// A level below the values' type: every valid voxel is above it, so only the voxels
+/// outside the overlap stay low.
+void keepOnlyOutsideOverlap(const uint8_t* overlap, int64_t count, uint8_t* low)
+{
+  parallelFor(0, count, [&](int64_t begin, int64_t end, int) {
+    for (int64_t v = begin; v < end; ++v)
+    {
+      low[v] &= static_cast<uint8_t>(overlap ? overlap[v] == 0 : 0);
+    }
+  }, 1 << 16);
+}
 } // namespace
 
 template <typename T>
@@ -222,13 +244,7 @@ void clearAboveBackgroundLevel(
     }
     if (native.kind == NativeLevel<T>::kAllAbove)
     {
-      // Below the type's range: every valid voxel is above the level.
-      parallelFor(0, count, [&](int64_t begin, int64_t end, int) {
-        for (int64_t v = begin; v < end; ++v)
-        {
-          low[v] &= static_cast<uint8_t>(overlap ? overlap[v] == 0 : 0);
-        }
-      }, 1 << 16);
+      keepOnlyOutsideOverlap(overlap, count, low);
       return;
     }
     parallelFor(0, count, [&](int64_t begin, int64_t end, int) {
@@ -335,90 +351,117 @@ struct RowRuns
     }
   }
 };
-} // namespace
 
-int64_t fillBackgroundFromBoundary(const uint8_t* low, const GridShape& shape, uint8_t* foreground)
+/// The search over the runs for the background: the runs on the grid's boundary, then
+/// every run reached from them, two runs being neighbours when they overlap in x in rows
+/// next to each other in y or z.
+class BackgroundSearch
 {
-  // The background is the connected component of the boundary through low voxels, so it
-  // is found on runs rather than voxels: each row's runs of low voxels (in parallel), then
-  // a search over the runs, two runs being neighbours when they overlap in x in rows next
-  // to each other in y or z. The component does not depend on the order of the search,
-  // and the voxels are written from the runs (in parallel), so the result is the same for
-  // any thread count. All of `low` is read before `foreground` is written (in place is
-  // allowed).
-  const int64_t nx = shape.nx, ny = shape.ny, nz = shape.nz;
-  const int64_t n = shape.voxelCount();
-  if (n == 0)
+public:
+  explicit BackgroundSearch(const RowRuns& rows)
+    : runs_(rows.runs)
+    , first_(rows.first)
+    , reached_(rows.runs.size(), 0)
   {
-    return 0;
   }
-  const RowRuns rows(low, shape);
-  const std::vector<Run>& runs = rows.runs;
-  const std::vector<int64_t>& first = rows.first;
-  std::vector<uint8_t> reached(runs.size(), 0);
-  std::vector<int64_t> stack;
-  auto reach = [&](int64_t run) {
-    if (!reached[static_cast<size_t>(run)])
-    {
-      reached[static_cast<size_t>(run)] = 1;
-      stack.push_back(run);
-    }
-  };
-  for (int64_t z = 0; z < nz; ++z)
+
+  /// The runs with a voxel on the boundary: every run of a row on a y or z face, and the
+  /// runs at either end of the other rows.
+  void reachBoundary(const GridShape& shape)
   {
-    for (int64_t y = 0; y < ny; ++y)
+    for (int64_t z = 0; z < shape.nz; ++z)
     {
-      const int64_t row = y + ny * z;
-      const bool wholeRow = rowOnBoundary(shape, y, z);
-      for (int64_t r = first[static_cast<size_t>(row)]; r < first[static_cast<size_t>(row) + 1]; ++r)
+      for (int64_t y = 0; y < shape.ny; ++y)
       {
-        const Run& run = runs[static_cast<size_t>(r)];
-        if (wholeRow || (hasBoundary(nx) && (run.x0 == 0 || run.x1 == nx)))
-        {
-          reach(r);
-        }
+        this->reachBoundaryRuns(y + shape.ny * z, rowOnBoundary(shape, y, z), shape.nx);
       }
     }
   }
-  // The runs of a neighbouring row that overlap [x0, x1): from the first that ends after
-  // x0 (binary search; runs are sorted and disjoint) while they start before x1.
-  auto reachOverlapping = [&](int64_t row, int32_t x0, int32_t x1) {
-    const auto begin = runs.begin() + first[static_cast<size_t>(row)];
-    const auto end = runs.begin() + first[static_cast<size_t>(row) + 1];
+
+  /// Every run connected to those reached so far.
+  void spread(const GridShape& shape)
+  {
+    const int64_t ny = shape.ny, nz = shape.nz;
+    while (!this->stack_.empty())
+    {
+      const Run run = this->runs_[static_cast<size_t>(this->stack_.back())];
+      this->stack_.pop_back();
+      const int64_t row = run.row, y = row % ny, z = row / ny;
+      if (y > 0)
+      {
+        this->reachOverlapping(row - 1, run.x0, run.x1);
+      }
+      if (y + 1 < ny)
+      {
+        this->reachOverlapping(row + 1, run.x0, run.x1);
+      }
+      if (z > 0)
+      {
+        this->reachOverlapping(row - ny, run.x0, run.x1);
+      }
+      if (z + 1 < nz)
+      {
+        this->reachOverlapping(row + ny, run.x0, run.x1);
+      }
+    }
+  }
+
+  const std::vector<uint8_t>& reached() const { return this->reached_; }
+
+private:
+  void reach(int64_t run)
+  {
+    if (!this->reached_[static_cast<size_t>(run)])
+    {
+      this->reached_[static_cast<size_t>(run)] = 1;
+      this->stack_.push_back(run);
+    }
+  }
+
+  void reachBoundaryRuns(int64_t row, bool wholeRow, int64_t nx)
+  {
+    const int64_t end = this->first_[static_cast<size_t>(row) + 1];
+    for (int64_t r = this->first_[static_cast<size_t>(row)]; r < end; ++r)
+    {
+      const Run& run = this->runs_[static_cast<size_t>(r)];
+      if (wholeRow || (hasBoundary(nx) && (run.x0 == 0 || run.x1 == nx)))
+      {
+        this->reach(r);
+      }
+    }
+  }
+
+  /// The runs of a neighbouring row that overlap [x0, x1): from the first that ends after
+  /// x0 (binary search; runs are sorted and disjoint) while they start before x1.
+  void reachOverlapping(int64_t row, int32_t x0, int32_t x1)
+  {
+    const auto begin = this->runs_.begin() + this->first_[static_cast<size_t>(row)];
+    const auto end = this->runs_.begin() + this->first_[static_cast<size_t>(row) + 1];
     auto it = std::upper_bound(begin, end, x0, [](int32_t x, const Run& r) { return x < r.x1; });
     for (; it != end && it->x0 < x1; ++it)
     {
-      reach(it - runs.begin());
-    }
-  };
-  while (!stack.empty())
-  {
-    const Run run = runs[static_cast<size_t>(stack.back())];
-    stack.pop_back();
-    const int64_t row = run.row, y = row % ny, z = row / ny;
-    if (y > 0)
-    {
-      reachOverlapping(row - 1, run.x0, run.x1);
-    }
-    if (y + 1 < ny)
-    {
-      reachOverlapping(row + 1, run.x0, run.x1);
-    }
-    if (z > 0)
-    {
-      reachOverlapping(row - ny, run.x0, run.x1);
-    }
-    if (z + 1 < nz)
-    {
-      reachOverlapping(row + ny, run.x0, run.x1);
+      this->reach(it - this->runs_.begin());
     }
   }
-  // Chunk counts are integers: the total is the same for any split.
-  const int64_t rowCount = ny * nz;
+
+  const std::vector<Run>& runs_;
+  const std::vector<int64_t>& first_;
+  std::vector<uint8_t> reached_;
+  std::vector<int64_t> stack_;
+};
+
+/// Writes the foreground from the reached runs, rows in parallel; returns its voxel count.
+/// Chunk counts are integers: the total is the same for any split.
+int64_t writeForeground(
+  const RowRuns& rows, const std::vector<uint8_t>& reached, const GridShape& shape, uint8_t* out)
+{
+  const int64_t nx = shape.nx;
+  const int64_t rowCount = shape.ny * shape.nz;
+  const std::vector<Run>& runs = rows.runs;
+  const std::vector<int64_t>& first = rows.first;
   const int64_t minRows = std::max<int64_t>(1, (int64_t(1) << 16) / std::max<int64_t>(1, nx));
   std::vector<int64_t> counts(static_cast<size_t>(parallelChunkCount(rowCount, minRows)), 0);
   parallelFor(0, rowCount, [&](int64_t r0, int64_t r1, int chunk) {
-    uint8_t* out = foreground;
     int64_t background = 0;
     std::fill(out + r0 * nx, out + r1 * nx, uint8_t(1));
     for (int64_t r = first[static_cast<size_t>(r0)]; r < first[static_cast<size_t>(r1)]; ++r)
@@ -438,6 +481,26 @@ int64_t fillBackgroundFromBoundary(const uint8_t* low, const GridShape& shape, u
     count += c;
   }
   return count;
+}
+} // namespace
+
+int64_t fillBackgroundFromBoundary(const uint8_t* low, const GridShape& shape, uint8_t* foreground)
+{
+  // The background is the connected component of the boundary through low voxels, so it
+  // is found on runs rather than voxels: each row's runs of low voxels (in parallel), then
+  // a search over the runs (BackgroundSearch). The component does not depend on the order
+  // of the search, and the voxels are written from the runs (in parallel), so the result
+  // is the same for any thread count. All of `low` is read before `foreground` is written
+  // (in place is allowed).
+  if (shape.voxelCount() == 0)
+  {
+    return 0;
+  }
+  const RowRuns rows(low, shape);
+  BackgroundSearch search(rows);
+  search.reachBoundary(shape);
+  search.spread(shape);
+  return writeForeground(rows, search.reached(), shape, foreground);
 }
 
 template <typename T>
