@@ -109,6 +109,107 @@ inline bool locate(double c, int64_t n, int64_t& i0, double& f)
   return true;
 }
 
+/// Continuous source index c = c0 + A * (x, y, z) of the target voxel (x, y, z), with
+///   A(r, c) = (Ds^-1 Dt)(r, c) * st(c) / ss(r),  c0(r) = (Ds^-1 (ot - os))(r) / ss(r).
+struct IndexMap
+{
+  double A[3][3];
+  double c0[3];
+};
+
+/// `inv` is Ds^-1, the inverse of the source grid's direction.
+IndexMap targetToSourceIndex(
+  const GridGeometry& sourceGrid, const GridGeometry& targetGrid, const double inv[9])
+{
+  IndexMap map;
+  for (int r = 0; r < 3; ++r)
+  {
+    double offset = 0.0;
+    for (int m = 0; m < 3; ++m)
+    {
+      offset += inv[3 * r + m] * (targetGrid.origin[m] - sourceGrid.origin[m]);
+    }
+    map.c0[r] = offset / sourceGrid.spacing[r];
+    for (int c = 0; c < 3; ++c)
+    {
+      double dot = 0.0;
+      for (int m = 0; m < 3; ++m)
+      {
+        dot += inv[3 * r + m] * targetGrid.direction[3 * m + c];
+      }
+      map.A[r][c] = dot * targetGrid.spacing[c] / sourceGrid.spacing[r];
+    }
+  }
+  return map;
+}
+
+/// The trilinear sample at source index (i0 + fx, j0 + fy, k0 + fz). Only neighbours with
+/// a non-zero weight take part (an upper neighbour with f = 0 is skipped, so a NaN there
+/// does not spread onto exact samples); NaN when one of them is not finite.
+template <typename T>
+float trilinearSample(const T* source, const GridShape& ss, int64_t sliceStride, int64_t i0,
+  int64_t j0, int64_t k0, double fx, double fy, double fz)
+{
+  const double wx[2] = { 1.0 - fx, fx };
+  const double wy[2] = { 1.0 - fy, fy };
+  const double wz[2] = { 1.0 - fz, fz };
+  double sum = 0.0;
+  bool finite = true;
+  for (int dz = 0; dz < (fz > 0.0 ? 2 : 1); ++dz)
+  {
+    for (int dy = 0; dy < (fy > 0.0 ? 2 : 1); ++dy)
+    {
+      const T* line = source + (k0 + dz) * sliceStride + (j0 + dy) * ss.nx + i0;
+      const double wzy = wz[dz] * wy[dy];
+      for (int dx = 0; dx < (fx > 0.0 ? 2 : 1); ++dx)
+      {
+        const double w = wzy * wx[dx];
+        const T s = line[dx];
+        finite = finite && finiteSample(s);
+        sum += w * static_cast<double>(s);
+      }
+    }
+  }
+  return finite ? static_cast<float>(sum) : std::numeric_limits<float>::quiet_NaN();
+}
+
+/// Target row `row` (y + ny z): each voxel's sample, or NaN and no overlap where it falls
+/// outside the source. Returns the voxels inside.
+template <typename T>
+int64_t resampleRow(const T* source, const GridShape& ss, const GridShape& ts,
+  const IndexMap& map, int64_t row, float* values, uint8_t* overlap)
+{
+  const double(&A)[3][3] = map.A;
+  const int64_t sliceStride = ss.nx * ss.ny;
+  const int64_t y = row % ts.ny;
+  const int64_t z = row / ts.ny;
+  double base[3];
+  for (int r = 0; r < 3; ++r)
+  {
+    base[r] = map.c0[r] + A[r][2] * static_cast<double>(z) + A[r][1] * static_cast<double>(y);
+  }
+  const int64_t offset = ts.nx * row;
+  int64_t count = 0;
+  for (int64_t x = 0; x < ts.nx; ++x)
+  {
+    const double xd = static_cast<double>(x);
+    int64_t i0, j0, k0;
+    double fx, fy, fz;
+    if (!locate(base[0] + A[0][0] * xd, ss.nx, i0, fx) ||
+      !locate(base[1] + A[1][0] * xd, ss.ny, j0, fy) ||
+      !locate(base[2] + A[2][0] * xd, ss.nz, k0, fz))
+    {
+      values[offset + x] = std::numeric_limits<float>::quiet_NaN();
+      overlap[offset + x] = 0;
+      continue;
+    }
+    ++count;
+    overlap[offset + x] = 1;
+    values[offset + x] = trilinearSample(source, ss, sliceStride, i0, j0, k0, fx, fy, fz);
+  }
+  return count;
+}
+
 } // namespace
 
 template <typename T>
@@ -129,28 +230,7 @@ void resampleTrilinear(const T* source,
     double unused[9];
     invert3(targetGrid.direction, unused, "target");
   }
-  // Continuous source index c = c0 + A * (x, y, z) with
-  //   A(r, c) = (Ds^-1 Dt)(r, c) * st(c) / ss(r),  c0(r) = (Ds^-1 (ot - os))(r) / ss(r).
-  double A[3][3];
-  double c0[3];
-  for (int r = 0; r < 3; ++r)
-  {
-    double offset = 0.0;
-    for (int m = 0; m < 3; ++m)
-    {
-      offset += inv[3 * r + m] * (targetGrid.origin[m] - sourceGrid.origin[m]);
-    }
-    c0[r] = offset / sourceGrid.spacing[r];
-    for (int c = 0; c < 3; ++c)
-    {
-      double dot = 0.0;
-      for (int m = 0; m < 3; ++m)
-      {
-        dot += inv[3 * r + m] * targetGrid.direction[3 * m + c];
-      }
-      A[r][c] = dot * targetGrid.spacing[c] / sourceGrid.spacing[r];
-    }
-  }
+  const IndexMap map = targetToSourceIndex(sourceGrid, targetGrid, inv);
 
   const GridShape& ss = sourceGrid.shape;
   const GridShape& ts = targetGrid.shape;
@@ -159,12 +239,10 @@ void resampleTrilinear(const T* source,
   out.overlap.resize(static_cast<size_t>(targetCount));
   float* values = out.values.data();
   uint8_t* overlap = out.overlap.data();
-  const float nan = std::numeric_limits<float>::quiet_NaN();
   const int64_t rows = ts.ny * ts.nz;
   const int64_t rowChunk = std::max<int64_t>(1, 4096 / ts.nx);
   const int chunks = parallelChunkCount(rows, rowChunk);
   std::vector<int64_t> inside(chunks, 0);
-  const int64_t sliceStride = ss.nx * ss.ny;
 
   parallelFor(
     0,
@@ -174,53 +252,7 @@ void resampleTrilinear(const T* source,
       int64_t count = 0;
       for (int64_t row = rowBegin; row < rowEnd; ++row)
       {
-        const int64_t y = row % ts.ny;
-        const int64_t z = row / ts.ny;
-        double base[3];
-        for (int r = 0; r < 3; ++r)
-        {
-          base[r] = c0[r] + A[r][2] * static_cast<double>(z) + A[r][1] * static_cast<double>(y);
-        }
-        const int64_t offset = ts.nx * row;
-        for (int64_t x = 0; x < ts.nx; ++x)
-        {
-          const double xd = static_cast<double>(x);
-          int64_t i0, j0, k0;
-          double fx, fy, fz;
-          if (!locate(base[0] + A[0][0] * xd, ss.nx, i0, fx) ||
-            !locate(base[1] + A[1][0] * xd, ss.ny, j0, fy) ||
-            !locate(base[2] + A[2][0] * xd, ss.nz, k0, fz))
-          {
-            values[offset + x] = nan;
-            overlap[offset + x] = 0;
-            continue;
-          }
-          ++count;
-          overlap[offset + x] = 1;
-          const double wx[2] = { 1.0 - fx, fx };
-          const double wy[2] = { 1.0 - fy, fy };
-          const double wz[2] = { 1.0 - fz, fz };
-          // Only neighbours with a non-zero weight take part (an upper neighbour with
-          // f = 0 is skipped, so a NaN there does not spread onto exact samples).
-          double sum = 0.0;
-          bool finite = true;
-          for (int dz = 0; dz < (fz > 0.0 ? 2 : 1); ++dz)
-          {
-            for (int dy = 0; dy < (fy > 0.0 ? 2 : 1); ++dy)
-            {
-              const T* line = source + (k0 + dz) * sliceStride + (j0 + dy) * ss.nx + i0;
-              const double wzy = wz[dz] * wy[dy];
-              for (int dx = 0; dx < (fx > 0.0 ? 2 : 1); ++dx)
-              {
-                const double w = wzy * wx[dx];
-                const T s = line[dx];
-                finite = finite && finiteSample(s);
-                sum += w * static_cast<double>(s);
-              }
-            }
-          }
-          values[offset + x] = finite ? static_cast<float>(sum) : nan;
-        }
+        count += resampleRow(source, ss, ts, map, row, values, overlap);
       }
       inside[chunk] = count;
     },
