@@ -367,6 +367,197 @@ void makeHeadPhantom(const HeadPhantomParameters& p,
   makeHeadPhantom(p, wholeHeadPhantomBox(p), out, progress);
 }
 
+namespace
+{
+/// What one voxel holds before noise: the tissue of most of its supersamples, the fraction
+/// of them it covers, and the clean intensities averaged over them.
+struct VoxelContent
+{
+  HeadTissue tissue;
+  double fraction;
+  double ct;
+  double mr;
+};
+
+/// The phantom's sampling of the normalized cube: the voxel step along each axis and the
+/// supersample offsets (in voxels, symmetric about the centre).
+class PhantomSampler
+{
+public:
+  explicit PhantomSampler(const HeadPhantomParameters& p)
+    : list_(ellipsoids())
+    , samples_(p.partialVolume ? p.supersamples : 1)
+    , step_{ 2.0 / double(p.nx - 1), 2.0 / double(p.ny - 1), 2.0 / double(p.nz - 1) }
+    , offsets_(static_cast<size_t>(samples_))
+  {
+    for (int s = 0; s < samples_; ++s)
+    {
+      offsets_[s] = (s + 0.5) / samples_ - 0.5;
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      half_[a] = offsets_.back() * step_[a];
+    }
+  }
+
+  /// Normalized coordinate of index i along axis a.
+  double coordinate(int a, int64_t i) const { return -1.0 + i * step_[a]; }
+
+  /// The content of the voxel centred at (x, y, z): its centre's tissue, unless the
+  /// voxel straddles a boundary and is supersampled.
+  VoxelContent contentAt(double x, double y, double z) const
+  {
+    const HeadTissue centre = tissueAt(list_, x, y, z);
+    if (samples_ > 1 && !boxIsUniform(list_, x, y, z, half_))
+    {
+      return this->mixedContent(centre, this->tissueCounts(x, y, z));
+    }
+    return { centre, 1.0, kTissues[static_cast<size_t>(centre)].ct,
+      kTissues[static_cast<size_t>(centre)].mr };
+  }
+
+private:
+  /// How many of the samples^3 points of the voxel fall in each tissue.
+  std::array<int, kHeadTissueCount> tissueCounts(double x, double y, double z) const
+  {
+    std::array<int, kHeadTissueCount> counts{};
+    for (double oz : offsets_)
+    {
+      for (double oy : offsets_)
+      {
+        for (double ox : offsets_)
+        {
+          const HeadTissue t =
+            tissueAt(list_, x + ox * step_[0], y + oy * step_[1], z + oz * step_[2]);
+          ++counts[static_cast<size_t>(t)];
+        }
+      }
+    }
+    return counts;
+  }
+
+  /// The majority tissue (ties to the centre's, then to the lower label) and the mean
+  /// clean intensities.
+  VoxelContent mixedContent(HeadTissue centre, const std::array<int, kHeadTissueCount>& counts) const
+  {
+    HeadTissue chosen = centre;
+    int best = counts[static_cast<size_t>(centre)];
+    double sumCT = 0.0;
+    double sumMR = 0.0;
+    for (int t = 0; t < kHeadTissueCount; ++t)
+    {
+      sumCT += counts[t] * kTissues[t].ct;
+      sumMR += counts[t] * kTissues[t].mr;
+      if (counts[t] > best)
+      {
+        best = counts[t];
+        chosen = static_cast<HeadTissue>(t);
+      }
+    }
+    const double total = double(samples_) * samples_ * samples_;
+    return { chosen, best / total, sumCT / total, sumMR / total };
+  }
+
+  const std::vector<PreparedEllipsoid>& list_;
+  const int samples_;
+  const double step_[3];
+  std::vector<double> offsets_;
+  double half_[3];
+};
+
+/// The CT value with its additive Gaussian noise, clamped to the Hounsfield range.
+float noisyCT(const HeadPhantomParameters& p, double clean, uint64_t counter)
+{
+  double value = clean;
+  if (p.ctNoise > 0.0)
+  {
+    value += p.ctNoise * hashedNormal(p.seed, counter + kCTStream);
+  }
+  return static_cast<float>(std::min(kMaxHounsfield, std::max(kMinHounsfield, value)));
+}
+
+/// The MR magnitude: the noise is Gaussian on the real and imaginary channels, so the
+/// image is Rician (Gudbjartsson & Patz, Magn Reson Med 1995;34:910).
+float noisyMR(const HeadPhantomParameters& p, double clean, uint64_t counter)
+{
+  double value = clean;
+  if (p.mrNoise > 0.0)
+  {
+    const double re = clean + p.mrNoise * hashedNormal(p.seed, counter + kMRRealStream);
+    const double im = p.mrNoise * hashedNormal(p.seed, counter + kMRImaginaryStream);
+    value = std::sqrt(re * re + im * im);
+  }
+  return static_cast<float>(value);
+}
+
+void checkBoxInside(const HeadPhantomParameters& p, const HeadPhantomBox& box)
+{
+  const int64_t dims[3] = { p.nx, p.ny, p.nz };
+  for (int a = 0; a < 3; ++a)
+  {
+    if (box.extent[2 * a] < 0 || box.extent[2 * a + 1] >= dims[a])
+    {
+      throw std::invalid_argument("head phantom box [" + std::to_string(box.extent[2 * a]) +
+        ", " + std::to_string(box.extent[2 * a + 1]) + "] along axis " + std::to_string(a) +
+        " is outside the grid [0, " + std::to_string(dims[a] - 1) + "]");
+    }
+  }
+}
+
+/// Writes voxel `local` of the box (x fastest) into the buffers that are set.
+class PhantomVoxelWriter
+{
+public:
+  PhantomVoxelWriter(const HeadPhantomParameters& p, const HeadPhantomBox& box,
+    const HeadPhantomBuffers& out)
+    : p_(p)
+    , box_(box)
+    , out_(out)
+    , sampler_(p)
+    , bx_(box.extent[1] - box.extent[0] + 1)
+    , by_(box.extent[3] - box.extent[2] + 1)
+  {
+  }
+
+  void write(int64_t local) const
+  {
+    // (i, j, k) index the whole grid, `local` the buffers.
+    const int64_t i = box_.extent[0] + local % bx_;
+    const int64_t j = box_.extent[2] + (local / bx_) % by_;
+    const int64_t k = box_.extent[4] + local / (bx_ * by_);
+    const VoxelContent content = sampler_.contentAt(
+      sampler_.coordinate(0, i), sampler_.coordinate(1, j), sampler_.coordinate(2, k));
+    if (out_.label)
+    {
+      out_.label[local] = static_cast<uint8_t>(content.tissue);
+    }
+    if (out_.labelFraction)
+    {
+      out_.labelFraction[local] = static_cast<float>(content.fraction);
+    }
+    // The whole grid's index is the noise counter, so a voxel's noise does not depend on
+    // the box it is generated in.
+    const uint64_t counter = static_cast<uint64_t>(i + p_.nx * (j + p_.ny * k)) * 3;
+    if (out_.ct)
+    {
+      out_.ct[local] = noisyCT(p_, content.ct, counter);
+    }
+    if (out_.mr)
+    {
+      out_.mr[local] = noisyMR(p_, content.mr, counter);
+    }
+  }
+
+private:
+  const HeadPhantomParameters& p_;
+  const HeadPhantomBox& box_;
+  const HeadPhantomBuffers& out_;
+  const PhantomSampler sampler_;
+  const int64_t bx_;
+  const int64_t by_;
+};
+} // namespace
+
 void makeHeadPhantom(const HeadPhantomParameters& p,
   const HeadPhantomBox& box,
   const HeadPhantomBuffers& out,
@@ -381,118 +572,11 @@ void makeHeadPhantom(const HeadPhantomParameters& p,
     }
     return;
   }
-  const int64_t dims[3] = { p.nx, p.ny, p.nz };
-  for (int a = 0; a < 3; ++a)
-  {
-    if (box.extent[2 * a] < 0 || box.extent[2 * a + 1] >= dims[a])
-    {
-      throw std::invalid_argument("head phantom box [" + std::to_string(box.extent[2 * a]) +
-        ", " + std::to_string(box.extent[2 * a + 1]) + "] along axis " + std::to_string(a) +
-        " is outside the grid [0, " + std::to_string(dims[a] - 1) + "]");
-    }
-  }
-  // The box's own sizes; `local` indexes the buffers, (i, j, k) the whole grid.
-  const int64_t bx = box.extent[1] - box.extent[0] + 1;
-  const int64_t by = box.extent[3] - box.extent[2] + 1;
-  const int64_t bz = box.extent[5] - box.extent[4] + 1;
-  const std::vector<PreparedEllipsoid>& list = ellipsoids();
-  const int samples = p.partialVolume ? p.supersamples : 1;
-  // Normalized units per voxel along each axis.
-  const double step[3] = { 2.0 / double(p.nx - 1), 2.0 / double(p.ny - 1), 2.0 / double(p.nz - 1) };
-  // Supersample offsets in voxels, symmetric about the centre.
-  std::vector<double> offsets(samples);
-  for (int s = 0; s < samples; ++s)
-  {
-    offsets[s] = (s + 0.5) / samples - 0.5;
-  }
-  const double half[3] = {
-    offsets.back() * step[0], offsets.back() * step[1], offsets.back() * step[2]
-  };
-
-  auto voxel = [&](int64_t local)
-  {
-    const int64_t i = box.extent[0] + local % bx;
-    const int64_t j = box.extent[2] + (local / bx) % by;
-    const int64_t k = box.extent[4] + local / (bx * by);
-    // The whole grid's index: the noise counter, so a voxel's noise does not depend on
-    // the box it is generated in.
-    const int64_t index = i + p.nx * (j + p.ny * k);
-    const double x = -1.0 + i * step[0];
-    const double y = -1.0 + j * step[1];
-    const double z = -1.0 + k * step[2];
-    const HeadTissue centre = tissueAt(list, x, y, z);
-    HeadTissue chosen = centre;
-    double fraction = 1.0;
-    double cleanCT = kTissues[static_cast<size_t>(centre)].ct;
-    double cleanMR = kTissues[static_cast<size_t>(centre)].mr;
-    if (samples > 1 && !boxIsUniform(list, x, y, z, half))
-    {
-      std::array<int, kHeadTissueCount> counts{};
-      for (double oz : offsets)
-      {
-        for (double oy : offsets)
-        {
-          for (double ox : offsets)
-          {
-            const HeadTissue t =
-              tissueAt(list, x + ox * step[0], y + oy * step[1], z + oz * step[2]);
-            ++counts[static_cast<size_t>(t)];
-          }
-        }
-      }
-      int best = counts[static_cast<size_t>(centre)];
-      double sumCT = 0.0;
-      double sumMR = 0.0;
-      for (int t = 0; t < kHeadTissueCount; ++t)
-      {
-        sumCT += counts[t] * kTissues[t].ct;
-        sumMR += counts[t] * kTissues[t].mr;
-        if (counts[t] > best)
-        {
-          best = counts[t];
-          chosen = static_cast<HeadTissue>(t);
-        }
-      }
-      const double total = double(samples) * samples * samples;
-      cleanCT = sumCT / total;
-      cleanMR = sumMR / total;
-      fraction = best / total;
-    }
-    if (out.label)
-    {
-      out.label[local] = static_cast<uint8_t>(chosen);
-    }
-    if (out.labelFraction)
-    {
-      out.labelFraction[local] = static_cast<float>(fraction);
-    }
-    const uint64_t counter = static_cast<uint64_t>(index) * 3;
-    if (out.ct)
-    {
-      double value = cleanCT;
-      if (p.ctNoise > 0.0)
-      {
-        value += p.ctNoise * hashedNormal(p.seed, counter + kCTStream);
-      }
-      out.ct[local] = static_cast<float>(std::min(kMaxHounsfield, std::max(kMinHounsfield, value)));
-    }
-    if (out.mr)
-    {
-      double value = cleanMR;
-      if (p.mrNoise > 0.0)
-      {
-        // A magnitude image: the noise is Gaussian on the real and imaginary channels,
-        // so the image is Rician (Gudbjartsson & Patz, Magn Reson Med 1995;34:910).
-        const double re = cleanMR + p.mrNoise * hashedNormal(p.seed, counter + kMRRealStream);
-        const double im = p.mrNoise * hashedNormal(p.seed, counter + kMRImaginaryStream);
-        value = std::sqrt(re * re + im * im);
-      }
-      out.mr[local] = static_cast<float>(value);
-    }
-  };
-
+  checkBoxInside(p, box);
+  const PhantomVoxelWriter writer(p, box, out);
   // Slabs of slices, so progress is reported from the calling thread between them.
-  const int64_t slice = bx * by;
+  const int64_t slice = (box.extent[1] - box.extent[0] + 1) * (box.extent[3] - box.extent[2] + 1);
+  const int64_t bz = box.extent[5] - box.extent[4] + 1;
   const int64_t slabSlices = std::max<int64_t>(1, bz / 16);
   for (int64_t k0 = 0; k0 < bz; k0 += slabSlices)
   {
@@ -503,7 +587,7 @@ void makeHeadPhantom(const HeadPhantomParameters& p,
       {
         for (int64_t v = begin; v < end; ++v)
         {
-          voxel(v);
+          writer.write(v);
         }
       });
     if (progress)
