@@ -26,14 +26,29 @@ void FusionVolume::reset(const int dims[3])
 
 namespace
 {
+constexpr int kStride = FusionVolume::kStride;
+constexpr int kChannels = FusionVolume::kChannels;
+constexpr int kMacroCell = FusionVolume::kMacroCell;
+
+/// Widens lo and hi (per channel) over the voxels x0..x1 of one row.
+inline void rowRange(const uint16_t* row, int x0, int x1, uint16_t* lo, uint16_t* hi)
+{
+  for (int x = x0; x <= x1; ++x)
+  {
+    for (int c = 0; c < kChannels; ++c)
+    {
+      const uint16_t v = row[kStride * x + c];
+      lo[c] = v < lo[c] ? v : lo[c];
+      hi[c] = v > hi[c] ? v : hi[c];
+    }
+  }
+}
+
 /// Min and max code of each channel over the voxels a trilinear sample in macro cell
 /// (mi, mj, mk) may touch, into out (lo, hi per channel).
 inline void macroCellRange(const uint16_t* voxels, const std::array<int, 3>& dims, int mi, int mj,
   int mk, uint16_t* out)
 {
-  constexpr int kStride = FusionVolume::kStride;
-  constexpr int kChannels = FusionVolume::kChannels;
-  constexpr int kMacroCell = FusionVolume::kMacroCell;
   const int nx = dims[0], ny = dims[1], nz = dims[2];
   uint16_t lo[kChannels] = { 65535, 65535, 65535 };
   uint16_t hi[kChannels] = { 0, 0, 0 };
@@ -45,21 +60,28 @@ inline void macroCellRange(const uint16_t* voxels, const std::array<int, 3>& dim
     for (int y = mj * kMacroCell; y <= y1; ++y)
     {
       const uint16_t* row = voxels + kStride * (int64_t(z) * ny * nx + int64_t(y) * nx);
-      for (int x = mi * kMacroCell; x <= x1; ++x)
-      {
-        for (int c = 0; c < kChannels; ++c)
-        {
-          const uint16_t v = row[kStride * x + c];
-          lo[c] = v < lo[c] ? v : lo[c];
-          hi[c] = v > hi[c] ? v : hi[c];
-        }
-      }
+      rowRange(row, mi * kMacroCell, x1, lo, hi);
     }
   }
   for (int c = 0; c < kChannels; ++c)
   {
     out[2 * c] = lo[c];
     out[2 * c + 1] = hi[c];
+  }
+}
+
+/// The ranges of the macro cells of slab mk (mx x my cells), into their entries of
+/// `ranges`.
+void macroSlabRanges(const uint16_t* voxels, const std::array<int, 3>& dims, int mx, int my,
+  int mk, uint16_t* ranges)
+{
+  for (int mj = 0; mj < my; ++mj)
+  {
+    for (int mi = 0; mi < mx; ++mi)
+    {
+      macroCellRange(voxels, dims, mi, mj, mk,
+        ranges + 2 * kChannels * ((int64_t(mk) * my + mj) * mx + mi));
+    }
   }
 }
 } // namespace
@@ -81,14 +103,7 @@ void FusionVolume::buildMacroCells()
     [&](int64_t kb, int64_t ke, int) {
       for (int64_t mk = kb; mk < ke; ++mk)
       {
-        for (int mj = 0; mj < my; ++mj)
-        {
-          for (int mi = 0; mi < mx; ++mi)
-          {
-            macroCellRange(voxels, this->Dims, mi, mj, int(mk),
-              ranges + 2 * kChannels * ((mk * my + mj) * mx + mi));
-          }
-        }
+        macroSlabRanges(voxels, this->Dims, mx, my, int(mk), ranges);
       }
     },
     1);
