@@ -243,6 +243,45 @@ bool ScreenRectangle(vtkMatrix4x4* indexToNdc, const double screenBox[6], render
   view.rect = { { x0, y0, x1 - x0, y1 - y0 } };
   return true;
 }
+
+/// The depth (0 at the near plane, 1 at the far plane) at which the display helper is to
+/// draw the image, for RenderTexture. Its default (a negative value) is the depth of the
+/// volume's centre; but with the eye inside the volume the centre may lie behind the eye
+/// (or past the far plane), where that depth is outside the clipping range and the whole
+/// image would be clipped away: nothing drawn though the rays met the volume. There the
+/// image goes to the nearest depth of the volume's box within the clipping range (the near
+/// plane when part of the box is behind the eye). Elsewhere the default stands, so such
+/// views draw as before.
+float ImageDepth(vtkRenderer* ren, vtkVolume* vol)
+{
+  vtkMatrix4x4* worldToView =
+    ren->GetActiveCamera()->GetCompositeProjectionTransformMatrix(ren->GetTiledAspectRatio(), 0, 1);
+  // Depth of a world point, the helper's way; false when it is not in front of the eye.
+  auto depthOf = [worldToView](const double p[3], double& z) {
+    const double in[4] = { p[0], p[1], p[2], 1.0 };
+    double q[4];
+    worldToView->MultiplyPoint(in, q);
+    z = q[2] / q[3];
+    return q[3] > 0.0 && std::isfinite(z);
+  };
+  double z = 0.0;
+  if (depthOf(vol->GetCenter(), z) && z >= -1.0 && z <= 1.0)
+  {
+    return -1.0f; // the helper's own choice draws the image (it takes this depth as NDC z)
+  }
+  const double* b = vol->GetBounds();
+  double nearest = VTK_DOUBLE_MAX;
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    const double p[3] = { b[corner & 1], b[2 + ((corner >> 1) & 1)], b[4 + ((corner >> 2) & 1)] };
+    nearest = depthOf(p, z) ? std::min(nearest, z) : 0.0; // behind the eye: the near plane
+    if (nearest <= 0.0)
+    {
+      break;
+    }
+  }
+  return static_cast<float>(std::min(0.999, std::max(0.001, nearest)));
+}
 } // namespace
 
 struct vtkFusionVolumeMapper::Internals
@@ -559,9 +598,8 @@ void vtkFusionVolumeMapper::DisplayRenderedImage(vtkRenderer* ren, vtkVolume* vo
   int memorySize[2] = { rect[2], rect[3] };
   int origin[2] = { rect[0], rect[1] };
   int viewport[2] = { frame.View.viewport[0], frame.View.viewport[1] };
-  // A negative depth asks the helper for the depth of the volume's centre.
   impl.Display->RenderTexture(
-    vol, ren, memorySize, viewport, memorySize, origin, -1.0f, impl.Image.data());
+    vol, ren, memorySize, viewport, memorySize, origin, ImageDepth(ren, vol), impl.Image.data());
 }
 
 void vtkFusionVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)

@@ -408,3 +408,37 @@ TEST(FusionVolumeMapper, RefusesInputWithoutItsArrays)
   scene.Shot();
   EXPECT_GE(errors, 1);
 }
+
+TEST(FusionVolumeMapper, CameraInsideTheVolumeDrawsTheInside)
+{
+  // The eye inside the box, looking down -z, with the volume's centre just behind it, as
+  // with ParaView's default camera on the stroke pair (eye at z 6.69, centre at z 7). The
+  // rays all met the volume, but the image was drawn at the centre's depth, which lies
+  // outside the clipping range there: clipped away, background only.
+  Scene scene(PhantomFusion());
+  double b[6];
+  PhantomFusion()->GetBounds(b);
+  const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
+  const double depth = b[5] - b[4];
+  vtkCamera* camera = scene.renderer->GetActiveCamera();
+  auto shotFrom = [&](double shift) {
+    camera->SetFocalPoint(c[0], c[1], c[2] - depth);
+    camera->SetPosition(c[0], c[1], c[2] + shift * depth);
+    camera->SetViewUp(0, 1, 0);
+    scene.renderer->ResetCameraClippingRange();
+    return scene.Shot();
+  };
+  // The centre behind the eye (the failing case), still and interactive (coarse).
+  const auto behind = shotFrom(-0.05);
+  EXPECT_EQ(scene.mapper->GetLastHitRayCount(), scene.mapper->GetLastRayCount());
+  EXPECT_GT(testing_images::CoveredFraction(behind), 0.9) << "nothing drawn from inside";
+  scene.mapper->ForceInteractiveOn();
+  scene.mapper->SetInteractiveImageSampleDistance(2);
+  EXPECT_GT(testing_images::CoveredFraction(shotFrom(-0.05)), 0.9);
+  scene.mapper->ForceInteractiveOff();
+  // The centre just in front of the eye drew before too: the two views see nearly the
+  // same inside.
+  const auto front = shotFrom(0.05);
+  EXPECT_GT(testing_images::CoveredFraction(front), 0.9);
+  EXPECT_LT(testing_images::Compare(behind, front, 16).mean, 16.0);
+}
