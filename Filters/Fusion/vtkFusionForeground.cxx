@@ -66,38 +66,88 @@ bool Mark(vtkDataArray* array, const uint8_t* overlap, const infofusion::GridSha
   return true;
 }
 
-/// Every rank's owned part of `low`, on the whole grid (each rank sends its box and its
-/// voxels, 64 to a word).
-std::vector<uint8_t> GatherWholeMask(const std::vector<uint8_t>& low,
-  const infofusion::GridShape& whole, const int64_t local[6], const int64_t owned[6],
-  vtkFusionDistribution* dist)
+/// Appends bits to a message, 64 to a word, the first in the lowest bit.
+class BitWriter
+{
+public:
+  explicit BitWriter(std::vector<uint64_t>& out)
+    : Out(out)
+  {
+  }
+  void Push(bool value)
+  {
+    this->Word |= static_cast<uint64_t>(value ? 1 : 0) << this->Bit;
+    if (++this->Bit == 64)
+    {
+      this->Out.push_back(this->Word);
+      this->Word = 0;
+      this->Bit = 0;
+    }
+  }
+  /// The last, partial word.
+  void Flush()
+  {
+    if (this->Bit)
+    {
+      this->Out.push_back(this->Word);
+    }
+  }
+
+private:
+  std::vector<uint64_t>& Out;
+  uint64_t Word = 0;
+  int Bit = 0;
+};
+
+/// This rank's message: its owned box (6 words), then its voxels of `low` in that box
+/// (x fastest), 64 to a word.
+std::vector<uint64_t> PackOwnedMask(
+  const std::vector<uint8_t>& low, const int64_t local[6], const int64_t owned[6])
 {
   std::vector<uint64_t> message(owned, owned + 6);
   const int64_t lw = local[1] - local[0], lh = local[3] - local[2];
-  uint64_t word = 0;
-  int bit = 0;
+  BitWriter bits(message);
   for (int64_t z = owned[4]; z < owned[5]; ++z)
   {
     for (int64_t y = owned[2]; y < owned[3]; ++y)
     {
       for (int64_t x = owned[0]; x < owned[1]; ++x)
       {
-        const int64_t v = ((z - local[4]) * lh + (y - local[2])) * lw + (x - local[0]);
-        word |= static_cast<uint64_t>(low[v] ? 1 : 0) << bit;
-        if (++bit == 64)
-        {
-          message.push_back(word);
-          word = 0;
-          bit = 0;
-        }
+        bits.Push(low[((z - local[4]) * lh + (y - local[2])) * lw + (x - local[0])] != 0);
       }
     }
   }
-  if (bit)
+  bits.Flush();
+  return message;
+}
+
+/// Writes the voxels of one rank's box, whose bits start at all[at], into the whole
+/// grid's mask; returns the words they took.
+size_t UnpackBox(const std::vector<uint64_t>& all, size_t at, const int64_t box[6],
+  const infofusion::GridShape& whole, std::vector<uint8_t>& wholeLow)
+{
+  int64_t index = 0;
+  for (int64_t z = box[4]; z < box[5]; ++z)
   {
-    message.push_back(word);
+    for (int64_t y = box[2]; y < box[3]; ++y)
+    {
+      for (int64_t x = box[0]; x < box[1]; ++x, ++index)
+      {
+        wholeLow[static_cast<size_t>(whole.index(x, y, z))] =
+          static_cast<uint8_t>((all[at + index / 64] >> (index % 64)) & 1u);
+      }
+    }
   }
-  const std::vector<uint64_t> all = dist->gather(message);
+  return static_cast<size_t>((index + 63) / 64);
+}
+
+/// Every rank's owned part of `low`, on the whole grid (each rank sends its box and its
+/// voxels, 64 to a word).
+std::vector<uint8_t> GatherWholeMask(const std::vector<uint8_t>& low,
+  const infofusion::GridShape& whole, const int64_t local[6], const int64_t owned[6],
+  vtkFusionDistribution* dist)
+{
+  const std::vector<uint64_t> all = dist->gather(PackOwnedMask(low, local, owned));
   std::vector<uint8_t> wholeLow(static_cast<size_t>(whole.voxelCount()), 0);
   size_t at = 0;
   while (at + 6 <= all.size())
@@ -108,21 +158,26 @@ std::vector<uint8_t> GatherWholeMask(const std::vector<uint8_t>& low,
       box[k] = static_cast<int64_t>(all[at + k]);
     }
     at += 6;
-    int64_t index = 0;
-    for (int64_t z = box[4]; z < box[5]; ++z)
-    {
-      for (int64_t y = box[2]; y < box[3]; ++y)
-      {
-        for (int64_t x = box[0]; x < box[1]; ++x, ++index)
-        {
-          wholeLow[static_cast<size_t>(whole.index(x, y, z))] =
-            static_cast<uint8_t>((all[at + index / 64] >> (index % 64)) & 1u);
-        }
-      }
-    }
-    at += static_cast<size_t>((index + 63) / 64);
+    at += UnpackBox(all, at, box, whole, wholeLow);
   }
   return wholeLow;
+}
+
+/// This rank's box [local) of the whole grid's mask.
+void CopyLocalBox(const std::vector<uint8_t>& wholeMask, const infofusion::GridShape& whole,
+  const int64_t local[6], std::vector<uint8_t>& mask)
+{
+  int64_t v = 0;
+  for (int64_t z = local[4]; z < local[5]; ++z)
+  {
+    for (int64_t y = local[2]; y < local[3]; ++y)
+    {
+      for (int64_t x = local[0]; x < local[1]; ++x, ++v)
+      {
+        mask[static_cast<size_t>(v)] = wholeMask[static_cast<size_t>(whole.index(x, y, z))];
+      }
+    }
+  }
 }
 } // namespace
 
@@ -153,17 +208,7 @@ bool vtkFusionForeground::Compute(vtkDataArray* a, vtkDataArray* b, const uint8_
     const std::vector<uint8_t> wholeLow = GatherWholeMask(low, whole, local, owned, dist);
     std::vector<uint8_t> wholeMask(wholeLow.size());
     this->Count = infofusion::fillBackgroundFromBoundary(wholeLow.data(), whole, wholeMask.data());
-    int64_t v = 0;
-    for (int64_t z = local[4]; z < local[5]; ++z)
-    {
-      for (int64_t y = local[2]; y < local[3]; ++y)
-      {
-        for (int64_t x = local[0]; x < local[1]; ++x, ++v)
-        {
-          this->Mask[static_cast<size_t>(v)] = wholeMask[static_cast<size_t>(whole.index(x, y, z))];
-        }
-      }
-    }
+    CopyLocalBox(wholeMask, whole, local, this->Mask);
   }
   this->Levels.foregroundCount = this->Count;
   return true;
