@@ -140,10 +140,7 @@ struct TuplePartial
   double FiniteNorm[2] = { kDoubleMax, kDoubleMin };
 };
 
-/// Every component's range and finite range and the squared norms' ranges of the tuples
-/// [begin, end), in one loop (NC: the component count, 0 when only known at run time).
-/// The accumulators are locals (MaxNC of them): stores through pointers of a char type
-/// would alias the values read and keep the loop from registers.
+/// One tuple's squared norm into the norms' ranges (the finite kind skips infinite sums).
 template <typename S, bool ExactSquares>
 INFOFUSION_ALWAYS_INLINE void UpdateNorm(
   S sum, S& sMin, S& sMax, double& fsMin, double& fsMax)
@@ -159,99 +156,136 @@ INFOFUSION_ALWAYS_INLINE void UpdateNorm(
   }
 }
 
+/// The ranges of the squared norms so far: exact integers (S) where they can be, and the
+/// finite kind for double sums.
+template <typename S, bool ExactSquares>
+struct NormRange
+{
+  S Min = ExactSquares ? std::numeric_limits<S>::max() : static_cast<S>(kDoubleMax);
+  S Max = ExactSquares ? static_cast<S>(-1) : static_cast<S>(kDoubleMin);
+  double FiniteMin = kDoubleMax;
+  double FiniteMax = kDoubleMin;
+};
+
+/// The tuples [begin, end) of NC (> 0) components. The accumulators are locals, copied
+/// into `out` at the end: stores through pointers of a char type would alias the values
+/// read and keep the loop from registers.
+template <typename T, int NC, typename S, bool ExactSquares>
+INFOFUSION_ALWAYS_INLINE void FixedTupleRanges(const T* v, int64_t begin, int64_t end,
+  TuplePartial<T>& out, NormRange<S, ExactSquares>& norm)
+{
+  constexpr bool floating = std::is_floating_point<T>::value;
+  const T initMin = vtkTypeTraits<T>::Max();
+  const T initMax = vtkTypeTraits<T>::Min();
+  T mn[NC], mx[NC], fmn[NC], fmx[NC];
+  for (int c = 0; c < NC; ++c)
+  {
+    mn[c] = fmn[c] = initMin;
+    mx[c] = fmx[c] = initMax;
+  }
+  S sMin = norm.Min, sMax = norm.Max;
+  double fsMin = norm.FiniteMin, fsMax = norm.FiniteMax;
+  for (int64_t t = begin; t < end; ++t)
+  {
+    const T* x = v + t * NC;
+    S sum = 0;
+    for (int c = 0; c < NC; ++c)
+    {
+      const T value = x[c];
+      mn[c] = value < mn[c] ? value : mn[c];
+      mx[c] = value > mx[c] ? value : mx[c];
+      if constexpr (floating)
+      {
+        const bool ok = IsFiniteValue(value);
+        const T forMin = ok ? value : initMin, forMax = ok ? value : initMax;
+        fmn[c] = forMin < fmn[c] ? forMin : fmn[c];
+        fmx[c] = forMax > fmx[c] ? forMax : fmx[c];
+      }
+      const S d = static_cast<S>(value);
+      sum += d * d;
+    }
+    UpdateNorm<S, ExactSquares>(sum, sMin, sMax, fsMin, fsMax);
+  }
+  norm.Min = sMin;
+  norm.Max = sMax;
+  norm.FiniteMin = fsMin;
+  norm.FiniteMax = fsMax;
+  for (int c = 0; c < NC; ++c)
+  {
+    out.Min[c] = mn[c];
+    out.Max[c] = mx[c];
+    out.FiniteMin[c] = floating ? fmn[c] : mn[c];
+    out.FiniteMax[c] = floating ? fmx[c] : mx[c];
+  }
+}
+
+/// The tuples [begin, end) of a component count known at run time only: the accumulators
+/// are `out`'s vectors, already at their starting values.
+template <typename T, typename S, bool ExactSquares>
+INFOFUSION_ALWAYS_INLINE void AnyTupleRanges(const T* v, int nc, int64_t begin, int64_t end,
+  TuplePartial<T>& out, NormRange<S, ExactSquares>& norm)
+{
+  T* mn = out.Min.data();
+  T* mx = out.Max.data();
+  T* fmn = out.FiniteMin.data();
+  T* fmx = out.FiniteMax.data();
+  for (int64_t t = begin; t < end; ++t)
+  {
+    const T* x = v + t * nc;
+    S sum = 0;
+    for (int c = 0; c < nc; ++c)
+    {
+      const T value = x[c];
+      mn[c] = value < mn[c] ? value : mn[c];
+      mx[c] = value > mx[c] ? value : mx[c];
+      if (IsFiniteValue(value))
+      {
+        fmn[c] = value < fmn[c] ? value : fmn[c];
+        fmx[c] = value > fmx[c] ? value : fmx[c];
+      }
+      const S d = static_cast<S>(value);
+      sum += d * d;
+    }
+    UpdateNorm<S, ExactSquares>(sum, norm.Min, norm.Max, norm.FiniteMin, norm.FiniteMax);
+  }
+}
+
+/// Every component's range and finite range and the squared norms' ranges of the tuples
+/// [begin, end), in one loop (NC: the component count, 0 when only known at run time).
 template <typename T, int NC>
 INFOFUSION_ALWAYS_INLINE void TupleRangesBody(
   const T* v, int components, int64_t begin, int64_t end, TuplePartial<T>& out)
 {
-  constexpr int MaxNC = NC > 0 ? NC : 1;
   const int nc = NC > 0 ? NC : components;
   using S = SquareOf<T, NC>;
   constexpr bool exactSquares = !std::is_same<S, double>::value;
-  constexpr bool floating = std::is_floating_point<T>::value;
   const T initMin = vtkTypeTraits<T>::Max();
   const T initMax = vtkTypeTraits<T>::Min();
   out.Min.assign(nc, initMin);
   out.Max.assign(nc, initMax);
   out.FiniteMin.assign(nc, initMin);
   out.FiniteMax.assign(nc, initMax);
-  S sMin = exactSquares ? std::numeric_limits<S>::max() : static_cast<S>(kDoubleMax);
-  S sMax = exactSquares ? static_cast<S>(-1) : static_cast<S>(kDoubleMin);
-  double fsMin = kDoubleMax, fsMax = kDoubleMin;
+  NormRange<S, exactSquares> norm;
   if constexpr (NC > 0)
   {
-    T mn[MaxNC], mx[MaxNC], fmn[MaxNC], fmx[MaxNC];
-    for (int c = 0; c < NC; ++c)
-    {
-      mn[c] = fmn[c] = initMin;
-      mx[c] = fmx[c] = initMax;
-    }
-    for (int64_t t = begin; t < end; ++t)
-    {
-      const T* x = v + t * NC;
-      S sum = 0;
-      for (int c = 0; c < NC; ++c)
-      {
-        const T value = x[c];
-        mn[c] = value < mn[c] ? value : mn[c];
-        mx[c] = value > mx[c] ? value : mx[c];
-        if constexpr (floating)
-        {
-          const bool ok = IsFiniteValue(value);
-          const T forMin = ok ? value : initMin, forMax = ok ? value : initMax;
-          fmn[c] = forMin < fmn[c] ? forMin : fmn[c];
-          fmx[c] = forMax > fmx[c] ? forMax : fmx[c];
-        }
-        const S d = static_cast<S>(value);
-        sum += d * d;
-      }
-      UpdateNorm<S, exactSquares>(sum, sMin, sMax, fsMin, fsMax);
-    }
-    for (int c = 0; c < NC; ++c)
-    {
-      out.Min[c] = mn[c];
-      out.Max[c] = mx[c];
-      out.FiniteMin[c] = floating ? fmn[c] : mn[c];
-      out.FiniteMax[c] = floating ? fmx[c] : mx[c];
-    }
+    FixedTupleRanges<T, NC>(v, begin, end, out, norm);
   }
   else
   {
-    T* mn = out.Min.data();
-    T* mx = out.Max.data();
-    T* fmn = out.FiniteMin.data();
-    T* fmx = out.FiniteMax.data();
-    for (int64_t t = begin; t < end; ++t)
-    {
-      const T* x = v + t * nc;
-      S sum = 0;
-      for (int c = 0; c < nc; ++c)
-      {
-        const T value = x[c];
-        mn[c] = value < mn[c] ? value : mn[c];
-        mx[c] = value > mx[c] ? value : mx[c];
-        if (IsFiniteValue(value))
-        {
-          fmn[c] = value < fmn[c] ? value : fmn[c];
-          fmx[c] = value > fmx[c] ? value : fmx[c];
-        }
-        const S d = static_cast<S>(value);
-        sum += d * d;
-      }
-      UpdateNorm<S, exactSquares>(sum, sMin, sMax, fsMin, fsMax);
-    }
+    AnyTupleRanges(v, nc, begin, end, out, norm);
   }
   if constexpr (exactSquares)
   {
     // Every tuple has a sum; converted once (exact: below 2^53).
-    out.Norm[0] = out.FiniteNorm[0] = std::min(kDoubleMax, static_cast<double>(sMin));
-    out.Norm[1] = out.FiniteNorm[1] = std::max(kDoubleMin, static_cast<double>(sMax));
+    out.Norm[0] = out.FiniteNorm[0] = std::min(kDoubleMax, static_cast<double>(norm.Min));
+    out.Norm[1] = out.FiniteNorm[1] = std::max(kDoubleMin, static_cast<double>(norm.Max));
   }
   else
   {
-    out.Norm[0] = sMin;
-    out.Norm[1] = sMax;
-    out.FiniteNorm[0] = fsMin;
-    out.FiniteNorm[1] = fsMax;
+    out.Norm[0] = norm.Min;
+    out.Norm[1] = norm.Max;
+    out.FiniteNorm[0] = norm.FiniteMin;
+    out.FiniteNorm[1] = norm.FiniteMax;
   }
 }
 
@@ -328,118 +362,151 @@ bool FirstZero(const T* v, int nc, int c, int64_t n, T& zero)
   return false;
 }
 
+/// A component's ends as they are reduced: range and finite range.
 template <typename T>
-void ComputeTyped(const T* v, int nc, int64_t n, ComputedRanges& out)
+struct ComponentEnds
+{
+  std::vector<T> Min, Max, FiniteMin, FiniteMax;
+  explicit ComponentEnds(int nc)
+    : Min(nc, vtkTypeTraits<T>::Max())
+    , Max(nc, vtkTypeTraits<T>::Min())
+    , FiniteMin(nc, vtkTypeTraits<T>::Max())
+    , FiniteMax(nc, vtkTypeTraits<T>::Min())
+  {
+  }
+};
+
+/// min and max of the chunks' lo[k] and hi[k], in chunk order.
+template <typename T>
+void MergeChunks(const std::vector<T>& lo, const std::vector<T>& hi, T& a, T& z)
+{
+  a = vtkTypeTraits<T>::Max();
+  z = vtkTypeTraits<T>::Min();
+  for (size_t k = 0; k < lo.size(); ++k)
+  {
+    a = lo[k] < a ? lo[k] : a;
+    z = hi[k] > z ? hi[k] : z;
+  }
+}
+
+/// One component: the range in one parallel pass; the finite range is the same unless
+/// an end is infinite, which takes a pass of its own.
+template <typename T>
+void SingleComponentRanges(const T* v, int64_t n, ComponentEnds<T>& ends)
 {
   using infofusion::parallelFor;
   const int chunks = infofusion::parallelChunkCount(n, kMinChunk);
-  std::vector<T> mn(nc), mx(nc), fmn(nc), fmx(nc);
-  if (nc == 1)
+  std::vector<T> lo(chunks), hi(chunks);
+  parallelFor(0, n, [&](int64_t b, int64_t e, int chunk) {
+    LaneMinMax<T, false>(v, b, e, lo[chunk], hi[chunk]);
+  }, kMinChunk);
+  T a, z;
+  MergeChunks(lo, hi, a, z);
+  ends.Min[0] = ends.FiniteMin[0] = a;
+  ends.Max[0] = ends.FiniteMax[0] = z;
+  if (std::is_floating_point<T>::value && (std::isinf(static_cast<double>(a)) ||
+                                            std::isinf(static_cast<double>(z))))
   {
-    std::vector<T> lo(chunks), hi(chunks);
     parallelFor(0, n, [&](int64_t b, int64_t e, int chunk) {
-      LaneMinMax<T, false>(v, b, e, lo[chunk], hi[chunk]);
+      LaneMinMax<T, true>(v, b, e, lo[chunk], hi[chunk]);
     }, kMinChunk);
-    T a = vtkTypeTraits<T>::Max(), z = vtkTypeTraits<T>::Min();
-    for (int k = 0; k < chunks; ++k)
-    {
-      a = lo[k] < a ? lo[k] : a;
-      z = hi[k] > z ? hi[k] : z;
-    }
-    mn[0] = fmn[0] = a;
-    mx[0] = fmx[0] = z;
-    if (std::is_floating_point<T>::value && (std::isinf(static_cast<double>(a)) ||
-                                              std::isinf(static_cast<double>(z))))
-    {
-      // Infinities: the finite range is a pass of its own.
-      parallelFor(0, n, [&](int64_t b, int64_t e, int chunk) {
-        LaneMinMax<T, true>(v, b, e, lo[chunk], hi[chunk]);
-      }, kMinChunk);
-      a = vtkTypeTraits<T>::Max();
-      z = vtkTypeTraits<T>::Min();
-      for (int k = 0; k < chunks; ++k)
-      {
-        a = lo[k] < a ? lo[k] : a;
-        z = hi[k] > z ? hi[k] : z;
-      }
-      fmn[0] = a;
-      fmx[0] = z;
-    }
+    MergeChunks(lo, hi, ends.FiniteMin[0], ends.FiniteMax[0]);
   }
-  else
-  {
-    std::vector<TuplePartial<T>> partial(chunks);
-    parallelFor(0, n, [&](int64_t b, int64_t e, int chunk) {
-      switch (nc)
-      {
-        case 2:
-          TupleRanges<T, 2>(v, nc, b, e, partial[chunk]);
-          break;
-        case 3:
-          TupleRanges<T, 3>(v, nc, b, e, partial[chunk]);
-          break;
-        case 4:
-          TupleRanges<T, 4>(v, nc, b, e, partial[chunk]);
-          break;
-        default:
-          TupleRanges<T, 0>(v, nc, b, e, partial[chunk]);
-      }
-    }, kMinChunk);
-    std::fill(mn.begin(), mn.end(), vtkTypeTraits<T>::Max());
-    std::fill(fmn.begin(), fmn.end(), vtkTypeTraits<T>::Max());
-    std::fill(mx.begin(), mx.end(), vtkTypeTraits<T>::Min());
-    std::fill(fmx.begin(), fmx.end(), vtkTypeTraits<T>::Min());
-    double norm[2] = { kDoubleMax, kDoubleMin }, finiteNorm[2] = { kDoubleMax, kDoubleMin };
-    for (const TuplePartial<T>& p : partial)
+}
+
+/// Several components: every range and the norms in one parallel pass (TupleRanges),
+/// the chunks merged in order; the norms' ranges go into out.L2 and out.L2Finite.
+template <typename T>
+void TupleComponentRanges(const T* v, int nc, int64_t n, ComponentEnds<T>& ends,
+  ComputedRanges& out)
+{
+  const int chunks = infofusion::parallelChunkCount(n, kMinChunk);
+  std::vector<TuplePartial<T>> partial(chunks);
+  infofusion::parallelFor(0, n, [&](int64_t b, int64_t e, int chunk) {
+    switch (nc)
     {
-      for (int c = 0; c < nc; ++c)
-      {
-        mn[c] = p.Min[c] < mn[c] ? p.Min[c] : mn[c];
-        mx[c] = p.Max[c] > mx[c] ? p.Max[c] : mx[c];
-        fmn[c] = p.FiniteMin[c] < fmn[c] ? p.FiniteMin[c] : fmn[c];
-        fmx[c] = p.FiniteMax[c] > fmx[c] ? p.FiniteMax[c] : fmx[c];
-      }
-      norm[0] = p.Norm[0] < norm[0] ? p.Norm[0] : norm[0];
-      norm[1] = p.Norm[1] > norm[1] ? p.Norm[1] : norm[1];
-      finiteNorm[0] = p.FiniteNorm[0] < finiteNorm[0] ? p.FiniteNorm[0] : finiteNorm[0];
-      finiteNorm[1] = p.FiniteNorm[1] > finiteNorm[1] ? p.FiniteNorm[1] : finiteNorm[1];
+      case 2:
+        TupleRanges<T, 2>(v, nc, b, e, partial[chunk]);
+        break;
+      case 3:
+        TupleRanges<T, 3>(v, nc, b, e, partial[chunk]);
+        break;
+      case 4:
+        TupleRanges<T, 4>(v, nc, b, e, partial[chunk]);
+        break;
+      default:
+        TupleRanges<T, 0>(v, nc, b, e, partial[chunk]);
     }
-    out.L2[0] = std::sqrt(norm[0]);
-    out.L2[1] = std::sqrt(norm[1]);
-    out.L2Finite[0] = std::sqrt(finiteNorm[0]);
-    out.L2Finite[1] = std::sqrt(finiteNorm[1]);
-  }
-  if constexpr (std::is_floating_point<T>::value)
+  }, kMinChunk);
+  double norm[2] = { kDoubleMax, kDoubleMin }, finiteNorm[2] = { kDoubleMax, kDoubleMin };
+  for (const TuplePartial<T>& p : partial)
   {
     for (int c = 0; c < nc; ++c)
     {
-      T* ends[4] = { &mn[c], &mx[c], &fmn[c], &fmx[c] };
-      bool anyZero = false;
-      for (T* e : ends)
+      ends.Min[c] = p.Min[c] < ends.Min[c] ? p.Min[c] : ends.Min[c];
+      ends.Max[c] = p.Max[c] > ends.Max[c] ? p.Max[c] : ends.Max[c];
+      ends.FiniteMin[c] = p.FiniteMin[c] < ends.FiniteMin[c] ? p.FiniteMin[c] : ends.FiniteMin[c];
+      ends.FiniteMax[c] = p.FiniteMax[c] > ends.FiniteMax[c] ? p.FiniteMax[c] : ends.FiniteMax[c];
+    }
+    norm[0] = p.Norm[0] < norm[0] ? p.Norm[0] : norm[0];
+    norm[1] = p.Norm[1] > norm[1] ? p.Norm[1] : norm[1];
+    finiteNorm[0] = p.FiniteNorm[0] < finiteNorm[0] ? p.FiniteNorm[0] : finiteNorm[0];
+    finiteNorm[1] = p.FiniteNorm[1] > finiteNorm[1] ? p.FiniteNorm[1] : finiteNorm[1];
+  }
+  out.L2[0] = std::sqrt(norm[0]);
+  out.L2[1] = std::sqrt(norm[1]);
+  out.L2Finite[0] = std::sqrt(finiteNorm[0]);
+  out.L2Finite[1] = std::sqrt(finiteNorm[1]);
+}
+
+/// A zero end takes the sign of the component's first zero, as VTK's sequential loop
+/// keeps it (the lanes' and chunks' order could have picked the other).
+template <typename T>
+void SignFirstZeroEnds(const T* v, int nc, int64_t n, ComponentEnds<T>& ends)
+{
+  for (int c = 0; c < nc; ++c)
+  {
+    T* four[4] = { &ends.Min[c], &ends.Max[c], &ends.FiniteMin[c], &ends.FiniteMax[c] };
+    const bool anyZero = std::any_of(four, four + 4, [](const T* e) { return *e == T(0); });
+    T zero;
+    if (!anyZero || !FirstZero(v, nc, c, n, zero))
+    {
+      continue;
+    }
+    for (T* e : four)
+    {
+      if (*e == T(0))
       {
-        anyZero = anyZero || *e == T(0);
-      }
-      T zero;
-      if (anyZero && FirstZero(v, nc, c, n, zero))
-      {
-        for (T* e : ends)
-        {
-          if (*e == T(0))
-          {
-            *e = zero;
-          }
-        }
+        *e = zero;
       }
     }
+  }
+}
+
+template <typename T>
+void ComputeTyped(const T* v, int nc, int64_t n, ComputedRanges& out)
+{
+  ComponentEnds<T> ends(nc);
+  if (nc == 1)
+  {
+    SingleComponentRanges(v, n, ends);
+  }
+  else
+  {
+    TupleComponentRanges(v, nc, n, ends, out);
+  }
+  if constexpr (std::is_floating_point<T>::value)
+  {
+    SignFirstZeroEnds(v, nc, n, ends);
   }
   out.Range.resize(2 * nc);
   out.FiniteRange.resize(2 * nc);
   for (int c = 0; c < nc; ++c)
   {
-    out.Range[2 * c] = static_cast<double>(mn[c]);
-    out.Range[2 * c + 1] = static_cast<double>(mx[c]);
-    out.FiniteRange[2 * c] = static_cast<double>(fmn[c]);
-    out.FiniteRange[2 * c + 1] = static_cast<double>(fmx[c]);
+    out.Range[2 * c] = static_cast<double>(ends.Min[c]);
+    out.Range[2 * c + 1] = static_cast<double>(ends.Max[c]);
+    out.FiniteRange[2 * c] = static_cast<double>(ends.FiniteMin[c]);
+    out.FiniteRange[2 * c + 1] = static_cast<double>(ends.FiniteMax[c]);
   }
 }
 
