@@ -67,6 +67,24 @@ ArrayT* Reuse(vtkSmartPointer<ArrayT>& array, const char* name, int components, 
   array->Modified();
   return array;
 }
+/// The voxels of `mask` (on `shape`) inside the box [x0, x1) x [y0, y1) x [z0, z1), x
+/// fastest, as vtkFusionMeasureCache::CropModel crops the models.
+std::vector<uint8_t> CropMask(
+  const std::vector<uint8_t>& mask, const infofusion::GridShape& shape, const int64_t box[6])
+{
+  const int64_t count = (box[1] - box[0]) * (box[3] - box[2]) * (box[5] - box[4]);
+  std::vector<uint8_t> cropped(static_cast<size_t>(std::max<int64_t>(count, 0)));
+  uint8_t* dst = cropped.data();
+  for (int64_t z = box[4]; count > 0 && z < box[5]; ++z)
+  {
+    for (int64_t y = box[2]; y < box[3]; ++y)
+    {
+      const uint8_t* row = mask.data() + shape.index(box[0], y, z);
+      dst = std::copy(row, row + (box[1] - box[0]), dst);
+    }
+  }
+  return cropped;
+}
 } // namespace
 
 struct vtkInformationFusion::RawMapStatistics
@@ -456,17 +474,7 @@ bool vtkInformationFusion::ComposeOutput(
     foreground = mask.data();
     if (run.Cropped)
     {
-      const int64_t* box = run.OutputBox;
-      croppedMask.resize(static_cast<size_t>(run.Count));
-      uint8_t* dst = croppedMask.data();
-      for (int64_t z = box[4]; z < box[5]; ++z)
-      {
-        for (int64_t y = box[2]; y < box[3]; ++y)
-        {
-          const uint8_t* row = mask.data() + cache.Shape.index(box[0], y, z);
-          dst = std::copy(row, row + (box[1] - box[0]), dst);
-        }
-      }
+      croppedMask = CropMask(mask, cache.Shape, run.OutputBox);
       foreground = croppedMask.data();
     }
   }
