@@ -232,9 +232,35 @@ void CheckDirection(const double direction[9])
   }
 }
 
-/// NIfTI-1: the 348-byte header, read as niftilib reads it (either byte order).
-DataCheck ValidateNiftiHeader(
-  const unsigned char* header, std::size_t got, bool compressed, const fs::path& path)
+namespace
+{
+/// The fields of a NIfTI-1 header, in the file's byte order.
+struct NiftiFields
+{
+  const unsigned char* header;
+  bool swap;
+
+  std::int16_t Int16At(std::size_t offset) const
+  {
+    std::uint16_t raw;
+    std::memcpy(&raw, header + offset, 2);
+    return static_cast<std::int16_t>(swap ? Swap16(raw) : raw);
+  }
+
+  float FloatAt(std::size_t offset) const
+  {
+    std::uint32_t raw;
+    std::memcpy(&raw, header + offset, 4);
+    raw = swap ? Swap32(raw) : raw;
+    float value;
+    std::memcpy(&value, &raw, 4);
+    return value;
+  }
+};
+
+/// The header's byte order from sizeof_hdr (348 either way; NIfTI-2's 540 is refused),
+/// once the whole header is there; then the single-file magic.
+NiftiFields NiftiByteOrder(const unsigned char* header, std::size_t got, bool compressed)
 {
   if (got < kNiftiHeaderBytes)
   {
@@ -243,58 +269,42 @@ DataCheck ValidateNiftiHeader(
       compressed ? " bytes decompressed" : " bytes",
       ", 348 needed)");
   }
-
   std::uint32_t sizeofHeader;
   std::memcpy(&sizeofHeader, header, 4);
-  bool swap = false;
-  if (sizeofHeader != 348)
+  const bool swap = sizeofHeader != 348 && Swap32(sizeofHeader) == 348;
+  if (sizeofHeader != 348 && !swap)
   {
-    if (Swap32(sizeofHeader) == 348)
-    {
-      swap = true;
-    }
-    else if (sizeofHeader == 540 || Swap32(sizeofHeader) == 540)
+    if (sizeofHeader == 540 || Swap32(sizeofHeader) == 540)
     {
       Fail("is a NIfTI-2 file; ITK 5.2 reads NIfTI-1 only");
     }
-    else
-    {
-      Fail("is not a NIfTI-1 file (sizeof_hdr is ",
-        static_cast<std::int32_t>(sizeofHeader),
-        ", not 348)");
-    }
+    Fail("is not a NIfTI-1 file (sizeof_hdr is ",
+      static_cast<std::int32_t>(sizeofHeader),
+      ", not 348)");
   }
-  auto int16At = [&](std::size_t offset)
-  {
-    std::uint16_t raw;
-    std::memcpy(&raw, header + offset, 2);
-    return static_cast<std::int16_t>(swap ? Swap16(raw) : raw);
-  };
-  auto floatAt = [&](std::size_t offset)
-  {
-    std::uint32_t raw;
-    std::memcpy(&raw, header + offset, 4);
-    raw = swap ? Swap32(raw) : raw;
-    float value;
-    std::memcpy(&value, &raw, 4);
-    return value;
-  };
   if (std::memcmp(header + 344, "n+1\0", 4) != 0)
   {
     Fail("has no single-file NIfTI-1 magic \"n+1\" (magic is \"",
       Printable(std::string(reinterpret_cast<const char*>(header + 344), 3)),
       "\"); Analyze and two-file NIfTI are not read");
   }
+  return { header, swap };
+}
 
-  const int rank = int16At(40);
+/// dim[0] (the rank, 1 to 7) and dim[1] to dim[7] (1 beyond the rank), refused unless
+/// a single-component image of up to 4 dimensions.
+std::array<int, 8> NiftiDimensions(const NiftiFields& fields)
+{
+  std::array<int, 8> dim{};
+  const int rank = fields.Int16At(40);
   if (rank < 1 || rank > 7)
   {
     Fail("has an invalid dim[0] = ", rank, " (must be 1 to 7)");
   }
-  std::array<int, 8> dim{};
+  dim[0] = rank;
   for (int i = 1; i <= 7; ++i)
   {
-    dim[i] = i <= rank ? int16At(40 + 2 * i) : 1;
+    dim[i] = i <= rank ? fields.Int16At(40 + 2 * i) : 1;
     if (dim[i] < 1)
     {
       Fail("has an invalid dimension dim[", i, "] = ", dim[i]);
@@ -312,29 +322,29 @@ DataCheck ValidateNiftiHeader(
       dim[7],
       "); only 1-D to 4-D images are read");
   }
+  return dim;
+}
 
-  const int datatype = int16At(70);
-  std::uint64_t bytesPerVoxel = 0;
+/// The bytes of one voxel of NIfTI datatype `datatype` on disk; multi-component and
+/// unknown types are refused.
+std::uint64_t NiftiBytesPerVoxel(int datatype)
+{
   switch (datatype)
   {
     case 2:   // UINT8
     case 256: // INT8
-      bytesPerVoxel = 1;
-      break;
+      return 1;
     case 4:   // INT16
     case 512: // UINT16
-      bytesPerVoxel = 2;
-      break;
+      return 2;
     case 8:   // INT32
     case 768: // UINT32
     case 16:  // FLOAT32
-      bytesPerVoxel = 4;
-      break;
+      return 4;
     case 64:   // FLOAT64
     case 1024: // INT64
     case 1280: // UINT64
-      bytesPerVoxel = 8;
-      break;
+      return 8;
     case 32:   // COMPLEX64
     case 128:  // RGB24
     case 1792: // COMPLEX128
@@ -346,10 +356,16 @@ DataCheck ValidateNiftiHeader(
     default:
       Fail("has an unsupported NIfTI datatype ", datatype);
   }
+}
 
+/// The spacings, pixdim, qform and sform: ITK's orientation code aborts the process
+/// (vnl's assert_finite) on a non-finite qform or sform; a huge one overflows on the way
+/// there.
+void CheckNiftiGeometry(const NiftiFields& fields, int rank)
+{
   for (int i = 1; i <= std::min(rank, 3); ++i)
   {
-    const float spacing = floatAt(76 + 4 * i);
+    const float spacing = fields.FloatAt(76 + 4 * i);
     if (!std::isfinite(spacing) || spacing == 0.0f)
     {
       Fail("has an invalid voxel spacing pixdim[",
@@ -359,30 +375,39 @@ DataCheck ValidateNiftiHeader(
         " (must be finite and non-zero)");
     }
   }
-  // ITK's orientation code aborts the process (vnl's assert_finite) on a non-finite
-  // qform or sform; a huge one overflows on the way there.
   constexpr float kLargestCoordinate = 1.0e9f;
   auto usable = [&](float value)
   { return std::isfinite(value) && std::abs(value) <= kLargestCoordinate; };
   for (int i = 0; i <= rank; ++i)
   {
-    if (!usable(floatAt(76 + 4 * i)))
+    if (!usable(fields.FloatAt(76 + 4 * i)))
     {
-      Fail("has an unusable pixdim[", i, "] = ", floatAt(76 + 4 * i));
+      Fail("has an unusable pixdim[", i, "] = ", fields.FloatAt(76 + 4 * i));
     }
   }
   for (std::size_t offset = 256; offset < 328; offset += 4) // quatern_b..qoffset_z, srow_x..z
   {
-    if (!usable(floatAt(offset)))
+    if (!usable(fields.FloatAt(offset)))
     {
       Fail("has an unusable ",
         offset < 280 ? "qform" : "sform",
         " entry ",
-        floatAt(offset),
+        fields.FloatAt(offset),
         " (not finite, or beyond 1e9)");
     }
   }
-  const float voxOffset = floatAt(108);
+}
+} // namespace
+
+/// NIfTI-1: the 348-byte header, read as niftilib reads it (either byte order).
+DataCheck ValidateNiftiHeader(
+  const unsigned char* header, std::size_t got, bool compressed, const fs::path& path)
+{
+  const NiftiFields fields = NiftiByteOrder(header, got, compressed);
+  const std::array<int, 8> dim = NiftiDimensions(fields);
+  const std::uint64_t bytesPerVoxel = NiftiBytesPerVoxel(fields.Int16At(70));
+  CheckNiftiGeometry(fields, dim[0]);
+  const float voxOffset = fields.FloatAt(108);
   if (!std::isfinite(voxOffset) || voxOffset < 0.0f || voxOffset > 1.0e9f)
   {
     Fail("has an invalid vox_offset ", voxOffset);
@@ -691,18 +716,18 @@ std::uint64_t NrrdTypeBytes(const std::string& type)
   Fail("has an unsupported NRRD type '", Printable(type), "'");
 }
 
-/// "NRRD000x", then "field: value" lines up to a blank line (or the end of a .nhdr).
-DataCheck ValidateNrrdHeader(const std::string& text, const fs::path& path)
+namespace
 {
-  if (text.size() < 8 || text.compare(0, 7, "NRRD000") != 0 ||
-    !std::isdigit(static_cast<unsigned char>(text[7])))
-  {
-    Fail("is not a NRRD file (it does not start with NRRD000x)");
-  }
+/// The "field: value" lines after the magic line, up to a blank line (`blankLineEnds`:
+/// the voxels follow it, from `position`) or the end of the text (a detached header).
+/// Comments and key/value pairs (":=") are skipped; field names are lower case, spaces
+/// dropped ("data file" == "datafile").
+HeaderFields ReadNrrdFields(const std::string& text, std::size_t& position, bool& blankLineEnds)
+{
   HeaderFields fields;
-  std::size_t position = 0;
+  position = 0;
   NextLine(text, position); // NRRD000x
-  bool blankLineEnds = false;
+  blankLineEnds = false;
   while (position < text.size())
   {
     std::string line = NextLine(text, position);
@@ -717,7 +742,7 @@ DataCheck ValidateNrrdHeader(const std::string& text, const fs::path& path)
     }
     if (line[0] == '#' || line.find(":=") != std::string::npos)
     {
-      continue; // comments and key/value pairs
+      continue;
     }
     const std::size_t colon = line.find(": ");
     if (colon == std::string::npos)
@@ -725,36 +750,29 @@ DataCheck ValidateNrrdHeader(const std::string& text, const fs::path& path)
       Fail("has a header line that is not 'field: value': '", Printable(line), "'");
     }
     std::string key = Lower(Trim(line.substr(0, colon)));
-    key.erase(std::remove(key.begin(), key.end(), ' '), key.end()); // "data file" == "datafile"
+    key.erase(std::remove(key.begin(), key.end(), ' '), key.end());
     fields.values[key] = Trim(line.substr(colon + 2));
   }
   if (!blankLineEnds && text.size() >= kMaxHeaderBytes)
   {
     Fail("has a NRRD header longer than 1 MiB");
   }
-  auto required = [&](const char* key, const char* shown) -> const std::string&
-  {
-    const std::string* value = fields.find(key);
-    if (!value)
-    {
-      Fail("is not a complete NRRD header (no '", shown, "' field)");
-    }
-    return *value;
-  };
+  return fields;
+}
 
-  const long long dimension = ParseInteger(required("dimension", "dimension"), "dimension");
-  if (dimension < 1 || dimension > 5)
+const std::string& RequiredNrrdField(const HeaderFields& fields, const char* key, const char* shown)
+{
+  const std::string* value = fields.find(key);
+  if (!value)
   {
-    Fail("has dimension ", dimension, "; only images up to 4-D (and one component axis) are read");
+    Fail("is not a complete NRRD header (no '", shown, "' field)");
   }
-  DataCheck check;
-  check.sizes =
-    ParseSizes(required("sizes", "sizes"), static_cast<std::size_t>(dimension), "'sizes' field");
-  check.elementBytes = NrrdTypeBytes(required("type", "type"));
-  check.bytes = CheckedVoxelBytes(check.sizes, check.elementBytes);
+  return *value;
+}
 
-  const std::string encoding = Lower(required("encoding", "encoding"));
-  const bool raw = encoding == "raw";
+/// Any of teem's encodings is accepted here (ITK refuses those it cannot read itself).
+void CheckNrrdEncoding(const std::string& encoding)
+{
   static const char* const encodings[] = {
     "raw", "gzip", "gz", "bzip2", "bz2", "ascii", "text", "txt", "hex"
   };
@@ -764,64 +782,80 @@ DataCheck ValidateNrrdHeader(const std::string& text, const fs::path& path)
   {
     Fail("has an unsupported NRRD encoding '", Printable(encoding), "'");
   }
-  if (const std::string* spacings = fields.find("spacings"))
+}
+
+/// One spacing per axis, each finite and non-zero, or "nan" (an axis without one).
+void CheckNrrdSpacings(const std::string& spacings, long long dimension)
+{
+  const std::vector<std::string> words = SplitWords(spacings);
+  if (words.size() != static_cast<std::size_t>(dimension))
   {
-    const std::vector<std::string> words = SplitWords(*spacings);
-    if (words.size() != static_cast<std::size_t>(dimension))
+    Fail("has ", words.size(), " spacings where the dimension is ", dimension);
+  }
+  for (const std::string& word : words)
+  {
+    double value;
+    if (Lower(word) != "nan" &&
+      (!ParseDouble(word, value) || !std::isfinite(value) || value == 0.0))
     {
-      Fail("has ", words.size(), " spacings where the dimension is ", dimension);
-    }
-    for (const std::string& word : words)
-    {
-      double value;
-      if (Lower(word) != "nan" &&
-        (!ParseDouble(word, value) || !std::isfinite(value) || value == 0.0))
-      {
-        Fail("has an invalid spacing '", Printable(word), "' (must be finite and non-zero)");
-      }
+      Fail("has an invalid spacing '", Printable(word), "' (must be finite and non-zero)");
     }
   }
-  if (const std::string* directions = fields.find("spacedirections"))
+}
+
+/// "(x,y,z)" with 1 to 3 finite components and a finite, non-zero norm.
+void CheckNrrdSpaceDirection(const std::string& word)
+{
+  if (word.size() < 3 || word.front() != '(' || word.back() != ')')
   {
-    const std::vector<std::string> words = SplitWords(*directions);
-    if (words.size() != static_cast<std::size_t>(dimension))
+    Fail("has an invalid space direction '", Printable(word), "'");
+  }
+  std::istringstream parts(word.substr(1, word.size() - 2));
+  double norm = 0.0;
+  int count = 0;
+  for (std::string part; std::getline(parts, part, ',');)
+  {
+    double value;
+    if (!ParseDouble(Trim(part), value) || !std::isfinite(value))
     {
-      Fail("has ", words.size(), " space directions where the dimension is ", dimension);
+      Fail("has an invalid space direction '", Printable(word), "'");
     }
-    for (const std::string& word : words)
+    norm += value * value;
+    ++count;
+  }
+  if (count < 1 || count > 3 || !(norm > 0.0) || !std::isfinite(norm))
+  {
+    Fail("has an invalid space direction '",
+      Printable(word),
+      "' (it must be a finite, non-zero vector)");
+  }
+}
+
+/// One space direction per axis, "none" for an axis without one.
+void CheckNrrdSpaceDirections(const std::string& directions, long long dimension)
+{
+  const std::vector<std::string> words = SplitWords(directions);
+  if (words.size() != static_cast<std::size_t>(dimension))
+  {
+    Fail("has ", words.size(), " space directions where the dimension is ", dimension);
+  }
+  for (const std::string& word : words)
+  {
+    if (Lower(word) != "none")
     {
-      if (Lower(word) == "none")
-      {
-        continue;
-      }
-      if (word.size() < 3 || word.front() != '(' || word.back() != ')')
-      {
-        Fail("has an invalid space direction '", Printable(word), "'");
-      }
-      std::istringstream parts(word.substr(1, word.size() - 2));
-      double norm = 0.0;
-      int count = 0;
-      for (std::string part; std::getline(parts, part, ',');)
-      {
-        double value;
-        if (!ParseDouble(Trim(part), value) || !std::isfinite(value))
-        {
-          Fail("has an invalid space direction '", Printable(word), "'");
-        }
-        norm += value * value;
-        ++count;
-      }
-      if (count < 1 || count > 3 || !(norm > 0.0) || !std::isfinite(norm))
-      {
-        Fail("has an invalid space direction '",
-          Printable(word),
-          "' (it must be a finite, non-zero vector)");
-      }
+      CheckNrrdSpaceDirection(word);
     }
   }
+}
+
+/// Where the voxels lie: the detached "data file" (one file only), or after the header's
+/// blank line. Raw data without line skips is checked for its size (teem itself refuses
+/// short compressed and text data).
+void LocateNrrdData(const HeaderFields& fields, const fs::path& path, std::size_t position,
+  bool blankLineEnds, bool raw, DataCheck& check)
+{
   const long long byteSkip = IntegerField(fields, "byteskip", "byte skip", -1);
   const long long lineSkip = IntegerField(fields, "lineskip", "line skip", 0);
-
   if (const std::string* dataFile = fields.find("datafile"))
   {
     if (dataFile->empty() || *dataFile == "LIST" || dataFile->compare(0, 5, "LIST ") == 0 ||
@@ -842,13 +876,50 @@ DataCheck ValidateNrrdHeader(const std::string& text, const fs::path& path)
     check.file = path;
     check.offset = position;
   }
-  // teem itself refuses short compressed and text data; raw data is checked here too.
   if (raw && lineSkip == 0)
   {
     check.kind = DataCheck::Kind::RawFile;
     check.atEnd = byteSkip == -1;
     check.offset += static_cast<std::uint64_t>(std::max<long long>(byteSkip, 0));
   }
+}
+} // namespace
+
+/// "NRRD000x", then "field: value" lines up to a blank line (or the end of a .nhdr).
+DataCheck ValidateNrrdHeader(const std::string& text, const fs::path& path)
+{
+  if (text.size() < 8 || text.compare(0, 7, "NRRD000") != 0 ||
+    !std::isdigit(static_cast<unsigned char>(text[7])))
+  {
+    Fail("is not a NRRD file (it does not start with NRRD000x)");
+  }
+  std::size_t position = 0;
+  bool blankLineEnds = false;
+  const HeaderFields fields = ReadNrrdFields(text, position, blankLineEnds);
+
+  const long long dimension =
+    ParseInteger(RequiredNrrdField(fields, "dimension", "dimension"), "dimension");
+  if (dimension < 1 || dimension > 5)
+  {
+    Fail("has dimension ", dimension, "; only images up to 4-D (and one component axis) are read");
+  }
+  DataCheck check;
+  check.sizes = ParseSizes(RequiredNrrdField(fields, "sizes", "sizes"),
+    static_cast<std::size_t>(dimension), "'sizes' field");
+  check.elementBytes = NrrdTypeBytes(RequiredNrrdField(fields, "type", "type"));
+  check.bytes = CheckedVoxelBytes(check.sizes, check.elementBytes);
+
+  const std::string encoding = Lower(RequiredNrrdField(fields, "encoding", "encoding"));
+  CheckNrrdEncoding(encoding);
+  if (const std::string* spacings = fields.find("spacings"))
+  {
+    CheckNrrdSpacings(*spacings, dimension);
+  }
+  if (const std::string* directions = fields.find("spacedirections"))
+  {
+    CheckNrrdSpaceDirections(*directions, dimension);
+  }
+  LocateNrrdData(fields, path, position, blankLineEnds, encoding == "raw", check);
   return check;
 }
 } // namespace header
