@@ -203,18 +203,105 @@ std::size_t DeflatedSize(const unsigned char* data, std::size_t size, int level,
   return total;
 }
 
+constexpr std::size_t kGzipPiece = std::size_t(4) << 20;
+constexpr std::size_t kGzipSample = std::size_t(128) << 10;
+
+/// A piece's deflate settings: zlib's default level, or level 1 with Z_RLE when 8 slices of
+/// 16 KiB spread over the piece (its start alone may be background) show it to be noise,
+/// which run-length coding packs within 2 % of level 1.
+void ChooseDeflate(const std::vector<unsigned char>& piece, int& level, int& strategy)
+{
+  level = Z_DEFAULT_COMPRESSION;
+  strategy = Z_DEFAULT_STRATEGY;
+  const std::size_t size = piece.size();
+  if (size < kGzipSample)
+  {
+    return;
+  }
+  std::vector<unsigned char> sample;
+  sample.reserve(kGzipSample);
+  for (std::size_t slice = 0; slice < 8; ++slice)
+  {
+    const std::size_t start = std::min(slice * size / 8, size - kGzipSample / 8);
+    sample.insert(sample.end(), piece.begin() + static_cast<std::ptrdiff_t>(start),
+      piece.begin() + static_cast<std::ptrdiff_t>(start + kGzipSample / 8));
+  }
+  const std::size_t runs = DeflatedSize(sample.data(), sample.size(), 1, Z_RLE);
+  const std::size_t fast = DeflatedSize(sample.data(), sample.size(), 1, Z_DEFAULT_STRATEGY);
+  if (runs <= fast + fast / 50)
+  {
+    level = 1;
+    strategy = Z_RLE;
+  }
+}
+
+/// Raw-deflates one piece into `packed`, ended by a sync flush so that the pieces' streams
+/// join into one (Z_FINISH for the file's last piece). Returns the failure, or "".
+std::string DeflatePiece(
+  const std::vector<unsigned char>& input, bool finish, std::vector<unsigned char>& packed)
+{
+  int level = Z_DEFAULT_COMPRESSION;
+  int strategy = Z_DEFAULT_STRATEGY;
+  ChooseDeflate(input, level, strategy);
+  z_stream stream{};
+  if (deflateInit2(&stream, level, Z_DEFLATED, -15, 8, strategy) != Z_OK)
+  {
+    return "zlib cannot start";
+  }
+  std::string failure;
+  packed.resize(deflateBound(&stream, static_cast<uLong>(input.size())) + 64);
+  stream.next_in = const_cast<unsigned char*>(input.data());
+  stream.avail_in = static_cast<uInt>(input.size());
+  stream.next_out = packed.data();
+  stream.avail_out = static_cast<uInt>(packed.size());
+  const int code = deflate(&stream, finish ? Z_FINISH : Z_SYNC_FLUSH);
+  if (code != (finish ? Z_STREAM_END : Z_OK) || stream.avail_in != 0)
+  {
+    failure = "zlib failed (" + std::to_string(code) + ")";
+  }
+  packed.resize(packed.size() - stream.avail_out);
+  deflateEnd(&stream);
+  return failure;
+}
+
+/// Reads the next round of at most input.size() pieces; `last` once the file has no more.
+/// Returns the pieces read.
+unsigned ReadPieces(std::ifstream& in, std::vector<std::vector<unsigned char>>& input, bool& last)
+{
+  unsigned pieces = 0;
+  for (; pieces < input.size() && !last; ++pieces)
+  {
+    input[pieces].resize(kGzipPiece);
+    in.read(reinterpret_cast<char*>(input[pieces].data()), static_cast<std::streamsize>(kGzipPiece));
+    input[pieces].resize(static_cast<std::size_t>(in.gcount()));
+    last = in.peek() == std::ifstream::traits_type::eof();
+  }
+  return pieces;
+}
+
+/// The gzip trailer: the CRC-32 and the size modulo 2^32, little-endian.
+void WriteGzipTrailer(std::ofstream& out, uLong crc, std::uint64_t total)
+{
+  const std::uint32_t size = static_cast<std::uint32_t>(total & 0xffffffffu);
+  const std::uint32_t check = static_cast<std::uint32_t>(crc);
+  const unsigned char trailer[8] = { static_cast<unsigned char>(check),
+    static_cast<unsigned char>(check >> 8), static_cast<unsigned char>(check >> 16),
+    static_cast<unsigned char>(check >> 24), static_cast<unsigned char>(size),
+    static_cast<unsigned char>(size >> 8), static_cast<unsigned char>(size >> 16),
+    static_cast<unsigned char>(size >> 24) };
+  out.write(reinterpret_cast<const char*>(trailer), sizeof(trailer));
+}
+
 /// Compresses the file `from` into the gzip file `to`, as one gzip member (any gzip reader,
 /// niftilib's included, reads it). The data is cut into 4 MiB pieces deflated side by side,
 /// each ended by a sync flush so that their streams join into one, as pigz does; the CRC-32s
 /// are combined. Each piece is deflated at zlib's default level (niftilib's own), unless a
-/// sample of it (8 slices of 16 KiB) shows it to be noise to deflate (float voxels of a noisy
-/// volume: run-length coding packs the sample within 2 % of level 1), which then takes
-/// Z_RLE, several times faster for the same size. niftilib's own .nii.gz writing (one thread,
-/// level 6 throughout) took about 2 s for the thesis-size fused phantom.
+/// sample of it shows it to be noise to deflate (float voxels of a noisy volume), which then
+/// takes Z_RLE, several times faster for the same size (ChooseDeflate). niftilib's own
+/// .nii.gz writing (one thread, level 6 throughout) took about 2 s for the thesis-size fused
+/// phantom.
 void GzipFile(const fs::path& from, const fs::path& to)
 {
-  constexpr std::size_t kPiece = std::size_t(4) << 20;
-  constexpr std::size_t kSample = std::size_t(128) << 10;
   const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
   std::ifstream in(from, std::ios::binary);
   std::ofstream outFile(to, std::ios::binary | std::ios::trunc);
@@ -233,58 +320,10 @@ void GzipFile(const fs::path& from, const fs::path& to)
   while (!last)
   {
     // One round: up to `threads` pieces; the last piece of the file is finished (Z_FINISH).
-    unsigned pieces = 0;
-    for (; pieces < threads && !last; ++pieces)
-    {
-      input[pieces].resize(kPiece);
-      in.read(reinterpret_cast<char*>(input[pieces].data()), static_cast<std::streamsize>(kPiece));
-      input[pieces].resize(static_cast<std::size_t>(in.gcount()));
-      last = in.peek() == std::ifstream::traits_type::eof();
-    }
+    const unsigned pieces = ReadPieces(in, input, last);
     auto deflatePiece = [&](unsigned i)
     {
-      const bool finish = last && i + 1 == pieces;
-      int level = Z_DEFAULT_COMPRESSION;
-      int strategy = Z_DEFAULT_STRATEGY;
-      const std::size_t size = input[i].size();
-      if (size >= kSample)
-      {
-        // 8 slices of 16 KiB spread over the piece (its start alone may be background).
-        std::vector<unsigned char> sample;
-        sample.reserve(kSample);
-        for (std::size_t slice = 0; slice < 8; ++slice)
-        {
-          const std::size_t start = std::min(slice * size / 8, size - kSample / 8);
-          sample.insert(sample.end(), input[i].begin() + static_cast<std::ptrdiff_t>(start),
-            input[i].begin() + static_cast<std::ptrdiff_t>(start + kSample / 8));
-        }
-        const std::size_t runs = DeflatedSize(sample.data(), sample.size(), 1, Z_RLE);
-        const std::size_t fast = DeflatedSize(sample.data(), sample.size(), 1, Z_DEFAULT_STRATEGY);
-        if (runs <= fast + fast / 50)
-        {
-          level = 1;
-          strategy = Z_RLE;
-        }
-      }
-      z_stream stream{};
-      if (deflateInit2(&stream, level, Z_DEFLATED, -15, 8, strategy) != Z_OK)
-      {
-        failures[i] = "zlib cannot start";
-        return;
-      }
-      std::vector<unsigned char>& packed = output[i];
-      packed.resize(deflateBound(&stream, static_cast<uLong>(input[i].size())) + 64);
-      stream.next_in = input[i].data();
-      stream.avail_in = static_cast<uInt>(input[i].size());
-      stream.next_out = packed.data();
-      stream.avail_out = static_cast<uInt>(packed.size());
-      const int code = deflate(&stream, finish ? Z_FINISH : Z_SYNC_FLUSH);
-      if (code != (finish ? Z_STREAM_END : Z_OK) || stream.avail_in != 0)
-      {
-        failures[i] = "zlib failed (" + std::to_string(code) + ")";
-      }
-      packed.resize(packed.size() - stream.avail_out);
-      deflateEnd(&stream);
+      failures[i] = DeflatePiece(input[i], last && i + 1 == pieces, output[i]);
       crcs[i] = crc32(0L, input[i].data(), static_cast<uInt>(input[i].size()));
     };
     std::vector<std::thread> workers;
@@ -309,14 +348,7 @@ void GzipFile(const fs::path& from, const fs::path& to)
       total += input[i].size();
     }
   }
-  const std::uint32_t size = static_cast<std::uint32_t>(total & 0xffffffffu);
-  const std::uint32_t check = static_cast<std::uint32_t>(crc);
-  const unsigned char trailer[8] = { static_cast<unsigned char>(check),
-    static_cast<unsigned char>(check >> 8), static_cast<unsigned char>(check >> 16),
-    static_cast<unsigned char>(check >> 24), static_cast<unsigned char>(size),
-    static_cast<unsigned char>(size >> 8), static_cast<unsigned char>(size >> 16),
-    static_cast<unsigned char>(size >> 24) };
-  outFile.write(reinterpret_cast<const char*>(trailer), sizeof(trailer));
+  WriteGzipTrailer(outFile, crc, total);
   outFile.close();
   if (!outFile || in.bad())
   {
@@ -390,24 +422,36 @@ struct Request
   bool Compress = true;
 };
 
-void WriteImage(vtkImageData* image, const Request& request)
+/// The target's file name and format.
+struct Target
 {
-  // --- The file name and format.
-  const fs::path target(request.FileName);
-  const std::string name = target.filename().string();
-  const Extension* extension = ExtensionOf(name);
-  if (!extension)
+  fs::path Path;
+  std::string Name;
+  std::string Stem;
+  const Extension* Ext = nullptr;
+};
+
+Target TargetOf(const std::string& fileName)
+{
+  Target target;
+  target.Path = fs::path(fileName);
+  target.Name = target.Path.filename().string();
+  target.Ext = ExtensionOf(target.Name);
+  if (!target.Ext)
   {
     Refuse("its extension is none of .nii, .nii.gz, .nrrd, .nhdr, .mha, .mhd");
   }
-  const std::string stem = name.substr(0, name.size() - std::strlen(extension->text));
+  target.Stem = target.Name.substr(0, target.Name.size() - std::strlen(target.Ext->text));
+  return target;
+}
 
-  // --- The image and its array.
+/// The image's voxels along each axis (its extent into `extent`); refused unless 3-D.
+std::array<std::uint64_t, 3> VolumeDimensions(vtkImageData* image, int extent[6])
+{
   if (!image)
   {
     Refuse("the input is not an image (vtkImageData)");
   }
-  int extent[6];
   image->GetExtent(extent);
   std::array<std::uint64_t, 3> dims{};
   for (int axis = 0; axis < 3; ++axis)
@@ -427,39 +471,50 @@ void WriteImage(vtkImageData* image, const Request& request)
     Refuse("the input is ", 3 - flat, "-D (", dims[0], " x ", dims[1], " x ", dims[2],
       " voxels); this writer writes 3-D volumes only");
   }
-  vtkPointData* pointData = image->GetPointData();
-  vtkDataArray* array = nullptr;
-  std::string arrayName = request.ArrayName;
+  return dims;
+}
+
+/// The point array to write: the one named, or the active scalars when none is; its name
+/// into `arrayName`.
+vtkDataArray* ChooseArray(vtkPointData* pointData, const std::string& requested,
+  std::string& arrayName)
+{
+  arrayName = requested;
   if (arrayName.empty())
   {
-    array = pointData->GetScalars();
-    if (!array)
+    vtkDataArray* scalars = pointData->GetScalars();
+    if (!scalars)
     {
       Refuse("ArrayName is empty and the input has no active point scalars (its point arrays: ",
         PointArrayNames(pointData), ")");
     }
-    arrayName = array->GetName() ? array->GetName() : "";
+    arrayName = scalars->GetName() ? scalars->GetName() : "";
+    return scalars;
   }
-  else
+  vtkDataArray* array = pointData->GetArray(arrayName.c_str());
+  if (!array)
   {
-    array = pointData->GetArray(arrayName.c_str());
-    if (!array)
+    if (pointData->GetAbstractArray(arrayName.c_str()))
     {
-      if (pointData->GetAbstractArray(arrayName.c_str()))
-      {
-        Refuse("the point array '", arrayName, "' is not numeric");
-      }
-      Refuse("the input has no point array named '", arrayName, "' (its point arrays: ",
-        PointArrayNames(pointData), ")");
+      Refuse("the point array '", arrayName, "' is not numeric");
     }
+    Refuse("the input has no point array named '", arrayName, "' (its point arrays: ",
+      PointArrayNames(pointData), ")");
   }
+  return array;
+}
+
+/// ITK's component type of the array, refused unless one value per voxel of a type the
+/// formats store.
+itk::IOComponentEnum CheckedComponentType(
+  vtkDataArray* array, const std::string& arrayName, std::uint64_t voxels)
+{
   if (array->GetNumberOfComponents() != 1)
   {
     Refuse("the point array '", arrayName, "' has ", array->GetNumberOfComponents(),
       " components per voxel; NIfTI, NRRD and MetaImage volumes are written with one (choose "
       "a one-component array, or extract a component first)");
   }
-  const std::uint64_t voxels = dims[0] * dims[1] * dims[2];
   if (static_cast<std::uint64_t>(array->GetNumberOfTuples()) != voxels)
   {
     Refuse("the point array '", arrayName, "' has ", array->GetNumberOfTuples(),
@@ -471,43 +526,22 @@ void WriteImage(vtkImageData* image, const Request& request)
     Refuse("the point array '", arrayName, "' has the type ", array->GetDataTypeAsString(),
       ", which these formats do not store");
   }
+  return componentType;
+}
 
-  // --- Geometry, in ITK's terms: the physical point of the first voxel, positive spacing,
-  // the direction's columns (a negative spacing flips its column).
-  double origin[3];
-  image->TransformIndexToPhysicalPoint(extent[0], extent[2], extent[4], origin);
-  double spacing[3];
-  image->GetSpacing(spacing);
-  double direction[3][3];
-  vtkMatrix3x3* matrix = image->GetDirectionMatrix();
-  for (int row = 0; row < 3; ++row)
-  {
-    for (int column = 0; column < 3; ++column)
-    {
-      direction[row][column] = matrix->GetElement(row, column);
-    }
-  }
-  for (int axis = 0; axis < 3; ++axis)
-  {
-    if (!std::isfinite(spacing[axis]) || spacing[axis] == 0.0)
-    {
-      Refuse("its spacing ", spacing[0], " ", spacing[1], " ", spacing[2],
-        " is not finite and non-zero");
-    }
-    if (spacing[axis] < 0.0)
-    {
-      spacing[axis] = -spacing[axis];
-      for (int row = 0; row < 3; ++row)
-      {
-        direction[row][axis] = -direction[row][axis];
-      }
-    }
-    if (!std::isfinite(origin[axis]))
-    {
-      Refuse("its origin is not finite");
-    }
-  }
-  double worst = 0.0; // largest |D^T D - I| entry
+/// Geometry in ITK's terms: the physical point of the first voxel, positive spacing, the
+/// direction's columns (a negative spacing flips its column).
+struct ItkGeometry
+{
+  double Origin[3];
+  double Spacing[3];
+  double Direction[3][3];
+};
+
+/// The largest |D^T D - I| entry of a direction (1e300 when not finite).
+double OrthonormalDeviation(const double direction[3][3])
+{
+  double worst = 0.0;
   for (int i = 0; i < 3; ++i)
   {
     for (int j = 0; j < 3; ++j)
@@ -521,13 +555,54 @@ void WriteImage(vtkImageData* image, const Request& request)
       worst = std::isfinite(deviation) ? std::max(worst, deviation) : 1e300;
     }
   }
+  return worst;
+}
+
+ItkGeometry GeometryOf(vtkImageData* image, const int extent[6])
+{
+  ItkGeometry g;
+  image->TransformIndexToPhysicalPoint(extent[0], extent[2], extent[4], g.Origin);
+  image->GetSpacing(g.Spacing);
+  vtkMatrix3x3* matrix = image->GetDirectionMatrix();
+  for (int row = 0; row < 3; ++row)
+  {
+    for (int column = 0; column < 3; ++column)
+    {
+      g.Direction[row][column] = matrix->GetElement(row, column);
+    }
+  }
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    if (!std::isfinite(g.Spacing[axis]) || g.Spacing[axis] == 0.0)
+    {
+      Refuse("its spacing ", g.Spacing[0], " ", g.Spacing[1], " ", g.Spacing[2],
+        " is not finite and non-zero");
+    }
+    if (g.Spacing[axis] < 0.0)
+    {
+      g.Spacing[axis] = -g.Spacing[axis];
+      for (int row = 0; row < 3; ++row)
+      {
+        g.Direction[row][axis] = -g.Direction[row][axis];
+      }
+    }
+    if (!std::isfinite(g.Origin[axis]))
+    {
+      Refuse("its origin is not finite");
+    }
+  }
+  const double worst = OrthonormalDeviation(g.Direction);
   if (worst > 1e-3) // vtkMedicalImageReader's tolerance
   {
     Refuse("its direction matrix is not orthonormal (|D^T D - I| reaches ", worst,
       "); these formats store a rotation or reflection");
   }
+  return g;
+}
 
-  // --- The folder: it must exist; everything is written in a temporary folder in it.
+/// The target's folder: it must exist, and the target must not be a folder.
+fs::path CheckedFolder(const fs::path& target)
+{
   fs::path folder = target.parent_path();
   if (folder.empty())
   {
@@ -547,26 +622,16 @@ void WriteImage(vtkImageData* image, const Request& request)
   {
     Refuse("it is a folder");
   }
+  return folder;
+}
 
-  // A contiguous copy only when the array does not store its values as one block.
-  vtkSmartPointer<vtkDataArray> block = array;
-  if (!array->HasStandardMemoryLayout())
-  {
-    block.TakeReference(vtkDataArray::CreateDataArray(array->GetDataType()));
-    block->DeepCopy(array);
-  }
-
-  TemporaryFolder temporary;
-  temporary.Path = MakeTemporaryFolder(folder, name);
-  // ITK picks the format from the extension, in lower case; the stem is kept, since a
-  // detached data file is named after it. A .nii.gz is written as .nii by ITK, then
-  // compressed here (GzipFile).
-  const bool gzipNifti = std::string(extension->text) == ".nii.gz";
-  const fs::path written = temporary.Path / (stem + extension->text);
-  const fs::path itkFile = gzipNifti ? temporary.Path / (stem + ".nii") : written;
-
+/// ITK's writer for the format, set up for the volume, writing `itkFile`.
+itk::ImageIOBase::Pointer MakeImageIO(Format format, const std::array<std::uint64_t, 3>& dims,
+  const ItkGeometry& g, itk::IOComponentEnum componentType, bool compress,
+  const fs::path& itkFile)
+{
   itk::ImageIOBase::Pointer io;
-  switch (extension->format)
+  switch (format)
   {
     case Format::NIfTI:
       io = itk::NiftiImageIO::New();
@@ -583,25 +648,25 @@ void WriteImage(vtkImageData* image, const Request& request)
   for (unsigned axis = 0; axis < 3; ++axis)
   {
     io->SetDimensions(axis, static_cast<itk::SizeValueType>(dims[axis]));
-    io->SetSpacing(axis, spacing[axis]);
-    io->SetOrigin(axis, origin[axis]);
+    io->SetSpacing(axis, g.Spacing[axis]);
+    io->SetOrigin(axis, g.Origin[axis]);
     io->SetDirection(axis,
-      std::vector<double>{ direction[0][axis], direction[1][axis], direction[2][axis] });
+      std::vector<double>{ g.Direction[0][axis], g.Direction[1][axis], g.Direction[2][axis] });
     region.SetIndex(axis, 0);
     region.SetSize(axis, static_cast<itk::SizeValueType>(dims[axis]));
   }
   io->SetPixelType(itk::IOPixelEnum::SCALAR);
   io->SetComponentType(componentType);
   io->SetNumberOfComponents(1);
-  io->SetUseCompression(extension->format != Format::NIfTI && request.Compress);
+  io->SetUseCompression(format != Format::NIfTI && compress);
   io->SetFileName(itkFile.string());
   io->SetIORegion(region);
-  const std::uint64_t bytes = voxels * static_cast<std::uint64_t>(io->GetComponentSize());
-  if (bytes != voxels * static_cast<std::uint64_t>(block->GetDataTypeSize()))
-  {
-    Refuse("ITK's ", io->GetComponentSize(), "-byte type does not match the array's ",
-      block->GetDataTypeSize(), "-byte values");
-  }
+  return io;
+}
+
+/// Writes the block through ITK; ITK's exceptions become refusals.
+void WriteWithItk(itk::ImageIOBase* io, vtkDataArray* block)
+{
   try
   {
     io->Write(block->GetVoidPointer(0));
@@ -619,23 +684,14 @@ void WriteImage(vtkImageData* image, const Request& request)
   {
     Refuse("ITK failed to write it: ", failure.what());
   }
-  if (!fs::is_regular_file(itkFile, error) || fs::file_size(itkFile, error) == 0)
-  {
-    Refuse("ITK's writer left no file");
-  }
-  if (extension->format == Format::NIfTI)
-  {
-    CheckNiftiFile(itkFile, false, bytes);
-  }
-  if (gzipNifti)
-  {
-    GzipFile(itkFile, written);
-    fs::remove(itkFile, error);
-    CheckNiftiFile(written, true, bytes);
-  }
+}
 
-  // --- Into place: detached voxel files first, the header last (its final name may differ
-  // from ITK's in the extension's case).
+/// Into place: detached voxel files first, the header `written` last (its final name may
+/// differ from ITK's in the extension's case); what was moved is removed again on failure.
+void MoveIntoPlace(
+  const fs::path& temporary, const fs::path& written, const fs::path& folder, const fs::path& target)
+{
+  std::error_code error;
   std::vector<fs::path> moved;
   auto undo = [&]()
   {
@@ -645,7 +701,7 @@ void WriteImage(vtkImageData* image, const Request& request)
       fs::remove(path, ignored);
     }
   };
-  for (const fs::directory_entry& entry : fs::directory_iterator(temporary.Path, error))
+  for (const fs::directory_entry& entry : fs::directory_iterator(temporary, error))
   {
     if (entry.path().filename() == written.filename())
     {
@@ -672,6 +728,61 @@ void WriteImage(vtkImageData* image, const Request& request)
     undo();
     Refuse("it cannot be put in place (", error.message(), ")");
   }
+}
+
+void WriteImage(vtkImageData* image, const Request& request)
+{
+  const Target target = TargetOf(request.FileName);
+  int extent[6];
+  const std::array<std::uint64_t, 3> dims = VolumeDimensions(image, extent);
+  std::string arrayName;
+  vtkDataArray* array = ChooseArray(image->GetPointData(), request.ArrayName, arrayName);
+  const std::uint64_t voxels = dims[0] * dims[1] * dims[2];
+  const itk::IOComponentEnum componentType = CheckedComponentType(array, arrayName, voxels);
+  const ItkGeometry geometry = GeometryOf(image, extent);
+  const fs::path folder = CheckedFolder(target.Path);
+
+  // A contiguous copy only when the array does not store its values as one block.
+  vtkSmartPointer<vtkDataArray> block = array;
+  if (!array->HasStandardMemoryLayout())
+  {
+    block.TakeReference(vtkDataArray::CreateDataArray(array->GetDataType()));
+    block->DeepCopy(array);
+  }
+
+  // Everything is written in a temporary folder beside the target. ITK picks the format
+  // from the extension, in lower case; the stem is kept, since a detached data file is
+  // named after it. A .nii.gz is written as .nii by ITK, then compressed here (GzipFile).
+  TemporaryFolder temporary;
+  temporary.Path = MakeTemporaryFolder(folder, target.Name);
+  const bool gzipNifti = std::string(target.Ext->text) == ".nii.gz";
+  const fs::path written = temporary.Path / (target.Stem + target.Ext->text);
+  const fs::path itkFile = gzipNifti ? temporary.Path / (target.Stem + ".nii") : written;
+  const itk::ImageIOBase::Pointer io = MakeImageIO(
+    target.Ext->format, dims, geometry, componentType, request.Compress, itkFile);
+  const std::uint64_t bytes = voxels * static_cast<std::uint64_t>(io->GetComponentSize());
+  if (bytes != voxels * static_cast<std::uint64_t>(block->GetDataTypeSize()))
+  {
+    Refuse("ITK's ", io->GetComponentSize(), "-byte type does not match the array's ",
+      block->GetDataTypeSize(), "-byte values");
+  }
+  WriteWithItk(io, block);
+  std::error_code error;
+  if (!fs::is_regular_file(itkFile, error) || fs::file_size(itkFile, error) == 0)
+  {
+    Refuse("ITK's writer left no file");
+  }
+  if (target.Ext->format == Format::NIfTI)
+  {
+    CheckNiftiFile(itkFile, false, bytes);
+  }
+  if (gzipNifti)
+  {
+    GzipFile(itkFile, written);
+    fs::remove(itkFile, error);
+    CheckNiftiFile(written, true, bytes);
+  }
+  MoveIntoPlace(temporary.Path, written, folder, target.Path);
 }
 } // namespace
 
