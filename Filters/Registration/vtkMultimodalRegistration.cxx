@@ -377,28 +377,42 @@ struct Result
   std::string stopCondition;
 };
 
+/// Whether a fixed voxel of row (index[1], index[2]), every other one along x, maps inside
+/// the moving image's extent.
+template <typename TransformT>
+bool RowOverlaps(const ImageType* fixed, const ImageType* moving, const TransformT* transform,
+  ImageType::IndexType index)
+{
+  const auto size = fixed->GetLargestPossibleRegion().GetSize();
+  const auto movingRegion = moving->GetLargestPossibleRegion();
+  for (index[0] = 0; index[0] < static_cast<itk::IndexValueType>(size[0]); index[0] += 2)
+  {
+    ImageType::PointType point;
+    fixed->TransformIndexToPhysicalPoint(index, point);
+    itk::ContinuousIndex<double, 3> continuous;
+    moving->TransformPhysicalPointToContinuousIndex(transform->TransformPoint(point), continuous);
+    if (movingRegion.IsInside(continuous))
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
 /// Fixed voxels (on a coarse lattice) that map inside the moving image's extent.
 template <typename TransformT>
 bool Overlaps(const ImageType* fixed, const ImageType* moving, const TransformT* transform)
 {
   const auto size = fixed->GetLargestPossibleRegion().GetSize();
-  const auto movingRegion = moving->GetLargestPossibleRegion();
   ImageType::IndexType index;
+  index[0] = 0;
   for (index[2] = 0; index[2] < static_cast<itk::IndexValueType>(size[2]); index[2] += 2)
   {
     for (index[1] = 0; index[1] < static_cast<itk::IndexValueType>(size[1]); index[1] += 2)
     {
-      for (index[0] = 0; index[0] < static_cast<itk::IndexValueType>(size[0]); index[0] += 2)
+      if (RowOverlaps(fixed, moving, transform, index))
       {
-        ImageType::PointType point;
-        fixed->TransformIndexToPhysicalPoint(index, point);
-        itk::ContinuousIndex<double, 3> continuous;
-        moving->TransformPhysicalPointToContinuousIndex(
-          transform->TransformPoint(point), continuous);
-        if (movingRegion.IsInside(continuous))
-        {
-          return true;
-        }
+        return true;
       }
     }
   }
