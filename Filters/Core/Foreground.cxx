@@ -73,8 +73,10 @@ namespace
 {
 /// The valid values of a row that lies wholly on the boundary.
 template <typename T>
-void appendValidRow(
-  const T* row, const uint8_t* rowOverlap, int64_t length, std::vector<double>& out)
+void appendValidRow(const T* row,
+  const uint8_t* rowOverlap,
+  int64_t length,
+  std::vector<double>& out)
 {
   for (int64_t x = 0; x < length; ++x)
   {
@@ -215,12 +217,17 @@ void clearAbove(const T* values, const uint8_t* overlap, int64_t begin, int64_t 
 /// outside the overlap stay low.
 void keepOnlyOutsideOverlap(const uint8_t* overlap, int64_t count, uint8_t* low)
 {
-  parallelFor(0, count, [&](int64_t begin, int64_t end, int) {
-    for (int64_t v = begin; v < end; ++v)
+  parallelFor(
+    0,
+    count,
+    [&](int64_t begin, int64_t end, int)
     {
-      low[v] &= static_cast<uint8_t>(overlap ? overlap[v] == 0 : 0);
-    }
-  }, 1 << 16);
+      for (int64_t v = begin; v < end; ++v)
+      {
+        low[v] &= static_cast<uint8_t>(overlap ? overlap[v] == 0 : 0);
+      }
+    },
+    1 << 16);
 }
 } // namespace
 
@@ -452,8 +459,10 @@ private:
 
 /// Writes the foreground from the reached runs, rows in parallel; returns its voxel count.
 /// Chunk counts are integers: the total is the same for any split.
-int64_t writeForeground(
-  const RowRuns& rows, const std::vector<uint8_t>& reached, const GridShape& shape, uint8_t* out)
+int64_t writeForeground(const RowRuns& rows,
+  const std::vector<uint8_t>& reached,
+  const GridShape& shape,
+  uint8_t* out)
 {
   const int64_t nx = shape.nx;
   const int64_t rowCount = shape.ny * shape.nz;
@@ -461,20 +470,25 @@ int64_t writeForeground(
   const std::vector<int64_t>& first = rows.first;
   const int64_t minRows = std::max<int64_t>(1, (int64_t(1) << 16) / std::max<int64_t>(1, nx));
   std::vector<int64_t> counts(static_cast<size_t>(parallelChunkCount(rowCount, minRows)), 0);
-  parallelFor(0, rowCount, [&](int64_t r0, int64_t r1, int chunk) {
-    int64_t background = 0;
-    std::fill(out + r0 * nx, out + r1 * nx, uint8_t(1));
-    for (int64_t r = first[static_cast<size_t>(r0)]; r < first[static_cast<size_t>(r1)]; ++r)
+  parallelFor(
+    0,
+    rowCount,
+    [&](int64_t r0, int64_t r1, int chunk)
     {
-      if (reached[static_cast<size_t>(r)])
+      int64_t background = 0;
+      std::fill(out + r0 * nx, out + r1 * nx, uint8_t(1));
+      for (int64_t r = first[static_cast<size_t>(r0)]; r < first[static_cast<size_t>(r1)]; ++r)
       {
-        const Run& run = runs[static_cast<size_t>(r)];
-        std::fill(out + run.row * nx + run.x0, out + run.row * nx + run.x1, uint8_t(0));
-        background += run.x1 - run.x0;
+        if (reached[static_cast<size_t>(r)])
+        {
+          const Run& run = runs[static_cast<size_t>(r)];
+          std::fill(out + run.row * nx + run.x0, out + run.row * nx + run.x1, uint8_t(0));
+          background += run.x1 - run.x0;
+        }
       }
-    }
-    counts[static_cast<size_t>(chunk)] = (r1 - r0) * nx - background;
-  }, minRows);
+      counts[static_cast<size_t>(chunk)] = (r1 - r0) * nx - background;
+    },
+    minRows);
   int64_t count = 0;
   for (int64_t c : counts)
   {

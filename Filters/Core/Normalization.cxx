@@ -158,8 +158,7 @@ FiniteRange finiteRangeOfChunk(const float* map, int64_t begin, int64_t end)
 }
 
 /// Range and finite count of the map (collective when distributed).
-void rangeOfFinite(const float* map, int64_t count, MapStatistics& statistics,
-  Reduction* reduction)
+void rangeOfFinite(const float* map, int64_t count, MapStatistics& statistics, Reduction* reduction)
 {
   const int chunks = parallelChunkCount(count, kChunk);
   std::vector<FiniteRange> partial(chunks);
@@ -207,7 +206,9 @@ inline void countTopKeyBits(const uint32_t* keys, int m, uint32_t* const* h)
 
 /// The top-key histogram of map[begin, end) into `part`. The uint32 tables are added into
 /// it and cleared after every segment, before they could overflow.
-void topKeyHistogramOfChunk(const float* map, int64_t begin, int64_t end,
+void topKeyHistogramOfChunk(const float* map,
+  int64_t begin,
+  int64_t end,
   std::vector<uint64_t>& part)
 {
   std::vector<uint32_t> copies(static_cast<size_t>(kCopies) * kRadix, 0);
@@ -246,8 +247,7 @@ std::vector<uint64_t> topKeyHistogram(const float* map, int64_t count, Reduction
   parallelFor(
     0,
     count,
-    [&](int64_t begin, int64_t end, int c)
-    { topKeyHistogramOfChunk(map, begin, end, parts[c]); },
+    [&](int64_t begin, int64_t end, int c) { topKeyHistogramOfChunk(map, begin, end, parts[c]); },
     kChunk);
   std::vector<uint64_t> merged(kRadix, 0);
   for (const auto& part : parts)
@@ -270,8 +270,12 @@ std::vector<uint64_t> topKeyHistogram(const float* map, int64_t count, Reduction
 /// Counts the low 16 bits of the m keys whose top bits are bucketLow (into lo) or
 /// bucketHigh (into hi). Most runs of 32 voxels hold none of either bucket: a vectorized
 /// test skips them.
-inline void countBucketKeys(const uint32_t* keys, int m, uint32_t bucketLow, uint32_t bucketHigh,
-  uint64_t* lo, uint64_t* hi)
+inline void countBucketKeys(const uint32_t* keys,
+  int m,
+  uint32_t bucketLow,
+  uint32_t bucketHigh,
+  uint64_t* lo,
+  uint64_t* hi)
 {
   for (int first = 0; first < m; first += 32)
   {

@@ -345,9 +345,8 @@ std::vector<double> binThresholds(const BinFormula& formula)
       : formula.lo + (formula.hi - formula.lo) * (double(k) / n);
     uint64_t guess = orderedKey(std::min(std::max(estimate, formula.lo), formula.hi));
     guess = std::max(guess, previous);
-    KeyBracket bracket = formula(fromOrderedKey(guess)) >= k
-      ? gallopDown(formula, k, guess, keyLo)
-      : gallopUp(formula, k, guess, keyHi);
+    KeyBracket bracket = formula(fromOrderedKey(guess)) >= k ? gallopDown(formula, k, guess, keyLo)
+                                                             : gallopUp(formula, k, guess, keyHi);
     if (formula(fromOrderedKey(bracket.good)) < k)
     {
       bracket.good = keyHi; // f(hi) = N-1 >= k always
@@ -688,8 +687,13 @@ std::vector<uint16_t> binLookupTable(const BinFormula& formula, T nlo, uint64_t 
 /// every value for integers of few distinct values, estimate and correct otherwise.
 /// Returns the valid voxels.
 template <typename T>
-int64_t binPass(const T* values, const uint8_t* overlap, int64_t count, const BinFormula& formula,
-  T nlo, [[maybe_unused]] T nhi, uint16_t* out)
+int64_t binPass(const T* values,
+  const uint8_t* overlap,
+  int64_t count,
+  const BinFormula& formula,
+  T nlo,
+  [[maybe_unused]] T nhi,
+  uint16_t* out)
 {
   if constexpr (std::is_integral<T>::value)
   {

@@ -118,8 +118,9 @@ struct IndexMap
 };
 
 /// `inv` is Ds^-1, the inverse of the source grid's direction.
-IndexMap targetToSourceIndex(
-  const GridGeometry& sourceGrid, const GridGeometry& targetGrid, const double inv[9])
+IndexMap targetToSourceIndex(const GridGeometry& sourceGrid,
+  const GridGeometry& targetGrid,
+  const double inv[9])
 {
   IndexMap map;
   for (int r = 0; r < 3; ++r)
@@ -147,8 +148,15 @@ IndexMap targetToSourceIndex(
 /// a non-zero weight take part (an upper neighbour with f = 0 is skipped, so a NaN there
 /// does not spread onto exact samples); NaN when one of them is not finite.
 template <typename T>
-float trilinearSample(const T* source, const GridShape& ss, int64_t sliceStride, int64_t i0,
-  int64_t j0, int64_t k0, double fx, double fy, double fz)
+float trilinearSample(const T* source,
+  const GridShape& ss,
+  int64_t sliceStride,
+  int64_t i0,
+  int64_t j0,
+  int64_t k0,
+  double fx,
+  double fy,
+  double fz)
 {
   const double wx[2] = { 1.0 - fx, fx };
   const double wy[2] = { 1.0 - fy, fy };
@@ -176,8 +184,13 @@ float trilinearSample(const T* source, const GridShape& ss, int64_t sliceStride,
 /// Target row `row` (y + ny z): each voxel's sample, or NaN and no overlap where it falls
 /// outside the source. Returns the voxels inside.
 template <typename T>
-int64_t resampleRow(const T* source, const GridShape& ss, const GridShape& ts,
-  const IndexMap& map, int64_t row, float* values, uint8_t* overlap)
+int64_t resampleRow(const T* source,
+  const GridShape& ss,
+  const GridShape& ts,
+  const IndexMap& map,
+  int64_t row,
+  float* values,
+  uint8_t* overlap)
 {
   const double(&A)[3][3] = map.A;
   const int64_t sliceStride = ss.nx * ss.ny;

@@ -101,8 +101,9 @@ private:
 
 /// This rank's message: its owned box (6 words), then its voxels of `low` in that box
 /// (x fastest), 64 to a word.
-std::vector<uint64_t> PackOwnedMask(
-  const std::vector<uint8_t>& low, const int64_t local[6], const int64_t owned[6])
+std::vector<uint64_t> PackOwnedMask(const std::vector<uint8_t>& low,
+  const int64_t local[6],
+  const int64_t owned[6])
 {
   std::vector<uint64_t> message(owned, owned + 6);
   const int64_t lw = local[1] - local[0], lh = local[3] - local[2];
@@ -123,8 +124,11 @@ std::vector<uint64_t> PackOwnedMask(
 
 /// Writes the voxels of one rank's box, whose bits start at all[at], into the whole
 /// grid's mask; returns the words they took.
-size_t UnpackBox(const std::vector<uint64_t>& all, size_t at, const int64_t box[6],
-  const infofusion::GridShape& whole, std::vector<uint8_t>& wholeLow)
+size_t UnpackBox(const std::vector<uint64_t>& all,
+  size_t at,
+  const int64_t box[6],
+  const infofusion::GridShape& whole,
+  std::vector<uint8_t>& wholeLow)
 {
   int64_t index = 0;
   for (int64_t z = box[4]; z < box[5]; ++z)
@@ -144,7 +148,9 @@ size_t UnpackBox(const std::vector<uint64_t>& all, size_t at, const int64_t box[
 /// Every rank's owned part of `low`, on the whole grid (each rank sends its box and its
 /// voxels, 64 to a word).
 std::vector<uint8_t> GatherWholeMask(const std::vector<uint8_t>& low,
-  const infofusion::GridShape& whole, const int64_t local[6], const int64_t owned[6],
+  const infofusion::GridShape& whole,
+  const int64_t local[6],
+  const int64_t owned[6],
   vtkFusionDistribution* dist)
 {
   const std::vector<uint64_t> all = dist->gather(PackOwnedMask(low, local, owned));
@@ -164,8 +170,10 @@ std::vector<uint8_t> GatherWholeMask(const std::vector<uint8_t>& low,
 }
 
 /// This rank's box [local) of the whole grid's mask.
-void CopyLocalBox(const std::vector<uint8_t>& wholeMask, const infofusion::GridShape& whole,
-  const int64_t local[6], std::vector<uint8_t>& mask)
+void CopyLocalBox(const std::vector<uint8_t>& wholeMask,
+  const infofusion::GridShape& whole,
+  const int64_t local[6],
+  std::vector<uint8_t>& mask)
 {
   int64_t v = 0;
   for (int64_t z = local[4]; z < local[5]; ++z)

@@ -171,8 +171,11 @@ struct NormRange
 /// into `out` at the end: stores through pointers of a char type would alias the values
 /// read and keep the loop from registers.
 template <typename T, int NC, typename S, bool ExactSquares>
-INFOFUSION_ALWAYS_INLINE void FixedTupleRanges(const T* v, int64_t begin, int64_t end,
-  TuplePartial<T>& out, NormRange<S, ExactSquares>& norm)
+INFOFUSION_ALWAYS_INLINE void FixedTupleRanges(const T* v,
+  int64_t begin,
+  int64_t end,
+  TuplePartial<T>& out,
+  NormRange<S, ExactSquares>& norm)
 {
   constexpr bool floating = std::is_floating_point<T>::value;
   const T initMin = vtkTypeTraits<T>::Max();
@@ -222,8 +225,12 @@ INFOFUSION_ALWAYS_INLINE void FixedTupleRanges(const T* v, int64_t begin, int64_
 /// The tuples [begin, end) of a component count known at run time only: the accumulators
 /// are `out`'s vectors, already at their starting values.
 template <typename T, typename S, bool ExactSquares>
-INFOFUSION_ALWAYS_INLINE void AnyTupleRanges(const T* v, int nc, int64_t begin, int64_t end,
-  TuplePartial<T>& out, NormRange<S, ExactSquares>& norm)
+INFOFUSION_ALWAYS_INLINE void AnyTupleRanges(const T* v,
+  int nc,
+  int64_t begin,
+  int64_t end,
+  TuplePartial<T>& out,
+  NormRange<S, ExactSquares>& norm)
 {
   T* mn = out.Min.data();
   T* mx = out.Max.data();
@@ -397,19 +404,23 @@ void SingleComponentRanges(const T* v, int64_t n, ComponentEnds<T>& ends)
   using infofusion::parallelFor;
   const int chunks = infofusion::parallelChunkCount(n, kMinChunk);
   std::vector<T> lo(chunks), hi(chunks);
-  parallelFor(0, n, [&](int64_t b, int64_t e, int chunk) {
-    LaneMinMax<T, false>(v, b, e, lo[chunk], hi[chunk]);
-  }, kMinChunk);
+  parallelFor(
+    0,
+    n,
+    [&](int64_t b, int64_t e, int chunk) { LaneMinMax<T, false>(v, b, e, lo[chunk], hi[chunk]); },
+    kMinChunk);
   T a, z;
   MergeChunks(lo, hi, a, z);
   ends.Min[0] = ends.FiniteMin[0] = a;
   ends.Max[0] = ends.FiniteMax[0] = z;
-  if (std::is_floating_point<T>::value && (std::isinf(static_cast<double>(a)) ||
-                                            std::isinf(static_cast<double>(z))))
+  if (std::is_floating_point<T>::value &&
+    (std::isinf(static_cast<double>(a)) || std::isinf(static_cast<double>(z))))
   {
-    parallelFor(0, n, [&](int64_t b, int64_t e, int chunk) {
-      LaneMinMax<T, true>(v, b, e, lo[chunk], hi[chunk]);
-    }, kMinChunk);
+    parallelFor(
+      0,
+      n,
+      [&](int64_t b, int64_t e, int chunk) { LaneMinMax<T, true>(v, b, e, lo[chunk], hi[chunk]); },
+      kMinChunk);
     MergeChunks(lo, hi, ends.FiniteMin[0], ends.FiniteMax[0]);
   }
 }
@@ -417,27 +428,35 @@ void SingleComponentRanges(const T* v, int64_t n, ComponentEnds<T>& ends)
 /// Several components: every range and the norms in one parallel pass (TupleRanges),
 /// the chunks merged in order; the norms' ranges go into out.L2 and out.L2Finite.
 template <typename T>
-void TupleComponentRanges(const T* v, int nc, int64_t n, ComponentEnds<T>& ends,
+void TupleComponentRanges(const T* v,
+  int nc,
+  int64_t n,
+  ComponentEnds<T>& ends,
   ComputedRanges& out)
 {
   const int chunks = infofusion::parallelChunkCount(n, kMinChunk);
   std::vector<TuplePartial<T>> partial(chunks);
-  infofusion::parallelFor(0, n, [&](int64_t b, int64_t e, int chunk) {
-    switch (nc)
+  infofusion::parallelFor(
+    0,
+    n,
+    [&](int64_t b, int64_t e, int chunk)
     {
-      case 2:
-        TupleRanges<T, 2>(v, nc, b, e, partial[chunk]);
-        break;
-      case 3:
-        TupleRanges<T, 3>(v, nc, b, e, partial[chunk]);
-        break;
-      case 4:
-        TupleRanges<T, 4>(v, nc, b, e, partial[chunk]);
-        break;
-      default:
-        TupleRanges<T, 0>(v, nc, b, e, partial[chunk]);
-    }
-  }, kMinChunk);
+      switch (nc)
+      {
+        case 2:
+          TupleRanges<T, 2>(v, nc, b, e, partial[chunk]);
+          break;
+        case 3:
+          TupleRanges<T, 3>(v, nc, b, e, partial[chunk]);
+          break;
+        case 4:
+          TupleRanges<T, 4>(v, nc, b, e, partial[chunk]);
+          break;
+        default:
+          TupleRanges<T, 0>(v, nc, b, e, partial[chunk]);
+      }
+    },
+    kMinChunk);
   double norm[2] = { kDoubleMax, kDoubleMin }, finiteNorm[2] = { kDoubleMax, kDoubleMin };
   for (const TuplePartial<T>& p : partial)
   {

@@ -69,8 +69,9 @@ ArrayT* Reuse(vtkSmartPointer<ArrayT>& array, const char* name, int components, 
 }
 /// The voxels of `mask` (on `shape`) inside the box [x0, x1) x [y0, y1) x [z0, z1), x
 /// fastest, as vtkFusionMeasureCache::CropModel crops the models.
-std::vector<uint8_t> CropMask(
-  const std::vector<uint8_t>& mask, const infofusion::GridShape& shape, const int64_t box[6])
+std::vector<uint8_t> CropMask(const std::vector<uint8_t>& mask,
+  const infofusion::GridShape& shape,
+  const int64_t box[6])
 {
   const int64_t count = (box[1] - box[0]) * (box[3] - box[2]) * (box[5] - box[4]);
   std::vector<uint8_t> cropped(static_cast<size_t>(std::max<int64_t>(count, 0)));

@@ -400,8 +400,10 @@ void CheckNiftiGeometry(const NiftiFields& fields, int rank)
 } // namespace
 
 /// NIfTI-1: the 348-byte header, read as niftilib reads it (either byte order).
-DataCheck ValidateNiftiHeader(
-  const unsigned char* header, std::size_t got, bool compressed, const fs::path& path)
+DataCheck ValidateNiftiHeader(const unsigned char* header,
+  std::size_t got,
+  bool compressed,
+  const fs::path& path)
 {
   const NiftiFields fields = NiftiByteOrder(header, got, compressed);
   const std::array<int, 8> dim = NiftiDimensions(fields);
@@ -851,8 +853,12 @@ void CheckNrrdSpaceDirections(const std::string& directions, long long dimension
 /// Where the voxels lie: the detached "data file" (one file only), or after the header's
 /// blank line. Raw data without line skips is checked for its size (teem itself refuses
 /// short compressed and text data).
-void LocateNrrdData(const HeaderFields& fields, const fs::path& path, std::size_t position,
-  bool blankLineEnds, bool raw, DataCheck& check)
+void LocateNrrdData(const HeaderFields& fields,
+  const fs::path& path,
+  std::size_t position,
+  bool blankLineEnds,
+  bool raw,
+  DataCheck& check)
 {
   const long long byteSkip = IntegerField(fields, "byteskip", "byte skip", -1);
   const long long lineSkip = IntegerField(fields, "lineskip", "line skip", 0);
@@ -905,7 +911,8 @@ DataCheck ValidateNrrdHeader(const std::string& text, const fs::path& path)
   }
   DataCheck check;
   check.sizes = ParseSizes(RequiredNrrdField(fields, "sizes", "sizes"),
-    static_cast<std::size_t>(dimension), "'sizes' field");
+    static_cast<std::size_t>(dimension),
+    "'sizes' field");
   check.elementBytes = NrrdTypeBytes(RequiredNrrdField(fields, "type", "type"));
   check.bytes = CheckedVoxelBytes(check.sizes, check.elementBytes);
 

@@ -223,7 +223,8 @@ void ChooseDeflate(const std::vector<unsigned char>& piece, int& level, int& str
   for (std::size_t slice = 0; slice < 8; ++slice)
   {
     const std::size_t start = std::min(slice * size / 8, size - kGzipSample / 8);
-    sample.insert(sample.end(), piece.begin() + static_cast<std::ptrdiff_t>(start),
+    sample.insert(sample.end(),
+      piece.begin() + static_cast<std::ptrdiff_t>(start),
       piece.begin() + static_cast<std::ptrdiff_t>(start + kGzipSample / 8));
   }
   const std::size_t runs = DeflatedSize(sample.data(), sample.size(), 1, Z_RLE);
@@ -237,8 +238,9 @@ void ChooseDeflate(const std::vector<unsigned char>& piece, int& level, int& str
 
 /// Raw-deflates one piece into `packed`, ended by a sync flush so that the pieces' streams
 /// join into one (Z_FINISH for the file's last piece). Returns the failure, or "".
-std::string DeflatePiece(
-  const std::vector<unsigned char>& input, bool finish, std::vector<unsigned char>& packed)
+std::string DeflatePiece(const std::vector<unsigned char>& input,
+  bool finish,
+  std::vector<unsigned char>& packed)
 {
   int level = Z_DEFAULT_COMPRESSION;
   int strategy = Z_DEFAULT_STRATEGY;
@@ -272,7 +274,8 @@ unsigned ReadPieces(std::ifstream& in, std::vector<std::vector<unsigned char>>& 
   for (; pieces < input.size() && !last; ++pieces)
   {
     input[pieces].resize(kGzipPiece);
-    in.read(reinterpret_cast<char*>(input[pieces].data()), static_cast<std::streamsize>(kGzipPiece));
+    in.read(
+      reinterpret_cast<char*>(input[pieces].data()), static_cast<std::streamsize>(kGzipPiece));
     input[pieces].resize(static_cast<std::size_t>(in.gcount()));
     last = in.peek() == std::ifstream::traits_type::eof();
   }
@@ -285,9 +288,12 @@ void WriteGzipTrailer(std::ofstream& out, uLong crc, std::uint64_t total)
   const std::uint32_t size = static_cast<std::uint32_t>(total & 0xffffffffu);
   const std::uint32_t check = static_cast<std::uint32_t>(crc);
   const unsigned char trailer[8] = { static_cast<unsigned char>(check),
-    static_cast<unsigned char>(check >> 8), static_cast<unsigned char>(check >> 16),
-    static_cast<unsigned char>(check >> 24), static_cast<unsigned char>(size),
-    static_cast<unsigned char>(size >> 8), static_cast<unsigned char>(size >> 16),
+    static_cast<unsigned char>(check >> 8),
+    static_cast<unsigned char>(check >> 16),
+    static_cast<unsigned char>(check >> 24),
+    static_cast<unsigned char>(size),
+    static_cast<unsigned char>(size >> 8),
+    static_cast<unsigned char>(size >> 16),
     static_cast<unsigned char>(size >> 24) };
   out.write(reinterpret_cast<const char*>(trailer), sizeof(trailer));
 }
@@ -476,7 +482,8 @@ std::array<std::uint64_t, 3> VolumeDimensions(vtkImageData* image, int extent[6]
 
 /// The point array to write: the one named, or the active scalars when none is; its name
 /// into `arrayName`.
-vtkDataArray* ChooseArray(vtkPointData* pointData, const std::string& requested,
+vtkDataArray* ChooseArray(vtkPointData* pointData,
+  const std::string& requested,
   std::string& arrayName)
 {
   arrayName = requested;
@@ -498,16 +505,20 @@ vtkDataArray* ChooseArray(vtkPointData* pointData, const std::string& requested,
     {
       Refuse("the point array '", arrayName, "' is not numeric");
     }
-    Refuse("the input has no point array named '", arrayName, "' (its point arrays: ",
-      PointArrayNames(pointData), ")");
+    Refuse("the input has no point array named '",
+      arrayName,
+      "' (its point arrays: ",
+      PointArrayNames(pointData),
+      ")");
   }
   return array;
 }
 
 /// ITK's component type of the array, refused unless one value per voxel of a type the
 /// formats store.
-itk::IOComponentEnum CheckedComponentType(
-  vtkDataArray* array, const std::string& arrayName, std::uint64_t voxels)
+itk::IOComponentEnum CheckedComponentType(vtkDataArray* array,
+  const std::string& arrayName,
+  std::uint64_t voxels)
 {
   if (array->GetNumberOfComponents() != 1)
   {
@@ -575,7 +586,12 @@ ItkGeometry GeometryOf(vtkImageData* image, const int extent[6])
   {
     if (!std::isfinite(g.Spacing[axis]) || g.Spacing[axis] == 0.0)
     {
-      Refuse("its spacing ", g.Spacing[0], " ", g.Spacing[1], " ", g.Spacing[2],
+      Refuse("its spacing ",
+        g.Spacing[0],
+        " ",
+        g.Spacing[1],
+        " ",
+        g.Spacing[2],
         " is not finite and non-zero");
     }
     if (g.Spacing[axis] < 0.0)
@@ -626,8 +642,11 @@ fs::path CheckedFolder(const fs::path& target)
 }
 
 /// ITK's writer for the format, set up for the volume, writing `itkFile`.
-itk::ImageIOBase::Pointer MakeImageIO(Format format, const std::array<std::uint64_t, 3>& dims,
-  const ItkGeometry& g, itk::IOComponentEnum componentType, bool compress,
+itk::ImageIOBase::Pointer MakeImageIO(Format format,
+  const std::array<std::uint64_t, 3>& dims,
+  const ItkGeometry& g,
+  itk::IOComponentEnum componentType,
+  bool compress,
   const fs::path& itkFile)
 {
   itk::ImageIOBase::Pointer io;
@@ -688,8 +707,10 @@ void WriteWithItk(itk::ImageIOBase* io, vtkDataArray* block)
 
 /// Into place: detached voxel files first, the header `written` last (its final name may
 /// differ from ITK's in the extension's case); what was moved is removed again on failure.
-void MoveIntoPlace(
-  const fs::path& temporary, const fs::path& written, const fs::path& folder, const fs::path& target)
+void MoveIntoPlace(const fs::path& temporary,
+  const fs::path& written,
+  const fs::path& folder,
+  const fs::path& target)
 {
   std::error_code error;
   std::vector<fs::path> moved;
@@ -758,13 +779,16 @@ void WriteImage(vtkImageData* image, const Request& request)
   const bool gzipNifti = std::string(target.Ext->text) == ".nii.gz";
   const fs::path written = temporary.Path / (target.Stem + target.Ext->text);
   const fs::path itkFile = gzipNifti ? temporary.Path / (target.Stem + ".nii") : written;
-  const itk::ImageIOBase::Pointer io = MakeImageIO(
-    target.Ext->format, dims, geometry, componentType, request.Compress, itkFile);
+  const itk::ImageIOBase::Pointer io =
+    MakeImageIO(target.Ext->format, dims, geometry, componentType, request.Compress, itkFile);
   const std::uint64_t bytes = voxels * static_cast<std::uint64_t>(io->GetComponentSize());
   if (bytes != voxels * static_cast<std::uint64_t>(block->GetDataTypeSize()))
   {
-    Refuse("ITK's ", io->GetComponentSize(), "-byte type does not match the array's ",
-      block->GetDataTypeSize(), "-byte values");
+    Refuse("ITK's ",
+      io->GetComponentSize(),
+      "-byte type does not match the array's ",
+      block->GetDataTypeSize(),
+      "-byte values");
   }
   WriteWithItk(io, block);
   std::error_code error;

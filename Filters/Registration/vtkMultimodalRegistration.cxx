@@ -380,7 +380,9 @@ struct Result
 /// Whether a fixed voxel of row (index[1], index[2]), every other one along x, maps inside
 /// the moving image's extent.
 template <typename TransformT>
-bool RowOverlaps(const ImageType* fixed, const ImageType* moving, const TransformT* transform,
+bool RowOverlaps(const ImageType* fixed,
+  const ImageType* moving,
+  const TransformT* transform,
   ImageType::IndexType index)
 {
   const auto size = fixed->GetLargestPossibleRegion().GetSize();

@@ -72,15 +72,19 @@ inline void macroCellRange(const uint16_t* voxels, const std::array<int, 3>& dim
 
 /// The ranges of the macro cells of slab mk (mx x my cells), into their entries of
 /// `ranges`.
-void macroSlabRanges(const uint16_t* voxels, const std::array<int, 3>& dims, int mx, int my,
-  int mk, uint16_t* ranges)
+void macroSlabRanges(const uint16_t* voxels,
+  const std::array<int, 3>& dims,
+  int mx,
+  int my,
+  int mk,
+  uint16_t* ranges)
 {
   for (int mj = 0; mj < my; ++mj)
   {
     for (int mi = 0; mi < mx; ++mi)
     {
-      macroCellRange(voxels, dims, mi, mj, mk,
-        ranges + 2 * kChannels * ((int64_t(mk) * my + mj) * mx + mi));
+      macroCellRange(
+        voxels, dims, mi, mj, mk, ranges + 2 * kChannels * ((int64_t(mk) * my + mj) * mx + mi));
     }
   }
 }

@@ -412,7 +412,9 @@ public:
     {
       return this->mixedContent(centre, this->tissueCounts(x, y, z));
     }
-    return { centre, 1.0, kTissues[static_cast<size_t>(centre)].ct,
+    return { centre,
+      1.0,
+      kTissues[static_cast<size_t>(centre)].ct,
       kTissues[static_cast<size_t>(centre)].mr };
   }
 
@@ -438,7 +440,8 @@ private:
 
   /// The majority tissue (ties to the centre's, then to the lower label) and the mean
   /// clean intensities.
-  VoxelContent mixedContent(HeadTissue centre, const std::array<int, kHeadTissueCount>& counts) const
+  VoxelContent mixedContent(HeadTissue centre,
+    const std::array<int, kHeadTissueCount>& counts) const
   {
     HeadTissue chosen = centre;
     int best = counts[static_cast<size_t>(centre)];
@@ -508,7 +511,8 @@ void checkBoxInside(const HeadPhantomParameters& p, const HeadPhantomBox& box)
 class PhantomVoxelWriter
 {
 public:
-  PhantomVoxelWriter(const HeadPhantomParameters& p, const HeadPhantomBox& box,
+  PhantomVoxelWriter(const HeadPhantomParameters& p,
+    const HeadPhantomBox& box,
     const HeadPhantomBuffers& out)
     : p_(p)
     , box_(box)
