@@ -273,6 +273,20 @@ int vtkFusionVolumeRepresentation::RequestData(vtkInformation* request,
 }
 
 //----------------------------------------------------------------------------
+namespace
+{
+/// The finite range of a one-component array with values; false when it has none.
+bool FiniteScalarRange(vtkDataArray* array, double range[2])
+{
+  if (!array || array->GetNumberOfComponents() != 1 || array->GetNumberOfTuples() == 0)
+  {
+    return false;
+  }
+  array->GetFiniteRange(range, 0);
+  return range[0] <= range[1];
+}
+} // namespace
+
 void vtkFusionVolumeRepresentation::ComputeGlobalRanges(vtkImageData* image)
 {
   this->GlobalRangeA[0] = this->GlobalRangeB[0] = 1.0;
@@ -295,14 +309,10 @@ void vtkFusionVolumeRepresentation::ComputeGlobalRanges(vtkImageData* image)
                                                      : FieldString(image, keys[c]);
       vtkDataArray* array = name.empty() ? nullptr : image->GetPointData()->GetArray(name.c_str());
       double range[2];
-      if (array && array->GetNumberOfComponents() == 1 && array->GetNumberOfTuples() > 0)
+      if (FiniteScalarRange(array, range))
       {
-        array->GetFiniteRange(range, 0);
-        if (range[0] <= range[1])
-        {
-          local[c] = range[0];
-          local[2 + c] = -range[1];
-        }
+        local[c] = range[0];
+        local[2 + c] = -range[1];
       }
     }
   }
