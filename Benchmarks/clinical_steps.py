@@ -144,6 +144,108 @@ def prepare_stroke(args):
               f"{time.perf_counter() - start:.1f} s, not a step)", flush=True)
 
 
+def median(values):
+    ordered = sorted(values)
+    n = len(ordered)
+    return ordered[n // 2] if n % 2 else 0.5 * (ordered[n // 2 - 1] + ordered[n // 2])
+
+
+def time_frames(view, representation, label, args):
+    """The first still frame (the GUI's render after Apply: data delivery, the mapper's
+    per-volume preparation and the rays), more still frames, then interactive frames while
+    the camera azimuths (what a mouse drag makes ParaView's GUI do:
+    vtkSMViewProxy::InteractiveRender, i.e. vtkPVRenderView::InteractiveRender, which sets
+    the render window's DesiredUpdateRate to the view's interactive rate, and uses the LOD
+    when the data exceed LODThreshold), then one still frame again (the GUI's render after
+    the drag). Returns the first frame's seconds."""
+    simple.SetActiveView(view)
+    _, first = timed(view.StillRender)
+    step(f"{label}: first still frame", first)
+    stills = []
+    for _ in range(args.still_frames):
+        view.GetActiveCamera().Azimuth(1.0)
+        _, seconds = timed(view.StillRender)
+        stills.append(seconds)
+    step(f"{label}: still frame (median of {len(stills)})", median(stills),
+         min=round(min(stills), 4), max=round(max(stills), 4))
+    moving = []
+    for _ in range(args.frames):
+        view.GetActiveCamera().Azimuth(3.0)
+        _, seconds = timed(view.InteractiveRender)
+        moving.append(seconds)
+    extra = {"min": round(min(moving), 4), "max": round(max(moving), 4),
+             "fps": round(1.0 / median(moving), 1)}
+    def mapper():
+        # What vtkFusionVolumeMapper reports of its last frame (Fusion Volume only).
+        if representation.GetPropertyValue("Representation") != "Fusion Volume":
+            return {}
+        representation.UpdatePropertyInformation()
+        value = representation.GetPropertyValue
+        report = {"rays": value("FusionLastRayCount"),
+                  "ray_cast_s": round(value("FusionLastRayCastSeconds"), 4)}
+        if representation.GetProperty("FusionLastImageSampleDistance") is not None:
+            report["image_sample_distance"] = round(value("FusionLastImageSampleDistance"), 2)
+            report["coarse_level"] = value("FusionLastUsedCoarseLevel")
+        return report
+
+    extra.update(mapper())
+    step(f"{label}: interactive frame (median of {len(moving)}, camera azimuthing)",
+         median(moving), **extra)
+    _, seconds = timed(view.StillRender)
+    step(f"{label}: still frame after the drag", seconds, **mapper())
+    if args.screenshots:
+        simple.SaveScreenshot(os.path.join(args.work, f"clinical_{label.split()[0]}.png"), view,
+                              ImageResolution=[512, 512])
+    return first
+
+
+VIEWS = []
+
+
+def render_view(args):
+    view = simple.CreateRenderView()
+    view.ViewSize = [512, 512]
+    view.OrientationAxesVisibility = 0
+    return view
+
+
+def render_steps(args, fusion, strategy):
+    """Fusion Volume as the GUI shows it (the representation colours by A), then ParaView's
+    own Volume representation of A's array with the same transfer functions, each in a
+    512 x 512 render view of its own, side by side in this process."""
+    view, other = VIEWS
+
+    def show_as(kind, in_view):
+        # As the GUI: Apply shows the image (an outline), then the user picks the type.
+        shown = simple.Show(fusion, in_view)
+        shown.SetRepresentationType(kind)
+        return shown
+
+    display, show = timed(lambda: show_as("Fusion Volume", view))
+    display.FusionNumberOfThreads = args.threads
+    array = display.ColorArrayName[1]
+    step(f"Fusion Volume: Show ({strategy}, colours by '{array}')", show)
+    _, reset = timed(view.ResetCamera)
+    step("Fusion Volume: reset camera (delivers the data)", reset)
+    camera = view.GetActiveCamera()
+    position, focal, up = camera.GetPosition(), camera.GetFocalPoint(), camera.GetViewUp()
+    first_total = show + reset + time_frames(view, display, "Fusion Volume", args)
+    simple.Hide(fusion, view)
+    view.StillRender()
+
+    volume, seconds = timed(lambda: show_as("Volume", other))
+    simple.ColorBy(volume, ("POINTS", array))
+    step(f"Volume (ParaView): Show, colour by '{array}'", seconds)
+    other.ResetCamera()
+    cam = other.GetActiveCamera()
+    cam.SetPosition(position)
+    cam.SetFocalPoint(focal)
+    cam.SetViewUp(up)
+    time_frames(other, volume, "Volume (ParaView)", args)
+    simple.Hide(fusion, other)
+    return first_total
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--plugin", required=True)
@@ -155,6 +257,12 @@ def main():
     parser.add_argument("--strategies", nargs="+", default=["AUTO", "NMER"])
     parser.add_argument("--threads", type=int, default=2,
                         help="NumberOfThreads of the plugin's filters (0: all cores)")
+    parser.add_argument("--frames", type=int, default=20,
+                        help="interactive frames per representation (0: no render steps)")
+    parser.add_argument("--still-frames", type=int, default=4,
+                        help="still frames after the first, per representation")
+    parser.add_argument("--screenshots", action="store_true",
+                        help="save each representation's last still frame into --work")
     parser.add_argument("--prepare-only", action="store_true",
                         help="write the resampled stroke pair and stop (run by the script)")
     args = parser.parse_args()
@@ -166,6 +274,9 @@ def main():
           f"{'on' if cache else 'off (INFOFUSION_RANGE_CACHE=0)'}; load {os.getloadavg()}",
           flush=True)
 
+    if args.frames > 0 and not args.prepare_only:
+        # The GUI's render views exist before the first Apply.
+        VIEWS[:] = [render_view(args), render_view(args)]
     if args.workload == "stroke":
         if args.prepare_only:
             prepare_stroke(args)
@@ -191,15 +302,23 @@ def main():
     for proxy, port, label in inputs:
         data_information(proxy, port, f"input {label}")
 
-    for strategy in args.strategies:
+    reads = sum(s["seconds"] for s in STEPS if s["step"].startswith(("read ", "phantom")))
+    for index, strategy in enumerate(args.strategies):
         fusion = InformationFusion(  # noqa: F821 (plugin)
             InputA=simple.OutputPort(inputs[0][0], inputs[0][1]),
             InputB=simple.OutputPort(inputs[1][0], inputs[1][1]),
             Strategy=strategy, NumberOfThreads=args.threads)
-        _, seconds = timed(fusion.UpdatePipeline)
-        step(f"InformationFusion {strategy}, first execution", seconds)
-        data_information(fusion, 0, f"fusion output ({strategy})")
+        _, fuse = timed(fusion.UpdatePipeline)
+        step(f"InformationFusion {strategy}, first execution", fuse)
+        _, info = timed(lambda: data_information(fusion, 0, f"fusion output ({strategy})"))
         data_information(fusion, 0, f"fusion output ({strategy}), asked again")
+        if index == 0 and args.frames > 0:
+            first = render_steps(args, fusion, strategy)
+            step(f"Apply -> first picture ({strategy}: reads, data information, fusion, "
+                 "its data information, first Fusion Volume frame)",
+                 reads + sum(s["seconds"] for s in STEPS
+                             if s["step"].startswith("data information: input")) +
+                 fuse + info + first)
         simple.Delete(fusion)
         del fusion
 

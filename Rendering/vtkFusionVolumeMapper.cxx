@@ -287,6 +287,12 @@ float ImageDepth(vtkRenderer* ren, vtkVolume* vol)
 struct vtkFusionVolumeMapper::Internals
 {
   render::FusionVolume Volume;
+  // The coarser level for interactive frames, built from Volume when first needed.
+  render::FusionVolume Coarse;
+  bool CoarseValid = false;
+  // The adaptive interactive image sample distance and the last interactive ray-cast time.
+  double InteractiveStep = 0.0;
+  double LastInteractiveSeconds = 0.0;
   // What the volume copy was made from; any change rebuilds it.
   vtkImageData* Source = nullptr;
   vtkDataArray* Arrays[3] = { nullptr, nullptr, nullptr };
@@ -336,6 +342,9 @@ struct vtkFusionVolumeMapper::Frame
   vtkDataArray* Arrays[3] = { nullptr, nullptr, nullptr };
   render::RayCastView View;
   render::RayCastSettings Settings;
+  bool Interactive = false;
+  bool Coarse = false; // the rays go through Internals::Coarse
+  double Step = 1.0;   // image sample distance
 };
 
 void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
@@ -355,6 +364,9 @@ void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       return;
     }
     this->RenderSubVolume(frame);
+    this->LastInteractive = frame.Interactive;
+    this->LastImageSampleDistance = frame.Step;
+    this->LastUsedCoarseLevel = frame.Coarse;
   }
   catch (const std::exception& e)
   {
@@ -462,12 +474,23 @@ bool vtkFusionVolumeMapper::PerVolumeInitialization(const Frame& frame)
     return true; // the copy is current
   }
   impl.Volume.reset(frame.Dims);
+  impl.CoarseValid = false;
+  impl.InteractiveStep = 0.0;
   for (int c = 0; c < 3; ++c)
   {
     const auto channel = static_cast<render::FusionVolume::Channel>(c);
-    const render::FusionVolume::Range range =
-      c < 2 ? render::FusionVolume::Range{ ranges[2 * c], ranges[2 * c + 1] }
-            : render::FusionVolume::Range{ 1.0, 0.0 };
+    render::FusionVolume::Range range = c < 2
+      ? render::FusionVolume::Range{ ranges[2 * c], ranges[2 * c + 1] }
+      : render::FusionVolume::Range{ 1.0, 0.0 };
+    if (c < 2 && !(range.lo <= range.hi))
+    {
+      // The array's finite range, which VTK keeps in the array's information keyed on its
+      // modification time (and InfoFusion's filters leave there): the same min..max of the
+      // finite values that FusionVolume would otherwise find in a pass of its own.
+      double r[2];
+      arrays[c]->GetFiniteRange(r, 0);
+      range = render::FusionVolume::Range{ r[0], r[1] };
+    }
     void* values = arrays[c]->GetVoidPointer(0);
     switch (arrays[c]->GetDataType())
     {
@@ -537,8 +560,15 @@ bool vtkFusionVolumeMapper::PerImageInitialization(vtkRenderer* ren, vtkVolume* 
   vtkRenderWindow* window = ren->GetRenderWindow();
   const bool interactive = this->ForceInteractive ||
     (window && window->GetDesiredUpdateRate() > this->InteractiveUpdateRateThreshold);
-  const int step = interactive ? this->InteractiveImageSampleDistance : this->ImageSampleDistance;
-  view.viewport = { { (width + step - 1) / step, (height + step - 1) / step } };
+  frame.Interactive = interactive;
+  double step = interactive ? this->InteractiveImageSampleDistance : this->ImageSampleDistance;
+  if (interactive && this->InteractiveFrameRate > 0.0)
+  {
+    step = this->AdaptedImageSampleDistance();
+  }
+  frame.Step = step;
+  view.viewport = { { std::max(1, static_cast<int>(std::ceil(width / step - 1e-9))),
+    std::max(1, static_cast<int>(std::ceil(height / step - 1e-9))) } };
 
   render::RayCastSettings& settings = frame.Settings;
   settings.sampleDistance = (this->SampleDistance > 0.0 ? this->SampleDistance : 0.5 * minSpacing) *
@@ -562,7 +592,61 @@ bool vtkFusionVolumeMapper::PerImageInitialization(vtkRenderer* ren, vtkVolume* 
   {
     return false; // everything cropped away
   }
-  return ScreenRectangle(indexToNdc, screenBox, view);
+  if (!ScreenRectangle(indexToNdc, screenBox, view))
+  {
+    return false;
+  }
+  if (interactive && this->InteractiveCoarseLevel && !piece)
+  {
+    this->UseCoarseLevel(frame);
+  }
+  return true;
+}
+
+double vtkFusionVolumeMapper::AdaptedImageSampleDistance()
+{
+  Internals& impl = *this->Impl;
+  const double lo = this->InteractiveImageSampleDistance;
+  const double hi = std::max(lo, this->MaximumInteractiveImageSampleDistance);
+  if (!(impl.InteractiveStep > 0.0) || !(impl.LastInteractiveSeconds > 0.0))
+  {
+    impl.InteractiveStep = lo; // the first interactive frame since the volume changed
+    return lo;
+  }
+  // Rays (and so seconds) scale with 1 / step^2; aim at 80 % of the frame's time, the rest
+  // is the texture and the other props.
+  const double budget = 0.8 / this->InteractiveFrameRate;
+  const double wanted = impl.InteractiveStep * std::sqrt(impl.LastInteractiveSeconds / budget);
+  impl.InteractiveStep = std::min(hi, std::max(lo, wanted));
+  return impl.InteractiveStep;
+}
+
+void vtkFusionVolumeMapper::UseCoarseLevel(Frame& frame)
+{
+  Internals& impl = *this->Impl;
+  if (!impl.CoarseValid)
+  {
+    impl.Coarse.downsample(impl.Volume);
+    impl.CoarseValid = true;
+  }
+  // Fine index = coarse index * scale, per axis: the views' matrices and the cropping
+  // planes go over to the coarse index space. The sample distance (world units) stays.
+  const std::array<double, 3>& scale = impl.Coarse.scale();
+  render::RayCastView& view = frame.View;
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      view.ndcToIndex[4 * r + c] /= scale[r];
+    }
+    for (int c = 0; c < 3; ++c)
+    {
+      view.indexToWorld[3 * r + c] *= scale[c];
+    }
+    frame.Settings.croppingPlanes[2 * r] /= scale[r];
+    frame.Settings.croppingPlanes[2 * r + 1] /= scale[r];
+  }
+  frame.Coarse = true;
 }
 
 void vtkFusionVolumeMapper::RenderSubVolume(const Frame& frame)
@@ -572,10 +656,19 @@ void vtkFusionVolumeMapper::RenderSubVolume(const Frame& frame)
   impl.Image.resize(size_t(rect[2]) * rect[3] * 4);
   const auto start = std::chrono::steady_clock::now();
   render::RayCastStatistics statistics;
-  render::castRays(
-    impl.Volume, impl.ClassA, impl.ClassB, frame.View, frame.Settings, impl.Image.data(), &statistics);
+  render::castRays(frame.Coarse ? impl.Coarse : impl.Volume,
+    impl.ClassA,
+    impl.ClassB,
+    frame.View,
+    frame.Settings,
+    impl.Image.data(),
+    &statistics);
   this->LastRayCastSeconds =
     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (frame.Interactive)
+  {
+    impl.LastInteractiveSeconds = this->LastRayCastSeconds;
+  }
   this->LastRayCount = static_cast<vtkIdType>(rect[2]) * rect[3];
   this->LastHitRayCount = static_cast<vtkIdType>(statistics.rays);
 }
@@ -613,6 +706,11 @@ void vtkFusionVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
   os << indent << "InteractiveImageSampleDistance: " << this->InteractiveImageSampleDistance << "\n";
   os << indent << "InteractiveSampleDistanceFactor: " << this->InteractiveSampleDistanceFactor << "\n";
+  os << indent << "InteractiveFrameRate: " << this->InteractiveFrameRate << "\n";
+  os << indent
+     << "MaximumInteractiveImageSampleDistance: " << this->MaximumInteractiveImageSampleDistance
+     << "\n";
+  os << indent << "InteractiveCoarseLevel: " << this->InteractiveCoarseLevel << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "Jittering: " << this->Jittering << "\n";
   os << indent << "WholeExtent: " << this->WholeExtent[0] << " " << this->WholeExtent[1] << " "

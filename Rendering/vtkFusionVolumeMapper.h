@@ -94,6 +94,35 @@ public:
   ///@}
 
   ///@{
+  /// Frames a second that interactive renders aim at (default 10). After each interactive
+  /// frame the next one's image sample distance is adapted from the last one's ray-cast
+  /// time, as vtkFixedPointVolumeRayCastMapper's AutoAdjustSampleDistances does: rays scale
+  /// with 1 / distance^2, so distance * sqrt(seconds * rate / 0.8), kept within
+  /// [InteractiveImageSampleDistance, MaximumInteractiveImageSampleDistance]. 0: the fixed
+  /// InteractiveImageSampleDistance. Still frames are never adapted.
+  vtkSetClampMacro(InteractiveFrameRate, double, 0.0, 1000.0);
+  vtkGetMacro(InteractiveFrameRate, double);
+  vtkSetClampMacro(MaximumInteractiveImageSampleDistance, double, 1.0, 16.0);
+  vtkGetMacro(MaximumInteractiveImageSampleDistance, double);
+  ///@}
+
+  ///@{
+  /// Interactive renders of a whole (not distributed) volume cast their rays through a
+  /// coarser level of it (default on): about half the points along each axis, 1/8 of the
+  /// memory, built once, on the first interactive frame after the volume changed. Still
+  /// frames always use the full volume.
+  vtkSetMacro(InteractiveCoarseLevel, bool);
+  vtkGetMacro(InteractiveCoarseLevel, bool);
+  vtkBooleanMacro(InteractiveCoarseLevel, bool);
+  ///@}
+
+  /// Whether the last Render() was interactive, the image sample distance it used, and
+  /// whether its rays went through the coarser level.
+  vtkGetMacro(LastInteractive, bool);
+  vtkGetMacro(LastImageSampleDistance, double);
+  vtkGetMacro(LastUsedCoarseLevel, bool);
+
+  ///@{
   /// Start each ray a pixel-hashed fraction of a step late (default on): turns the rings
   /// a regular sample lattice draws on sharp surfaces into fine, fixed noise. Off gives
   /// vtkFixedPointVolumeRayCastMapper's sample positions.
@@ -157,6 +186,12 @@ protected:
   double InteractiveSampleDistanceFactor = 2.0;
   double InteractiveUpdateRateThreshold = 1.0;
   bool ForceInteractive = false;
+  double InteractiveFrameRate = 10.0;
+  double MaximumInteractiveImageSampleDistance = 8.0;
+  bool InteractiveCoarseLevel = true;
+  bool LastInteractive = false;
+  double LastImageSampleDistance = 1.0;
+  bool LastUsedCoarseLevel = false;
   int NumberOfThreads = 0;
   bool Jittering = true;
   int WholeExtent[6] = { 0, -1, 0, -1, 0, -1 };
@@ -186,6 +221,10 @@ private:
   bool PerImageInitialization(vtkRenderer* ren, vtkVolume* vol, Frame& frame);
   void RenderSubVolume(const Frame& frame);
   void DisplayRenderedImage(vtkRenderer* ren, vtkVolume* vol, const Frame& frame);
+  /// The interactive image sample distance adapted to InteractiveFrameRate.
+  double AdaptedImageSampleDistance();
+  /// Builds the coarser level if needed and moves the frame's view into its index space.
+  void UseCoarseLevel(Frame& frame);
   ///@}
 };
 

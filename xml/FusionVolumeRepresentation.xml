@@ -137,6 +137,24 @@
         <Documentation>Render every frame with the interactive settings (a coarse preview
           of a large volume). Default off.</Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="FusionInteractiveFrameRate" command="SetInteractiveFrameRate"
+        number_of_elements="1" default_values="10" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1000"/>
+        <Documentation>Frames a second that interactive renders aim at (default 10): each
+          interactive frame's image sample distance is adapted from the last one's time,
+          between FusionInteractiveImageSampleDistance and 8 pixels. 0 keeps
+          FusionInteractiveImageSampleDistance fixed. Still renders are never
+          adapted.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="FusionInteractiveCoarseLevel" command="SetInteractiveCoarseLevel"
+        number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Interactive renders cast their rays through a coarser level of the
+          volume (half the points along each axis, built once, on the first interactive
+          render after the data changed; 1/8 of the ray caster's copy in memory). Default
+          on; not in distributed rendering. Still renders always use the full
+          volume.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="FusionJittering" command="SetJittering"
         number_of_elements="1" default_values="1" panel_visibility="advanced">
         <BooleanDomain name="bool"/>
@@ -166,6 +184,16 @@
         information_only="1">
         <Documentation>Seconds the last render spent casting rays.</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="FusionLastImageSampleDistance"
+        command="GetLastImageSampleDistance" information_only="1">
+        <Documentation>The image sample distance (pixels a ray) of the last
+          render.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="FusionLastUsedCoarseLevel" command="GetLastUsedCoarseLevel"
+        information_only="1">
+        <Documentation>1 when the last render's rays went through the coarser
+          level.</Documentation>
+      </IntVectorProperty>
     </FusionVolumeRepresentationProxy>
 
     <!-- Adds "Fusion Volume" to the representation types of image data. -->
@@ -205,11 +233,15 @@
             <Property name="FusionInteractiveSampleDistanceFactor"/>
             <Property name="FusionInteractiveUpdateRateThreshold"/>
             <Property name="FusionForceInteractive"/>
+            <Property name="FusionInteractiveFrameRate"/>
+            <Property name="FusionInteractiveCoarseLevel"/>
             <Property name="FusionJittering"/>
             <Property name="FusionNumberOfThreads"/>
             <Property name="FusionLastRayCount"/>
             <Property name="FusionLastHitRayCount"/>
             <Property name="FusionLastRayCastSeconds"/>
+            <Property name="FusionLastImageSampleDistance"/>
+            <Property name="FusionLastUsedCoarseLevel"/>
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
                 property="Representation" value="Fusion Volume"/>

@@ -210,6 +210,30 @@ void vtkFusionVolumeRepresentation::SetForceInteractive(bool force)
 }
 
 //----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::SetInteractiveFrameRate(double rate)
+{
+  this->FusionMapper->SetInteractiveFrameRate(rate);
+}
+
+//----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::SetInteractiveCoarseLevel(bool coarse)
+{
+  this->FusionMapper->SetInteractiveCoarseLevel(coarse);
+}
+
+//----------------------------------------------------------------------------
+double vtkFusionVolumeRepresentation::GetLastImageSampleDistance()
+{
+  return this->FusionMapper->GetLastImageSampleDistance();
+}
+
+//----------------------------------------------------------------------------
+int vtkFusionVolumeRepresentation::GetLastUsedCoarseLevel()
+{
+  return this->FusionMapper->GetLastUsedCoarseLevel() ? 1 : 0;
+}
+
+//----------------------------------------------------------------------------
 void vtkFusionVolumeRepresentation::SetJittering(bool jitter)
 {
   this->FusionMapper->SetJittering(jitter);

@@ -92,6 +92,8 @@ public:
   void SetInteractiveSampleDistanceFactor(double factor);
   void SetInteractiveUpdateRateThreshold(double rate);
   void SetForceInteractive(bool force);
+  void SetInteractiveFrameRate(double rate);
+  void SetInteractiveCoarseLevel(bool coarse);
   void SetJittering(bool jitter);
   void SetNumberOfThreads(int threads);
   ///@}
@@ -101,6 +103,8 @@ public:
   vtkIdType GetLastRayCount();
   vtkIdType GetLastHitRayCount();
   double GetLastRayCastSeconds();
+  double GetLastImageSampleDistance();
+  int GetLastUsedCoarseLevel();
   ///@}
 
 protected:

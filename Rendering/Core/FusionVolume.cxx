@@ -3,10 +3,24 @@
 
 #include <algorithm>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 namespace infofusion
 {
 namespace render
 {
+
+void adviseHugePages(void* p, std::size_t bytes)
+{
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  madvise(p, bytes, MADV_HUGEPAGE); // advice only: without huge pages nothing changes
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
 
 void FusionVolume::reset(const int dims[3])
 {
@@ -17,6 +31,7 @@ void FusionVolume::reset(const int dims[3])
       std::to_string(dims[2]));
   }
   this->Dims = { { dims[0], dims[1], dims[2] } };
+  this->Scale = { { 1.0, 1.0, 1.0 } };
   this->RangeA = Range{};
   this->RangeB = Range{};
   // resize, not assign: every channel is overwritten, and re-touching memory is free.
@@ -89,6 +104,80 @@ void macroSlabRanges(const uint16_t* voxels,
   }
 }
 } // namespace
+
+void FusionVolume::downsample(const FusionVolume& fine)
+{
+  if (fine.empty())
+  {
+    throw std::invalid_argument("FusionVolume::downsample: the fine volume is empty");
+  }
+  const auto& fd = fine.Dims;
+  int dims[3];
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    dims[axis] = fd[axis] < 3 ? fd[axis] : fd[axis] / 2 + 1;
+  }
+  this->reset(dims);
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    this->Scale[axis] = double(fd[axis] - 1) / double(dims[axis] - 1);
+  }
+  this->RangeA = fine.RangeA;
+  this->RangeB = fine.RangeB;
+  // Per coarse coordinate along each axis: the fine cell and the fraction within it.
+  std::vector<int> cells[3];
+  std::vector<float> fractions[3];
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    cells[axis].resize(dims[axis]);
+    fractions[axis].resize(dims[axis]);
+    for (int i = 0; i < dims[axis]; ++i)
+    {
+      const double x = std::min(double(fd[axis] - 1), i * this->Scale[axis]);
+      const int c = std::min(fd[axis] - 2, static_cast<int>(x));
+      cells[axis][i] = c;
+      fractions[axis][i] = static_cast<float>(x - c);
+    }
+  }
+  const int64_t sy = int64_t(fd[0]) * kStride, sz = int64_t(fd[0]) * fd[1] * kStride;
+  const uint16_t* in = fine.Voxels.data();
+  uint16_t* out = this->Voxels.data();
+  const int nx = dims[0], ny = dims[1];
+  parallelFor(
+    0,
+    dims[2],
+    [&](int64_t kb, int64_t ke, int)
+    {
+      for (int64_t k = kb; k < ke; ++k)
+      {
+        const float fz = fractions[2][k];
+        for (int j = 0; j < ny; ++j)
+        {
+          const float fy = fractions[1][j];
+          const uint16_t* rowBase = in + cells[2][k] * sz + cells[1][j] * sy;
+          uint16_t* o = out + kStride * ((k * ny + j) * int64_t(nx));
+          for (int i = 0; i < nx; ++i)
+          {
+            const float fx = fractions[0][i];
+            const uint16_t* c000 = rowBase + int64_t(cells[0][i]) * kStride;
+            for (int c = 0; c < kChannels; ++c)
+            {
+              auto along = [&](const uint16_t* p)
+              { return float(p[c]) + fx * (float(p[c + kStride]) - float(p[c])); };
+              const float v00 = along(c000), v10 = along(c000 + sy);
+              const float v01 = along(c000 + sz), v11 = along(c000 + sz + sy);
+              const float v0 = v00 + fy * (v10 - v00), v1 = v01 + fy * (v11 - v01);
+              const float v = v0 + fz * (v1 - v0) + 0.5f;
+              o[kStride * i + c] = v >= 65535.0f ? uint16_t(65535) : static_cast<uint16_t>(v);
+            }
+            o[kStride * i + 3] = 0;
+          }
+        }
+      }
+    },
+    1);
+  this->buildMacroCells();
+}
 
 void FusionVolume::buildMacroCells()
 {

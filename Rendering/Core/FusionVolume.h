@@ -10,8 +10,11 @@
 /// over space that every transfer function makes transparent.
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,6 +25,59 @@ namespace infofusion
 {
 namespace render
 {
+
+/// An allocator that backs large buffers with transparent huge pages where the system
+/// offers them (Linux, THP "madvise"): a ray through a 512 x 512 x 300 volume touches two
+/// 4 KiB pages per sample slab otherwise, and the TLB misses cost as much as the samples.
+/// Contents and addresses' alignment to the element are as std::allocator's.
+template <typename T>
+struct HugePageAllocator
+{
+  using value_type = T;
+  HugePageAllocator() = default;
+  template <typename U>
+  HugePageAllocator(const HugePageAllocator<U>&) noexcept
+  {
+  }
+  T* allocate(std::size_t n);
+  void deallocate(T* p, std::size_t) noexcept { std::free(p); }
+  template <typename U>
+  bool operator==(const HugePageAllocator<U>&) const noexcept
+  {
+    return true;
+  }
+  template <typename U>
+  bool operator!=(const HugePageAllocator<U>&) const noexcept
+  {
+    return false;
+  }
+};
+
+/// Asks the kernel for huge pages over [p, p + bytes) (a no-op where there are none).
+void adviseHugePages(void* p, std::size_t bytes);
+
+template <typename T>
+T* HugePageAllocator<T>::allocate(std::size_t n)
+{
+  constexpr std::size_t kHuge = std::size_t(2) << 20;
+  const std::size_t bytes = n * sizeof(T);
+  if (bytes < 4 * kHuge)
+  {
+    void* p = std::malloc(bytes ? bytes : 1);
+    if (!p)
+    {
+      throw std::bad_alloc();
+    }
+    return static_cast<T*>(p);
+  }
+  void* p = std::aligned_alloc(kHuge, (bytes + kHuge - 1) / kHuge * kHuge);
+  if (!p)
+  {
+    throw std::bad_alloc();
+  }
+  adviseHugePages(p, bytes);
+  return static_cast<T*>(p);
+}
 
 class FusionVolume
 {
@@ -60,6 +116,16 @@ public:
   /// After all three channels: builds the macro cells.
   void finish() { this->buildMacroCells(); }
 
+  /// Makes this volume a coarser level of `fine` (VTK's multi-resolution idea, for
+  /// interactive frames): about half the points along each axis of at least 3 (an axis
+  /// of n points gets n / 2 + 1), spanning the same box, each point the trilinear
+  /// sample of `fine` at its place, so that coarse index i sits at fine index
+  /// i * scale()[axis]. The codes keep fine's ranges (the same classification tables serve
+  /// both), and the macro cells are built. Throws std::invalid_argument when fine is empty.
+  void downsample(const FusionVolume& fine);
+  /// Fine index of coarse index 1, per axis (1 for a volume not made by downsample).
+  const std::array<double, 3>& scale() const { return this->Scale; }
+
   const std::array<int, 3>& dimensions() const { return this->Dims; }
   const Range& rangeA() const { return this->RangeA; }
   const Range& rangeB() const { return this->RangeB; }
@@ -82,8 +148,9 @@ private:
 
   std::array<int, 3> Dims{ { 0, 0, 0 } };
   std::array<int, 3> MacroDims{ { 0, 0, 0 } };
+  std::array<double, 3> Scale{ { 1.0, 1.0, 1.0 } };
   Range RangeA, RangeB;
-  std::vector<uint16_t> Voxels;
+  std::vector<uint16_t, HugePageAllocator<uint16_t>> Voxels;
   std::vector<uint16_t> MacroRanges;
 };
 

@@ -363,6 +363,7 @@ TEST(FusionVolumeMapper, SameImageForAnyThreadCount)
 TEST(FusionVolumeMapper, InteractiveRendersCastFewerRays)
 {
   Scene scene(PhantomFusion());
+  scene.mapper->SetInteractiveFrameRate(0.0); // the fixed interactive distance
   scene.Shot();
   const vtkIdType still = scene.mapper->GetLastRayCount();
   scene.mapper->ForceInteractiveOn();
@@ -377,6 +378,64 @@ TEST(FusionVolumeMapper, InteractiveRendersCastFewerRays)
   scene.window->SetDesiredUpdateRate(15.0);
   scene.Shot();
   EXPECT_EQ(scene.mapper->GetLastRayCount(), interactive);
+}
+
+TEST(FusionVolumeMapper, InteractiveFramesAdaptAndLeaveStillFramesUnchanged)
+{
+  Scene scene(PhantomFusion());
+  const auto still = scene.Shot();
+  EXPECT_FALSE(scene.mapper->GetLastInteractive());
+  EXPECT_FALSE(scene.mapper->GetLastUsedCoarseLevel());
+  EXPECT_EQ(scene.mapper->GetLastImageSampleDistance(), 1.0);
+  const vtkIdType stillRays = scene.mapper->GetLastRayCount();
+
+  // As in a mouse drag: the window asks for more frames a second than the threshold.
+  scene.window->SetDesiredUpdateRate(5.0);
+  scene.mapper->SetInteractiveFrameRate(1000.0); // a budget of 0.8 ms no frame here meets
+  const auto first = scene.Shot();
+  EXPECT_TRUE(scene.mapper->GetLastInteractive());
+  EXPECT_TRUE(scene.mapper->GetLastUsedCoarseLevel());
+  EXPECT_EQ(scene.mapper->GetLastImageSampleDistance(), 2.0); // the first starts at 2
+  const vtkIdType firstRays = scene.mapper->GetLastRayCount();
+  EXPECT_LE(firstRays, stillRays / 3);
+  EXPECT_GT(testing_images::CoveredFraction(first), 0.15);
+  // The same picture, coarser: close to the still frame on average.
+  EXPECT_LT(testing_images::Compare(still, first, 255).mean, 12.0);
+  scene.Shot();
+  const double adapted = scene.mapper->GetLastImageSampleDistance();
+  EXPECT_GT(adapted, 2.0) << "the frame over its budget did not coarsen the next one";
+  EXPECT_LE(adapted, scene.mapper->GetMaximumInteractiveImageSampleDistance());
+  EXPECT_LT(scene.mapper->GetLastRayCount(), firstRays);
+  // A generous budget brings the distance back down to InteractiveImageSampleDistance.
+  scene.mapper->SetInteractiveFrameRate(0.001);
+  scene.Shot();
+  EXPECT_EQ(scene.mapper->GetLastImageSampleDistance(), 2.0);
+
+  // Without the coarse level the interactive rays go through the full volume, and the
+  // coarse level draws nearly the same picture (same place and size on screen).
+  scene.mapper->SetInteractiveFrameRate(0.0);
+  const auto coarse = scene.Shot();
+  EXPECT_TRUE(scene.mapper->GetLastUsedCoarseLevel());
+  scene.mapper->InteractiveCoarseLevelOff();
+  const auto full = scene.Shot();
+  EXPECT_TRUE(scene.mapper->GetLastInteractive());
+  EXPECT_FALSE(scene.mapper->GetLastUsedCoarseLevel());
+  // (7.1 levels here: the 96 x 96 x 72 phantom's thin shells blur at 49 x 49 x 37; a
+  // misplaced level would also change the covered area, checked next.)
+  EXPECT_LT(testing_images::Compare(coarse, full, 255).mean, 10.0);
+  EXPECT_NEAR(testing_images::CoveredFraction(coarse), testing_images::CoveredFraction(full), 0.02);
+  scene.mapper->InteractiveCoarseLevelOn();
+
+  // The still frame after the drag is the still frame before it, to the byte.
+  scene.window->SetDesiredUpdateRate(0.002);
+  const auto after = scene.Shot();
+  EXPECT_FALSE(scene.mapper->GetLastInteractive());
+  EXPECT_FALSE(scene.mapper->GetLastUsedCoarseLevel());
+  EXPECT_EQ(scene.mapper->GetLastImageSampleDistance(), 1.0);
+  EXPECT_EQ(scene.mapper->GetLastRayCount(), stillRays);
+  const testing_images::Difference unchanged = testing_images::Compare(still, after, 0);
+  EXPECT_TRUE(unchanged.comparable);
+  EXPECT_EQ(unchanged.max, 0);
 }
 
 TEST(FusionVolumeMapper, RefusesInputWithoutItsArrays)
