@@ -212,22 +212,26 @@ inline uint32_t partitionOf(uint64_t hash, uint32_t partitions)
     (static_cast<uint64_t>(static_cast<uint32_t>(hash)) * partitions) >> 32);
 }
 
-INFOFUSION_PREFETCH_INLINE void prefetchRead(const void* p)
+/// Asks for the cache line of `p`, to read (Write 0) or to write (1), into every cache
+/// level; nothing where the compiler has no __builtin_prefetch.
+template <int Write>
+INFOFUSION_PREFETCH_INLINE void prefetchLine(const void* p)
 {
 #if defined(__GNUC__) || defined(__clang__)
-  __builtin_prefetch(p, 0, 3);
+  __builtin_prefetch(p, Write, 3);
 #else
   (void)p;
 #endif
 }
 
+INFOFUSION_PREFETCH_INLINE void prefetchRead(const void* p)
+{
+  prefetchLine<0>(p);
+}
+
 INFOFUSION_PREFETCH_INLINE void prefetchWrite(const void* p)
 {
-#if defined(__GNUC__) || defined(__clang__)
-  __builtin_prefetch(p, 1, 3);
-#else
-  (void)p;
-#endif
+  prefetchLine<1>(p);
 }
 
 /// A big buffer's memory: `data` (2 MiB aligned) holds `capacity` bytes; `base` and

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "Normalization.h"
 
+#include "FiniteValues.h"
 #include "ParallelFor.h"
 #include "Reduction.h"
 
@@ -91,84 +92,18 @@ constexpr int kCopies = 4;
 // Each uint32 copy gets at most a quarter of a segment, far below 2^32.
 constexpr int64_t kSegment = int64_t(1) << 32;
 
-/// The finite values' range and count over a chunk.
-struct FiniteRange
-{
-  float minimum = std::numeric_limits<float>::infinity();
-  float maximum = -std::numeric_limits<float>::infinity();
-  int64_t finite = 0;
-};
-
-/// Range and finite count of map[begin, end) in independent lanes, branch-free so that it
-/// vectorizes (|v| <= max is false for NaN and +-inf; min and max do not depend on order).
-FiniteRange finiteRangeOfChunk(const float* map, int64_t begin, int64_t end)
-{
-  constexpr int kLanes = 16;
-  const float inf = std::numeric_limits<float>::infinity();
-  const float top = std::numeric_limits<float>::max();
-  float lmn[kLanes], lmx[kLanes];
-  int32_t lfinite[kLanes];
-  for (int l = 0; l < kLanes; ++l)
-  {
-    lmn[l] = inf;
-    lmx[l] = -inf;
-    lfinite[l] = 0;
-  }
-  FiniteRange r;
-  // Lanes count in int32: flushed every 2^30 voxels.
-  for (int64_t segment = begin; segment < end; segment += int64_t(1) << 30)
-  {
-    const int64_t segmentEnd = std::min(end, segment + (int64_t(1) << 30));
-    int64_t i = segment;
-    for (; i + kLanes <= segmentEnd; i += kLanes)
-    {
-      for (int l = 0; l < kLanes; ++l)
-      {
-        const float v = map[i + l];
-        const bool ok = std::fabs(v) <= top;
-        const float forMin = ok ? v : inf;
-        const float forMax = ok ? v : -inf;
-        lmn[l] = forMin < lmn[l] ? forMin : lmn[l];
-        lmx[l] = forMax > lmx[l] ? forMax : lmx[l];
-        lfinite[l] += ok ? 1 : 0;
-      }
-    }
-    for (; i < segmentEnd; ++i)
-    {
-      const float v = map[i];
-      if (std::fabs(v) <= top)
-      {
-        lmn[0] = v < lmn[0] ? v : lmn[0];
-        lmx[0] = v > lmx[0] ? v : lmx[0];
-        ++lfinite[0];
-      }
-    }
-    for (int l = 0; l < kLanes; ++l)
-    {
-      r.finite += lfinite[l];
-      lfinite[l] = 0;
-    }
-  }
-  for (int l = 0; l < kLanes; ++l)
-  {
-    r.minimum = lmn[l] < r.minimum ? lmn[l] : r.minimum;
-    r.maximum = lmx[l] > r.maximum ? lmx[l] : r.maximum;
-  }
-  return r;
-}
-
 /// Range and finite count of the map (collective when distributed).
 void rangeOfFinite(const float* map, int64_t count, MapStatistics& statistics, Reduction* reduction)
 {
   const int chunks = parallelChunkCount(count, kChunk);
-  std::vector<FiniteRange> partial(chunks);
+  std::vector<FiniteLaneRange<float>> partial(chunks);
   parallelFor(
     0,
     count,
-    [&](int64_t begin, int64_t end, int c) { partial[c] = finiteRangeOfChunk(map, begin, end); },
+    [&](int64_t begin, int64_t end, int c) { partial[c] = finiteLaneRange<true>(map, begin, end); },
     kChunk);
-  FiniteRange all;
-  for (const FiniteRange& r : partial)
+  FiniteLaneRange<float> all;
+  for (const FiniteLaneRange<float>& r : partial)
   {
     all.minimum = std::min(all.minimum, r.minimum);
     all.maximum = std::max(all.maximum, r.maximum);

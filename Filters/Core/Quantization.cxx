@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "Quantization.h"
 
+#include "FiniteValues.h"
 #include "ParallelFor.h"
 
 #include <algorithm>
@@ -23,20 +24,6 @@ namespace
 
 constexpr int64_t kRangeChunk = 1 << 16;
 constexpr int64_t kBinChunk = 1 << 15;
-
-template <typename T>
-inline bool isFiniteValue(T v)
-{
-  if constexpr (std::is_floating_point<T>::value)
-  {
-    return std::isfinite(v);
-  }
-  else
-  {
-    (void)v;
-    return true;
-  }
-}
 
 /// The unsigned type of an integer T, for differences that wrap instead of overflowing
 /// (char counts as signed char).
@@ -68,50 +55,15 @@ ChunkRange<T> integerRange(const T* values, int64_t begin, int64_t end)
   return r;
 }
 
-/// Floating point without a mask: branch-free, in independent lanes so that it
-/// vectorizes. |v| <= max is false for NaN and +-inf.
+/// Floating point without a mask: finiteLaneRange, branch-free in independent lanes.
 template <typename T>
 ChunkRange<T> finiteRange(const T* values, int64_t begin, int64_t end)
 {
-  constexpr int kLanes = 16;
-  const T inf = std::numeric_limits<T>::infinity();
-  const T top = std::numeric_limits<T>::max();
-  T lmn[kLanes], lmx[kLanes];
-  for (int l = 0; l < kLanes; ++l)
-  {
-    lmn[l] = inf;
-    lmx[l] = -inf;
-  }
-  int64_t i = begin;
-  for (; i + kLanes <= end; i += kLanes)
-  {
-    for (int l = 0; l < kLanes; ++l)
-    {
-      const T v = values[i + l];
-      const bool ok = std::fabs(v) <= top;
-      const T forMin = ok ? v : inf;
-      const T forMax = ok ? v : -inf;
-      lmn[l] = forMin < lmn[l] ? forMin : lmn[l];
-      lmx[l] = forMax > lmx[l] ? forMax : lmx[l];
-    }
-  }
-  for (; i < end; ++i)
-  {
-    const T v = values[i];
-    const bool ok = std::fabs(v) <= top;
-    lmn[0] = ok && v < lmn[0] ? v : lmn[0];
-    lmx[0] = ok && v > lmx[0] ? v : lmx[0];
-  }
-  T fmn = inf, fmx = -inf;
-  for (int l = 0; l < kLanes; ++l)
-  {
-    fmn = lmn[l] < fmn ? lmn[l] : fmn;
-    fmx = lmx[l] > fmx ? lmx[l] : fmx;
-  }
+  const FiniteLaneRange<T> lanes = finiteLaneRange<false>(values, begin, end);
   ChunkRange<T> r;
-  r.any = fmn <= fmx; // some finite value was seen
-  r.lo = fmn;
-  r.hi = fmx;
+  r.any = lanes.minimum <= lanes.maximum; // some finite value was seen
+  r.lo = lanes.minimum;
+  r.hi = lanes.maximum;
   return r;
 }
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "TrilinearResampler.h"
 
+#include "FiniteValues.h"
 #include "ParallelFor.h"
 
 #include <algorithm>
@@ -66,20 +67,6 @@ void invert3(const double* m, double* inv, const char* which)
   inv[6] = c02 / det;
   inv[7] = (m[1] * m[6] - m[0] * m[7]) / det;
   inv[8] = (m[0] * m[4] - m[1] * m[3]) / det;
-}
-
-template <typename T>
-inline bool finiteSample(T v)
-{
-  if constexpr (std::is_floating_point<T>::value)
-  {
-    return std::isfinite(v);
-  }
-  else
-  {
-    (void)v;
-    return true;
-  }
 }
 
 /// Brings a continuous index onto [0, n-1]; false when it lies outside by more than
@@ -173,7 +160,7 @@ float trilinearSample(const T* source,
       {
         const double w = wzy * wx[dx];
         const T s = line[dx];
-        finite = finite && finiteSample(s);
+        finite = finite && isFiniteValue(s);
         sum += w * static_cast<double>(s);
       }
     }
