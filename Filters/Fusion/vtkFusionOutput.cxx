@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkFusionOutput.h"
 
+#include "FiniteValues.h"
 #include "ParallelFor.h"
 
 #include "vtkAlgorithm.h"
@@ -46,19 +47,7 @@ constexpr double kDoubleMax = VTK_DOUBLE_MAX; // vtkTypeTraits<double>::Max()
 constexpr double kDoubleMin = VTK_DOUBLE_MIN;
 constexpr int64_t kMinChunk = 1 << 16;
 
-template <typename T>
-inline bool IsFiniteValue(T x)
-{
-  if constexpr (std::is_floating_point<T>::value)
-  {
-    return std::fabs(x) <= std::numeric_limits<T>::max(); // false for NaN and +-inf
-  }
-  else
-  {
-    (void)x;
-    return true;
-  }
-}
+using infofusion::isFiniteValue;
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define INFOFUSION_RANGES_SSE41 1
@@ -91,7 +80,7 @@ INFOFUSION_ALWAYS_INLINE void LaneMinMaxBody(
       if constexpr (FiniteOnly)
       {
         // A value left out becomes the starting value, which changes no lane.
-        const bool ok = IsFiniteValue(x);
+        const bool ok = isFiniteValue(x);
         const T forMin = ok ? x : initMin;
         const T forMax = ok ? x : initMax;
         lo[k] = forMin < lo[k] ? forMin : lo[k];
@@ -113,7 +102,7 @@ INFOFUSION_ALWAYS_INLINE void LaneMinMaxBody(
   for (; i < end; ++i)
   {
     const T x = v[i];
-    if (!FiniteOnly || IsFiniteValue(x))
+    if (!FiniteOnly || isFiniteValue(x))
     {
       mn = x < mn ? x : mn;
       mx = x > mx ? x : mx;
@@ -167,6 +156,33 @@ struct NormRange
   double FiniteMax = kDoubleMin;
 };
 
+/// One tuple of nc components into each component's running min and max and, with
+/// TrackFinite, finite min and max (a value left out becomes the starting value, which
+/// changes nothing); returns the tuple's squared norm.
+template <typename T, typename S, bool TrackFinite>
+INFOFUSION_ALWAYS_INLINE S AddTuple(const T* x, int nc, T* mn, T* mx, T* fmn, T* fmx)
+{
+  const T initMin = vtkTypeTraits<T>::Max();
+  const T initMax = vtkTypeTraits<T>::Min();
+  S sum = 0;
+  for (int c = 0; c < nc; ++c)
+  {
+    const T value = x[c];
+    mn[c] = value < mn[c] ? value : mn[c];
+    mx[c] = value > mx[c] ? value : mx[c];
+    if constexpr (TrackFinite)
+    {
+      const bool ok = isFiniteValue(value);
+      const T forMin = ok ? value : initMin, forMax = ok ? value : initMax;
+      fmn[c] = forMin < fmn[c] ? forMin : fmn[c];
+      fmx[c] = forMax > fmx[c] ? forMax : fmx[c];
+    }
+    const S d = static_cast<S>(value);
+    sum += d * d;
+  }
+  return sum;
+}
+
 /// The tuples [begin, end) of NC (> 0) components. The accumulators are locals, copied
 /// into `out` at the end: stores through pointers of a char type would alias the values
 /// read and keep the loop from registers.
@@ -190,23 +206,7 @@ INFOFUSION_ALWAYS_INLINE void FixedTupleRanges(const T* v,
   double fsMin = norm.FiniteMin, fsMax = norm.FiniteMax;
   for (int64_t t = begin; t < end; ++t)
   {
-    const T* x = v + t * NC;
-    S sum = 0;
-    for (int c = 0; c < NC; ++c)
-    {
-      const T value = x[c];
-      mn[c] = value < mn[c] ? value : mn[c];
-      mx[c] = value > mx[c] ? value : mx[c];
-      if constexpr (floating)
-      {
-        const bool ok = IsFiniteValue(value);
-        const T forMin = ok ? value : initMin, forMax = ok ? value : initMax;
-        fmn[c] = forMin < fmn[c] ? forMin : fmn[c];
-        fmx[c] = forMax > fmx[c] ? forMax : fmx[c];
-      }
-      const S d = static_cast<S>(value);
-      sum += d * d;
-    }
+    const S sum = AddTuple<T, S, floating>(v + t * NC, NC, mn, mx, fmn, fmx);
     UpdateNorm<S, ExactSquares>(sum, sMin, sMax, fsMin, fsMax);
   }
   norm.Min = sMin;
@@ -238,21 +238,7 @@ INFOFUSION_ALWAYS_INLINE void AnyTupleRanges(const T* v,
   T* fmx = out.FiniteMax.data();
   for (int64_t t = begin; t < end; ++t)
   {
-    const T* x = v + t * nc;
-    S sum = 0;
-    for (int c = 0; c < nc; ++c)
-    {
-      const T value = x[c];
-      mn[c] = value < mn[c] ? value : mn[c];
-      mx[c] = value > mx[c] ? value : mx[c];
-      if (IsFiniteValue(value))
-      {
-        fmn[c] = value < fmn[c] ? value : fmn[c];
-        fmx[c] = value > fmx[c] ? value : fmx[c];
-      }
-      const S d = static_cast<S>(value);
-      sum += d * d;
-    }
+    const S sum = AddTuple<T, S, true>(v + t * nc, nc, mn, mx, fmn, fmx);
     UpdateNorm<S, ExactSquares>(sum, norm.Min, norm.Max, norm.FiniteMin, norm.FiniteMax);
   }
 }
@@ -300,51 +286,58 @@ INFOFUSION_ALWAYS_INLINE void TupleRangesBody(
 // (SSE2) has no byte or 32-bit integer min/max and no widening loads, and the 3-byte
 // tuples of FusedRedGreen run 4x faster with them. Same operations, same results.
 #ifdef INFOFUSION_RANGES_SSE41
+#define INFOFUSION_TARGET_SSE41 __attribute__((target("sse4.1")))
 bool HasSse41()
 {
   static const bool has = __builtin_cpu_supports("sse4.1");
   return has;
 }
+#else
+#define INFOFUSION_TARGET_SSE41
+constexpr bool HasSse41()
+{
+  return false;
+}
+#endif
 
 template <typename T, bool FiniteOnly>
-__attribute__((target("sse4.1"))) void LaneMinMaxSse41(
-  const T* v, int64_t begin, int64_t end, T& outMin, T& outMax)
+INFOFUSION_TARGET_SSE41 void LaneMinMaxSse41(const T* v,
+  int64_t begin,
+  int64_t end,
+  T& outMin,
+  T& outMax)
 {
   LaneMinMaxBody<T, FiniteOnly>(v, begin, end, outMin, outMax);
 }
 
 template <typename T, int NC>
-__attribute__((target("sse4.1"))) void TupleRangesSse41(
-  const T* v, int components, int64_t begin, int64_t end, TuplePartial<T>& out)
+INFOFUSION_TARGET_SSE41 void TupleRangesSse41(const T* v,
+  int components,
+  int64_t begin,
+  int64_t end,
+  TuplePartial<T>& out)
 {
   TupleRangesBody<T, NC>(v, components, begin, end, out);
 }
-#endif
+
+/// The SSE4.1 build of a loop where the CPU has SSE4.1, else the baseline one.
+template <typename Loop>
+Loop ForThisCpu(Loop sse41, Loop baseline)
+{
+  return HasSse41() ? sse41 : baseline;
+}
 
 template <typename T, bool FiniteOnly>
 void LaneMinMax(const T* v, int64_t begin, int64_t end, T& outMin, T& outMax)
 {
-#ifdef INFOFUSION_RANGES_SSE41
-  if (HasSse41())
-  {
-    LaneMinMaxSse41<T, FiniteOnly>(v, begin, end, outMin, outMax);
-    return;
-  }
-#endif
-  LaneMinMaxBody<T, FiniteOnly>(v, begin, end, outMin, outMax);
+  ForThisCpu(&LaneMinMaxSse41<T, FiniteOnly>, &LaneMinMaxBody<T, FiniteOnly>)(
+    v, begin, end, outMin, outMax);
 }
 
 template <typename T, int NC>
 void TupleRanges(const T* v, int components, int64_t begin, int64_t end, TuplePartial<T>& out)
 {
-#ifdef INFOFUSION_RANGES_SSE41
-  if (HasSse41())
-  {
-    TupleRangesSse41<T, NC>(v, components, begin, end, out);
-    return;
-  }
-#endif
-  TupleRangesBody<T, NC>(v, components, begin, end, out);
+  ForThisCpu(&TupleRangesSse41<T, NC>, &TupleRangesBody<T, NC>)(v, components, begin, end, out);
 }
 
 struct ComputedRanges
