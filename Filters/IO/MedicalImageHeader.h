@@ -36,12 +36,20 @@ struct ReadError : std::runtime_error
   using std::runtime_error::runtime_error;
 };
 
-template <typename... Parts>
-[[noreturn]] void Fail(const Parts&... parts)
+/// Throws an Error whose message is `parts` streamed one after another (the writer's
+/// refusals are made so too).
+template <typename Error, typename... Parts>
+[[noreturn]] void ThrowComposed(const Parts&... parts)
 {
   std::ostringstream message;
   (message << ... << parts);
-  throw ReadError(message.str());
+  throw Error(message.str());
+}
+
+template <typename... Parts>
+[[noreturn]] void Fail(const Parts&... parts)
+{
+  ThrowComposed<ReadError>(parts...);
 }
 
 std::string Lower(std::string text);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkMedicalImageReader.h"
 
+#include "MedicalImageFormats.h"
 #include "MedicalImageHeader.h"
 #include "vtkFusionOutput.h"
 
@@ -49,14 +50,9 @@ namespace
 constexpr double kPi = 3.14159265358979323846;
 // The header checks (VTK- and ITK-free, so that Testing/Fuzz can fuzz them on raw bytes).
 using namespace infofusion::header;
-enum class Format
-{
-  Unknown,
-  NIfTI,
-  MetaImage,
-  NRRD,
-  DICOM
-};
+using infofusion::formats::ExtensionOf;
+using infofusion::formats::Format;
+using infofusion::formats::VtkTypeFor;
 
 const char* FormatName(Format format)
 {
@@ -75,45 +71,19 @@ const char* FormatName(Format format)
   }
 }
 
-
-// Longest first: ".nii.gz" before ".gz"-less ".nii".
-const std::array<std::pair<const char*, Format>, 6> kExtensions = { {
-  { ".nii.gz", Format::NIfTI },
-  { ".nii", Format::NIfTI },
-  { ".mha", Format::MetaImage },
-  { ".mhd", Format::MetaImage },
-  { ".nrrd", Format::NRRD },
-  { ".nhdr", Format::NRRD },
-} };
-
 Format FormatFromExtension(const fs::path& path)
 {
-  const std::string name = Lower(path.filename().string());
-  for (const auto& entry : kExtensions)
-  {
-    if (EndsWith(name, entry.first))
-    {
-      return entry.second;
-    }
-  }
-  return Format::Unknown;
+  const auto* extension = ExtensionOf(path.filename().string());
+  return extension ? extension->format : Format::Unknown;
 }
 
 /// "stroke_T1.nii.gz" -> "stroke_T1".
 std::string StemWithoutExtension(const fs::path& path)
 {
   const std::string name = path.filename().string();
-  const std::string lower = Lower(name);
-  for (const auto& entry : kExtensions)
-  {
-    if (EndsWith(lower, entry.first) && lower.size() > std::strlen(entry.first))
-    {
-      return name.substr(0, name.size() - std::strlen(entry.first));
-    }
-  }
-  return name;
+  const auto* extension = ExtensionOf(name);
+  return extension ? name.substr(0, name.size() - std::strlen(extension->text)) : name;
 }
-
 
 std::uint64_t FileSize(const fs::path& path)
 {
@@ -393,39 +363,6 @@ DataCheck ValidateMetaImage(const fs::path& path)
 DataCheck ValidateNrrd(const fs::path& path)
 {
   return ValidateNrrdHeader(ReadPrefix(path, kMaxHeaderBytes), path);
-}
-
-int VtkTypeFor(itk::IOComponentEnum type)
-{
-  switch (type)
-  {
-    case itk::IOComponentEnum::UCHAR:
-      return VTK_UNSIGNED_CHAR;
-    case itk::IOComponentEnum::CHAR:
-      return VTK_SIGNED_CHAR;
-    case itk::IOComponentEnum::USHORT:
-      return VTK_UNSIGNED_SHORT;
-    case itk::IOComponentEnum::SHORT:
-      return VTK_SHORT;
-    case itk::IOComponentEnum::UINT:
-      return VTK_UNSIGNED_INT;
-    case itk::IOComponentEnum::INT:
-      return VTK_INT;
-    case itk::IOComponentEnum::ULONG:
-      return VTK_UNSIGNED_LONG;
-    case itk::IOComponentEnum::LONG:
-      return VTK_LONG;
-    case itk::IOComponentEnum::ULONGLONG:
-      return VTK_UNSIGNED_LONG_LONG;
-    case itk::IOComponentEnum::LONGLONG:
-      return VTK_LONG_LONG;
-    case itk::IOComponentEnum::FLOAT:
-      return VTK_FLOAT;
-    case itk::IOComponentEnum::DOUBLE:
-      return VTK_DOUBLE;
-    default:
-      return -1;
-  }
 }
 
 /// Column `axis` of ITK's direction, padded to 3-D.

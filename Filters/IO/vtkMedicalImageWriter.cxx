@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkMedicalImageWriter.h"
 
+#include "MedicalImageFormats.h"
+
 #include "vtkDataArray.h"
 #include "vtkErrorCode.h"
 #include "vtkImageData.h"
@@ -46,97 +48,13 @@ struct WriteError : std::runtime_error
 template <typename... Parts>
 [[noreturn]] void Refuse(const Parts&... parts)
 {
-  std::ostringstream message;
-  (message << ... << parts);
-  throw WriteError(message.str());
+  infofusion::header::ThrowComposed<WriteError>(parts...);
 }
 
-enum class Format
-{
-  Unknown,
-  NIfTI,
-  NRRD,
-  MetaImage
-};
-
-struct Extension
-{
-  const char* text;
-  Format format;
-};
-
-// Longest first: ".nii.gz" before ".nii".
-const std::array<Extension, 6> kExtensions = { {
-  { ".nii.gz", Format::NIfTI },
-  { ".nii", Format::NIfTI },
-  { ".nrrd", Format::NRRD },
-  { ".nhdr", Format::NRRD },
-  { ".mha", Format::MetaImage },
-  { ".mhd", Format::MetaImage },
-} };
-
-std::string Lower(std::string text)
-{
-  std::transform(text.begin(), text.end(), text.begin(),
-    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return text;
-}
-
-bool EndsWith(const std::string& text, const std::string& suffix)
-{
-  return text.size() > suffix.size() &&
-    text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-/// The extension of `name` among the six (lower case), or nullptr.
-const Extension* ExtensionOf(const std::string& name)
-{
-  const std::string lower = Lower(name);
-  for (const Extension& extension : kExtensions)
-  {
-    if (EndsWith(lower, extension.text))
-    {
-      return &extension;
-    }
-  }
-  return nullptr;
-}
-
-itk::IOComponentEnum ItkTypeFor(int vtkType)
-{
-  switch (vtkType)
-  {
-    case VTK_UNSIGNED_CHAR:
-      return itk::IOComponentEnum::UCHAR;
-    case VTK_CHAR:
-    case VTK_SIGNED_CHAR:
-      return itk::IOComponentEnum::CHAR;
-    case VTK_UNSIGNED_SHORT:
-      return itk::IOComponentEnum::USHORT;
-    case VTK_SHORT:
-      return itk::IOComponentEnum::SHORT;
-    case VTK_UNSIGNED_INT:
-      return itk::IOComponentEnum::UINT;
-    case VTK_INT:
-      return itk::IOComponentEnum::INT;
-    case VTK_UNSIGNED_LONG:
-      return itk::IOComponentEnum::ULONG;
-    case VTK_LONG:
-      return itk::IOComponentEnum::LONG;
-    case VTK_UNSIGNED_LONG_LONG:
-      return itk::IOComponentEnum::ULONGLONG;
-    case VTK_LONG_LONG:
-      return itk::IOComponentEnum::LONGLONG;
-    case VTK_ID_TYPE:
-      return sizeof(vtkIdType) == 8 ? itk::IOComponentEnum::LONGLONG : itk::IOComponentEnum::INT;
-    case VTK_FLOAT:
-      return itk::IOComponentEnum::FLOAT;
-    case VTK_DOUBLE:
-      return itk::IOComponentEnum::DOUBLE;
-    default:
-      return itk::IOComponentEnum::UNKNOWNCOMPONENTTYPE;
-  }
-}
+using infofusion::formats::Extension;
+using infofusion::formats::ExtensionOf;
+using infofusion::formats::Format;
+using infofusion::formats::ItkTypeFor;
 
 std::string PointArrayNames(vtkPointData* pointData)
 {
