@@ -35,23 +35,35 @@ constexpr double kPi = 3.14159265358979323846;
 // T1). Cortical bone (T2* well under 1 ms) and air give no signal: 0 to 0.05.
 // The infarct is imaged without contrast agent: oedema lengthens its T1, so it is
 // hypointense to grey matter and brighter than CSF.
+//
+// Each tissue but the background is scored in one of the quality table's six (SPEC 9).
+using Q = QualityTissue;
+constexpr auto kNotScored = static_cast<QualityTissue>(kQualityTissueCount);
 struct TissueEntry
 {
   const char* name;
   double ct;
   double mr;
+  QualityTissue scoredAs; ///< kNotScored: not in the quality table
 };
 constexpr std::array<TissueEntry, kHeadTissueCount> kTissues = { {
-  { "Background", -1000.0, 0.0 }, // air
-  { "Scalp", 50.0, 0.9 },         // skin, muscle 40..60 HU; fat-bright in T1
-  { "Fat", -100.0, 1.0 },         // -150..-50 HU; the T1 reference
-  { "Bone", 1100.0, 0.025 },      // 700..1500 HU; 0..0.05
-  { "Sinus", -1000.0, 0.0 },      // air
-  { "Ventricles", 7.5, 0.2 },     // CSF 0..15 HU
-  { "GreyMatter", 40.0, 0.6 },    // 35..45 HU
-  { "WhiteMatter", 25.0, 0.8 },   // 20..30 HU
-  { "Lesion", 34.0, 0.4 },        // GM minus a few HU; T1-hypointense
+  { "Background", -1000.0, 0.0, kNotScored },  // air
+  { "Scalp", 50.0, 0.9, Q::SoftTissue },       // skin, muscle 40..60 HU; fat-bright in T1
+  { "Fat", -100.0, 1.0, Q::SoftTissue },       // -150..-50 HU; the T1 reference
+  { "Bone", 1100.0, 0.025, Q::Bone },          // 700..1500 HU; 0..0.05
+  { "Sinus", -1000.0, 0.0, Q::Sinuses },       // air
+  { "Ventricles", 7.5, 0.2, Q::Ventricles },   // CSF 0..15 HU
+  { "GreyMatter", 40.0, 0.6, Q::Parenchyma },  // 35..45 HU
+  { "WhiteMatter", 25.0, 0.8, Q::Parenchyma }, // 20..30 HU
+  { "Lesion", 34.0, 0.4, Q::Lesion },          // GM minus a few HU; T1-hypointense
 } };
+// In QualityTissue's order.
+constexpr std::array<const char*, kQualityTissueCount> kQualityTissueNames = { "parenchyma",
+  "ventricles",
+  "soft tissue",
+  "lesion",
+  "bone",
+  "sinuses" };
 
 // An ellipsoid in normalized coordinates, rotated by `angle` degrees about z, painted
 // with `tissue` where it holds a point (and, if clip >= 0, where ellipsoid `clip` does).
@@ -239,52 +251,19 @@ const char* headTissueName(HeadTissue tissue)
 
 const char* qualityTissueName(QualityTissue tissue)
 {
-  switch (tissue)
-  {
-    case QualityTissue::Parenchyma:
-      return "parenchyma";
-    case QualityTissue::Ventricles:
-      return "ventricles";
-    case QualityTissue::SoftTissue:
-      return "soft tissue";
-    case QualityTissue::Lesion:
-      return "lesion";
-    case QualityTissue::Bone:
-      return "bone";
-    case QualityTissue::Sinuses:
-      return "sinuses";
-  }
-  return "unknown";
+  const auto index = static_cast<size_t>(tissue);
+  return index < kQualityTissueNames.size() ? kQualityTissueNames[index] : "unknown";
 }
 
 bool qualityTissueOf(HeadTissue tissue, QualityTissue& out)
 {
-  switch (tissue)
+  const auto index = static_cast<size_t>(tissue);
+  if (index >= kTissues.size() || kTissues[index].scoredAs == kNotScored)
   {
-    case HeadTissue::GreyMatter:
-    case HeadTissue::WhiteMatter:
-      out = QualityTissue::Parenchyma;
-      return true;
-    case HeadTissue::Ventricles:
-      out = QualityTissue::Ventricles;
-      return true;
-    case HeadTissue::Scalp:
-    case HeadTissue::Fat:
-      out = QualityTissue::SoftTissue;
-      return true;
-    case HeadTissue::Lesion:
-      out = QualityTissue::Lesion;
-      return true;
-    case HeadTissue::Bone:
-      out = QualityTissue::Bone;
-      return true;
-    case HeadTissue::Sinus:
-      out = QualityTissue::Sinuses;
-      return true;
-    case HeadTissue::Background:
-      break;
+    return false;
   }
-  return false;
+  out = kTissues[index].scoredAs;
+  return true;
 }
 
 Modality expectedModality(QualityTissue tissue)
