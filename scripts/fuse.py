@@ -187,7 +187,8 @@ def main():
             phantom.Dimensions = args.dimensions
         input_a, input_b = simple.OutputPort(phantom, 0), simple.OutputPort(phantom, 1)
 
-    fusion = InformationFusion(InputA=input_a, InputB=input_b)  # noqa: F821
+    # The figure shows both normalized maps, which AUTO's output carries only when asked.
+    fusion = InformationFusion(InputA=input_a, InputB=input_b, OutputMeasureMaps="All")  # noqa: F821
     fusion.Bins = args.bins
     # A few rare intensities carry extreme measures; collapsing the top 1 % keeps the
     # colour-coded maps readable (thesis 3.5.2). MILTT's decision uses the raw maps.

@@ -103,7 +103,8 @@ def fetch(proxy, port=0):
 def fusion(a, b, array_a, array_b, strategy, reference, collapse):
     """A fresh InformationFusion (no cache carried from another strategy) with every
     property set."""
-    f = InformationFusion(InputA=a, InputB=b)  # noqa: F821
+    # Every map, as before OutputMeasureMaps existed, so that the keys stay comparable.
+    f = InformationFusion(InputA=a, InputB=b, OutputMeasureMaps="All")  # noqa: F821
     set_property(f, "ArrayA", array_a)
     set_property(f, "ArrayB", array_b)
     f.Strategy = strategy

@@ -9,10 +9,10 @@
         channel, or from the entropy rate (ER) or erasure entropy (EE) of each model's
         3-voxel blocks. Output
         point arrays on A's grid: Fused (the chosen model's intensity normalized to [0,1]),
-        Source (0 = A, 1 = B), FusedRedGreen (A red, B green), both models, the raw measure
-        maps the strategy used and their normalized, collapsed versions
-        (e.g. MI_A_Normalized) for colour-coded display with the "InfoFusion Blue to Red"
-        preset. The measures are cached: changing only Strategy, Reference Model, Threshold
+        Source (0 = A, 1 = B), FusedRedGreen (A red, B green), both models and the measure
+        maps the strategy used (Output Measure Maps: none for AUTO; All adds the raw and
+        normalized, collapsed maps, e.g. MI_A_Normalized, for colour-coded display with the
+        "InfoFusion Blue to Red" preset). The measures are cached: changing only Strategy, Reference Model, Threshold
         or a collapse re-runs the decision, not the measures.
       </Documentation>
       <InputProperty name="InputA" port_index="0" command="SetInputConnection">
@@ -119,6 +119,25 @@
           output's field data has ForegroundFraction and ForegroundRule (the levels found).
           All: every valid voxel counts, as in the thesis.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="OutputMeasureMaps" label="Output Measure Maps"
+        command="SetOutputMeasureMaps" number_of_elements="1" default_values="1"
+        panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="None"/>
+          <Entry value="1" text="Used"/>
+          <Entry value="2" text="All"/>
+        </EnumerationDomain>
+        <Documentation>Which measure maps the output carries; the fusion is the same.
+          Used (default): the maps the decision read, the raw pair for a raw strategy
+          (CE_A and CE_B for MCE), the normalized, collapsed pair for a normalized one
+          (CE_A_Normalized and CE_B_Normalized for NMCE), none for AUTO. All: both pairs of
+          the strategy's measure (AUTO: MI_A, MI_B and their normalized maps), as the
+          InfoFusion workspace shows them. None: only Fused, Source, FusedRedGreen and the
+          two models. Cost: each map is a float, 4 bytes a voxel (315 MB at 512x512x300).
+          With Used, AUTO computes no voxel map at all and a raw strategy normalizes none;
+          All makes AUTO compute the four channel maps and normalize two (about 0.5 s and
+          24 bytes a voxel at 512x512x300 on two cores).</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="Bins" command="SetBins" number_of_elements="1" default_values="256">
         <IntRangeDomain name="range" min="2" max="4096"/>
         <Documentation>Intensity bins per model (2 to 4096; default 256). Each model is
@@ -194,6 +213,7 @@
       <PropertyGroup label="Fusion">
         <Property name="Strategy"/>
         <Property name="Foreground"/>
+        <Property name="OutputMeasureMaps"/>
         <Property name="Bins"/>
         <Property name="ReferenceModel"/>
         <Property name="AutomaticThreshold"/>

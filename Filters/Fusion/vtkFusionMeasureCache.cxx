@@ -397,44 +397,43 @@ bool vtkFusionMeasureCache::QuantizeModels(vtkFusionInputs& inputs, int bins, st
   }
 }
 
-bool vtkFusionMeasureCache::EnsureChannelMeasures(const Progress& progress, std::string& error)
+bool vtkFusionMeasureCache::EnsureChannelMeasures(
+  const Progress& progress, std::string& error, bool maps)
 {
-  if (this->HasChannel)
+  if (this->HasChannel && (!maps || this->HasChannelMaps()))
   {
     return true;
   }
   try
   {
-    // Kept: AUTO fits its classes to it.
-    infofusion::JointHistogram& joint = this->Joint;
-    if (!this->Distribution)
+    if (!this->HasChannel)
     {
-      infofusion::computeJointHistogram(this->ModelA, this->ModelB, joint);
+      // Kept: AUTO fits its classes to it.
+      infofusion::JointHistogram& joint = this->Joint;
+      if (!this->Distribution)
+      {
+        infofusion::computeJointHistogram(this->ModelA, this->ModelB, joint);
+      }
+      else
+      {
+        // Each rank counts the voxels it owns; the integer counts add up to the serial ones.
+        infofusion::computeJointHistogram(CropModel(this->ModelA, this->Shape, this->OwnedBox),
+          CropModel(this->ModelB, this->Shape, this->OwnedBox), joint);
+        joint.counts.resize(static_cast<size_t>(joint.binsA) * joint.binsB, 0);
+        this->Distribution->sum(joint.counts.data(), static_cast<int64_t>(joint.counts.size()));
+        this->Distribution->sum(&joint.total, 1);
+      }
+      infofusion::computeChannelMeasures(joint, this->Channel);
+      // The I2/I3 tables cost one pass over the histogram (no voxel); their maps are made
+      // only when asked (EnsureSpecificInformationMaps), without this histogram.
+      infofusion::computeSpecificInformations(joint, this->Channel);
+      ++this->ChannelRuns;
+      this->HasChannel = true;
     }
-    else
+    if (maps)
     {
-      // Each rank counts the voxels it owns; the integer counts add up to the serial ones.
-      infofusion::computeJointHistogram(CropModel(this->ModelA, this->Shape, this->OwnedBox),
-        CropModel(this->ModelB, this->Shape, this->OwnedBox), joint);
-      joint.counts.resize(static_cast<size_t>(joint.binsA) * joint.binsB, 0);
-      this->Distribution->sum(joint.counts.data(), static_cast<int64_t>(joint.counts.size()));
-      this->Distribution->sum(&joint.total, 1);
+      this->MapChannelMeasures();
     }
-    infofusion::computeChannelMeasures(joint, this->Channel);
-    // The I2/I3 tables cost one pass over the histogram (no voxel); their maps are made
-    // only when asked (EnsureSpecificInformationMaps), without this histogram.
-    infofusion::computeSpecificInformations(joint, this->Channel);
-    const vtkIdType n = static_cast<vtkIdType>(this->ModelA.bins.size());
-    // One pass writes all four maps (each voxel's two bins are read once).
-    infofusion::mapChannelMeasuresToVoxels(this->ModelA, this->ModelB, this->Channel,
-      MapArray(this->ConditionalEntropyA, "CE_A", n)->GetPointer(0),
-      MapArray(this->ConditionalEntropyB, "CE_B", n)->GetPointer(0),
-      MapArray(this->MutualInformationA, "MI_A", n)->GetPointer(0),
-      MapArray(this->MutualInformationB, "MI_B", n)->GetPointer(0));
-    this->CropToOutput(this->ConditionalEntropyA);
-    this->CropToOutput(this->ConditionalEntropyB);
-    this->CropToOutput(this->MutualInformationA);
-    this->CropToOutput(this->MutualInformationB);
   }
   catch (const std::exception& e)
   {
@@ -445,9 +444,24 @@ bool vtkFusionMeasureCache::EnsureChannelMeasures(const Progress& progress, std:
   {
     progress(0.4);
   }
-  ++this->ChannelRuns;
-  this->HasChannel = true;
   return true;
+}
+
+void vtkFusionMeasureCache::MapChannelMeasures()
+{
+  const vtkIdType n = static_cast<vtkIdType>(this->ModelA.bins.size());
+  // One pass writes all four maps (each voxel's two bins are read once).
+  infofusion::mapChannelMeasuresToVoxels(this->ModelA, this->ModelB, this->Channel,
+    MapArray(this->ConditionalEntropyA, "CE_A", n)->GetPointer(0),
+    MapArray(this->ConditionalEntropyB, "CE_B", n)->GetPointer(0),
+    MapArray(this->MutualInformationA, "MI_A", n)->GetPointer(0),
+    MapArray(this->MutualInformationB, "MI_B", n)->GetPointer(0));
+  this->CropToOutput(this->ConditionalEntropyA);
+  this->CropToOutput(this->ConditionalEntropyB);
+  this->CropToOutput(this->MutualInformationA);
+  this->CropToOutput(this->MutualInformationB);
+  this->ChannelMapsOf = this->ChannelRuns;
+  ++this->ChannelMapRuns;
 }
 
 bool vtkFusionMeasureCache::EnsureSpecificInformationMaps(

@@ -40,9 +40,13 @@ public:
   /// left out: it is then not valid in either model, so no statistic counts it.
   bool Prepare(vtkFusionInputs& inputs, int bins, bool automaticForeground,
     const Progress& progress, std::string& error);
-  /// CE_A, CE_B, MI_A, MI_B and the global entropies (and the I2/I3 per-bin tables, from
-  /// the same joint histogram: summed over the ranks when distributed).
-  bool EnsureChannelMeasures(const Progress& progress, std::string& error);
+  /// The joint histogram, the global entropies and the per-bin tables of CE, MI, I2 and I3
+  /// (summed over the ranks when distributed), and with `maps` the voxel maps CE_A, CE_B,
+  /// MI_A and MI_B. Without `maps` no voxel is written (AUTO reads only the histogram); the
+  /// maps are made from the same tables when a later call asks for them.
+  bool EnsureChannelMeasures(const Progress& progress, std::string& error, bool maps = true);
+  /// Whether CE_A, CE_B, MI_A and MI_B are those of the current channel measures.
+  bool HasChannelMaps() const { return this->HasChannel && this->ChannelMapsOf == this->ChannelRuns; }
   /// I2_A, I2_B (second) and I3_A, I3_B (third), SPEC 11, from the channel's tables; the
   /// channel measures first if they are not up to date. A separate pass over the voxels,
   /// made only when asked. (A distributed rank may ask only one kind, to hold less memory.)
@@ -113,6 +117,13 @@ public:
   int ChannelRuns = 0;
   int HigherOrderRuns = 0;
   int SpecificInformationRuns = 0;
+  int ChannelMapRuns = 0;
+  /// The runs of the stages MeasureCacheHit counts (0 new runs: nothing recomputed).
+  int StageRuns() const
+  {
+    return this->QuantizationRuns + this->ChannelRuns + this->ChannelMapRuns +
+      this->HigherOrderRuns;
+  }
 
 private:
   bool QuantizeModels(vtkFusionInputs& inputs, int bins, std::string& error);
@@ -129,6 +140,8 @@ private:
     return infofusion::CountRegion{ b[0], b[1], b[2], b[3], b[4], b[5] };
   }
 
+  /// CE_A, CE_B, MI_A, MI_B from the current channel tables.
+  void MapChannelMeasures();
   /// A map computed on the models' extent, cut to the output piece (distributed only).
   void CropToOutput(vtkSmartPointer<vtkFloatArray>& map) const;
 
@@ -137,6 +150,8 @@ private:
   // maps are stale exactly when this differs from ChannelRuns.
   int SpecificInformation2Of = -1;
   int SpecificInformation3Of = -1;
+  // The same for the CE and MI maps.
+  int ChannelMapsOf = -1;
 
   vtkFusionDistribution* Distribution = nullptr;
   int64_t OwnedBox[6] = { 0, 0, 0, 0, 0, 0 };

@@ -229,6 +229,11 @@ struct vtkInformationFusion::Execution
   // keeps them (Reuse's Modified() drops them from its information).
   vtkFusionOutput::SavedRanges NormalizedRanges[2];
   double ThresholdUsed = 0.0;
+  // What this execution computes and outputs (OutputMeasureMaps): the normalized maps are
+  // made when the decision reads them or they are output.
+  bool Normalize = false;
+  bool OutputRaw = false;
+  bool OutputNormalized = false;
 };
 
 int vtkInformationFusion::RequestData(
@@ -246,24 +251,32 @@ int vtkInformationFusion::RequestData(
   run.HigherOrder = run.Measure == infofusion::Measure::EntropyRate ||
     run.Measure == infofusion::Measure::ErasureEntropy;
   run.ThresholdUsed = this->Threshold;
+  this->ChooseMeasureMaps(run);
   if (!this->PrepareMeasures(inputVector, outputVector, run))
   {
     return 0;
   }
   this->PrepareOutputModels(run);
   const vtkIdType n = run.Count;
-  const std::string nameA = std::string(run.MeasureName) + "_A_Normalized";
-  const std::string nameB = std::string(run.MeasureName) + "_B_Normalized";
-  run.NormalizedRanges[0] = vtkFusionOutput::SaveRanges(this->NormalizedA);
-  run.NormalizedRanges[1] = vtkFusionOutput::SaveRanges(this->NormalizedB);
-  float* normalized[2] = { Reuse(this->NormalizedA, nameA.c_str(), 1, n)->GetPointer(0),
-    Reuse(this->NormalizedB, nameB.c_str(), 1, n)->GetPointer(0) };
+  float* normalized[2] = { nullptr, nullptr };
+  if (run.Normalize)
+  {
+    const std::string nameA = std::string(run.MeasureName) + "_A_Normalized";
+    const std::string nameB = std::string(run.MeasureName) + "_B_Normalized";
+    run.NormalizedRanges[0] = vtkFusionOutput::SaveRanges(this->NormalizedA);
+    run.NormalizedRanges[1] = vtkFusionOutput::SaveRanges(this->NormalizedB);
+    normalized[0] = Reuse(this->NormalizedA, nameA.c_str(), 1, n)->GetPointer(0);
+    normalized[1] = Reuse(this->NormalizedB, nameB.c_str(), 1, n)->GetPointer(0);
+  }
   float* fused = Reuse(this->Fused, "Fused", 1, n)->GetPointer(0);
   uint8_t* source = Reuse(this->Source, "Source", 1, n)->GetPointer(0);
   uint8_t* redGreen = Reuse(this->FusedRedGreen, "FusedRedGreen", 3, n)->GetPointer(0);
   try
   {
-    this->NormalizeMaps(run, normalized);
+    if (run.Normalize)
+    {
+      this->NormalizeMaps(run, normalized);
+    }
     this->UpdateProgress(0.9);
     this->DecideSource(run, normalized, source);
     if (!this->ComposeOutput(run, source, fused, redGreen))
@@ -280,6 +293,19 @@ int vtkInformationFusion::RequestData(
   this->WriteFieldData(output->GetFieldData(), run);
   this->UpdateProgress(1.0);
   return 1;
+}
+
+void vtkInformationFusion::ChooseMeasureMaps(Execution& run)
+{
+  const bool automatic = run.Strategy == infofusion::FusionStrategy::AUTO;
+  const bool normalizedRule = !automatic && infofusion::isNormalized(run.Strategy);
+  const bool all = this->OutputMeasureMaps == MeasureMapsAll;
+  const bool used = this->OutputMeasureMaps == MeasureMapsUsed;
+  run.OutputRaw = all || (used && !automatic && !normalizedRule);
+  run.OutputNormalized = all || (used && normalizedRule);
+  run.Normalize = normalizedRule || run.OutputNormalized;
+  // AUTO reads only the joint histogram: its voxel maps are made when they are output.
+  this->ChannelMapsWanted = !automatic || all;
 }
 
 bool vtkInformationFusion::PrepareMeasures(
@@ -501,10 +527,16 @@ void vtkInformationFusion::AssembleOutput(vtkImageData* output, const Execution&
   pd->SetActiveScalars("Fused");
   pd->AddArray(this->Source);
   pd->AddArray(this->FusedRedGreen);
-  pd->AddArray(run.RawA);
-  pd->AddArray(run.RawB);
-  pd->AddArray(this->NormalizedA);
-  pd->AddArray(this->NormalizedB);
+  if (run.OutputRaw)
+  {
+    pd->AddArray(run.RawA);
+    pd->AddArray(run.RawB);
+  }
+  if (run.OutputNormalized)
+  {
+    pd->AddArray(this->NormalizedA);
+    pd->AddArray(this->NormalizedB);
+  }
   // Every output array carries its ranges, so that ParaView's data information costs no
   // pass: the arrays written here are measured; the measure maps and the inputs keep theirs
   // while unchanged (CacheMissingRanges).
@@ -512,7 +544,7 @@ void vtkInformationFusion::AssembleOutput(vtkImageData* output, const Execution&
   vtkFusionOutput::CacheRanges(this->Source);
   vtkFusionOutput::CacheRanges(this->FusedRedGreen);
   vtkFloatArray* normalizedMaps[2] = { this->NormalizedA, this->NormalizedB };
-  for (int m = 0; m < 2; ++m)
+  for (int m = 0; run.Normalize && m < 2; ++m)
   {
     if (run.Renormalized[m] ||
       !vtkFusionOutput::RestoreRanges(normalizedMaps[m], run.NormalizedRanges[m]))

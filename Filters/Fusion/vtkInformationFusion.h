@@ -10,8 +10,10 @@
  * - Source (uint8): 0 where A was chosen, 1 where B was;
  * - FusedRedGreen (3 x uint8): A in a red scale, B in a green scale;
  * - A and B under their own names;
- * - the raw measure maps the strategy used (e.g. CE_A, CE_B) and their normalized,
- *   collapsed versions (CE_A_Normalized, CE_B_Normalized) for colour-coded display;
+ * - the measure maps the strategy used (OutputMeasureMaps 'Used', the default): the raw
+ *   maps for a raw strategy (e.g. CE_A, CE_B for MCE), the normalized, collapsed ones for
+ *   a normalized strategy (CE_A_Normalized, CE_B_Normalized for NMCE), none for AUTO;
+ *   with 'All' both, for every strategy (AUTO: the MI maps); with 'None' no map.
  *   MI2/NMI2 use I2_A, I2_B and MI3/NMI3 I3_A, I3_B (the specific informations).
  *
  * The quantized models and the measure maps are cached: changing only Strategy,
@@ -60,6 +62,21 @@ public:
   /// and leaves it unchanged.
   void SetStrategyName(const char* name);
   const char* GetStrategyName() const;
+  ///@}
+
+  /// Which measure maps the output carries (the decision itself is the same).
+  enum MeasureMapOutputs
+  {
+    MeasureMapsNone = 0, ///< Fused, Source, FusedRedGreen and both models only
+    MeasureMapsUsed = 1, ///< and the maps the decision read (AUTO reads none)
+    MeasureMapsAll = 2   ///< and the raw and normalized maps of the strategy's measure
+  };
+  ///@{
+  /// Default MeasureMapsUsed. Each float map costs 4 bytes a voxel; the maps a strategy
+  /// does not read are not even computed unless asked (with 'All', AUTO computes the four
+  /// channel maps and normalizes two).
+  vtkSetClampMacro(OutputMeasureMaps, int, MeasureMapsNone, MeasureMapsAll);
+  vtkGetMacro(OutputMeasureMaps, int);
   ///@}
 
   ///@{
@@ -117,6 +134,7 @@ protected:
   double CollapseMaxA = 0.0;
   double CollapseMinB = 0.0;
   double CollapseMaxB = 0.0;
+  int OutputMeasureMaps = MeasureMapsUsed;
 
 private:
   vtkInformationFusion(const vtkInformationFusion&) = delete;
@@ -127,6 +145,8 @@ private:
   /// RequestData's stages, in order (one execution's state is an Execution):
   /// the measures (from the cache, or computed) and the strategy's raw maps;
   struct Execution;
+  /// which maps are computed and output (OutputMeasureMaps and the strategy);
+  void ChooseMeasureMaps(Execution& run);
   bool PrepareMeasures(vtkInformationVector** inputVector, vtkInformationVector* outputVector,
     Execution& run);
   /// the models and input arrays on the output piece;

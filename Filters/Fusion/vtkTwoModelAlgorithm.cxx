@@ -192,7 +192,7 @@ bool vtkTwoModelAlgorithm::UpdateMeasures(vtkInformationVector** inputVector,
     cache.SetDistribution(&dist, owned, this->Working->Extent, dist.Output);
   }
   auto progress = [this](double p) { this->UpdateProgress(p); };
-  this->RunsBeforeUpdate = cache.QuantizationRuns + cache.ChannelRuns + cache.HigherOrderRuns;
+  this->RunsBeforeUpdate = cache.StageRuns();
   // Distributed, a stage's failure on one rank must stop every rank before the next
   // stage's collective calls: each stage is followed by an agreement.
   bool ok = cache.Prepare(
@@ -200,7 +200,7 @@ bool vtkTwoModelAlgorithm::UpdateMeasures(vtkInformationVector** inputVector,
   ok = dist.Agree(ok) && ok;
   if (ok && channel)
   {
-    ok = cache.EnsureChannelMeasures(progress, error);
+    ok = cache.EnsureChannelMeasures(progress, error, this->ChannelMapsWanted);
     ok = dist.Agree(ok) && ok;
   }
   if (ok && higherOrder)
@@ -353,7 +353,7 @@ void vtkTwoModelAlgorithm::WriteModels(
       : (cache.ForegroundFallback ? "Automatic found no foreground inside the overlap: every "
                                     "valid voxel is counted."
                                   : "All: every valid voxel is counted."));
-  const int runs = cache.QuantizationRuns + cache.ChannelRuns + cache.HigherOrderRuns;
+  const int runs = cache.StageRuns();
   vtkFusionOutput::SetFieldValue(fd, "MeasureCacheHit", runs == this->RunsBeforeUpdate ? 1 : 0);
 }
 

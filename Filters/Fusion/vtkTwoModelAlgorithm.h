@@ -150,3 +150,6 @@ protected:
 };
 
 #endif
+  /// Whether the channel measures' voxel maps (CE_A, CE_B, MI_A, MI_B) are made; without
+  /// them only the joint histogram and its tables are (all AUTO needs).
+  bool ChannelMapsWanted = true;

@@ -246,6 +246,9 @@ def build_workspace(a=None, b=None, fusion=None, strategy=None, layout_name=LAYO
         fusion = simple.InformationFusion(InputA=a, InputB=b)
     if strategy is not None:
         fusion.Strategy = strategy
+    # The workspace shows the strategy's normalized maps, which the output carries only
+    # when asked (AUTO, raw strategies): 'All' adds them.
+    fusion.OutputMeasureMaps = "All"
     fusion.UpdatePipeline()
 
     info = fusion.GetDataInformation().DataInformation

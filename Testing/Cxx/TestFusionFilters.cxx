@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -203,6 +204,8 @@ TEST(FusionFilter, ReusedNormalizedMapsEqualAFreshFilter)
     auto fresh = ConnectedTo<vtkInformationFusion>(inputs);
     for (vtkInformationFusion* f : { kept.GetPointer(), fresh.GetPointer() })
     {
+      // Every map, so that each step's normalized maps are compared (CEMTT's too).
+      f->SetOutputMeasureMaps(vtkInformationFusion::MeasureMapsAll);
       f->SetStrategyName(step.strategy);
       f->SetCollapseMinA(step.collapseMinA);
       f->SetCollapseMaxB(step.collapseMaxB);
@@ -249,6 +252,7 @@ TEST(FusionFilter, SpecificInformationStrategies)
 {
   SmoothPair inputs(16);
   auto fusion = ConnectedTo<vtkInformationFusion>(inputs);
+  fusion->SetOutputMeasureMaps(vtkInformationFusion::MeasureMapsAll);
   fusion->SetStrategyName("MCE");
   fusion->Update();
   vtkImageData* out = fusion->GetOutput();
@@ -318,6 +322,7 @@ TEST(FusionFilter, SpecificInformationStrategies)
     FieldValue(fusion->GetOutput(), "MI_AB"),
     1e-5);
   auto fresh = ConnectedTo<vtkInformationFusion>(inputs);
+  fresh->SetOutputMeasureMaps(vtkInformationFusion::MeasureMapsAll);
   fresh->SetStrategyName("MI2");
   fresh->Update();
   ExpectSameArrays(fusion->GetOutput(),
@@ -349,4 +354,89 @@ TEST(MeasuresFilter, OutputsTheSpecificInformations)
   measures->Update();
   EXPECT_NE(measures->GetOutput()->GetPointData()->GetArray("I3_B"), nullptr);
   EXPECT_NE(measures->GetOutput()->GetPointData()->GetArray("ER_A"), nullptr);
+}
+
+namespace
+{
+/// The output's point array names, sorted.
+std::vector<std::string> ArrayNames(vtkImageData* image)
+{
+  std::vector<std::string> names;
+  for (int i = 0; i < image->GetPointData()->GetNumberOfArrays(); ++i)
+  {
+    names.emplace_back(image->GetPointData()->GetArrayName(i));
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+/// A deep copy of an output, to compare with a later execution's.
+vtkSmartPointer<vtkImageData> Kept(vtkImageData* image)
+{
+  auto copy = vtkSmartPointer<vtkImageData>::New();
+  copy->DeepCopy(image);
+  return copy;
+}
+} // namespace
+
+TEST(FusionFilter, OutputMeasureMapsChoosesTheMapsNotTheFusion)
+{
+  SmoothPair inputs(16);
+  const std::vector<std::string> always = { "Fused", "FusedRedGreen", "Source", "a", "b" };
+  auto fusion = ConnectedTo<vtkInformationFusion>(inputs);
+  ASSERT_EQ(fusion->GetOutputMeasureMaps(), vtkInformationFusion::MeasureMapsUsed);
+  fusion->Update(); // AUTO reads no voxel map: none is output (nor made)
+  EXPECT_EQ(ArrayNames(fusion->GetOutput()), always);
+  auto autoUsed = Kept(fusion->GetOutput());
+
+  // The option adds the maps back: MI's raw and normalized pairs, from the same joint
+  // histogram (not counted again), and the same fusion.
+  fusion->SetOutputMeasureMaps(vtkInformationFusion::MeasureMapsAll);
+  fusion->Update();
+  std::vector<std::string> withMaps = always;
+  withMaps.insert(withMaps.end(), { "MI_A", "MI_A_Normalized", "MI_B", "MI_B_Normalized" });
+  std::sort(withMaps.begin(), withMaps.end());
+  EXPECT_EQ(ArrayNames(fusion->GetOutput()), withMaps);
+  EXPECT_EQ(FieldValue(fusion->GetOutput(), "MeasureCacheHit"), 0); // the maps were made
+  EXPECT_EQ(fusion->GetChannelMeasureRuns(), 1);
+  ExpectSameArrays(fusion->GetOutput(), autoUsed, { "Fused", "Source", "FusedRedGreen" });
+  // ... equal to the maps a filter that always had them gives.
+  auto mmi = ConnectedTo<vtkInformationFusion>(inputs);
+  mmi->SetStrategyName("MMI");
+  mmi->Update();
+  ExpectSameArrays(fusion->GetOutput(), mmi->GetOutput(), { "MI_A", "MI_B" });
+
+  // A raw strategy outputs its raw pair, a normalized one its normalized pair; None
+  // neither, with the same Source.
+  struct Case
+  {
+    const char* strategy;
+    int option;
+    std::vector<std::string> maps;
+  };
+  const Case cases[] = { { "MCE", vtkInformationFusion::MeasureMapsUsed, { "CE_A", "CE_B" } },
+    { "NMCE", vtkInformationFusion::MeasureMapsUsed, { "CE_A_Normalized", "CE_B_Normalized" } },
+    { "NMCE", vtkInformationFusion::MeasureMapsNone, {} },
+    { "MCE", vtkInformationFusion::MeasureMapsNone, {} },
+    { "NMER", vtkInformationFusion::MeasureMapsUsed, { "ER_A_Normalized", "ER_B_Normalized" } },
+    { "MCE", vtkInformationFusion::MeasureMapsAll,
+      { "CE_A", "CE_A_Normalized", "CE_B", "CE_B_Normalized" } } };
+  for (const Case& c : cases)
+  {
+    SCOPED_TRACE(std::string(c.strategy) + " option " + std::to_string(c.option));
+    fusion->SetStrategyName(c.strategy);
+    fusion->SetOutputMeasureMaps(c.option);
+    fusion->Update();
+    std::vector<std::string> want = always;
+    want.insert(want.end(), c.maps.begin(), c.maps.end());
+    std::sort(want.begin(), want.end());
+    EXPECT_EQ(ArrayNames(fusion->GetOutput()), want);
+    auto fresh = ConnectedTo<vtkInformationFusion>(inputs);
+    fresh->SetStrategyName(c.strategy);
+    fresh->SetOutputMeasureMaps(vtkInformationFusion::MeasureMapsAll);
+    fresh->Update();
+    ExpectSameArrays(fusion->GetOutput(), fresh->GetOutput(), want);
+  }
+  EXPECT_EQ(fusion->GetQuantizationRuns(), 1);
+  EXPECT_EQ(fusion->GetChannelMeasureRuns(), 1);
 }

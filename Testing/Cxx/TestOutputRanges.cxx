@@ -460,6 +460,7 @@ TEST(OutputRanges, FusionOfThePhantomOverStrategies)
   auto fusion =
     ConnectedTo<vtkInformationFusion>(phantom->GetOutputPort(0), phantom->GetOutputPort(1));
   fusion->SetNumberOfThreads(2);
+  fusion->SetOutputMeasureMaps(vtkInformationFusion::MeasureMapsAll); // every map checked
   fusion->Update(); // the default strategy (AUTO)
   ExpectEveryPointArray(fusion->GetOutput(), std::string("fusion ") + fusion->GetStrategyName(), 9);
   // Decision-only changes keep the normalized maps (their ranges restored), others
@@ -494,6 +495,7 @@ TEST(OutputRanges, FusionOfNonFiniteInputs)
     auto fusion = ConnectedTo<vtkInformationFusion>(inputs);
     fusion->SetStrategyName(strategy);
     fusion->SetForeground(foreground);
+    fusion->SetOutputMeasureMaps(vtkInformationFusion::MeasureMapsAll);
     fusion->Update();
     vtkImageData* out = fusion->GetOutput();
     ExpectEveryPointArray(out,
@@ -510,8 +512,13 @@ TEST(OutputRanges, FusionOfNonFiniteInputs)
   vtkNew<vtkTrivialProducer> c;
   c->SetOutput(NonFiniteVolume(24, 1.3, "other"));
   auto fusion = ConnectedTo<vtkInformationFusion>(inputs.a->GetOutputPort(), c->GetOutputPort());
+  fusion->SetOutputMeasureMaps(vtkInformationFusion::MeasureMapsAll);
   fusion->Update();
   ExpectEveryPointArray(fusion->GetOutput(), "non-finite fusion, same grid", 9);
+  // The default output (AUTO: no map) carries its ranges too.
+  fusion->SetOutputMeasureMaps(vtkInformationFusion::MeasureMapsUsed);
+  fusion->Update();
+  ExpectEveryPointArray(fusion->GetOutput(), "non-finite fusion, default maps", 5);
 }
 
 TEST(OutputRanges, MeasuresAndQuantization)

@@ -48,7 +48,8 @@ phantom = MultimodalHeadPhantom()  # noqa: F821
 cells = []
 for label, file_a, file_b in PAIRS:
     a, b = open_pair(simple, args.data, file_a, file_b, phantom)
-    fusion = InformationFusion(InputA=a, InputB=b)  # noqa: F821  (no property set: AUTO)
+    # No property set but the maps (AUTO reads none; MI_A is shown beside it).
+    fusion = InformationFusion(InputA=a, InputB=b, OutputMeasureMaps="All")  # noqa: F821
     image = fetch_image(fusion)
     info = fusion.GetDataInformation().DataInformation
     field = info.GetFieldDataInformation()

@@ -12,7 +12,8 @@ check = Checker()
 
 phantom = MultimodalHeadPhantom(Dimensions=[64, 64, 48])  # noqa: F821
 ct, mr = simple.OutputPort(phantom, 0), simple.OutputPort(phantom, 1)
-fusion = InformationFusion(InputA=ct, InputB=mr, Strategy="NMCE", Bins=128, AutomaticThreshold=0)  # noqa: F821
+fusion = InformationFusion(InputA=ct, InputB=mr, Strategy="NMCE", Bins=128, AutomaticThreshold=0,  # noqa: F821
+                           OutputMeasureMaps="All")
 
 
 def hit():
@@ -46,7 +47,7 @@ phantom.Seed = 7
 check.check(hit() == 0, "a changed input (phantom seed) recomputes")
 
 cached = fetch_image(fusion)
-fresh_filter = InformationFusion(InputA=ct, InputB=mr)  # noqa: F821
+fresh_filter = InformationFusion(InputA=ct, InputB=mr, OutputMeasureMaps="All")  # noqa: F821
 for prop in ("Strategy", "Bins", "ReferenceModel", "Threshold", "AutomaticThreshold", "CollapseMinA", "CollapseMaxA",
              "CollapseMinB", "CollapseMaxB"):
     setattr(fresh_filter, prop, getattr(fusion, prop))

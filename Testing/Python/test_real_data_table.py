@@ -56,7 +56,7 @@ for label, file_a, file_b in PAIRS:
         port.UpdatePipeline()  # read (or generate) before any timing
 
     # The default output: a fresh filter, no property set.
-    fusion = InformationFusion(InputA=a_port, InputB=b_port)  # noqa: F821
+    fusion = InformationFusion(InputA=a_port, InputB=b_port, OutputMeasureMaps="All")  # noqa: F821
     out = fetch_image(fusion)
     foreground, both = foreground_of(out)
     n = foreground.size

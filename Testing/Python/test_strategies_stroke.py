@@ -24,7 +24,8 @@ check = Checker()
 t1 = simple.OpenDataFile(os.path.join(args.data, "stroke_T1.nii.gz"))
 flair = simple.OpenDataFile(os.path.join(args.data, "stroke_FLAIR.nii.gz"))
 # SPEC 6 over every voxel, as the thesis (the foreground has its own test, Python.AutoNumpy).
-fusion = InformationFusion(InputA=t1, InputB=flair, Bins=256, AutomaticThreshold=0, Foreground="All")  # noqa: F821
+fusion = InformationFusion(InputA=t1, InputB=flair, Bins=256, AutomaticThreshold=0, Foreground="All",  # noqa: F821
+                           OutputMeasureMaps="All")
 
 collapse = {"CollapseMinA": 10.0, "CollapseMaxA": 5.0, "CollapseMinB": 2.0, "CollapseMaxB": 20.0}
 oracle = None  # numpy's channel maps, made at the first specific-information strategy

@@ -211,7 +211,7 @@ for label, file_a, file_b in pairs:
         continue
     reader_a = simple.OpenDataFile(os.path.join(args.data, file_a))
     reader_b = simple.OpenDataFile(os.path.join(args.data, file_b))
-    fusion = InformationFusion(InputA=reader_a, InputB=reader_b)
+    fusion = InformationFusion(InputA=reader_a, InputB=reader_b, OutputMeasureMaps="All")
     fused = fetch_image(fusion)
     names = [fused.GetPointData().GetArrayName(i)
              for i in range(fused.GetPointData().GetNumberOfArrays())]
