@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkFusionInputs.h"
 
+#include "vtkAlgorithm.h"
 #include "vtkDataArray.h"
+#include "vtkDataSetAttributes.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
@@ -81,54 +83,90 @@ bool vtkFusionInputs::CheckScalarArray(
   return false;
 }
 
-vtkDataArray* vtkFusionInputs::PickArray(vtkImageData* image, const char* name)
+void vtkFusionInputs::SelectPointArray(vtkAlgorithm* algorithm, int idx, int port, const char* name)
 {
-  if (!image)
-  {
-    return nullptr;
-  }
-  vtkPointData* pd = image->GetPointData();
   if (name && *name)
   {
-    return pd->GetArray(name);
+    // vtkAlgorithm leaves an unchanged selection unmodified.
+    algorithm->SetInputArrayToProcess(idx, port, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, name);
+    // ParaView 5.11's executive (vtkPVCompositeDataPipeline::CopyDefaultInformation) hands
+    // each selection by name that has an INPUT_CONNECTION to the vtkPVPostFilter upstream,
+    // numbered across the ports: B's post filter then holds an empty first entry and
+    // aborts (a std::string from its null name), and a post filter so fed re-executes at
+    // every update, which gives the input a new MTime and defeats the measure cache.
+    // Without the key ParaView passes nothing on; VTK reads the absent connection as 0.
+    algorithm->GetInputArrayInformation(idx)->Remove(vtkAlgorithm::INPUT_CONNECTION());
+    return;
   }
-  if (vtkDataArray* scalars = pd->GetScalars())
+  // The attribute form always calls Modified(): skip it when nothing changes, as the
+  // string properties always did (a re-execution would follow).
+  vtkInformation* info = algorithm->GetInputArrayInformation(idx);
+  if (!info->Has(vtkDataObject::FIELD_NAME()) && info->Has(vtkDataObject::FIELD_ATTRIBUTE_TYPE()) &&
+    info->Get(vtkDataObject::FIELD_ATTRIBUTE_TYPE()) == vtkDataSetAttributes::SCALARS &&
+    info->Has(vtkDataObject::FIELD_ASSOCIATION()) &&
+    info->Get(vtkDataObject::FIELD_ASSOCIATION()) == vtkDataObject::FIELD_ASSOCIATION_POINTS &&
+    info->Has(vtkAlgorithm::INPUT_PORT()) && info->Get(vtkAlgorithm::INPUT_PORT()) == port &&
+    info->Has(vtkAlgorithm::INPUT_CONNECTION()) && info->Get(vtkAlgorithm::INPUT_CONNECTION()) == 0)
   {
-    return scalars;
+    return;
   }
-  return pd->GetNumberOfArrays() > 0 ? pd->GetArray(0) : nullptr;
+  algorithm->SetInputArrayToProcess(
+    idx, port, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS);
 }
 
-bool vtkFusionInputs::Gather(vtkInformationVector** inputVector, const char* arrayNameA,
-  const char* arrayNameB, std::string& error)
+const char* vtkFusionInputs::SelectedArrayName(vtkAlgorithm* algorithm, int idx)
 {
-  this->ImageA = vtkImageData::GetData(inputVector[0], 0);
-  this->ImageB = vtkImageData::GetData(inputVector[1], 0);
-  if (!this->ImageA || !this->ImageB)
+  vtkInformation* info = algorithm->GetInputArrayInformation(idx);
+  return info->Has(vtkDataObject::FIELD_NAME()) ? info->Get(vtkDataObject::FIELD_NAME()) : nullptr;
+}
+
+bool vtkFusionInputs::CheckArraySelection(vtkAlgorithm* algorithm,
+  int idx,
+  vtkInformationVector** inputVector,
+  std::string& error)
+{
+  vtkInformation* info = algorithm->GetInputArrayInformation(idx);
+  std::ostringstream message;
+  message << "Input array " << idx;
+  if (!info->Has(vtkAlgorithm::INPUT_PORT()))
   {
-    error = std::string("Input ") + (this->ImageA ? "B" : "A") +
-      " is missing: the fusion needs two image inputs, InputA and InputB.";
-    return false;
+    message << " was never selected (SetInputArrayToProcess).";
   }
-  this->ArrayA = PickArray(this->ImageA, arrayNameA);
-  vtkDataArray* arrayB = PickArray(this->ImageB, arrayNameB);
-  if (arrayNameA && *arrayNameA && !this->ArrayA)
+  else
   {
-    error = std::string("Input A has no point array named '") + arrayNameA + "'.";
-    return false;
+    const int port = info->Get(vtkAlgorithm::INPUT_PORT());
+    const int connection = info->Get(vtkAlgorithm::INPUT_CONNECTION());
+    if (port < 0 || port >= algorithm->GetNumberOfInputPorts())
+    {
+      message << " is selected on input port " << port << ", but the filter has "
+              << algorithm->GetNumberOfInputPorts() << " input port(s).";
+    }
+    else if (connection < 0 || connection >= inputVector[port]->GetNumberOfInformationObjects())
+    {
+      message << " is selected on connection " << connection << " of input port " << port
+              << ", which has " << inputVector[port]->GetNumberOfInformationObjects()
+              << " connection(s).";
+    }
+    else
+    {
+      return true;
+    }
   }
-  if (arrayNameB && *arrayNameB && !arrayB)
+  error = message.str();
+  return false;
+}
+
+vtkDataArray* vtkFusionInputs::OrFirstPointArray(vtkDataArray* selected,
+  vtkAlgorithm* algorithm,
+  int idx,
+  vtkImageData* image)
+{
+  if (selected || !image || SelectedArrayName(algorithm, idx))
   {
-    error = std::string("Input B has no point array named '") + arrayNameB + "'.";
-    return false;
+    return selected;
   }
-  if (!CheckScalarArray(this->ArrayA, this->ImageA, "A", error) ||
-    !CheckScalarArray(arrayB, this->ImageB, "B", error))
-  {
-    return false;
-  }
-  this->Place(arrayB);
-  return true;
+  vtkPointData* pd = image->GetPointData();
+  return pd->GetNumberOfArrays() > 0 ? pd->GetArray(0) : nullptr;
 }
 
 void vtkFusionInputs::Place(vtkDataArray* arrayB)

@@ -4,9 +4,11 @@
  * @brief   the two models of a fusion, validated and on A's grid
  *
  * Shared by vtkInformationMeasures and vtkInformationFusion (SPEC section 1):
- * picks each input's scalar array, refuses what the measures cannot use, and
- * resamples B onto A's grid (trilinear, through the core) when the grids differ.
- * Not wrapped: a plain helper for the filters' RequestData.
+ * refuses what the measures cannot use, and resamples B onto A's grid (trilinear,
+ * through the core) when the grids differ. Its static functions also serve
+ * vtkIntensityQuantization: the filters choose their arrays with VTK's input-array
+ * information (SetInputArrayToProcess / GetInputArrayToProcess), which their string
+ * properties (ArrayA, ArrayB, Array) set. Not wrapped: a plain helper for the filters.
  */
 #ifndef vtkFusionInputs_h
 #define vtkFusionInputs_h
@@ -19,6 +21,7 @@
 #include <string>
 #include <vector>
 
+class vtkAlgorithm;
 class vtkDataArray;
 class vtkImageData;
 class vtkInformationVector;
@@ -40,23 +43,44 @@ public:
   /// Keep the empty placeholder arrays of a rank that owns no voxel alive.
   vtkSmartPointer<vtkDataArray> PlaceholderA, PlaceholderB;
 
-  /// Fetches both inputs (port 0 = A, port 1 = B) and their arrays, by name when a
-  /// name is given, else the active point scalars, else the first point array, and
-  /// checks them. Cheap: no voxel is touched. Returns false and fills `error` with a
-  /// message for the user on bad input.
-  bool Gather(vtkInformationVector** inputVector, const char* arrayNameA,
-    const char* arrayNameB, std::string& error);
-
-  /// The same from images already in hand (a distributed rank's working sub-extents).
-  /// With `allowEmpty` (a rank owning no voxel), empty images pass and get empty float
+  /// Takes both images (port 0 = A, port 1 = B, or a distributed rank's working
+  /// sub-extents) and their arrays, and checks them. Cheap: no voxel is touched. Returns
+  /// false and fills `error` with a message for the user on bad input. With
+  /// `allowEmpty` (a rank owning no voxel), empty images pass and get empty float
   /// placeholder arrays.
   bool Use(vtkImageData* imageA, vtkDataArray* arrayA, vtkImageData* imageB,
     vtkDataArray* arrayB, bool allowEmpty, std::string& error);
 
-  /// The named point array (or the default choice above); nullptr if there is none.
-  static vtkDataArray* PickArray(vtkImageData* image, const char* name);
+  /// \name Which array of an input, by VTK's idiom
+  /// The filters keep their choice of array in vtkAlgorithm's input-array information
+  /// and read it with GetInputArrayToProcess. Their string properties set it through
+  /// SelectPointArray.
+  ///@{
+  /// Input-array index `idx` selects the point array `name` of input `port`, or, for
+  /// nullptr or "", that input's active point scalars. The algorithm is modified only
+  /// when the selection changes. A selection by name keeps no INPUT_CONNECTION (VTK reads
+  /// it as 0), so that ParaView 5.11 does not hand it to its post filters (see the .cxx).
+  static void SelectPointArray(vtkAlgorithm* algorithm, int idx, int port, const char* name);
+  /// The array name that index `idx` selects; nullptr when it selects an attribute (the
+  /// active scalars).
+  static const char* SelectedArrayName(vtkAlgorithm* algorithm, int idx);
+  /// True when the algorithm's GetInputArrayToProcess(idx, inputVector) may run: the
+  /// index was set, on a port and connection the algorithm has (VTK indexes inputVector
+  /// without checking). False with a message otherwise.
+  static bool CheckArraySelection(vtkAlgorithm* algorithm,
+    int idx,
+    vtkInformationVector** inputVector,
+    std::string& error);
+  /// What GetInputArrayToProcess(idx, ...) returned, completed as the filters have always
+  /// done: when no name is selected and `image` has no active point scalars, its first
+  /// point data array (nullptr when it has none).
+  static vtkDataArray* OrFirstPointArray(vtkDataArray* selected,
+    vtkAlgorithm* algorithm,
+    int idx,
+    vtkImageData* image);
+  ///@}
 
-  /// Puts B on A's grid (after Gather): B's own array when the grids agree, else a
+  /// Puts B on A's grid (after Use): B's own array when the grids agree, else a
   /// trilinear float copy and the overlap mask. False with a message when nothing
   /// overlaps.
   /// With `allowNoOverlap` (a distributed rank: the overlap is checked over all ranks)

@@ -68,15 +68,19 @@ void WriteBins(
   vtkFusionOutput::SetFieldValue(fd, "BinsHigh", model.hi);
 }
 
-/// One MPI rank's piece, binned over the range of every rank's voxels.
-bool QuantizeDistributed(vtkIntensityQuantization* self, vtkImageData* input,
-  vtkImageData* output, vtkDataArray* array, vtkFusionDistribution& dist)
+/// One MPI rank's piece, binned over the range of every rank's voxels. `error`: this
+/// rank's refusal of its array selection, if any (reported after the ranks agree).
+bool QuantizeDistributed(vtkIntensityQuantization* self,
+  vtkImageData* input,
+  vtkImageData* output,
+  vtkDataArray* array,
+  vtkFusionDistribution& dist,
+  std::string error)
 {
   const int bins = self->GetBins();
   const char* arrayName = self->GetArrayName();
-  std::string error;
   const bool empty = !input || input->GetNumberOfPoints() == 0;
-  bool ok = empty || vtkFusionInputs::CheckScalarArray(array, input, "", error);
+  bool ok = error.empty() && (empty || vtkFusionInputs::CheckScalarArray(array, input, "", error));
   if (ok && !empty && arrayName && *arrayName && !array)
   {
     error = std::string("The input has no point array named '") + arrayName + "'.";
@@ -142,11 +146,20 @@ bool QuantizeDistributed(vtkIntensityQuantization* self, vtkImageData* input,
 } // namespace
 
 
-vtkIntensityQuantization::vtkIntensityQuantization() = default;
-
-vtkIntensityQuantization::~vtkIntensityQuantization()
+vtkIntensityQuantization::vtkIntensityQuantization()
 {
+  // The active point scalars until a name is set.
   this->SetArrayName(nullptr);
+}
+
+void vtkIntensityQuantization::SetArrayName(const char* name)
+{
+  vtkFusionInputs::SelectPointArray(this, 0, 0, name);
+}
+
+const char* vtkIntensityQuantization::GetArrayName()
+{
+  return vtkFusionInputs::SelectedArrayName(this, 0);
 }
 
 int vtkIntensityQuantization::RequestData(
@@ -154,18 +167,27 @@ int vtkIntensityQuantization::RequestData(
 {
   vtkImageData* input = vtkImageData::GetData(inputVector[0], 0);
   vtkImageData* output = vtkImageData::GetData(outputVector, 0);
-  vtkDataArray* array = vtkFusionInputs::PickArray(input, this->ArrayName);
   std::string error;
+  const bool selected = input && vtkFusionInputs::CheckArraySelection(this, 0, inputVector, error);
+  vtkDataArray* array = selected ? vtkFusionInputs::OrFirstPointArray(
+                                     this->GetInputArrayToProcess(0, inputVector), this, 0, input)
+                                 : nullptr;
+  const char* arrayName = vtkFusionInputs::SelectedArrayName(this, 0);
   // On several MPI ranks each rank bins its piece over the global range.
   vtkFusionDistribution distribution;
   distribution.Configure(outputVector->GetInformationObject(0));
   if (distribution.IsDistributed())
   {
-    return QuantizeDistributed(this, input, output, array, distribution) ? 1 : 0;
+    return QuantizeDistributed(this, input, output, array, distribution, error) ? 1 : 0;
   }
-  if (input && this->ArrayName && *this->ArrayName && !array)
+  if (!error.empty())
   {
-    vtkErrorMacro(<< "The input has no point array named '" << this->ArrayName << "'.");
+    vtkErrorMacro(<< error);
+    return 0;
+  }
+  if (input && arrayName && *arrayName && !array)
+  {
+    vtkErrorMacro(<< "The input has no point array named '" << arrayName << "'.");
     return 0;
   }
   if (!vtkFusionInputs::CheckScalarArray(array, input, "", error))

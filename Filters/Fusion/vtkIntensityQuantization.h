@@ -28,9 +28,13 @@ public:
   ///@}
 
   ///@{
-  /// The point array to quantize; empty (default) takes the active scalars.
-  vtkSetStringMacro(ArrayName);
-  vtkGetStringMacro(ArrayName);
+  /// The point array to quantize, by name; nullptr or empty (default) takes the active
+  /// point scalars (else the first point array). The Array property's face of VTK's
+  /// input-array information, index 0: SetInputArrayToProcess(0, 0, 0,
+  /// vtkDataObject::FIELD_ASSOCIATION_POINTS, name) does the same. Get returns the name
+  /// selected, nullptr when the active scalars are.
+  void SetArrayName(const char* name);
+  const char* GetArrayName();
   ///@}
 
   ///@{
@@ -41,13 +45,12 @@ public:
 
 protected:
   vtkIntensityQuantization();
-  ~vtkIntensityQuantization() override;
+  ~vtkIntensityQuantization() override = default;
 
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int Bins = 256;
   int NumberOfThreads = 0;
-  char* ArrayName = nullptr;
 
 private:
   vtkIntensityQuantization(const vtkIntensityQuantization&) = delete;

@@ -60,12 +60,31 @@ vtkTwoModelAlgorithm::vtkTwoModelAlgorithm()
 {
   this->SetNumberOfInputPorts(2);
   this->SetNumberOfOutputPorts(1);
-}
-
-vtkTwoModelAlgorithm::~vtkTwoModelAlgorithm()
-{
+  // Each input's active point scalars until a name is set.
   this->SetArrayNameA(nullptr);
   this->SetArrayNameB(nullptr);
+}
+
+vtkTwoModelAlgorithm::~vtkTwoModelAlgorithm() = default;
+
+void vtkTwoModelAlgorithm::SetArrayNameA(const char* name)
+{
+  vtkFusionInputs::SelectPointArray(this, 0, 0, name);
+}
+
+const char* vtkTwoModelAlgorithm::GetArrayNameA()
+{
+  return vtkFusionInputs::SelectedArrayName(this, 0);
+}
+
+void vtkTwoModelAlgorithm::SetArrayNameB(const char* name)
+{
+  vtkFusionInputs::SelectPointArray(this, 1, 1, name);
+}
+
+const char* vtkTwoModelAlgorithm::GetArrayNameB()
+{
+  return vtkFusionInputs::SelectedArrayName(this, 1);
 }
 
 int vtkTwoModelAlgorithm::GetQuantizationRuns() const
@@ -172,7 +191,10 @@ bool vtkTwoModelAlgorithm::UpdateMeasures(vtkInformationVector** inputVector,
   if (!dist.IsDistributed())
   {
     cache.SetDistribution(nullptr, nullptr);
-    if (!inputs.Gather(inputVector, this->ArrayNameA, this->ArrayNameB, error))
+    vtkImageData *a = nullptr, *b = nullptr;
+    vtkDataArray *arrayA = nullptr, *arrayB = nullptr;
+    if (!this->SelectedInputs(inputVector, true, a, b, arrayA, arrayB, error) ||
+      !inputs.Use(a, arrayA, b, arrayB, false, error))
     {
       vtkErrorMacro(<< error);
       return false;
@@ -238,40 +260,66 @@ bool vtkTwoModelAlgorithm::UpdateMeasures(vtkInformationVector** inputVector,
   return true;
 }
 
-bool vtkTwoModelAlgorithm::GatherWorkingInputs(
-  vtkInformationVector** inputVector, vtkFusionInputs& inputs, std::string& error)
+bool vtkTwoModelAlgorithm::SelectedInputs(vtkInformationVector** inputVector,
+  bool withArrays,
+  vtkImageData*& a,
+  vtkImageData*& b,
+  vtkDataArray*& arrayA,
+  vtkDataArray*& arrayB,
+  std::string& error)
 {
-  const vtkFusionDistribution& dist = *this->Distributed;
-  WorkingInputs& working = *this->Working;
-  dist.WorkingExtent(this->GhostRadius(), working.Extent);
-  vtkImageData* a = vtkImageData::GetData(inputVector[0], 0);
-  vtkImageData* b = vtkImageData::GetData(inputVector[1], 0);
+  a = vtkImageData::GetData(inputVector[0], 0);
+  b = vtkImageData::GetData(inputVector[1], 0);
+  arrayA = arrayB = nullptr;
   if (!a || !b)
   {
     error = std::string("Input ") + (a ? "B" : "A") +
       " is missing: the fusion needs two image inputs, InputA and InputB.";
     return false;
   }
-  const bool empty = vtkFusionDistribution::IsEmpty(working.Extent);
-  vtkDataArray* arrayA = empty ? nullptr : vtkFusionInputs::PickArray(a, this->ArrayNameA);
-  vtkDataArray* arrayB = empty ? nullptr : vtkFusionInputs::PickArray(b, this->ArrayNameB);
-  if (!empty)
+  if (!withArrays)
   {
-    if (this->ArrayNameA && *this->ArrayNameA && !arrayA)
-    {
-      error = std::string("Input A has no point array named '") + this->ArrayNameA + "'.";
-      return false;
-    }
-    if (this->ArrayNameB && *this->ArrayNameB && !arrayB)
-    {
-      error = std::string("Input B has no point array named '") + this->ArrayNameB + "'.";
-      return false;
-    }
-    if (!vtkFusionInputs::CheckScalarArray(arrayA, a, "A", error) ||
-      !vtkFusionInputs::CheckScalarArray(arrayB, b, "B", error))
+    return true;
+  }
+  vtkImageData* images[2] = { a, b };
+  vtkDataArray** arrays[2] = { &arrayA, &arrayB };
+  for (int idx = 0; idx < 2; ++idx)
+  {
+    if (!vtkFusionInputs::CheckArraySelection(this, idx, inputVector, error))
     {
       return false;
     }
+    *arrays[idx] = vtkFusionInputs::OrFirstPointArray(
+      this->GetInputArrayToProcess(idx, inputVector), this, idx, images[idx]);
+    const char* name = vtkFusionInputs::SelectedArrayName(this, idx);
+    if (name && *name && !*arrays[idx])
+    {
+      error = std::string("Input ") + (idx == 0 ? "A" : "B") + " has no point array named '" +
+        name + "'.";
+      return false;
+    }
+  }
+  return true;
+}
+
+bool vtkTwoModelAlgorithm::GatherWorkingInputs(
+  vtkInformationVector** inputVector, vtkFusionInputs& inputs, std::string& error)
+{
+  const vtkFusionDistribution& dist = *this->Distributed;
+  WorkingInputs& working = *this->Working;
+  dist.WorkingExtent(this->GhostRadius(), working.Extent);
+  const bool empty = vtkFusionDistribution::IsEmpty(working.Extent);
+  vtkImageData *a = nullptr, *b = nullptr;
+  vtkDataArray *arrayA = nullptr, *arrayB = nullptr;
+  if (!this->SelectedInputs(inputVector, !empty, a, b, arrayA, arrayB, error))
+  {
+    return false;
+  }
+  if (!empty &&
+    (!vtkFusionInputs::CheckScalarArray(arrayA, a, "A", error) ||
+      !vtkFusionInputs::CheckScalarArray(arrayB, b, "B", error)))
+  {
+    return false;
   }
   // A (and B on the same grid) cropped to the working extent, which the input must hold.
   auto holds = [](vtkImageData* image, const int extent[6])
@@ -361,10 +409,10 @@ void vtkTwoModelAlgorithm::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Bins: " << this->Bins << "\n";
-  os << indent << "ArrayNameA: " << (this->ArrayNameA ? this->ArrayNameA : "(active scalars)")
-     << "\n";
-  os << indent << "ArrayNameB: " << (this->ArrayNameB ? this->ArrayNameB : "(active scalars)")
-     << "\n";
+  const char* nameA = vtkFusionInputs::SelectedArrayName(this, 0);
+  const char* nameB = vtkFusionInputs::SelectedArrayName(this, 1);
+  os << indent << "ArrayNameA: " << (nameA ? nameA : "(active scalars)") << "\n";
+  os << indent << "ArrayNameB: " << (nameB ? nameB : "(active scalars)") << "\n";
   os << indent << "Foreground: " << (this->Foreground == ForegroundAll ? "All" : "Automatic")
      << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";

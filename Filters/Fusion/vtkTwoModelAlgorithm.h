@@ -55,11 +55,16 @@ public:
   ///@}
 
   ///@{
-  /// The point array of each input to use; empty (default) takes the active scalars.
-  vtkSetStringMacro(ArrayNameA);
-  vtkGetStringMacro(ArrayNameA);
-  vtkSetStringMacro(ArrayNameB);
-  vtkGetStringMacro(ArrayNameB);
+  /// The point array of each input to use, by name; nullptr or empty (default) takes the
+  /// input's active point scalars (else its first point array). These are the ArrayA and
+  /// ArrayB properties' face of VTK's input-array information: index 0 is A's array on
+  /// port 0, index 1 B's on port 1, and SetInputArrayToProcess may set them instead, e.g.
+  /// SetInputArrayToProcess(1, 1, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "T2").
+  /// Get returns the name selected, nullptr when the active scalars are.
+  void SetArrayNameA(const char* name);
+  const char* GetArrayNameA();
+  void SetArrayNameB(const char* name);
+  const char* GetArrayNameB();
   ///@}
 
   ///@{
@@ -125,8 +130,6 @@ protected:
   int Bins = 256;
   int Foreground = ForegroundAutomatic;
   int NumberOfThreads = 0;
-  char* ArrayNameA = nullptr;
-  char* ArrayNameB = nullptr;
   std::unique_ptr<vtkFusionMeasureCache> Cache;
   std::unique_ptr<vtkFusionDistribution> Distributed;
   /// A distributed rank's inputs cropped to its working extent, kept while unchanged (so
@@ -138,6 +141,16 @@ private:
   vtkTwoModelAlgorithm(const vtkTwoModelAlgorithm&) = delete;
   void operator=(const vtkTwoModelAlgorithm&) = delete;
 
+  /// Both input images and, unless `withArrays` is false, the arrays that input-array
+  /// indices 0 and 1 select (GetInputArrayToProcess). False with a message when an
+  /// input is missing or a named array is not there.
+  bool SelectedInputs(vtkInformationVector** inputVector,
+    bool withArrays,
+    vtkImageData*& a,
+    vtkImageData*& b,
+    vtkDataArray*& arrayA,
+    vtkDataArray*& arrayB,
+    std::string& error);
   /// A distributed rank's inputs on its working extent; false with a message.
   bool GatherWorkingInputs(
     vtkInformationVector** inputVector, vtkFusionInputs& inputs, std::string& error);
@@ -147,9 +160,9 @@ private:
 protected:
   /// Which higher-order maps a distributed rank needs: 1 ER, 2 EE, 3 both (the default).
   int HigherOrderMapsWanted = 3;
-};
-
-#endif
   /// Whether the channel measures' voxel maps (CE_A, CE_B, MI_A, MI_B) are made; without
   /// them only the joint histogram and its tables are (all AUTO needs).
   bool ChannelMapsWanted = true;
+};
+
+#endif

@@ -4,6 +4,7 @@
 #include "vtkFusionOutput.h"
 
 #include "vtkDataArray.h"
+#include "vtkDataSetAttributes.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkFloatArray.h"
@@ -107,18 +108,36 @@ private:
   itk::ThreadIdType Previous;
 };
 
-vtkDataArray* PickArray(vtkImageData* image, const char* name)
+/// The array name input-array index `idx` selects; nullptr for an attribute (the active
+/// point scalars).
+const char* SelectedName(vtkAlgorithm* self, int idx)
 {
-  vtkPointData* pd = image->GetPointData();
+  vtkInformation* info = self->GetInputArrayInformation(idx);
+  return info->Has(vtkDataObject::FIELD_NAME()) ? info->Get(vtkDataObject::FIELD_NAME()) : nullptr;
+}
+
+/// Index `idx` selects the point array `name` of input `idx`, or for nullptr or "" its
+/// active point scalars; unchanged, the filter is not modified (the attribute form of
+/// SetInputArrayToProcess always is). As vtkFusionInputs::SelectPointArray, which this
+/// module cannot include.
+void SelectPointArray(vtkAlgorithm* self, int idx, const char* name)
+{
+  const int points = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  vtkInformation* info = self->GetInputArrayInformation(idx);
   if (name && *name)
   {
-    return pd->GetArray(name);
+    self->SetInputArrayToProcess(idx, idx, 0, points, name);
+    // Not handed on to ParaView 5.11's post filters (see vtkFusionInputs::SelectPointArray).
+    info->Remove(vtkAlgorithm::INPUT_CONNECTION());
   }
-  if (vtkDataArray* scalars = pd->GetScalars())
+  else if (SelectedName(self, idx) || !info->Has(vtkDataObject::FIELD_ATTRIBUTE_TYPE()) ||
+    info->Get(vtkDataObject::FIELD_ATTRIBUTE_TYPE()) != vtkDataSetAttributes::SCALARS ||
+    info->Get(vtkDataObject::FIELD_ASSOCIATION()) != points ||
+    info->Get(vtkAlgorithm::INPUT_PORT()) != idx ||
+    info->Get(vtkAlgorithm::INPUT_CONNECTION()) != 0)
   {
-    return scalars;
+    self->SetInputArrayToProcess(idx, idx, 0, points, vtkDataSetAttributes::SCALARS);
   }
-  return pd->GetNumberOfArrays() > 0 ? pd->GetArray(0) : nullptr;
 }
 
 /// Why `image` cannot be registered, or empty when it can.
@@ -767,12 +786,31 @@ vtkMultimodalRegistration::vtkMultimodalRegistration()
 {
   this->SetNumberOfInputPorts(2);
   this->SetNumberOfOutputPorts(1);
-}
-
-vtkMultimodalRegistration::~vtkMultimodalRegistration()
-{
+  // Each input's active point scalars until a name is set.
   this->SetFixedArrayName(nullptr);
   this->SetMovingArrayName(nullptr);
+}
+
+vtkMultimodalRegistration::~vtkMultimodalRegistration() = default;
+
+void vtkMultimodalRegistration::SetFixedArrayName(const char* name)
+{
+  SelectPointArray(this, 0, name);
+}
+
+const char* vtkMultimodalRegistration::GetFixedArrayName()
+{
+  return SelectedName(this, 0);
+}
+
+void vtkMultimodalRegistration::SetMovingArrayName(const char* name)
+{
+  SelectPointArray(this, 1, name);
+}
+
+const char* vtkMultimodalRegistration::GetMovingArrayName()
+{
+  return SelectedName(this, 1);
 }
 
 int vtkMultimodalRegistration::FillInputPortInformation(int port, vtkInformation* info)
@@ -870,10 +908,30 @@ int vtkMultimodalRegistration::RequestData(vtkInformation*,
   vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
   const bool solver = !controller || controller->GetNumberOfProcesses() <= 1 ||
     controller->GetLocalProcessId() == 0;
-  const Inputs in{ fixedImage, movingImage,
-    fixedImage ? PickArray(fixedImage, this->FixedArrayName) : nullptr,
-    movingImage ? PickArray(movingImage, this->MovingArrayName) : nullptr, this->FixedArrayName,
-    this->MovingArrayName };
+  // The arrays the input-array information selects (VTK's idiom); with no name and no
+  // active point scalars, the image's first point array. A selection on a port or
+  // connection the filter lacks selects nothing (VTK would index past the inputs).
+  auto selected = [&](int idx, vtkImageData* image) -> vtkDataArray*
+  {
+    vtkInformation* info = this->GetInputArrayInformation(idx);
+    const int port = info->Get(vtkAlgorithm::INPUT_PORT());
+    if (!image || port < 0 || port > 1 ||
+      info->Get(vtkAlgorithm::INPUT_CONNECTION()) >=
+        inputVector[port]->GetNumberOfInformationObjects())
+    {
+      return nullptr;
+    }
+    vtkDataArray* array = this->GetInputArrayToProcess(idx, inputVector);
+    vtkPointData* pd = image->GetPointData();
+    return array || SelectedName(this, idx) || pd->GetNumberOfArrays() == 0 ? array
+                                                                            : pd->GetArray(0);
+  };
+  const Inputs in{ fixedImage,
+    movingImage,
+    selected(0, fixedImage),
+    selected(1, movingImage),
+    this->GetFixedArrayName(),
+    this->GetMovingArrayName() };
 
   this->UpdateSolution(fixedImage, movingImage, in.fixedArray, in.movingArray);
   const Solution& solution = *this->LastSolution;
@@ -976,8 +1034,8 @@ void vtkMultimodalRegistration::Solve(vtkImageData* fixedImage,
     return fail(message.str());
   }
   for (const std::string& problem :
-    { CheckImage(fixedImage, fixedArray, "fixed", this->FixedArrayName),
-      CheckImage(movingImage, movingArray, "moving", this->MovingArrayName) })
+    { CheckImage(fixedImage, fixedArray, "fixed", this->GetFixedArrayName()),
+      CheckImage(movingImage, movingArray, "moving", this->GetMovingArrayName()) })
   {
     if (!problem.empty())
     {
@@ -1076,8 +1134,8 @@ void vtkMultimodalRegistration::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "RandomSeed: " << this->RandomSeed << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "Deterministic: " << this->Deterministic << "\n";
-  os << indent << "FixedArrayName: " << (this->FixedArrayName ? this->FixedArrayName : "(none)")
-     << "\n";
-  os << indent << "MovingArrayName: " << (this->MovingArrayName ? this->MovingArrayName : "(none)")
-     << "\n";
+  const char* fixedName = this->GetFixedArrayName();
+  const char* movingName = this->GetMovingArrayName();
+  os << indent << "FixedArrayName: " << (fixedName ? fixedName : "(none)") << "\n";
+  os << indent << "MovingArrayName: " << (movingName ? movingName : "(none)") << "\n";
 }

@@ -135,11 +135,15 @@ public:
   ///@}
 
   ///@{
-  /// The point array of each input; empty (default) takes the active scalars.
-  vtkSetStringMacro(FixedArrayName);
-  vtkGetStringMacro(FixedArrayName);
-  vtkSetStringMacro(MovingArrayName);
-  vtkGetStringMacro(MovingArrayName);
+  /// The point array of each input, by name; nullptr or empty (default) takes the
+  /// active point scalars (else the first point array). The FixedArray and MovingArray
+  /// properties' face of VTK's input-array information: index 0 is the fixed image's
+  /// array on port 0, index 1 the moving image's on port 1, and SetInputArrayToProcess
+  /// may set them instead. Get returns the name selected, nullptr for the active scalars.
+  void SetFixedArrayName(const char* name);
+  const char* GetFixedArrayName();
+  void SetMovingArrayName(const char* name);
+  const char* GetMovingArrayName();
   ///@}
 
   ///@{
@@ -171,8 +175,6 @@ protected:
   int RandomSeed = 121212;
   int NumberOfThreads = 0;
   vtkTypeBool Deterministic = true;
-  char* FixedArrayName = nullptr;
-  char* MovingArrayName = nullptr;
 
   double TransformMatrix[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
   double FinalMetricValue = 0.0;

@@ -2,6 +2,7 @@
 // The VTK filters from C++: the measure cache, and refusals of bad parameters.
 #include "vtkInformationFusion.h"
 #include "vtkInformationMeasures.h"
+#include "vtkIntensityQuantization.h"
 
 #include "TwoModelInputs.h"
 
@@ -13,6 +14,7 @@
 #include "vtkPointData.h"
 #include "vtkStringOutputWindow.h"
 #include "vtkTrivialProducer.h"
+#include "vtkVariant.h"
 
 #include <gtest/gtest.h>
 
@@ -439,4 +441,239 @@ TEST(FusionFilter, OutputMeasureMapsChoosesTheMapsNotTheFusion)
   }
   EXPECT_EQ(fusion->GetQuantizationRuns(), 1);
   EXPECT_EQ(fusion->GetChannelMeasureRuns(), 1);
+}
+
+// Issue 13: the filters choose their arrays by VTK's idiom, the input-array information.
+// The string properties (ArrayA / ArrayB, Array) and SetInputArrayToProcess set the same
+// thing, and a bad choice either way is refused with a clear message.
+namespace
+{
+using two_model_inputs::InputPair;
+
+/// `image` with a second point array `name` (not the active scalars): another phase of
+/// the smooth volume, or three components.
+vtkSmartPointer<vtkImageData> WithArray(vtkSmartPointer<vtkImageData> image,
+  double phase,
+  const char* name,
+  int components = 1)
+{
+  const int n = image->GetDimensions()[0];
+  vtkSmartPointer<vtkImageData> other = SmoothVolume(n, phase, name);
+  vtkDataArray* values = other->GetPointData()->GetScalars();
+  if (components == 1)
+  {
+    image->GetPointData()->AddArray(values);
+    return image;
+  }
+  vtkNew<vtkFloatArray> vectors;
+  vectors->SetName(name);
+  vectors->SetNumberOfComponents(components);
+  vectors->SetNumberOfTuples(values->GetNumberOfTuples());
+  for (vtkIdType i = 0; i < values->GetNumberOfTuples(); ++i)
+  {
+    for (int c = 0; c < components; ++c)
+    {
+      vectors->SetComponent(i, c, values->GetComponent(i, 0) + c);
+    }
+  }
+  image->GetPointData()->AddArray(vectors);
+  return image;
+}
+
+/// A's arrays "a" (its scalars) and "a2", B's "b" and "b2".
+struct TwoArrayPair : InputPair
+{
+  explicit TwoArrayPair(int n)
+    : InputPair(WithArray(SmoothVolume(n, 0.0, "a"), 0.7, "a2"),
+        WithArray(SmoothVolume(n, 1.0, "b"), 1.9, "b2"))
+  {
+  }
+};
+
+bool SameBytes(vtkDataArray* x, vtkDataArray* y)
+{
+  return x && y && x->GetDataType() == y->GetDataType() &&
+    x->GetNumberOfValues() == y->GetNumberOfValues() &&
+    std::memcmp(x->GetVoidPointer(0),
+      y->GetVoidPointer(0),
+      static_cast<size_t>(x->GetNumberOfValues()) * x->GetDataTypeSize()) == 0;
+}
+
+std::string FieldString(vtkImageData* image, const char* name)
+{
+  vtkAbstractArray* array = image->GetFieldData()->GetAbstractArray(name);
+  return array && array->GetNumberOfValues() > 0 ? array->GetVariantValue(0).ToString() : "";
+}
+
+const int kPoints = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+} // namespace
+
+TEST(FusionFilter, ArraysByNameOrSetInputArrayToProcessAreTheSame)
+{
+  TwoArrayPair inputs(12);
+  auto byName = ConnectedTo<vtkInformationFusion>(inputs);
+  byName->SetArrayNameA("a2");
+  byName->SetArrayNameB("b2");
+  auto byVtk = ConnectedTo<vtkInformationFusion>(inputs);
+  byVtk->SetInputArrayToProcess(0, 0, 0, kPoints, "a2");
+  byVtk->SetInputArrayToProcess(1, 1, 0, kPoints, "b2");
+  auto byDefault = ConnectedTo<vtkInformationFusion>(inputs);
+  for (vtkInformationFusion* f :
+    { byName.GetPointer(), byVtk.GetPointer(), byDefault.GetPointer() })
+  {
+    f->SetStrategyName("NMCE");
+    f->Update();
+  }
+  // Both ways set the same information, which the name getters read.
+  EXPECT_STREQ(byVtk->GetArrayNameA(), "a2");
+  EXPECT_STREQ(byVtk->GetArrayNameB(), "b2");
+  EXPECT_STREQ(byName->GetArrayNameA(), "a2");
+  EXPECT_EQ(byDefault->GetArrayNameA(), nullptr);
+  EXPECT_EQ(byDefault->GetArrayNameB(), nullptr);
+
+  vtkImageData* outName = byName->GetOutput();
+  vtkImageData* outVtk = byVtk->GetOutput();
+  vtkImageData* outDefault = byDefault->GetOutput();
+  ASSERT_GT(outName->GetNumberOfPoints(), 0);
+  ExpectSameArrays(outName, outVtk, { "Fused", "Source", "FusedRedGreen", "a2", "b2" });
+  EXPECT_EQ(FieldString(outName, "ArrayA"), "a2");
+  EXPECT_EQ(FieldString(outVtk, "ArrayA"), "a2");
+  EXPECT_EQ(FieldString(outVtk, "ArrayB"), "b2");
+  // The choice mattered: the active scalars give another fusion.
+  EXPECT_EQ(FieldString(outDefault, "ArrayA"), "a");
+  EXPECT_EQ(FieldString(outDefault, "ArrayB"), "b");
+  EXPECT_FALSE(SameBytes(
+    outDefault->GetPointData()->GetArray("Fused"), outName->GetPointData()->GetArray("Fused")));
+
+  // Back to the active scalars: "" or nullptr by name, the SCALARS attribute the VTK way.
+  byName->SetArrayNameA("");
+  byName->SetArrayNameB(nullptr);
+  byVtk->SetInputArrayToProcess(0, 0, 0, kPoints, vtkDataSetAttributes::SCALARS);
+  byVtk->SetInputArrayToProcess(1, 1, 0, kPoints, vtkDataSetAttributes::SCALARS);
+  byName->Update();
+  byVtk->Update();
+  EXPECT_EQ(byName->GetArrayNameA(), nullptr);
+  EXPECT_EQ(byVtk->GetArrayNameB(), nullptr);
+  for (vtkInformationFusion* f : { byName.GetPointer(), byVtk.GetPointer() })
+  {
+    EXPECT_EQ(FieldString(f->GetOutput(), "ArrayA"), "a");
+    ExpectSameArrays(f->GetOutput(), outDefault, { "Fused", "Source", "FusedRedGreen", "a", "b" });
+  }
+}
+
+TEST(FusionFilter, UnchangedArrayNameDoesNotModifyTheFilter)
+{
+  // As with the string properties before: setting the same choice again re-executes nothing.
+  vtkNew<vtkInformationFusion> fusion;
+  vtkNew<vtkIntensityQuantization> quantization;
+  for (vtkAlgorithm* filter : { static_cast<vtkAlgorithm*>(fusion.GetPointer()),
+         static_cast<vtkAlgorithm*>(quantization.GetPointer()) })
+  {
+    auto set = [&](const char* name)
+    {
+      if (filter == fusion.GetPointer())
+      {
+        fusion->SetArrayNameA(name);
+      }
+      else
+      {
+        quantization->SetArrayName(name);
+      }
+    };
+    const vtkMTimeType start = filter->GetMTime();
+    set(nullptr);
+    set("");
+    EXPECT_EQ(filter->GetMTime(), start) << filter->GetClassName();
+    set("x");
+    const vtkMTimeType named = filter->GetMTime();
+    EXPECT_GT(named, start) << filter->GetClassName();
+    set("x");
+    EXPECT_EQ(filter->GetMTime(), named) << filter->GetClassName();
+    set("");
+    EXPECT_GT(filter->GetMTime(), named) << filter->GetClassName();
+  }
+}
+
+TEST(FusionFilter, WithoutActiveScalarsTheFirstPointArrayIsUsed)
+{
+  // PickArray's fallback, kept: no name and no active scalars take the first point array.
+  auto a = SmoothVolume(10, 0.0, "a");
+  vtkSmartPointer<vtkDataArray> values = a->GetPointData()->GetScalars();
+  a->GetPointData()->Initialize();
+  a->GetPointData()->AddArray(values);
+  ASSERT_EQ(a->GetPointData()->GetScalars(), nullptr);
+  InputPair inputs(a, SmoothVolume(10, 1.0, "b"));
+  auto fusion = ConnectedTo<vtkInformationFusion>(inputs);
+  fusion->Update();
+  ASSERT_GT(fusion->GetOutput()->GetNumberOfPoints(), 0);
+  EXPECT_EQ(FieldString(fusion->GetOutput(), "ArrayA"), "a");
+
+  vtkNew<vtkIntensityQuantization> quantization;
+  quantization->SetInputConnection(inputs.a->GetOutputPort());
+  quantization->Update();
+  EXPECT_NE(quantization->GetOutput()->GetPointData()->GetArray("a_Bins"), nullptr);
+}
+
+TEST(MeasuresFilter, BadArraySelectionsAreRefusedClearly)
+{
+  // The SetInputArrayToProcess way, including what the string properties cannot set.
+  InputPair inputs(WithArray(SmoothVolume(8, 0.0, "a"), 0.0, "v", 3), SmoothVolume(8, 1.0, "b"));
+  struct Case
+  {
+    int idx, port, connection;
+    const char* name;
+    const char* expected;
+  };
+  const Case cases[] = {
+    { 0, 0, 0, "nope", "Input A has no point array named 'nope'." },
+    { 1, 1, 0, "a", "Input B has no point array named 'a'." },
+    { 0, 0, 0, "v", "Input A's array 'v' has 3 components" },
+    { 0, 2, 0, "a", "Input array 0 is selected on input port 2, but the filter has 2" },
+    { 1, 1, 3, "b", "Input array 1 is selected on connection 3 of input port 1, which has 1" },
+  };
+  for (const Case& c : cases)
+  {
+    SCOPED_TRACE(c.expected);
+    auto measures = ConnectedTo<vtkInformationMeasures>(inputs);
+    measures->SetInputArrayToProcess(c.idx, c.port, c.connection, kPoints, c.name);
+    Messages messages;
+    measures->Update();
+    EXPECT_NE(messages.text().find(c.expected), std::string::npos) << messages.text();
+    EXPECT_EQ(measures->GetOutput()->GetNumberOfPoints(), 0);
+  }
+}
+
+TEST(QuantizationFilter, ArrayByNameOrSetInputArrayToProcessAreTheSame)
+{
+  vtkNew<vtkTrivialProducer> source;
+  source->SetOutput(WithArray(SmoothVolume(10, 0.0, "a"), 0.9, "a2"));
+  vtkNew<vtkIntensityQuantization> byName, byVtk, byDefault;
+  for (vtkIntensityQuantization* q :
+    { byName.GetPointer(), byVtk.GetPointer(), byDefault.GetPointer() })
+  {
+    q->SetInputConnection(source->GetOutputPort());
+    q->SetBins(16);
+  }
+  byName->SetArrayName("a2");
+  byVtk->SetInputArrayToProcess(0, 0, 0, kPoints, "a2");
+  byName->Update();
+  byVtk->Update();
+  byDefault->Update();
+  EXPECT_STREQ(byVtk->GetArrayName(), "a2");
+  vtkDataArray* binsName = byName->GetOutput()->GetPointData()->GetScalars();
+  vtkDataArray* binsVtk = byVtk->GetOutput()->GetPointData()->GetScalars();
+  ASSERT_NE(binsName, nullptr);
+  EXPECT_STREQ(binsName->GetName(), "a2_Bins");
+  EXPECT_TRUE(SameBytes(binsName, binsVtk));
+  EXPECT_EQ(FieldValue(byName->GetOutput(), "BinsLow"), FieldValue(byVtk->GetOutput(), "BinsLow"));
+  EXPECT_STREQ(byDefault->GetOutput()->GetPointData()->GetScalars()->GetName(), "a_Bins");
+
+  vtkNew<vtkIntensityQuantization> wrong;
+  wrong->SetInputConnection(source->GetOutputPort());
+  wrong->SetInputArrayToProcess(0, 0, 0, kPoints, "nope");
+  Messages messages;
+  wrong->Update();
+  EXPECT_NE(messages.text().find("The input has no point array named 'nope'."), std::string::npos)
+    << messages.text();
+  EXPECT_EQ(wrong->GetOutput()->GetNumberOfPoints(), 0);
 }

@@ -3,6 +3,8 @@ infofusion_add_pvpython_test(StrategiesStroke test_strategies_stroke.py)
 infofusion_add_pvpython_test(NumpyCrossCheck test_numpy_crosscheck.py)
 infofusion_add_pvpython_test(FusionCache test_fusion_cache.py)
 infofusion_add_pvpython_test(BadInputs test_bad_inputs.py)
+# Issue 13: the input arrays by VTK's idiom behind the string properties (and the choosers).
+infofusion_add_pvpython_test(ArraySelection test_array_selection.py)
 infofusion_add_pvpython_test(GridsAndResampling test_grids.py)
 infofusion_add_pvpython_test(ColourPreset test_preset.py)
 infofusion_add_pvpython_test(PhantomQualityTable test_quality_table.py)
