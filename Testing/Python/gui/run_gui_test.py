@@ -6,111 +6,38 @@ workspace's five views and links, and the pixels of the fused view and the works
     python3 run_gui_test.py --paraview paraview --xvfb-run Testing/run-with-xvfb.sh \
         --plugin-dir build/lib/paraview-5.11/plugins --data ../shared/data --output out/
 """
-import argparse
 import json
 import os
-import signal
-import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-
-
-def read_png(path):
-    """RGB rows of a PNG (8-bit RGB or RGBA, as VTK writes them), with the stdlib only."""
-    import struct
-    import zlib
-
-    with open(path, "rb") as f:
-        data = f.read()
-    if data[:8] != b"\x89PNG\r\n\x1a\n":
-        raise ValueError(f"{path} is not a PNG")
-    pos, idat, width, height, channels = 8, b"", 0, 0, 0
-    while pos < len(data):
-        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
-        chunk = data[pos + 8:pos + 8 + length]
-        if kind == b"IHDR":
-            width, height, depth, colour = struct.unpack(">IIBB", chunk[:10])
-            if depth != 8 or colour not in (2, 6):
-                raise ValueError(f"{path}: only 8-bit RGB/RGBA is read here")
-            channels = 3 if colour == 2 else 4
-        elif kind == b"IDAT":
-            idat += chunk
-        pos += 12 + length
-    raw = zlib.decompress(idat)
-    stride = width * channels
-    rows, previous, i = [], bytearray(stride), 0
-    for _ in range(height):
-        kind, line = raw[i], bytearray(raw[i + 1:i + 1 + stride])
-        i += 1 + stride
-        for x in range(stride):
-            a = line[x - channels] if x >= channels else 0
-            b, c = previous[x], previous[x - channels] if x >= channels else 0
-            if kind == 1:
-                line[x] = (line[x] + a) & 255
-            elif kind == 2:
-                line[x] = (line[x] + b) & 255
-            elif kind == 3:
-                line[x] = (line[x] + (a + b) // 2) & 255
-            elif kind == 4:
-                p = a + b - c
-                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-        rows.append([tuple(line[x:x + 3]) for x in range(0, stride, channels)])
-        previous = line
-    return rows
+sys.path.insert(0, os.path.dirname(HERE))
+from infofusion_gui import (driver_arguments, missing_data, paraview_command,  # noqa: E402
+                            paraview_env, read_png, remove_old, run_paraview, verdict)
 
 
 def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--paraview", required=True)
-    parser.add_argument("--xvfb-run", required=True,
-                        help="a command that runs its arguments under a private X server")
-    parser.add_argument("--plugin-dir", required=True, help="the build's lib/paraview-5.11/plugins")
-    parser.add_argument("--data", required=True)
-    parser.add_argument("--output", required=True)
-    parser.add_argument("--timeout", type=int, default=400)
+    parser = driver_arguments(timeout=400)
     parser.add_argument("--require-fusion-volume", action="store_true")
     args = parser.parse_args()
     # The GUI opens the stroke pair: without ../shared/data (a fresh machine) the test is
-    # skipped (77, its ctest SKIP_RETURN_CODE), saying why.
-    missing = [name for name in ("stroke_T1.nii.gz", "stroke_FLAIR.nii.gz")
-               if not os.path.exists(os.path.join(args.data, name))]
-    if missing:
-        required = os.environ.get("INFOFUSION_REQUIRE_DATA") == "1"  # .ci/run: fail instead
-        print(f"{'FAIL' if required else 'SKIP'}: {args.data} lacks {', '.join(missing)} (the real "
-              "volumes of ../shared/data); this test needs them", flush=True)
-        return 1 if required else 77
+    # skipped, saying why.
+    status = missing_data(args.data, ("stroke_T1.nii.gz", "stroke_FLAIR.nii.gz"))
+    if status is not None:
+        return status
     os.makedirs(args.output, exist_ok=True)
-    for name in ("gui_setup.json", "gui_check.json", "gui_notes.txt", "gui_fused_view.png",
-                 "gui_first_view.png", "gui_workspace.png"):
-        if os.path.exists(os.path.join(args.output, name)):
-            os.remove(os.path.join(args.output, name))
+    remove_old(args.output, ("gui_setup.json", "gui_check.json", "gui_notes.txt", "gui_fused_view.png",
+                             "gui_first_view.png", "gui_workspace.png"))
 
-    env = dict(os.environ, INFOFUSION_GUI_DATA=args.data, INFOFUSION_GUI_OUTPUT=args.output,
-               INFOFUSION_GUI_CHECK=os.path.join(HERE, "gui_check.py"),
-               INFOFUSION_GUI_NOTE=os.path.join(HERE, "gui_note.py"),
-               INFOFUSION_GUI_SELECT_PAIR=os.path.join(HERE, "gui_select_pair.py"), INFOFUSION_NUM_THREADS="2")
-    command = [args.xvfb_run, args.paraview, "--dr",
-               f"--plugin-search-paths={args.plugin_dir}/InfoFusion,{args.plugin_dir}/InfoFusionWorkspace", "--plugins=InfoFusion,InfoFusionWorkspace",
-               f"--script={os.path.join(HERE, 'gui_setup.py')}",
-               f"--test-script={os.path.join(HERE, 'gui_workspace.xml')}",
-               f"--test-directory={args.output}", "--exit"]
-    print(" ".join(command), flush=True)
+    env = paraview_env(INFOFUSION_GUI_DATA=args.data, INFOFUSION_GUI_OUTPUT=args.output,
+                       INFOFUSION_GUI_CHECK=os.path.join(HERE, "gui_check.py"),
+                       INFOFUSION_GUI_NOTE=os.path.join(HERE, "gui_note.py"),
+                       INFOFUSION_GUI_SELECT_PAIR=os.path.join(HERE, "gui_select_pair.py"))
+    command = paraview_command(args, [f"--script={os.path.join(HERE, 'gui_setup.py')}",
+                                      f"--test-script={os.path.join(HERE, 'gui_workspace.xml')}",
+                                      f"--test-directory={args.output}"])
     failures = []
-    # Its own process group, so a hang is ended with xvfb-run's X server and paraview.
-    process = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                               text=True, start_new_session=True)
-    try:
-        output, _ = process.communicate(timeout=args.timeout)
-        print(output)
-        if process.returncode != 0:
-            failures.append(f"paraview exited with {process.returncode} (a pqcheck failed or it crashed)")
-    except subprocess.TimeoutExpired:
-        os.killpg(process.pid, signal.SIGKILL)
-        output, _ = process.communicate()
-        print(output)
-        failures.append(f"paraview did not finish within {args.timeout} s")
+    print(run_paraview(command, env, args.timeout, os.path.join(args.output, "paraview.log"), failures))
 
     def load(name):
         path = os.path.join(args.output, name)
@@ -172,19 +99,16 @@ def main():
         if not os.path.exists(path):
             failures.append(f"no {name}")
             continue
-        rows = read_png(path)
-        corner = rows[2][2]   # the view's background
-        pixels = [p for row in rows for p in row]
+        image = read_png(path)
+        corner = image.pixel(2, 2)   # the view's background
+        pixels = [image.pixel(x, y) for y in range(image.height) for x in range(image.width)]
         differs = sum(1 for p in pixels if max(abs(p[k] - corner[k]) for k in range(3)) > 24)
         fraction = differs / len(pixels)
-        print(f"{name}: {len(rows[0])}x{len(rows)}, {fraction:.1%} of the pixels differ from the background")
+        print(f"{name}: {image.width}x{image.height}, {fraction:.1%} of the pixels differ from the background")
         if fraction < least:
             failures.append(f"{name}: only {fraction:.1%} of the pixels show data (< {least:.0%})")
 
-    for failure in failures:
-        print("FAIL:", failure)
-    print(f"{len(failures)} failures")
-    return 1 if failures else 0
+    return verdict(failures)
 
 
 if __name__ == "__main__":

@@ -19,19 +19,19 @@ array the GUI held. --images DIR also writes the README's pictures there (gui-*.
         --xvfb-run Testing/run-with-xvfb.sh --plugin-dir build/lib/paraview-5.11/plugins \\
         --data ../shared/data --output out/ [--images docs/images]
 """
-import argparse
 import glob
 import json
 import os
 import shutil
-import signal
 import subprocess
 import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
+sys.path[:0] = [HERE, os.path.dirname(HERE)]
 import screen  # noqa: E402
+from infofusion_gui import (driver_arguments, missing_data, paraview_command,  # noqa: E402
+                            paraview_env, read_png, run_paraview, verdict)
 
 DATA = ("stroke_T1.nii.gz", "stroke_FLAIR.nii.gz")
 READERS = ("stroke_T1.nii.gz", "stroke_FLAIR.nii.gz")
@@ -137,29 +137,15 @@ def near(colour, target, tolerance):
     return max(abs(c - t) for c, t in zip(colour, target)) <= tolerance
 
 
-def run_paraview(args, env, failures):
-    command = [args.xvfb_run, args.paraview, "-geometry", f"{GEOMETRY[0]}x{GEOMETRY[1]}+0+0", "--dr",
-               f"--plugin-search-paths={args.plugin_dir}/InfoFusion,{args.plugin_dir}/InfoFusionWorkspace",
-               "--plugins=InfoFusion,InfoFusionWorkspace", f"--data-directory={os.path.abspath(args.data)}",
-               f"--test-script={os.path.join(HERE, 'first_hour.xml')}",
-               f"--test-directory={os.path.abspath(args.output)}", "--exit"]
-    print(" ".join(command), flush=True)
+def run_first_hour(args, env, failures):
+    command = paraview_command(args, [f"--data-directory={os.path.abspath(args.data)}",
+                                      f"--test-script={os.path.join(HERE, 'first_hour.xml')}",
+                                      f"--test-directory={os.path.abspath(args.output)}"],
+                               leading=["-geometry", f"{GEOMETRY[0]}x{GEOMETRY[1]}+0+0"])
     started = time.time()
-    with open(os.path.join(args.output, "paraview.log"), "w") as log:
-        # Its own process group, so a hang is ended with the X server and paraview.
-        process = subprocess.Popen(command, env=env, stdout=log, stderr=subprocess.STDOUT,
-                                   start_new_session=True)
-        try:
-            if process.wait(timeout=args.timeout) != 0:
-                failures.append(f"paraview exited with {process.returncode} (a pqcheck failed, an "
-                                f"event found no widget, or it crashed; see {log.name})")
-        except subprocess.TimeoutExpired:
-            os.killpg(process.pid, signal.SIGKILL)
-            process.wait()
-            failures.append(f"paraview did not finish within {args.timeout} s")
+    log = run_paraview(command, env, args.timeout, os.path.join(args.output, "paraview.log"), failures)
     print(f"paraview ran {time.time() - started:.0f} s", flush=True)
-    with open(os.path.join(args.output, "paraview.log")) as log:
-        print(log.read()[-4000:])
+    print(log[-4000:])
 
 
 def verify_saved(args, path):
@@ -251,7 +237,7 @@ def judge(args, failures):
     editors = shown("6-model-b-editor", "Model B Colour Map: stroke_FLAIR")
     if check(editors and editors[0].get("capture"), "B's colour map editor window was not shown "
              f"(windows: {[w['name'] for w in reports.get('6-model-b-editor', {}).get('windows', [])]})"):
-        editor = screen.read_png(os.path.join(args.output, "6-model-b-editor.png")).crop(
+        editor = read_png(os.path.join(args.output, "6-model-b-editor.png")).crop(
             editors[0]["x"], editors[0]["y"], editors[0]["width"], editors[0]["height"])
         colours = {editor.pixel(x, y) for y in range(0, editor.height, 2) for x in range(0, editor.width, 2)}
         inferno = [c for c in colours if near(c, (188, 55, 84), 30) or near(c, (249, 142, 9), 30)]
@@ -313,24 +299,15 @@ def judge(args, failures):
 
 
 def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--paraview", required=True)
+    parser = driver_arguments(timeout=420)
     parser.add_argument("--pvpython", required=True)
-    parser.add_argument("--xvfb-run", required=True, help="Testing/run-with-xvfb.sh")
-    parser.add_argument("--plugin-dir", required=True, help="the build's lib/paraview-5.11/plugins")
-    parser.add_argument("--data", required=True)
-    parser.add_argument("--output", required=True)
-    parser.add_argument("--timeout", type=int, default=420)
     parser.add_argument("--images", help="also write the README's pictures (gui-*.png) here")
     args = parser.parse_args()
     # The GUI opens the stroke pair: without ../shared/data (a fresh machine) the test is
-    # skipped (77, its ctest SKIP_RETURN_CODE), saying why.
-    missing = [name for name in DATA if not os.path.exists(os.path.join(args.data, name))]
-    if missing:
-        required = os.environ.get("INFOFUSION_REQUIRE_DATA") == "1"  # .ci/run: fail instead
-        print(f"{'FAIL' if required else 'SKIP'}: {args.data} lacks {', '.join(missing)} (the real "
-              "volumes of ../shared/data); this test needs them", flush=True)
-        return 1 if required else 77
+    # skipped, saying why.
+    status = missing_data(args.data, DATA)
+    if status is not None:
+        return status
     tools = [tool for tool in ("xwd", "xwininfo") if shutil.which(tool) is None]
     if tools:
         print(f"FAIL: {', '.join(tools)} not found (Debian packages x11-apps and x11-utils; "
@@ -341,16 +318,11 @@ def main():
         for path in glob.glob(os.path.join(args.output, pattern)):
             os.remove(path)
 
-    env = dict(os.environ, INFOFUSION_FIRST_HOUR_OUTPUT=os.path.abspath(args.output),
-               PYTHONPATH=os.pathsep.join(filter(None, [HERE, os.environ.get("PYTHONPATH")])),
-               INFOFUSION_NUM_THREADS="2")
+    env = paraview_env([HERE], INFOFUSION_FIRST_HOUR_OUTPUT=os.path.abspath(args.output))
     failures = []
-    run_paraview(args, env, failures)
+    run_first_hour(args, env, failures)
     judge(args, failures)
-    for failure in failures:
-        print("FAIL:", failure)
-    print(f"{len(failures)} failures")
-    return 1 if failures else 0
+    return verdict(failures)
 
 
 if __name__ == "__main__":

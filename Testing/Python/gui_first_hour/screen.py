@@ -1,30 +1,13 @@
 """Screenshots of the whole X screen, with the standard library only: reads what
-`xwd -root` writes (a TrueColor ZPixmap of 24 or 32 bits a pixel), writes and reads
-8-bit RGB PNGs, crops, and parses `xwininfo -root -tree` into the top-level windows."""
+`xwd -root` writes (a TrueColor ZPixmap of 24 or 32 bits a pixel) into an infofusion_gui
+Image (which crops; infofusion_gui.read_png reads PNGs back), writes 8-bit RGB PNGs, and
+parses `xwininfo -root -tree` into the top-level windows. Its users have Testing/Python
+on sys.path (run_first_hour_test.py, and its PYTHONPATH for paraview)."""
 import re
 import struct
 import zlib
 
-
-class Image:
-    """Packed RGB rows: pixel (x, y) is data[3 * (y * width + x):][:3]."""
-
-    def __init__(self, width, height, data):
-        self.width, self.height, self.data = width, height, bytes(data)
-        assert len(self.data) == 3 * width * height
-
-    def pixel(self, x, y):
-        i = 3 * (y * self.width + x)
-        return tuple(self.data[i:i + 3])
-
-    def crop(self, x, y, width, height):
-        x0, y0 = max(0, x), max(0, y)
-        x1, y1 = min(self.width, x + width), min(self.height, y + height)
-        rows = [self.data[3 * (row * self.width + x0):3 * (row * self.width + x1)] for row in range(y0, y1)]
-        return Image(x1 - x0, y1 - y0, b"".join(rows))
-
-    def row(self, y):
-        return self.data[3 * y * self.width:3 * (y + 1) * self.width]
+from infofusion_gui import Image
 
 
 def _shift(mask):
@@ -81,54 +64,6 @@ def write_png(image, path):
         f.write(chunk(b"IHDR", struct.pack(">IIBBBBB", image.width, image.height, 8, 2, 0, 0, 0)))
         f.write(chunk(b"IDAT", zlib.compress(bytes(raw), 9)))
         f.write(chunk(b"IEND", b""))
-
-
-def read_png(path):
-    """An 8-bit RGB or RGBA PNG (no interlacing) as an Image (alpha dropped)."""
-    with open(path, "rb") as f:
-        data = f.read()
-    if data[:8] != b"\x89PNG\r\n\x1a\n":
-        raise ValueError(f"{path} is not a PNG")
-    pos, idat, width, height, channels = 8, b"", 0, 0, 0
-    while pos < len(data):
-        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
-        body = data[pos + 8:pos + 8 + length]
-        if kind == b"IHDR":
-            width, height, depth, colour, _, _, interlace = struct.unpack(">IIBBBBB", body)
-            if depth != 8 or colour not in (2, 6) or interlace:
-                raise ValueError(f"{path}: only 8-bit RGB/RGBA, not interlaced, is read here")
-            channels = 3 if colour == 2 else 4
-        elif kind == b"IDAT":
-            idat += body
-        pos += 12 + length
-    raw = zlib.decompress(idat)
-    stride = width * channels
-    out, previous, i = bytearray(), bytearray(stride), 0
-    for _ in range(height):
-        kind, line = raw[i], bytearray(raw[i + 1:i + 1 + stride])
-        i += 1 + stride
-        for x in range(stride):
-            a = line[x - channels] if x >= channels else 0
-            b, c = previous[x], previous[x - channels] if x >= channels else 0
-            if kind == 1:
-                line[x] = (line[x] + a) & 255
-            elif kind == 2:
-                line[x] = (line[x] + b) & 255
-            elif kind == 3:
-                line[x] = (line[x] + (a + b) // 2) & 255
-            elif kind == 4:
-                p = a + b - c
-                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-        if channels == 3:
-            out += line
-        else:
-            rgb = bytearray(3 * width)
-            for channel in range(3):
-                rgb[channel::3] = line[channel::4]
-            out += rgb
-        previous = line
-    return Image(width, height, out)
 
 
 WINDOW = re.compile(r'^\s*(0x[0-9a-f]+) (?:"(.*)"|\(has no name\)):.*?\s(\d+)x(\d+)\+(-?\d+)\+(-?\d+)\s+\+(-?\d+)\+(-?\d+)\s*$')

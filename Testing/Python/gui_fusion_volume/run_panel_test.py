@@ -8,49 +8,29 @@ transfer functions, and B's are its per-array ones over B's range.
     python3 run_panel_test.py --paraview paraview --xvfb-run Testing/run-with-xvfb.sh \\
         --plugin-dir build/lib/paraview-5.11/plugins --output out/
 """
-import argparse
 import json
 import os
-import signal
-import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.dirname(HERE))
+from infofusion_gui import (driver_arguments, paraview_command, paraview_env, remove_old,  # noqa: E402
+                            run_paraview, verdict)
 
 
 def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--paraview", required=True)
-    parser.add_argument("--xvfb-run", required=True, help="Testing/run-with-xvfb.sh")
-    parser.add_argument("--plugin-dir", required=True, help="the build's lib/paraview-5.11/plugins")
-    parser.add_argument("--output", required=True)
-    parser.add_argument("--timeout", type=int, default=300)
+    parser = driver_arguments(timeout=300, data=False)
     args = parser.parse_args()
     os.makedirs(args.output, exist_ok=True)
-    for name in ("panel_setup.json", "panel_check.json", "panel_view.png"):
-        if os.path.exists(os.path.join(args.output, name)):
-            os.remove(os.path.join(args.output, name))
+    remove_old(args.output, ("panel_setup.json", "panel_check.json", "panel_view.png"))
 
-    env = dict(os.environ, INFOFUSION_PANEL_OUTPUT=args.output,
-               INFOFUSION_PANEL_CHECK=os.path.join(HERE, "panel_check.py"), INFOFUSION_NUM_THREADS="2")
-    command = [args.xvfb_run, args.paraview, "--dr",
-               f"--plugin-search-paths={args.plugin_dir}/InfoFusion,{args.plugin_dir}/InfoFusionWorkspace",
-               "--plugins=InfoFusion,InfoFusionWorkspace",
-               f"--script={os.path.join(HERE, 'panel_setup.py')}",
-               f"--test-script={os.path.join(HERE, 'panel_events.xml')}",
-               f"--test-directory={args.output}", "--exit"]
+    env = paraview_env(INFOFUSION_PANEL_OUTPUT=args.output,
+                       INFOFUSION_PANEL_CHECK=os.path.join(HERE, "panel_check.py"))
+    command = paraview_command(args, [f"--script={os.path.join(HERE, 'panel_setup.py')}",
+                                      f"--test-script={os.path.join(HERE, 'panel_events.xml')}",
+                                      f"--test-directory={args.output}"])
     failures = []
-    with open(os.path.join(args.output, "paraview.log"), "w") as log:
-        process = subprocess.Popen(command, env=env, stdout=log, stderr=subprocess.STDOUT,
-                                   start_new_session=True)
-        try:
-            if process.wait(timeout=args.timeout) != 0:
-                failures.append(f"paraview exited with {process.returncode} (a pqcheck failed or it "
-                                f"crashed; see {log.name})")
-        except subprocess.TimeoutExpired:
-            os.killpg(process.pid, signal.SIGTERM)
-            process.wait()
-            failures.append(f"paraview did not finish within {args.timeout} s")
+    run_paraview(command, env, args.timeout, os.path.join(args.output, "paraview.log"), failures)
 
     def load(name):
         path = os.path.join(args.output, name)
@@ -80,10 +60,7 @@ def main():
           and all(abs(x - y) <= 1e-6 * max(1.0, abs(y)) for x, y in zip(lut_b, range_b)),
           f"B's colour map spans B's range {range_b}: {lut_b}")
     check(result.get("drawn", 0.0) > 0.10, f"the fused volume is drawn ({result.get('drawn')} of the view)")
-    for failure in failures:
-        print("FAIL:", failure)
-    print(f"{len(failures)} failures")
-    return 1 if failures else 0
+    return verdict(failures)
 
 
 if __name__ == "__main__":
