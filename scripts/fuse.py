@@ -18,8 +18,10 @@ import sys
 import numpy as np
 from paraview import simple, servermanager
 from vtkmodules.util import numpy_support
-from vtkmodules.vtkCommonDataModel import vtkImageData
-from vtkmodules.vtkIOImage import vtkPNGWriter
+
+# The PNG writer of the tests' pictures (row 0 at the top).
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Testing", "Python"))
+import infofusion_images as images  # noqa: E402
 
 
 def parse_args():
@@ -78,18 +80,8 @@ def with_preset(slice2d, preset):
 
 
 def write_png(rgb, path, zoom=3):
-    rgb = np.repeat(np.repeat(rgb, zoom, axis=0), zoom, axis=1)
-    h, w = rgb.shape[:2]
-    image = vtkImageData()
-    image.SetDimensions(w, h, 1)
-    array = numpy_support.numpy_to_vtk(np.ascontiguousarray(rgb.reshape(-1, 3)), deep=True)
-    array.SetName("rgb")
-    image.GetPointData().SetScalars(array)
-    writer = vtkPNGWriter()
-    writer.SetFileName(path)
-    writer.SetInputData(image)
-    writer.Write()
-    return path
+    """A slice's (y, x, 3) colours, each voxel zoom x zoom pixels, y = 0 at the bottom."""
+    return images.write_png(np.repeat(np.repeat(rgb, zoom, axis=0), zoom, axis=1)[::-1], path)
 
 
 def quantile(image, name, q):

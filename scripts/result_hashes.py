@@ -178,64 +178,34 @@ simple.Delete(registration)
 print("registration done", file=sys.stderr)
 
 
-# The "Fusion Volume" representation (as Testing/Python/test_fusion_volume_representation.py).
+# The "Fusion Volume" representation (as Testing/Python/test_fusion_volume_representation.py,
+# through its helper module).
 def render_hashes():
     from vtkmodules.vtkIOImage import vtkPNGReader
 
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Testing", "Python"))
+    import infofusion_fusion_volume as fusion_volume
+
     size = [360, 360]
-
-    def points(pairs):
-        return [v for i in range(0, len(pairs), 2) for v in (pairs[i], pairs[i + 1], 0.5, 0.0)]
-
     ph = phantom_source(Dimensions=[96, 96, 72], Spacing=[2.0, 2.0, 2.0])
     f = fusion(simple.OutputPort(ph, 0), simple.OutputPort(ph, 1), "CT", "MR_T1", "MILTT", "A",
                NO_COLLAPSE)
     f.UpdatePipeline()
-    view = simple.CreateView("RenderView")
-    view.ViewSize = size
-    view.OrientationAxesVisibility = 0
-    view.UseColorPaletteForBackground = 0
-    view.Background = [0.0, 0.0, 0.0]
-    rep = simple.Show(f, view)
-    rep.SetRepresentationType("Fusion Volume")
-    simple.ColorBy(rep, ("POINTS", "CT"))
-    rep.ScalarOpacityUnitDistance = 2.0
-    lut_a = simple.GetColorTransferFunction("CT")
-    lut_a.AutomaticRescaleRangeMode = "Never"
-    lut_a.RGBPoints = [-1000.0, 0.0, 0.0, 0.0, 200.0, 0.55, 0.45, 0.35, 1100.0, 1.0, 0.97, 0.88,
-                       3071.0, 1.0, 1.0, 1.0]
-    opacity_a = simple.GetOpacityTransferFunction("CT")
-    opacity_a.Points = points([-1024.0, 0.0, 250.0, 0.0, 700.0, 0.2, 1100.0, 0.8, 3071.0, 0.8])
-    lut_b = simple.GetColorTransferFunction("MR_T1")
-    lut_b.AutomaticRescaleRangeMode = "Never"
-    lut_b.RGBPoints = [0.0, 0.0, 0.0, 0.0, 0.2, 0.15, 0.35, 1.0, 0.4, 1.0, 0.85, 0.1, 0.6, 0.75, 0.45,
-                       0.4, 0.8, 0.95, 0.85, 0.75, 1.0, 1.0, 0.9, 0.7]
-    opacity_b = simple.GetOpacityTransferFunction("MR_T1")
-    opacity_b.Points = points([0.0, 0.0, 0.13, 0.0, 0.2, 0.25, 0.27, 0.0, 0.36, 0.0, 0.4, 0.5, 0.44,
-                               0.0, 0.5, 0.002, 0.85, 0.002, 0.92, 0.006, 1.0, 0.006])
+    view = fusion_volume.black_view(simple, size)
+    rep = fusion_volume.show_fusion_volume(simple, f, view)
+    _, _, lut_b, opacity_b = fusion_volume.phantom_transfer_functions(simple)
     rep.LookupTableB = lut_b
     rep.ScalarOpacityFunctionB = opacity_b
     rep.FusionNumberOfThreads = 0  # INFOFUSION_NUM_THREADS decides
     rep.FusionColorMode = "Transfer Functions"
-    simple.Render(view)
-    view.CameraPosition = [-208.0, 264.0, 136.0]
-    view.CameraFocalPoint = [0.0, 0.0, 0.0]
-    view.CameraViewUp = [0.0, 0.0, 1.0]
-    view.CameraViewAngle = 30.0
-    view.CameraParallelProjection = 0
-    bounds = f.GetDataInformation().GetBounds()
-    rep.UseCropping = 1
-    rep.CroppingOrigin = [0.0, 0.0, 0.5 * bounds[4]]
-    rep.CroppingScale = [1.0, 1.0, 0.5]
+    fusion_volume.aim(simple, view)
+    fusion_volume.crop_top_half(rep, f.GetDataInformation().GetBounds())
 
     folder = tempfile.mkdtemp(prefix="infofusion-hashes-")
 
     def shot(name):
-        path = os.path.join(folder, name + ".png")
-        simple.Render(view)
-        simple.SaveScreenshot(path, view, ImageResolution=size, TransparentBackground=0)
         reader = vtkPNGReader()
-        reader.SetFileName(path)
+        reader.SetFileName(fusion_volume.screenshot(simple, view, folder, name, size))
         reader.Update()
         pixels = numpy_support.vtk_to_numpy(reader.GetOutput().GetPointData().GetScalars())
         return sha(np.ascontiguousarray(pixels).tobytes())

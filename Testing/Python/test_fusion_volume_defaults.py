@@ -13,6 +13,7 @@ import os
 
 import numpy as np
 
+from infofusion_fusion_volume import black_view, screenshot
 from infofusion_images import difference, read_png
 from infofusion_testing import Checker, MessageCapture, load_plugin, parse_args
 
@@ -42,18 +43,11 @@ print(f"A = {NAME_A} {RANGE_A}, B = {NAME_B} {RANGE_B}, active scalars "
       f"{info.GetPointDataInformation().GetAttributeInformation(0).GetName()}")
 check.check((NAME_A, NAME_B) == ("CT", "MR_T1"), f"the fusion's models are {NAME_A} and {NAME_B}")
 
-view = simple.CreateView("RenderView")
-view.ViewSize = SIZE
-view.OrientationAxesVisibility = 0
-view.UseColorPaletteForBackground = 0
-view.Background = [0.0, 0.0, 0.0]
+view = black_view(simple, SIZE)
 
 
 def shot(name):
-    path = os.path.join(args.output, name + ".png")
-    simple.Render(view)
-    simple.SaveScreenshot(path, view, ImageResolution=SIZE, TransparentBackground=0)
-    return read_png(path)
+    return read_png(screenshot(simple, view, args.output, name, SIZE))
 
 
 def drawn(pixels):

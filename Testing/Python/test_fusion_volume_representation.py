@@ -8,6 +8,8 @@ import os
 
 import numpy as np
 
+from infofusion_fusion_volume import (SIZE, aim, black_view, crop_top_half, phantom_transfer_functions,
+                                      points, screenshot, show_fusion_volume)
 from infofusion_images import BASELINE_DIR, compare, compare_with_baseline, difference, read_png
 from infofusion_testing import Checker, MessageCapture, load_plugin, parse_args
 
@@ -15,14 +17,6 @@ args = parse_args()
 simple = load_plugin(args, globals())
 
 check = Checker()
-SIZE = [360, 360]
-
-
-def points(pairs):
-    """ParaView's opacity points (x, y, midpoint, sharpness) from (x, y) pairs."""
-    return [v for i in range(0, len(pairs), 2) for v in (pairs[i], pairs[i + 1], 0.5, 0.0)]
-
-
 BASELINE = "FusionVolumeRepresentation.png"
 
 # The phantom at 2 mm (96 x 96 x 72): the same head as the default grid, in less time.
@@ -33,55 +27,20 @@ fusion = InformationFusion(InputA=simple.OutputPort(phantom, 0),  # noqa: F821
                            InputB=simple.OutputPort(phantom, 1), Strategy="MILTT", Foreground="All")
 fusion.UpdatePipeline()
 
-view = simple.CreateView("RenderView")
-view.ViewSize = SIZE
-view.OrientationAxesVisibility = 0
-view.UseColorPaletteForBackground = 0
-view.Background = [0.0, 0.0, 0.0]
-rep = simple.Show(fusion, view)
-rep.SetRepresentationType("Fusion Volume")
-simple.ColorBy(rep, ("POINTS", "CT"))  # A's transfer functions are the colouring array's
-rep.ScalarOpacityUnitDistance = 2.0
-
-# A (CT): bone ivory; soft tissue and air transparent.
-lut_a = simple.GetColorTransferFunction("CT")
-lut_a.AutomaticRescaleRangeMode = "Never"
-lut_a.RGBPoints = [-1000.0, 0.0, 0.0, 0.0, 200.0, 0.55, 0.45, 0.35, 1100.0, 1.0, 0.97, 0.88,
-                   3071.0, 1.0, 1.0, 1.0]
-opacity_a = simple.GetOpacityTransferFunction("CT")
-opacity_a.Points = points([-1024.0, 0.0, 250.0, 0.0, 700.0, 0.2, 1100.0, 0.8, 3071.0, 0.8])
-# B (MR-T1, fat = 1): CSF (0.2) blue, the lesion (0.4) yellow, both opaque; grey and white
-# matter (0.6, 0.8) and scalp and fat (0.9, 1) a faint haze.
-lut_b = simple.GetColorTransferFunction("MR_T1")
-lut_b.AutomaticRescaleRangeMode = "Never"
-lut_b.RGBPoints = [0.0, 0.0, 0.0, 0.0, 0.2, 0.15, 0.35, 1.0, 0.4, 1.0, 0.85, 0.1, 0.6, 0.75, 0.45, 0.4,
-                   0.8, 0.95, 0.85, 0.75, 1.0, 1.0, 0.9, 0.7]
-opacity_b = simple.GetOpacityTransferFunction("MR_T1")
-opacity_b.Points = points([0.0, 0.0, 0.13, 0.0, 0.2, 0.25, 0.27, 0.0, 0.36, 0.0, 0.4, 0.5, 0.44, 0.0,
-                           0.5, 0.002, 0.85, 0.002, 0.92, 0.006, 1.0, 0.006])
+view = black_view(simple, SIZE)
+rep = show_fusion_volume(simple, fusion, view)
+lut_a, opacity_a, lut_b, opacity_b = phantom_transfer_functions(simple)
 rep.LookupTableB = lut_b
 rep.ScalarOpacityFunctionB = opacity_b
 
-# Front-left, a little above (x left-right, y posterior-anterior, z inferior-superior),
-# with the top half cropped away to show the inside (thesis section 3.6). Set after a first
-# render, which would reset it.
-simple.Render(view)
-view.CameraPosition = [-208.0, 264.0, 136.0]
-view.CameraFocalPoint = [0.0, 0.0, 0.0]
-view.CameraViewUp = [0.0, 0.0, 1.0]
-view.CameraViewAngle = 30.0
-view.CameraParallelProjection = 0
-bounds = fusion.GetDataInformation().GetBounds()
-rep.UseCropping = 1
-rep.CroppingOrigin = [0.0, 0.0, 0.5 * bounds[4]]  # planes = origin + bounds * scale
-rep.CroppingScale = [1.0, 1.0, 0.5]
+# From the front left, with the top half cropped away to show the inside. The camera is
+# set after a first render, which would reset it.
+aim(simple, view)
+crop_top_half(rep, fusion.GetDataInformation().GetBounds())
 
 
 def shot(name):
-    path = os.path.join(args.output, name + ".png")
-    simple.Render(view)
-    simple.SaveScreenshot(path, view, ImageResolution=SIZE, TransparentBackground=0)
-    return read_png(path)
+    return read_png(screenshot(simple, view, args.output, name, SIZE))
 
 
 def foreground(pixels):

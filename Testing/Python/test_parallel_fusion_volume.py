@@ -21,12 +21,9 @@ import os
 import subprocess
 import sys
 
-SIZE = [360, 360]
-
-
-def points(pairs):
-    """ParaView's opacity points (x, y, midpoint, sharpness) from (x, y) pairs."""
-    return [v for i in range(0, len(pairs), 2) for v in (pairs[i], pairs[i + 1], 0.5, 0.0)]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # also under mpiexec pvbatch
+from infofusion_fusion_volume import (SIZE, aim, black_view, crop_top_half,  # noqa: E402
+                                      phantom_transfer_functions, screenshot, show_fusion_volume)
 
 
 def make_input(simple, path):
@@ -68,38 +65,16 @@ def render_fused(simple, vti, output, prefix, jitter, tiny=False):
     reader.UpdatePipeline()
     bounds = reader.GetDataInformation().GetBounds()
 
-    view = simple.CreateView("RenderView")
-    view.ViewSize = SIZE
-    view.OrientationAxesVisibility = 0
-    view.UseColorPaletteForBackground = 0
-    view.Background = [0.0, 0.0, 0.0]
-    rep = simple.Show(reader, view)
-    rep.SetRepresentationType("Fusion Volume")
-    simple.ColorBy(rep, ("POINTS", "CT"))
-    rep.ScalarOpacityUnitDistance = 2.0
+    view = black_view(simple, SIZE)
+    rep = show_fusion_volume(simple, reader, view)
     rep.FusionJittering = jitter
-
-    # The transfer functions of test_fusion_volume_representation.py.
-    lut_a = simple.GetColorTransferFunction("CT")
-    lut_a.AutomaticRescaleRangeMode = "Never"
-    lut_a.RGBPoints = [-1000.0, 0.0, 0.0, 0.0, 200.0, 0.55, 0.45, 0.35, 1100.0, 1.0, 0.97, 0.88,
-                       3071.0, 1.0, 1.0, 1.0]
-    opacity_a = simple.GetOpacityTransferFunction("CT")
-    opacity_a.Points = points([-1024.0, 0.0, 250.0, 0.0, 700.0, 0.2, 1100.0, 0.8, 3071.0, 0.8])
-    lut_b = simple.GetColorTransferFunction("MR_T1")
-    lut_b.AutomaticRescaleRangeMode = "Never"
-    lut_b.RGBPoints = [0.0, 0.0, 0.0, 0.0, 0.2, 0.15, 0.35, 1.0, 0.4, 1.0, 0.85, 0.1, 0.6, 0.75,
-                       0.45, 0.4, 0.8, 0.95, 0.85, 0.75, 1.0, 1.0, 0.9, 0.7]
-    opacity_b = simple.GetOpacityTransferFunction("MR_T1")
-    opacity_b.Points = points([0.0, 0.0, 0.13, 0.0, 0.2, 0.25, 0.27, 0.0, 0.36, 0.0, 0.4, 0.5,
-                               0.44, 0.0, 0.5, 0.002, 0.85, 0.002, 0.92, 0.006, 1.0, 0.006])
-    simple.Render(view)
-    centre = [0.5 * (bounds[2 * i] + bounds[2 * i + 1]) for i in range(3)]
-    view.CameraPosition = [-208.0, 264.0, 136.0] if not tiny else [centre[0] - 8.0, centre[1] + 10.0, centre[2] + 5.0]
-    view.CameraFocalPoint = [0.0, 0.0, 0.0] if not tiny else centre
-    view.CameraViewUp = [0.0, 0.0, 1.0]
-    view.CameraViewAngle = 30.0
-    view.CameraParallelProjection = 0
+    # The transfer functions and camera of test_fusion_volume_representation.py.
+    _, _, lut_b, opacity_b = phantom_transfer_functions(simple)
+    if tiny:
+        centre = [0.5 * (bounds[2 * i] + bounds[2 * i + 1]) for i in range(3)]
+        aim(simple, view, [centre[0] - 8.0, centre[1] + 10.0, centre[2] + 5.0], centre)
+    else:
+        aim(simple, view)
 
     def setup_transfer_functions():
         rep.LookupTableB = lut_b
@@ -110,9 +85,7 @@ def render_fused(simple, vti, output, prefix, jitter, tiny=False):
 
     def setup_cropped_z():  # the top half cropped away, as in the serial baseline
         setup_transfer_functions()
-        rep.UseCropping = 1
-        rep.CroppingOrigin = [0.0, 0.0, 0.5 * bounds[4]]
-        rep.CroppingScale = [1.0, 1.0, 0.5]
+        crop_top_half(rep, bounds)
 
     def setup_cropped_x():  # x below the middle: a plane across the pieces' split
         setup_transfer_functions()
@@ -139,9 +112,7 @@ def render_fused(simple, vti, output, prefix, jitter, tiny=False):
     figures = {}
     for name, setup in views:
         setup()
-        path = os.path.join(output, f"{prefix}.{name}.png")
-        simple.Render(view)
-        simple.SaveScreenshot(path, view, ImageResolution=SIZE, TransparentBackground=0)
+        path = screenshot(simple, view, output, f"{prefix}.{name}", SIZE)
         rep.SMProxy.UpdatePropertyInformation()
         figures[name] = {"png": path, "rays": int(rep.GetPropertyValue("FusionLastRayCount")),
                          "hits": int(rep.GetPropertyValue("FusionLastHitRayCount"))}
@@ -181,7 +152,6 @@ def main():
     if args.render_only:
         render_only(args)
         return
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     from infofusion_images import compare, difference, read_png
     from infofusion_testing import Checker
     from paraview import simple
