@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkSMFusionVolumeRepresentationProxy.h"
 
+#include "FusionVolumeProxyQueries.h"
 #include "vtkCommand.h"
 #include "vtkDataObject.h"
 #include "vtkObjectFactory.h"
@@ -21,38 +22,9 @@ namespace
 {
 const char* const FUSION_VOLUME = "Fusion Volume";
 
-/// The data information of `repr`'s input, or nullptr.
-vtkPVDataInformation* InputInformation(vtkSMProxy* repr)
-{
-  if (!repr || !repr->GetProperty("Input"))
-  {
-    return nullptr;
-  }
-  vtkSMPropertyHelper input(repr, "Input");
-  auto source = vtkSMSourceProxy::SafeDownCast(input.GetAsProxy());
-  return source ? source->GetDataInformation(input.GetOutputPort()) : nullptr;
-}
-
-/// The first value of the string array `name` of the input's field data; "" when absent.
-std::string FieldString(vtkSMProxy* repr, const char* name)
-{
-  vtkPVDataInformation* info = InputInformation(repr);
-  vtkPVDataSetAttributesInformation* field = info ? info->GetFieldDataInformation() : nullptr;
-  vtkPVArrayInformation* array = field ? field->GetArrayInformation(name) : nullptr;
-  if (!array || array->GetNumberOfStringValues() < 1 || !array->GetStringValue(0))
-  {
-    return std::string();
-  }
-  return array->GetStringValue(0);
-}
-
-/// A transfer function's range is locked (AutomaticRescaleRangeMode "Never").
-bool IsLocked(vtkSMProxy* tf)
-{
-  return tf && tf->GetProperty("AutomaticRescaleRangeMode") &&
-    vtkSMPropertyHelper(tf, "AutomaticRescaleRangeMode").GetAsInt() ==
-    vtkSMTransferFunctionManager::NEVER;
-}
+using infofusion::proxies::FieldString;
+using infofusion::proxies::InputInformation;
+using infofusion::proxies::IsLocked;
 }
 
 vtkStandardNewMacro(vtkSMFusionVolumeRepresentationProxy);

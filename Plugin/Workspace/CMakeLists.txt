@@ -41,6 +41,10 @@ paraview_add_plugin(InfoFusionWorkspace
 target_link_libraries(InfoFusionWorkspace
   PRIVATE ParaView::pqApplicationComponents ParaView::pqPython ParaView::RemotingCore
     ParaView::RemotingViews Qt5::Widgets)
+# The model B widget asks the representation proxy what vtkSMFusionVolumeRepresentationProxy
+# asks (Representation/FusionVolumeProxyQueries.h, inline: nothing more to link).
+target_include_directories(InfoFusionWorkspace
+  PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../Representation")
 
 # The Python module sits in python/ beside the plugin library: the button finds it there,
 # and ParaView does not try to load it as a plugin (it loads *.py files of PV_PLUGIN_PATH).

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "pqFusionModelBWidget.h"
 
+#include "FusionVolumeProxyQueries.h"
 #include "pqActiveObjects.h"
 #include "pqApplicationCore.h"
 #include "pqCoreUtilities.h"
@@ -31,23 +32,9 @@
 
 namespace
 {
-vtkPVDataInformation* InputInformation(vtkSMProxy* repr)
-{
-  if (!repr || !repr->GetProperty("Input"))
-  {
-    return nullptr;
-  }
-  vtkSMPropertyHelper input(repr, "Input");
-  auto source = vtkSMSourceProxy::SafeDownCast(input.GetAsProxy());
-  return source ? source->GetDataInformation(input.GetOutputPort()) : nullptr;
-}
-
-bool IsLocked(vtkSMProxy* tf)
-{
-  return tf && tf->GetProperty("AutomaticRescaleRangeMode") &&
-    vtkSMPropertyHelper(tf, "AutomaticRescaleRangeMode").GetAsInt() ==
-    vtkSMTransferFunctionManager::NEVER;
-}
+using infofusion::proxies::FieldString;
+using infofusion::proxies::InputInformation;
+using infofusion::proxies::IsLocked;
 
 /// The x range of a transfer function's control points, or false.
 bool ControlPointRange(vtkSMProxy* tf, double range[2])
@@ -119,13 +106,7 @@ QString pqFusionModelBWidget::arrayNameB() const
   }
   if (name.isEmpty())
   {
-    vtkPVDataInformation* info = InputInformation(repr);
-    vtkPVDataSetAttributesInformation* field = info ? info->GetFieldDataInformation() : nullptr;
-    vtkPVArrayInformation* array = field ? field->GetArrayInformation("ArrayB") : nullptr;
-    if (array && array->GetNumberOfStringValues() > 0 && array->GetStringValue(0))
-    {
-      name = QString::fromUtf8(array->GetStringValue(0));
-    }
+    name = QString::fromStdString(FieldString(repr, "ArrayB"));
   }
   return name;
 }
