@@ -147,20 +147,42 @@ struct Scene
   }
 };
 
-void Label(benchmark::State& state, int workload)
+/// The fused stroke pair of the benchmark's workload (its first argument), or nullptr with
+/// the benchmark skipped.
+vtkImageData* FusedOrSkip(benchmark::State& state)
 {
-  state.SetLabel(workload == 0 ? "stroke 124x160x140" : "thesis-size 512x512x29");
+  vtkImageData* fused = Fused(static_cast<int>(state.range(0)));
+  if (!fused)
+  {
+    state.SkipWithError("could not read or fuse the stroke pair (INFOFUSION_DATA_DIR?)");
+  }
+  return fused;
+}
+
+/// The frames of one benchmark: the first untimed (it builds the mapper's copy of the
+/// volume), then one a timed iteration, each followed by afterFrame(); the workload's label
+/// and the frames per second.
+template <typename AfterFrame>
+void TimeFrames(benchmark::State& state, Scene& scene, AfterFrame afterFrame)
+{
+  scene.Frame();
+  for (auto _ : state)
+  {
+    scene.Frame();
+    afterFrame();
+  }
+  state.SetLabel(state.range(0) == 0 ? "stroke 124x160x140" : "thesis-size 512x512x29");
+  state.counters["fps"] =
+    benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 /// Args: workload, threads, interactive (0 still, 1 interactive: 2x2 image sampling and
 /// twice the sample distance).
 void BM_FusedMapperFrame(benchmark::State& state)
 {
-  const int workload = static_cast<int>(state.range(0));
-  vtkImageData* fused = Fused(workload);
+  vtkImageData* fused = FusedOrSkip(state);
   if (!fused)
   {
-    state.SkipWithError("could not read or fuse the stroke pair (INFOFUSION_DATA_DIR?)");
     return;
   }
   vtkNew<vtkFusionVolumeMapper> mapper;
@@ -169,27 +191,18 @@ void BM_FusedMapperFrame(benchmark::State& state)
   mapper->SetNumberOfThreads(static_cast<int>(state.range(1)));
   mapper->SetForceInteractive(state.range(2) != 0);
   Scene scene(fused, mapper);
-  scene.Frame(); // the first frame builds the mapper's copy of the volume
   double castSeconds = 0.0;
-  for (auto _ : state)
-  {
-    scene.Frame();
-    castSeconds += mapper->GetLastRayCastSeconds();
-  }
-  Label(state, workload);
+  TimeFrames(state, scene, [&] { castSeconds += mapper->GetLastRayCastSeconds(); });
   state.counters["ray_cast_ms"] = benchmark::Counter(1e3 * castSeconds / state.iterations());
   state.counters["rays"] = static_cast<double>(mapper->GetLastRayCount());
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 /// Args: workload. VTK's single-volume CPU ray caster on model A, 2 threads.
 void BM_VtkFixedPointFrame(benchmark::State& state)
 {
-  const int workload = static_cast<int>(state.range(0));
-  vtkImageData* fused = Fused(workload);
+  vtkImageData* fused = FusedOrSkip(state);
   if (!fused)
   {
-    state.SkipWithError("could not read or fuse the stroke pair (INFOFUSION_DATA_DIR?)");
     return;
   }
   auto single = vtkSmartPointer<vtkImageData>::New();
@@ -202,13 +215,7 @@ void BM_VtkFixedPointFrame(benchmark::State& state)
   mapper->SetImageSampleDistance(1.0);
   mapper->SetNumberOfThreads(2);
   Scene scene(fused, mapper);
-  scene.Frame();
-  for (auto _ : state)
-  {
-    scene.Frame();
-  }
-  Label(state, workload);
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  TimeFrames(state, scene, [] {});
 }
 
 } // namespace

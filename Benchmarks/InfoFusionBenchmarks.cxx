@@ -221,31 +221,60 @@ void setFaults(benchmark::State& state, long before)
     static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
 }
 
+/// The channel's state of a workload: both models quantized, their joint histogram and
+/// the per-intensity tables.
+struct Channel
+{
+  QuantizedModel qa, qb;
+  JointHistogram joint;
+  ChannelMeasures measures;
+
+  /// Both models quantized to 256 bins, their joint histogram and the CE and MI tables.
+  void compute(const Workload& w)
+  {
+    const int64_t n = w.shape.voxelCount();
+    quantize(w.a.data(), w.overlap.data(), n, 256, qa);
+    quantize(w.b.data(), w.overlap.data(), n, 256, qb);
+    computeJointHistogram(qa, qb, joint);
+    computeChannelMeasures(joint, measures);
+  }
+};
+
+/// Times re-executions of body() (what it wrote kept by ClobberMemory) after an untimed
+/// first one (which pays the first touch of the buffers it fills), with the workload's
+/// voxels and, with `faults`, the minor page faults per iteration.
+template <typename Body>
+void timeReExecutions(benchmark::State& state, const Workload& w, bool faults, Body body)
+{
+  body();
+  const long before = minorFaults();
+  for (auto _ : state)
+  {
+    body();
+    benchmark::ClobberMemory();
+  }
+  if (faults)
+  {
+    setFaults(state, before);
+  }
+  setLabel(state, w);
+}
+
 /// CE+MI tables: quantize both, joint histogram, per-intensity tables. Args: workload, threads.
 void BM_ChannelTables(benchmark::State& state)
 {
   const Workload& w = workload(static_cast<int>(state.range(0)));
   setThreadCount(static_cast<int>(state.range(1)));
-  const int64_t n = w.shape.voxelCount();
-  QuantizedModel qa, qb;
-  JointHistogram joint;
-  ChannelMeasures measures;
-  auto body = [&]
-  {
-    quantize(w.a.data(), w.overlap.data(), n, 256, qa);
-    quantize(w.b.data(), w.overlap.data(), n, 256, qb);
-    computeJointHistogram(qa, qb, joint);
-    computeChannelMeasures(joint, measures);
-    benchmark::DoNotOptimize(measures.mutualInformation);
-  };
-  body(); // untimed: the bin arrays' first-touch page faults belong to a first execution
-  const long faults = minorFaults();
-  for (auto _ : state)
-  {
-    body();
-  }
-  setFaults(state, faults);
-  setLabel(state, w);
+  Channel c;
+  // The first, untimed: the bin arrays' first-touch page faults belong to a first execution.
+  timeReExecutions(state,
+    w,
+    true,
+    [&]
+    {
+      c.compute(w);
+      benchmark::DoNotOptimize(c.measures.mutualInformation);
+    });
 }
 
 /// The pieces of BM_ChannelTables alone, for the 8x / thesis ratio. Args: workload, threads,
@@ -257,29 +286,24 @@ void BM_ChannelPiece(benchmark::State& state)
   setThreadCount(static_cast<int>(state.range(1)));
   const int piece = static_cast<int>(state.range(2));
   const int64_t n = w.shape.voxelCount();
-  QuantizedModel qa, qb;
-  JointHistogram joint;
-  ChannelMeasures measures;
-  quantize(w.a.data(), w.overlap.data(), n, 256, qa);
-  quantize(w.b.data(), w.overlap.data(), n, 256, qb);
-  computeJointHistogram(qa, qb, joint);
-  computeChannelMeasures(joint, measures);
+  Channel c;
+  c.compute(w);
   const long faults = minorFaults();
   for (auto _ : state)
   {
     switch (piece)
     {
       case 0:
-        quantize(w.a.data(), w.overlap.data(), n, 256, qa);
+        quantize(w.a.data(), w.overlap.data(), n, 256, c.qa);
         break;
       case 1:
-        computeJointHistogram(qa, qb, joint);
+        computeJointHistogram(c.qa, c.qb, c.joint);
         break;
       case 3:
-        computeSpecificInformations(joint, measures);
+        computeSpecificInformations(c.joint, c.measures);
         break;
       default:
-        computeChannelMeasures(joint, measures);
+        computeChannelMeasures(c.joint, c.measures);
         break;
     }
     benchmark::ClobberMemory();
@@ -294,25 +318,18 @@ void BM_ChannelMaps(benchmark::State& state)
   const Workload& w = workload(static_cast<int>(state.range(0)));
   setThreadCount(static_cast<int>(state.range(1)));
   const int64_t n = w.shape.voxelCount();
-  QuantizedModel qa, qb;
-  JointHistogram joint;
-  ChannelMeasures measures;
+  Channel c;
   std::vector<float> ceA(n), ceB(n), miA(n), miB(n);
-  auto body = [&]
-  {
-    quantize(w.a.data(), w.overlap.data(), n, 256, qa);
-    quantize(w.b.data(), w.overlap.data(), n, 256, qb);
-    computeJointHistogram(qa, qb, joint);
-    computeChannelMeasures(joint, measures);
-    mapChannelMeasuresToVoxels(qa, qb, measures, ceA.data(), ceB.data(), miA.data(), miB.data());
-    benchmark::ClobberMemory();
-  };
-  body(); // untimed first execution: re-executions reuse every buffer
-  for (auto _ : state)
-  {
-    body();
-  }
-  setLabel(state, w);
+  // Re-executions reuse every buffer.
+  timeReExecutions(state,
+    w,
+    false,
+    [&]
+    {
+      c.compute(w);
+      mapChannelMeasuresToVoxels(
+        c.qa, c.qb, c.measures, ceA.data(), ceB.data(), miA.data(), miB.data());
+    });
 }
 
 /// The specific-information maps I2_A, I2_B, I3_A, I3_B (SPEC 11) from their tables (made
@@ -323,27 +340,19 @@ void BM_SpecificInformationMaps(benchmark::State& state)
   const Workload& w = workload(static_cast<int>(state.range(0)));
   setThreadCount(static_cast<int>(state.range(1)));
   const int64_t n = w.shape.voxelCount();
-  QuantizedModel qa, qb;
-  JointHistogram joint;
-  ChannelMeasures measures;
-  quantize(w.a.data(), w.overlap.data(), n, 256, qa);
-  quantize(w.b.data(), w.overlap.data(), n, 256, qb);
-  computeJointHistogram(qa, qb, joint);
-  computeChannelMeasures(joint, measures);
-  computeSpecificInformations(joint, measures);
+  Channel c;
+  c.compute(w);
+  computeSpecificInformations(c.joint, c.measures);
   std::vector<float> i2A(n), i2B(n), i3A(n), i3B(n);
-  auto body = [&]
-  {
-    mapSpecificInformationsToVoxels(
-      qa, qb, measures, i2A.data(), i2B.data(), i3A.data(), i3B.data());
-    benchmark::ClobberMemory();
-  };
-  body(); // untimed first execution: re-executions reuse every buffer
-  for (auto _ : state)
-  {
-    body();
-  }
-  setLabel(state, w);
+  // Re-executions reuse every buffer.
+  timeReExecutions(state,
+    w,
+    false,
+    [&]
+    {
+      mapSpecificInformationsToVoxels(
+        c.qa, c.qb, c.measures, i2A.data(), i2B.data(), i3A.data(), i3B.data());
+    });
 }
 
 /// Higher-order maps of one model (T1): block histogram built, then the ER map, the EE map
@@ -440,23 +449,20 @@ void BM_FusionStage(benchmark::State& state)
   setThreadCount(static_cast<int>(state.range(0)));
   const int stage = static_cast<int>(state.range(1));
   const int64_t n = w.shape.voxelCount();
-  static QuantizedModel qa, qb;
+  static Channel channel; // its tables are made once, untimed
+  const QuantizedModel& qa = channel.qa;
+  const QuantizedModel& qb = channel.qb;
   static std::vector<float> ceA, ceB, nA, nB;
   static std::vector<uint8_t> source;
   if (ceA.empty())
   {
-    JointHistogram joint;
-    ChannelMeasures measures;
-    quantize(w.a.data(), w.overlap.data(), n, 256, qa);
-    quantize(w.b.data(), w.overlap.data(), n, 256, qb);
-    computeJointHistogram(qa, qb, joint);
-    computeChannelMeasures(joint, measures);
+    channel.compute(w);
     ceA.resize(n);
     ceB.resize(n);
     nA.resize(n);
     nB.resize(n);
     source.resize(n);
-    mapChannelMeasuresToVoxels(qa, qb, measures, ceA.data(), ceB.data(), nullptr, nullptr);
+    mapChannelMeasuresToVoxels(qa, qb, channel.measures, ceA.data(), ceB.data(), nullptr, nullptr);
     normalizeAndCollapse(ceA.data(), n, 0.0, 0.0, nA.data());
     normalizeAndCollapse(ceB.data(), n, 0.0, 0.0, nB.data());
     FusionParameters p;
@@ -492,16 +498,8 @@ void BM_FusionStage(benchmark::State& state)
           out.data());
         break;
     }
-    benchmark::ClobberMemory();
   };
-  body(); // untimed: first touch of the output pages
-  const long faults = minorFaults();
-  for (auto _ : state)
-  {
-    body();
-  }
-  setFaults(state, faults);
-  setLabel(state, w);
+  timeReExecutions(state, w, true, body); // the first, untimed: first touch of the output pages
 }
 
 /// The workload as two vtkImageData on one grid (A = T1, B = FLAIR), arrays borrowed from
@@ -905,56 +903,36 @@ void higherOrderArgs(benchmark::internal::Benchmark* b)
 
 } // namespace
 
-BENCHMARK(BM_ChannelTables)->Apply(channelArgs)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ChannelPiece)
+// Every benchmark here is timed on the wall clock (the work is multi-threaded), in ms.
+#define INFOFUSION_BENCHMARK(function)                                                             \
+  BENCHMARK(function)->UseRealTime()->Unit(benchmark::kMillisecond)
+
+INFOFUSION_BENCHMARK(BM_ChannelTables)->Apply(channelArgs);
+INFOFUSION_BENCHMARK(BM_ChannelPiece)
   ->ArgNames({ "size", "threads", "piece" })
-  ->ArgsProduct({ { 0, 1 }, { 1 }, { 0, 1, 2, 3 } })
-  ->UseRealTime()
-  ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ChannelMaps)->Apply(channelArgs)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SpecificInformationMaps)
-  ->Apply(channelArgs)
-  ->UseRealTime()
-  ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_HigherOrder)->Apply(higherOrderArgs)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_FusionFirstExecution)
-  ->Apply(fusionArgs)
-  ->UseRealTime()
-  ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_FusionReExecution)->Apply(fusionArgs)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_FusionDecisionOnly)
-  ->Apply(decisionArgs)
-  ->UseRealTime()
-  ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_FusionFirstSwitchToAuto)
+  ->ArgsProduct({ { 0, 1 }, { 1 }, { 0, 1, 2, 3 } });
+INFOFUSION_BENCHMARK(BM_ChannelMaps)->Apply(channelArgs);
+INFOFUSION_BENCHMARK(BM_SpecificInformationMaps)->Apply(channelArgs);
+INFOFUSION_BENCHMARK(BM_HigherOrder)->Apply(higherOrderArgs);
+INFOFUSION_BENCHMARK(BM_FusionFirstExecution)->Apply(fusionArgs);
+INFOFUSION_BENCHMARK(BM_FusionReExecution)->Apply(fusionArgs);
+INFOFUSION_BENCHMARK(BM_FusionDecisionOnly)->Apply(decisionArgs);
+INFOFUSION_BENCHMARK(BM_FusionFirstSwitchToAuto)
   ->ArgNames({ "size", "threads", "strategy" })
-  ->ArgsProduct({ { 0 }, { 1, 2 }, { vtkInformationFusion::MCE } })
-  ->UseRealTime()
-  ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_OutputRanges)
+  ->ArgsProduct({ { 0 }, { 1, 2 }, { vtkInformationFusion::MCE } });
+INFOFUSION_BENCHMARK(BM_OutputRanges)
   ->ArgNames({ "size", "threads", "strategy" })
-  ->ArgsProduct({ { 0, 1 }, { 1, 2 }, { vtkInformationFusion::AUTO } })
-  ->UseRealTime()
-  ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_OutputRangesVtk)
+  ->ArgsProduct({ { 0, 1 }, { 1, 2 }, { vtkInformationFusion::AUTO } });
+INFOFUSION_BENCHMARK(BM_OutputRangesVtk)
   ->ArgNames({ "size", "strategy" })
   ->Args({ 0, vtkInformationFusion::AUTO })
-  ->Iterations(1)
-  ->UseRealTime()
-  ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Foreground)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_AutoRuleFit)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_FusionStage)
+  ->Iterations(1);
+INFOFUSION_BENCHMARK(BM_Foreground)->ArgName("threads")->Arg(1)->Arg(2);
+INFOFUSION_BENCHMARK(BM_AutoRuleFit)->ArgName("threads")->Arg(1)->Arg(2);
+INFOFUSION_BENCHMARK(BM_FusionStage)
   ->ArgNames({ "threads", "stage" })
-  ->ArgsProduct({ { 1, 2 }, { 0, 1, 2, 3, 4, 5, 6 } })
-  ->UseRealTime()
-  ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ItkMattesGetValue)
-  ->ArgName("threads")
-  ->Arg(1)
-  ->Arg(2)
-  ->UseRealTime()
-  ->Unit(benchmark::kMillisecond);
+  ->ArgsProduct({ { 1, 2 }, { 0, 1, 2, 3, 4, 5, 6 } });
+INFOFUSION_BENCHMARK(BM_ItkMattesGetValue)->ArgName("threads")->Arg(1)->Arg(2);
 
 namespace
 {
