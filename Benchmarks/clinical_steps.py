@@ -61,6 +61,27 @@ def timed(function):
     return result, time.perf_counter() - start
 
 
+def timed_cpu(function):
+    """Wall seconds and the process's CPU seconds (all its threads: the ray caster's, or
+    llvmpipe's for ParaView's Volume) of one call. On a loaded machine the CPU seconds
+    over the threads used estimate the wall time the frame would take unloaded."""
+    cpu = time.process_time()
+    result, seconds = timed(function)
+    return result, seconds, time.process_time() - cpu
+
+
+def huge_pages_mib():
+    """The process's anonymous memory in transparent huge pages (Linux), MiB."""
+    try:
+        with open("/proc/self/smaps_rollup") as f:
+            for line in f:
+                if line.startswith("AnonHugePages:"):
+                    return round(int(line.split()[1]) / 1024.0, 1)
+    except OSError:
+        pass
+    return None
+
+
 def information_digest(info):
     """SHA-256 over every point array's name, type and component ranges (range and finite
     range, the magnitude first) as the data information gives them."""
@@ -159,22 +180,24 @@ def time_frames(view, representation, label, args):
     when the data exceed LODThreshold), then one still frame again (the GUI's render after
     the drag). Returns the first frame's seconds."""
     simple.SetActiveView(view)
-    _, first = timed(view.StillRender)
-    step(f"{label}: first still frame", first)
-    stills = []
+    _, first, cpu = timed_cpu(view.StillRender)
+    step(f"{label}: first still frame", first, cpu_s=round(cpu, 3))
+    stills, cpus = [], []
     for _ in range(args.still_frames):
         view.GetActiveCamera().Azimuth(1.0)
-        _, seconds = timed(view.StillRender)
+        _, seconds, cpu = timed_cpu(view.StillRender)
         stills.append(seconds)
+        cpus.append(cpu)
     step(f"{label}: still frame (median of {len(stills)})", median(stills),
-         min=round(min(stills), 4), max=round(max(stills), 4))
-    moving = []
+         min=round(min(stills), 4), max=round(max(stills), 4), cpu_s=round(median(cpus), 3))
+    moving, cpus = [], []
     for _ in range(args.frames):
         view.GetActiveCamera().Azimuth(3.0)
-        _, seconds = timed(view.InteractiveRender)
+        _, seconds, cpu = timed_cpu(view.InteractiveRender)
         moving.append(seconds)
+        cpus.append(cpu)
     extra = {"min": round(min(moving), 4), "max": round(max(moving), 4),
-             "fps": round(1.0 / median(moving), 1)}
+             "fps": round(1.0 / median(moving), 1), "cpu_s": round(median(cpus), 3)}
     def mapper():
         # What vtkFusionVolumeMapper reports of its last frame (Fusion Volume only).
         if representation.GetPropertyValue("Representation") != "Fusion Volume":
@@ -191,8 +214,9 @@ def time_frames(view, representation, label, args):
     extra.update(mapper())
     step(f"{label}: interactive frame (median of {len(moving)}, camera azimuthing)",
          median(moving), **extra)
-    _, seconds = timed(view.StillRender)
-    step(f"{label}: still frame after the drag", seconds, **mapper())
+    _, seconds, cpu = timed_cpu(view.StillRender)
+    step(f"{label}: still frame after the drag", seconds, cpu_s=round(cpu, 3),
+         huge_pages_mib=huge_pages_mib(), **mapper())
     if args.screenshots:
         simple.SaveScreenshot(os.path.join(args.work, f"clinical_{label.split()[0]}.png"), view,
                               ImageResolution=[512, 512])
@@ -223,6 +247,10 @@ def render_steps(args, fusion, strategy):
 
     display, show = timed(lambda: show_as("Fusion Volume", view))
     display.FusionNumberOfThreads = args.threads
+    if args.interactive_frame_rate is not None:
+        display.FusionInteractiveFrameRate = args.interactive_frame_rate
+    if args.no_coarse_level:
+        display.FusionInteractiveCoarseLevel = 0
     array = display.ColorArrayName[1]
     step(f"Fusion Volume: Show ({strategy}, colours by '{array}')", show)
     _, reset = timed(view.ResetCamera)
@@ -261,6 +289,11 @@ def main():
                         help="interactive frames per representation (0: no render steps)")
     parser.add_argument("--still-frames", type=int, default=4,
                         help="still frames after the first, per representation")
+    parser.add_argument("--interactive-frame-rate", type=float, default=None,
+                        help="Fusion Volume's FusionInteractiveFrameRate (0: the fixed "
+                             "FusionInteractiveImageSampleDistance); default: the property's")
+    parser.add_argument("--no-coarse-level", action="store_true",
+                        help="FusionInteractiveCoarseLevel off")
     parser.add_argument("--screenshots", action="store_true",
                         help="save each representation's last still frame into --work")
     parser.add_argument("--prepare-only", action="store_true",

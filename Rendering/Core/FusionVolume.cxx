@@ -34,7 +34,9 @@ void FusionVolume::reset(const int dims[3])
   this->Scale = { { 1.0, 1.0, 1.0 } };
   this->RangeA = Range{};
   this->RangeB = Range{};
-  // resize, not assign: every channel is overwritten, and re-touching memory is free.
+  // resize, not assign: every channel is overwritten (the weight's pass clears the
+  // padding), and the allocator leaves new voxels uncleared: setChannel's parallel passes
+  // are the first to touch the pages.
   this->Voxels.resize(size_t(dims[0]) * dims[1] * dims[2] * kStride);
   this->MacroRanges.clear();
 }

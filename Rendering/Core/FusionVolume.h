@@ -17,6 +17,7 @@
 #include <new>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ParallelFor.h"
@@ -29,7 +30,8 @@ namespace render
 /// An allocator that backs large buffers with transparent huge pages where the system
 /// offers them (Linux, THP "madvise"): a ray through a 512 x 512 x 300 volume touches two
 /// 4 KiB pages per sample slab otherwise, and the TLB misses cost as much as the samples.
-/// Contents and addresses' alignment to the element are as std::allocator's.
+/// Elements are default-initialised (resize leaves uint16_t uncleared, so the first writer,
+/// a parallel pass, also takes the page faults); addresses are aligned as std::allocator's.
 template <typename T>
 struct HugePageAllocator
 {
@@ -41,6 +43,16 @@ struct HugePageAllocator
   }
   T* allocate(std::size_t n);
   void deallocate(T* p, std::size_t) noexcept { std::free(p); }
+  template <typename U>
+  void construct(U* p) noexcept
+  {
+    ::new (static_cast<void*>(p)) U; // default-initialised: no clearing pass
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args)
+  {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
   template <typename U>
   bool operator==(const HugePageAllocator<U>&) const noexcept
   {
@@ -226,12 +238,18 @@ void FusionVolume::setChannel(Channel channel, const T* values, const Range& giv
   }
   const double scale = range.hi > range.lo ? kMaxCode / (range.hi - range.lo) : 0.0;
   uint16_t* out = this->Voxels.data() + static_cast<int>(channel);
+  // The weight's pass also clears the padding (reset leaves the voxels uncleared).
+  const bool pad = channel == Weight;
   parallelFor(
     0, count,
     [&](int64_t begin, int64_t end, int) {
       for (int64_t i = begin; i < end; ++i)
       {
         out[kStride * i] = code(values[i], range, scale);
+        if (pad)
+        {
+          out[kStride * i + 1] = 0;
+        }
       }
     },
     1 << 16);
