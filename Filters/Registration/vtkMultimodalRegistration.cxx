@@ -374,17 +374,19 @@ private:
   bool FirstIteration = true;
 };
 
+/// One execution's settings, each set from the filter's property in RequestData (the
+/// defaults are the filter's own, in vtkMultimodalRegistration.h).
 struct Settings
 {
-  int initialization = 1;
-  int levels = 3;
-  int iterations = 200;
-  int bins = 50;
-  double samplingFraction = 0.1;
-  int samplingStrategy = 1;
-  int seed = 121212;
-  bool deterministic = true;
-  vtkAlgorithm* filter = nullptr;
+  int initialization;
+  int levels;
+  int iterations;
+  int bins;
+  double samplingFraction; ///< SamplingPercentage / 100
+  int samplingStrategy;
+  int seed;
+  bool deterministic;
+  vtkAlgorithm* filter; ///< for progress and abort
 };
 
 struct Result
@@ -1069,7 +1071,7 @@ void vtkMultimodalRegistration::Solve(vtkImageData* fixedImage,
       return fail(message.str());
     }
 
-    Settings settings;
+    Settings settings{};
     settings.initialization = this->Initialization;
     settings.levels = this->Levels;
     settings.iterations = this->Iterations;
