@@ -81,7 +81,8 @@ public:
   ///@{
   /// Interactive renders (the render window's DesiredUpdateRate above
   /// InteractiveUpdateRateThreshold, as during a mouse drag in ParaView or VTK's
-  /// interactor, or ForceInteractive on) use these instead: a coarser image and longer steps.
+  /// interactor, or ForceInteractive on) use these instead: a coarser image and longer steps
+  /// (InteractiveImageSampleDistance is the finest; InteractiveFrameRate may coarsen it).
   vtkSetClampMacro(InteractiveImageSampleDistance, int, 1, 16);
   vtkGetMacro(InteractiveImageSampleDistance, int);
   vtkSetClampMacro(InteractiveSampleDistanceFactor, double, 1.0, 16.0);

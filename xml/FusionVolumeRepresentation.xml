@@ -114,8 +114,9 @@
         panel_visibility="advanced">
         <IntRangeDomain name="range" min="1" max="16"/>
         <Documentation>One ray per N x N pixels during interactive renders (a mouse drag
-          in the view), default 2, so the view follows the mouse; the still render at
-          the end uses FusionImageSampleDistance.</Documentation>
+          in the view), default 2, so the view follows the mouse; the finest, when
+          FusionInteractiveFrameRate adapts it. The still render at the end uses
+          FusionImageSampleDistance.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="FusionInteractiveSampleDistanceFactor"
         command="SetInteractiveSampleDistanceFactor" number_of_elements="1" default_values="2"
