@@ -358,6 +358,11 @@ def main():
     print(json.dumps({"workload": args.workload, "dimensions": d, "range_cache": cache,
                       "threads": args.threads, "load": os.getloadavg(), "steps": STEPS}),
           flush=True)
+    # ParaView 5.11 can crash at exit with several live render views: delete them first.
+    for view in VIEWS:
+        simple.Delete(view)
+    VIEWS[:] = []
+    return 0
 
 
 if __name__ == "__main__":

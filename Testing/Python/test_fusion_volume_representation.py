@@ -157,7 +157,10 @@ rep.SMProxy.UpdatePropertyInformation()
 check.check(rep.GetPropertyValue("FusionLastRayCastSeconds") > 0.0, "the last ray-cast time is reported")
 
 # Interactive renders: ParaView's InteractiveRender (desired update rate 5) and
-# FusionForceInteractive both cast one ray per 2 x 2 pixels (FusionInteractiveImageSampleDistance).
+# FusionForceInteractive both cast one ray per 2 x 2 pixels (FusionInteractiveImageSampleDistance)
+# when the distance is fixed (FusionInteractiveFrameRate 0; the adaptive distance, which
+# depends on the machine's speed, is tested in C++).
+rep.FusionInteractiveFrameRate = 0
 view.StillRender()
 still = rays()
 view.InteractiveRender()
@@ -173,6 +176,7 @@ check.check(still == still_rays and back == still, "still renders cast every pix
 check.check(abs(interactive - still / 4) < 0.1 * still / 4,
             "ParaView's interactive render casts a quarter of the rays")
 check.check(forced == interactive, "FusionForceInteractive casts as many rays as an interactive render")
+rep.FusionInteractiveFrameRate = 10
 
 # Colouring by another array than A's classifies A with that array's transfer functions:
 # the representation says so.
