@@ -171,6 +171,18 @@ def median(values):
     return ordered[n // 2] if n % 2 else 0.5 * (ordered[n // 2 - 1] + ordered[n // 2])
 
 
+def timed_frames(view, count, degrees, render):
+    """`count` frames by `render`, the camera turned by `degrees` before each: their wall
+    and CPU seconds."""
+    seconds, cpus = [], []
+    for _ in range(count):
+        view.GetActiveCamera().Azimuth(degrees)
+        _, wall, cpu = timed_cpu(render)
+        seconds.append(wall)
+        cpus.append(cpu)
+    return seconds, cpus
+
+
 def time_frames(view, representation, label, args):
     """The first still frame (the GUI's render after Apply: data delivery, the mapper's
     per-volume preparation and the rays), more still frames, then interactive frames while
@@ -182,20 +194,10 @@ def time_frames(view, representation, label, args):
     simple.SetActiveView(view)
     _, first, cpu = timed_cpu(view.StillRender)
     step(f"{label}: first still frame", first, cpu_s=round(cpu, 3))
-    stills, cpus = [], []
-    for _ in range(args.still_frames):
-        view.GetActiveCamera().Azimuth(1.0)
-        _, seconds, cpu = timed_cpu(view.StillRender)
-        stills.append(seconds)
-        cpus.append(cpu)
+    stills, cpus = timed_frames(view, args.still_frames, 1.0, view.StillRender)
     step(f"{label}: still frame (median of {len(stills)})", median(stills),
          min=round(min(stills), 4), max=round(max(stills), 4), cpu_s=round(median(cpus), 3))
-    moving, cpus = [], []
-    for _ in range(args.frames):
-        view.GetActiveCamera().Azimuth(3.0)
-        _, seconds, cpu = timed_cpu(view.InteractiveRender)
-        moving.append(seconds)
-        cpus.append(cpu)
+    moving, cpus = timed_frames(view, args.frames, 3.0, view.InteractiveRender)
     extra = {"min": round(min(moving), 4), "max": round(max(moving), 4),
              "fps": round(1.0 / median(moving), 1), "cpu_s": round(median(cpus), 3)}
     def mapper():
