@@ -172,12 +172,12 @@ def median(values):
 
 
 def timed_frames(view, count, degrees, render):
-    """`count` frames by `render`, the camera turned by `degrees` before each: their wall
-    and CPU seconds."""
+    """`count` frames by the view's method `render`, the camera turned by `degrees` before
+    each: their wall and CPU seconds."""
     seconds, cpus = [], []
     for _ in range(count):
         view.GetActiveCamera().Azimuth(degrees)
-        _, wall, cpu = timed_cpu(render)
+        _, wall, cpu = timed_cpu(getattr(view, render))
         seconds.append(wall)
         cpus.append(cpu)
     return seconds, cpus
@@ -194,10 +194,10 @@ def time_frames(view, representation, label, args):
     simple.SetActiveView(view)
     _, first, cpu = timed_cpu(view.StillRender)
     step(f"{label}: first still frame", first, cpu_s=round(cpu, 3))
-    stills, cpus = timed_frames(view, args.still_frames, 1.0, view.StillRender)
+    stills, cpus = timed_frames(view, args.still_frames, 1.0, "StillRender")
     step(f"{label}: still frame (median of {len(stills)})", median(stills),
          min=round(min(stills), 4), max=round(max(stills), 4), cpu_s=round(median(cpus), 3))
-    moving, cpus = timed_frames(view, args.frames, 3.0, view.InteractiveRender)
+    moving, cpus = timed_frames(view, args.frames, 3.0, "InteractiveRender")
     extra = {"min": round(min(moving), 4), "max": round(max(moving), 4),
              "fps": round(1.0 / median(moving), 1), "cpu_s": round(median(cpus), 3)}
     def mapper():

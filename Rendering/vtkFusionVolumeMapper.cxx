@@ -613,9 +613,10 @@ double vtkFusionVolumeMapper::AdaptedImageSampleDistance()
     impl.InteractiveStep = lo; // the first interactive frame since the volume changed
     return lo;
   }
-  // Rays (and so seconds) scale with 1 / step^2; aim at 80 % of the frame's time, the rest
-  // is the texture and the other props.
-  const double budget = 0.8 / this->InteractiveFrameRate;
+  // Rays (and so seconds) scale with about 1 / step^2; aim at 70 % of the frame's time: the
+  // rest is the texture, the other props and ParaView's own work (15 ms a frame at
+  // 512 x 512 here), and the rays' fixed costs make the scaling fall short of 1 / step^2.
+  const double budget = 0.7 / this->InteractiveFrameRate;
   const double wanted = impl.InteractiveStep * std::sqrt(impl.LastInteractiveSeconds / budget);
   impl.InteractiveStep = std::min(hi, std::max(lo, wanted));
   return impl.InteractiveStep;

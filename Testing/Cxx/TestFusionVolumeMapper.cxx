@@ -391,7 +391,7 @@ TEST(FusionVolumeMapper, InteractiveFramesAdaptAndLeaveStillFramesUnchanged)
 
   // As in a mouse drag: the window asks for more frames a second than the threshold.
   scene.window->SetDesiredUpdateRate(5.0);
-  scene.mapper->SetInteractiveFrameRate(1000.0); // a budget of 0.8 ms no frame here meets
+  scene.mapper->SetInteractiveFrameRate(1000.0); // a budget of 0.7 ms no frame here meets
   const auto first = scene.Shot();
   EXPECT_TRUE(scene.mapper->GetLastInteractive());
   EXPECT_TRUE(scene.mapper->GetLastUsedCoarseLevel());
