@@ -27,8 +27,7 @@ void FusionVolume::reset(const int dims[3])
   if (dims[0] < 2 || dims[1] < 2 || dims[2] < 2)
   {
     throw std::invalid_argument("the fused volume needs at least 2 points along each axis, got " +
-      std::to_string(dims[0]) + " x " + std::to_string(dims[1]) + " x " +
-      std::to_string(dims[2]));
+      std::to_string(dims[0]) + " x " + std::to_string(dims[1]) + " x " + std::to_string(dims[2]));
   }
   this->Dims = { { dims[0], dims[1], dims[2] } };
   this->Scale = { { 1.0, 1.0, 1.0 } };
@@ -63,8 +62,12 @@ inline void rowRange(const uint16_t* row, int x0, int x1, uint16_t* lo, uint16_t
 
 /// Min and max code of each channel over the voxels a trilinear sample in macro cell
 /// (mi, mj, mk) may touch, into out (lo, hi per channel).
-inline void macroCellRange(const uint16_t* voxels, const std::array<int, 3>& dims, int mi, int mj,
-  int mk, uint16_t* out)
+inline void macroCellRange(const uint16_t* voxels,
+  const std::array<int, 3>& dims,
+  int mi,
+  int mj,
+  int mk,
+  uint16_t* out)
 {
   const int nx = dims[0], ny = dims[1], nz = dims[2];
   uint16_t lo[kChannels] = { 65535, 65535, 65535 };
@@ -103,6 +106,35 @@ void macroSlabRanges(const uint16_t* voxels,
       macroCellRange(
         voxels, dims, mi, mj, mk, ranges + 2 * kChannels * ((int64_t(mk) * my + mj) * mx + mi));
     }
+  }
+}
+/// One coarse row: each point trilinear between the fine points around it (x fraction per
+/// point, y and z fractions for the row), rounded; the fourth channel cleared.
+void downsampleRow(const uint16_t* rowBase,
+  int64_t sy,
+  int64_t sz,
+  const std::vector<int>& cellsX,
+  const std::vector<float>& fractionsX,
+  float fy,
+  float fz,
+  int nx,
+  uint16_t* o)
+{
+  for (int i = 0; i < nx; ++i)
+  {
+    const float fx = fractionsX[i];
+    const uint16_t* c000 = rowBase + int64_t(cellsX[i]) * FusionVolume::kStride;
+    for (int c = 0; c < FusionVolume::kChannels; ++c)
+    {
+      auto along = [&](const uint16_t* p)
+      { return float(p[c]) + fx * (float(p[c + FusionVolume::kStride]) - float(p[c])); };
+      const float v00 = along(c000), v10 = along(c000 + sy);
+      const float v01 = along(c000 + sz), v11 = along(c000 + sz + sy);
+      const float v0 = v00 + fy * (v10 - v00), v1 = v01 + fy * (v11 - v01);
+      const float v = v0 + fz * (v1 - v0) + 0.5f;
+      o[FusionVolume::kStride * i + c] = v >= 65535.0f ? uint16_t(65535) : static_cast<uint16_t>(v);
+    }
+    o[FusionVolume::kStride * i + 3] = 0;
   }
 }
 } // namespace
@@ -152,28 +184,12 @@ void FusionVolume::downsample(const FusionVolume& fine)
     {
       for (int64_t k = kb; k < ke; ++k)
       {
-        const float fz = fractions[2][k];
         for (int j = 0; j < ny; ++j)
         {
-          const float fy = fractions[1][j];
           const uint16_t* rowBase = in + cells[2][k] * sz + cells[1][j] * sy;
           uint16_t* o = out + kStride * ((k * ny + j) * int64_t(nx));
-          for (int i = 0; i < nx; ++i)
-          {
-            const float fx = fractions[0][i];
-            const uint16_t* c000 = rowBase + int64_t(cells[0][i]) * kStride;
-            for (int c = 0; c < kChannels; ++c)
-            {
-              auto along = [&](const uint16_t* p)
-              { return float(p[c]) + fx * (float(p[c + kStride]) - float(p[c])); };
-              const float v00 = along(c000), v10 = along(c000 + sy);
-              const float v01 = along(c000 + sz), v11 = along(c000 + sz + sy);
-              const float v0 = v00 + fy * (v10 - v00), v1 = v01 + fy * (v11 - v01);
-              const float v = v0 + fz * (v1 - v0) + 0.5f;
-              o[kStride * i + c] = v >= 65535.0f ? uint16_t(65535) : static_cast<uint16_t>(v);
-            }
-            o[kStride * i + 3] = 0;
-          }
+          downsampleRow(
+            rowBase, sy, sz, cells[0], fractions[0], fractions[1][j], fractions[2][k], nx, o);
         }
       }
     },
@@ -194,8 +210,10 @@ void FusionVolume::buildMacroCells()
   uint16_t* ranges = this->MacroRanges.data();
   // One macro slab (fixed k) per work item: slabs write disjoint entries.
   parallelFor(
-    0, mz,
-    [&](int64_t kb, int64_t ke, int) {
+    0,
+    mz,
+    [&](int64_t kb, int64_t ke, int)
+    {
       for (int64_t mk = kb; mk < ke; ++mk)
       {
         macroSlabRanges(voxels, this->Dims, mx, my, int(mk), ranges);
