@@ -40,8 +40,11 @@ std::string knownNames()
 /// where both models are valid; elsewhere the valid model, or A where neither is (SPEC 1).
 /// (validA && validB) ? chooseB : (!validA && validB) is validB && (!validA || chooseB).
 template <typename ChooseB>
-void decideWhereBothValid(const uint16_t* binsA, const uint16_t* binsB, int64_t count,
-  uint8_t* source, const ChooseB& chooseB)
+void decideWhereBothValid(const uint16_t* binsA,
+  const uint16_t* binsB,
+  int64_t count,
+  uint8_t* source,
+  const ChooseB& chooseB)
 {
   parallelFor(
     0,
@@ -82,7 +85,10 @@ void decideSymmetric(const float* mA,
   int64_t count,
   uint8_t* source)
 {
-  decideWhereBothValid(binsA, binsB, count, source,
+  decideWhereBothValid(binsA,
+    binsB,
+    count,
+    source,
     [mA, mB](int64_t v) -> bool
     {
       const float a = mA[v];
@@ -130,7 +136,10 @@ void decideAsymmetric(const float* mR,
   // r > t <=> r > (largest float <= t); r < t <=> r < (smallest float >= t).
   const float t = More ? floatAtOrBelow(threshold) : -floatAtOrBelow(-threshold);
   const bool referenceIsA = reference == 0;
-  decideWhereBothValid(binsA, binsB, count, source,
+  decideWhereBothValid(binsA,
+    binsB,
+    count,
+    source,
     [mR, t, referenceIsA](int64_t v) -> bool
     {
       const float r = mR[v];
@@ -394,7 +403,11 @@ bool tableFits(const QuantizedModel& a, const QuantizedModel& b, int64_t count, 
   return sa > 0 && sb > 0 && sa + sb <= kMaxTableValues && sa + sb <= count;
 }
 
-void fillTable(const QuantizedModel& m, bool isB, int64_t first, ValueTable& t, int64_t& lo,
+void fillTable(const QuantizedModel& m,
+  bool isB,
+  int64_t first,
+  ValueTable& t,
+  int64_t& lo,
   int64_t& last)
 {
   const UnitScale scale(m);
@@ -436,8 +449,9 @@ inline void storeRedGreen(uint8_t* rgb, uint32_t word, bool last)
   }
   else
   {
-    const uint8_t bytes[3] = { static_cast<uint8_t>(word), static_cast<uint8_t>(word >> 8),
-      static_cast<uint8_t>(word >> 16) };
+    const uint8_t bytes[3] = {
+      static_cast<uint8_t>(word), static_cast<uint8_t>(word >> 8), static_cast<uint8_t>(word >> 16)
+    };
     std::memcpy(rgb, bytes, 3);
   }
 }
@@ -446,9 +460,16 @@ inline void storeRedGreen(uint8_t* rgb, uint32_t word, bool last)
 /// each voxel (a branch-free loop that vectorizes for 8- and 16-bit values, in int32),
 /// then one load of each output per voxel.
 template <bool kMasked, typename TA, typename TB>
-void composeTabulated(const TA* valuesA, const TB* valuesB, const uint16_t* binsA,
-  const uint16_t* binsB, const uint8_t* source, const uint8_t* foreground, int64_t count,
-  const ValueTable& t, float* fused, uint8_t* redGreen)
+void composeTabulated(const TA* valuesA,
+  const TB* valuesB,
+  const uint16_t* binsA,
+  const uint16_t* binsB,
+  const uint8_t* source,
+  const uint8_t* foreground,
+  int64_t count,
+  const ValueTable& t,
+  float* fused,
+  uint8_t* redGreen)
 {
   // int32 index arithmetic is exact when both types have at most 16 bits and |lo| <= 2^30.
   using Wide =
@@ -483,8 +504,8 @@ void composeTabulated(const TA* valuesA, const TB* valuesB, const uint16_t* bins
           const bool fromB = s[v] != 0;
           // Both loaded: no control flow. A background voxel shows A (integers are
           // always finite), normalized and clamped like the foreground.
-          const bool validA = kMasked ? (ba[v] != kInvalidBin) | (inForeground[v] == 0)
-                                      : ba[v] != kInvalidBin;
+          const bool validA =
+            kMasked ? (ba[v] != kInvalidBin) | (inForeground[v] == 0) : ba[v] != kInvalidBin;
           const bool validB = bb[v] != kInvalidBin;
           const bool valid = (fromB & validB) | (!fromB & validA);
           Wide ia = static_cast<Wide>(xa[v]) + biasA;
@@ -518,9 +539,17 @@ void composeTabulated(const TA* valuesA, const TB* valuesB, const uint16_t* bins
 /// Any value types, either output: the chosen model's scale applied to its value, both
 /// selected without a branch.
 template <typename TA, typename TB>
-void composeComputed(const TA* valuesA, const TB* valuesB, const uint16_t* binsA,
-  const uint16_t* binsB, const uint8_t* source, const uint8_t* foreground, int64_t count,
-  const UnitScale& scaleA, const UnitScale& scaleB, float* fused, uint8_t* redGreen)
+void composeComputed(const TA* valuesA,
+  const TB* valuesB,
+  const uint16_t* binsA,
+  const uint16_t* binsB,
+  const uint8_t* source,
+  const uint8_t* foreground,
+  int64_t count,
+  const UnitScale& scaleA,
+  const UnitScale& scaleB,
+  float* fused,
+  uint8_t* redGreen)
 {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   parallelFor(
@@ -596,19 +625,44 @@ void composeFused(const TA* valuesA,
     {
       if (foreground)
       {
-        composeTabulated<true>(valuesA, valuesB, a.bins.data(), b.bins.data(), source,
-          foreground, count, makeTable(a, b), fused, redGreen);
+        composeTabulated<true>(valuesA,
+          valuesB,
+          a.bins.data(),
+          b.bins.data(),
+          source,
+          foreground,
+          count,
+          makeTable(a, b),
+          fused,
+          redGreen);
       }
       else
       {
-        composeTabulated<false>(valuesA, valuesB, a.bins.data(), b.bins.data(), source,
-          nullptr, count, makeTable(a, b), fused, redGreen);
+        composeTabulated<false>(valuesA,
+          valuesB,
+          a.bins.data(),
+          b.bins.data(),
+          source,
+          nullptr,
+          count,
+          makeTable(a, b),
+          fused,
+          redGreen);
       }
       return;
     }
   }
-  composeComputed(valuesA, valuesB, a.bins.data(), b.bins.data(), source, foreground, count,
-    UnitScale(a), UnitScale(b), fused, redGreen);
+  composeComputed(valuesA,
+    valuesB,
+    a.bins.data(),
+    b.bins.data(),
+    source,
+    foreground,
+    count,
+    UnitScale(a),
+    UnitScale(b),
+    fused,
+    redGreen);
 }
 
 #define INFOFUSION_COMPOSE_B(TA, TB)                                                               \

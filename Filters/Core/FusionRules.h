@@ -12,10 +12,27 @@ namespace infofusion
 
 enum class FusionStrategy
 {
-  MCE, NMCE, MMI, NMMI, MER, NMER, MEE, NMEE,
-  CEMTT, CELTT, MIMTT, MILTT, ERMTT, ERLTT, EEMTT, EELTT,
+  MCE,
+  NMCE,
+  MMI,
+  NMMI,
+  MER,
+  NMER,
+  MEE,
+  NMEE,
+  CEMTT,
+  CELTT,
+  MIMTT,
+  MILTT,
+  ERMTT,
+  ERLTT,
+  EEMTT,
+  EELTT,
   // SPEC 11: the specific informations I2 and I3 (A when I_A >= I_B), then AUTO.
-  MI2, NMI2, MI3, NMI3,
+  MI2,
+  NMI2,
+  MI3,
+  NMI3,
   AUTO
 };
 constexpr int kStrategyCount = 21;
@@ -29,7 +46,11 @@ enum class Measure
   SpecificInformation2, // I2 (SPEC 11)
   SpecificInformation3  // I3 (SPEC 11)
 };
-enum class Model : uint8_t { A = 0, B = 1 };
+enum class Model : uint8_t
+{
+  A = 0,
+  B = 1
+};
 
 /// "MCE" ... "EELTT", "MI2" ... "NMI3", "AUTO", exactly the SPEC names. Throws
 /// std::invalid_argument otherwise.
@@ -59,8 +80,12 @@ struct FusionParameters
 /// *MTT/*LTT give O.
 /// Throws std::invalid_argument for models of different sizes, a missing map, a NaN
 /// threshold, or AUTO (which decideAutoSource decides). The voxel count is the models' size.
-void decideSource(const FusionParameters& parameters, const float* measureA,
-  const float* measureB, const QuantizedModel& a, const QuantizedModel& b, uint8_t* source);
+void decideSource(const FusionParameters& parameters,
+  const float* measureA,
+  const float* measureB,
+  const QuantizedModel& a,
+  const QuantizedModel& b,
+  uint8_t* source);
 
 /// Fused = the chosen model's intensity normalized over its own valid range to [0,1]
 /// (0 for a constant model), NaN where the chosen model is not valid. FusedRedGreen is
@@ -73,8 +98,14 @@ void decideSource(const FusionParameters& parameters, const float* measureA,
 /// clamped to [0,1], as Source = A asks; a NaN or inf A stays NaN and black.
 /// Throws std::invalid_argument when count differs from the models' size.
 template <typename TA, typename TB>
-void composeFused(const TA* valuesA, const TB* valuesB, const QuantizedModel& a,
-  const QuantizedModel& b, const uint8_t* source, int64_t count, float* fused,
-  uint8_t* redGreen, const uint8_t* foreground = nullptr);
+void composeFused(const TA* valuesA,
+  const TB* valuesB,
+  const QuantizedModel& a,
+  const QuantizedModel& b,
+  const uint8_t* source,
+  int64_t count,
+  float* fused,
+  uint8_t* redGreen,
+  const uint8_t* foreground = nullptr);
 
 } // namespace infofusion

@@ -23,8 +23,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <limits>
 #include <exception>
+#include <limits>
 #include <string>
 
 vtkStandardNewMacro(vtkInformationFusion);
@@ -32,22 +32,41 @@ vtkStandardNewMacro(vtkInformationFusion);
 namespace
 {
 template <typename TA, typename TB>
-void ComposeTyped(const TA* a, const TB* b, const infofusion::QuantizedModel& modelA,
-  const infofusion::QuantizedModel& modelB, const uint8_t* source, int64_t n, float* fused,
-  uint8_t* redGreen, const uint8_t* foreground)
+void ComposeTyped(const TA* a,
+  const TB* b,
+  const infofusion::QuantizedModel& modelA,
+  const infofusion::QuantizedModel& modelB,
+  const uint8_t* source,
+  int64_t n,
+  float* fused,
+  uint8_t* redGreen,
+  const uint8_t* foreground)
 {
   infofusion::composeFused(a, b, modelA, modelB, source, n, fused, redGreen, foreground);
 }
 
 template <typename TA>
-bool ComposeWithB(const TA* a, vtkDataArray* b, const infofusion::QuantizedModel& modelA,
-  const infofusion::QuantizedModel& modelB, const uint8_t* source, int64_t n, float* fused,
-  uint8_t* redGreen, const uint8_t* foreground)
+bool ComposeWithB(const TA* a,
+  vtkDataArray* b,
+  const infofusion::QuantizedModel& modelA,
+  const infofusion::QuantizedModel& modelB,
+  const uint8_t* source,
+  int64_t n,
+  float* fused,
+  uint8_t* redGreen,
+  const uint8_t* foreground)
 {
   switch (b->GetDataType())
   {
-    vtkTemplateMacro(ComposeTyped(a, static_cast<const VTK_TT*>(b->GetVoidPointer(0)), modelA,
-      modelB, source, n, fused, redGreen, foreground));
+    vtkTemplateMacro(ComposeTyped(a,
+      static_cast<const VTK_TT*>(b->GetVoidPointer(0)),
+      modelA,
+      modelB,
+      source,
+      n,
+      fused,
+      redGreen,
+      foreground));
     default:
       return false;
   }
@@ -163,8 +182,8 @@ int vtkInformationFusion::GhostRadius() const
   }
   const infofusion::Measure measure =
     infofusion::measureOf(infofusion::strategyFromIndex(this->Strategy));
-  const bool higherOrder = measure == infofusion::Measure::EntropyRate ||
-    measure == infofusion::Measure::ErasureEntropy;
+  const bool higherOrder =
+    measure == infofusion::Measure::EntropyRate || measure == infofusion::Measure::ErasureEntropy;
   return higherOrder ? 2 : 0; // CE and MI are per-voxel lookups: no neighbour is read
 }
 
@@ -184,8 +203,9 @@ bool vtkInformationFusion::CheckParameters()
     vtkErrorMacro(<< "ReferenceModel must be 0 (A) or 1 (B), not " << this->ReferenceModel << ".");
     return false;
   }
-  const double collapses[4] = { this->CollapseMinA, this->CollapseMaxA, this->CollapseMinB,
-    this->CollapseMaxB };
+  const double collapses[4] = {
+    this->CollapseMinA, this->CollapseMaxA, this->CollapseMinB, this->CollapseMaxB
+  };
   const char* names[4] = { "CollapseMinA", "CollapseMaxA", "CollapseMinB", "CollapseMaxB" };
   for (int i = 0; i < 4; ++i)
   {
@@ -236,8 +256,9 @@ struct vtkInformationFusion::Execution
   bool OutputNormalized = false;
 };
 
-int vtkInformationFusion::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+int vtkInformationFusion::RequestData(vtkInformation*,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
 {
   vtkImageData* output = vtkImageData::GetData(outputVector, 0);
   if (!this->CheckParameters())
@@ -308,11 +329,13 @@ void vtkInformationFusion::ChooseMeasureMaps(Execution& run)
   this->ChannelMapsWanted = !automatic || all;
 }
 
-bool vtkInformationFusion::PrepareMeasures(
-  vtkInformationVector** inputVector, vtkInformationVector* outputVector, Execution& run)
+bool vtkInformationFusion::PrepareMeasures(vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector,
+  Execution& run)
 {
   this->HigherOrderMapsWanted = run.Measure == infofusion::Measure::ErasureEntropy ? 2 : 1;
-  if (!this->UpdateMeasures(inputVector, outputVector, !run.HigherOrder, run.HigherOrder, run.Inputs))
+  if (!this->UpdateMeasures(
+        inputVector, outputVector, !run.HigherOrder, run.HigherOrder, run.Inputs))
   {
     return false;
   }
@@ -328,8 +351,9 @@ bool vtkInformationFusion::PrepareMeasures(
   {
     std::string error;
     const bool distributed = dist->IsDistributed();
-    bool ok = cache.EnsureSpecificInformationMaps(
-      [this](double p) { this->UpdateProgress(p); }, error, second || !distributed,
+    bool ok = cache.EnsureSpecificInformationMaps([this](double p) { this->UpdateProgress(p); },
+      error,
+      second || !distributed,
       third || !distributed);
     ok = dist->Agree(ok) && ok;
     if (!ok)
@@ -348,18 +372,30 @@ bool vtkInformationFusion::PrepareMeasures(
     const char* Name;
   };
   static const RawMaps maps[] = {
-    { infofusion::Measure::ConditionalEntropy, &vtkFusionMeasureCache::ConditionalEntropyA,
-      &vtkFusionMeasureCache::ConditionalEntropyB, "CE" },
-    { infofusion::Measure::MutualInformation, &vtkFusionMeasureCache::MutualInformationA,
-      &vtkFusionMeasureCache::MutualInformationB, "MI" },
-    { infofusion::Measure::EntropyRate, &vtkFusionMeasureCache::EntropyRateA,
-      &vtkFusionMeasureCache::EntropyRateB, "ER" },
-    { infofusion::Measure::ErasureEntropy, &vtkFusionMeasureCache::ErasureEntropyA,
-      &vtkFusionMeasureCache::ErasureEntropyB, "EE" },
-    { infofusion::Measure::SpecificInformation2, &vtkFusionMeasureCache::SpecificInformation2A,
-      &vtkFusionMeasureCache::SpecificInformation2B, "I2" },
-    { infofusion::Measure::SpecificInformation3, &vtkFusionMeasureCache::SpecificInformation3A,
-      &vtkFusionMeasureCache::SpecificInformation3B, "I3" },
+    { infofusion::Measure::ConditionalEntropy,
+      &vtkFusionMeasureCache::ConditionalEntropyA,
+      &vtkFusionMeasureCache::ConditionalEntropyB,
+      "CE" },
+    { infofusion::Measure::MutualInformation,
+      &vtkFusionMeasureCache::MutualInformationA,
+      &vtkFusionMeasureCache::MutualInformationB,
+      "MI" },
+    { infofusion::Measure::EntropyRate,
+      &vtkFusionMeasureCache::EntropyRateA,
+      &vtkFusionMeasureCache::EntropyRateB,
+      "ER" },
+    { infofusion::Measure::ErasureEntropy,
+      &vtkFusionMeasureCache::ErasureEntropyA,
+      &vtkFusionMeasureCache::ErasureEntropyB,
+      "EE" },
+    { infofusion::Measure::SpecificInformation2,
+      &vtkFusionMeasureCache::SpecificInformation2A,
+      &vtkFusionMeasureCache::SpecificInformation2B,
+      "I2" },
+    { infofusion::Measure::SpecificInformation3,
+      &vtkFusionMeasureCache::SpecificInformation3A,
+      &vtkFusionMeasureCache::SpecificInformation3B,
+      "I3" },
   };
   for (const RawMaps& m : maps)
   {
@@ -412,7 +448,9 @@ void vtkInformationFusion::NormalizeMaps(Execution& run, float* normalizedOut[2]
       collapse[m][0] != this->NormalizedCollapse[m][0] ||
       collapse[m][1] != this->NormalizedCollapse[m][1] || raws[m] != this->NormalizedFrom[m] ||
       raws[m]->GetMTime() != this->NormalizedTime[m];
-    uint64_t flags[4] = { stale ? 1u : 0u, rawChanged ? 1u : 0u, of.valid ? 0u : 1u,
+    uint64_t flags[4] = { stale ? 1u : 0u,
+      rawChanged ? 1u : 0u,
+      of.valid ? 0u : 1u,
       of.valid && of.keyHistogram.empty() ? 1u : 0u };
     const uint64_t ranks = distributed ? static_cast<uint64_t>(dist->processCount()) : 1;
     if (distributed)
@@ -446,7 +484,11 @@ void vtkInformationFusion::NormalizeMaps(Execution& run, float* normalizedOut[2]
       vtkSmartPointer<vtkDataArray> owned = this->ToOwned(raws[m]);
       const auto summary =
         infofusion::summarizeMap(static_cast<const float*>(owned->GetVoidPointer(0)),
-          owned->GetNumberOfTuples(), collapse[m][0], collapse[m][1], dist, &of);
+          owned->GetNumberOfTuples(),
+          collapse[m][0],
+          collapse[m][1],
+          dist,
+          &of);
       owned = nullptr;
       infofusion::applyNormalization(raws[m]->GetPointer(0), n, summary, normalizedOut[m]);
     }
@@ -468,7 +510,8 @@ void vtkInformationFusion::DecideSource(Execution& run, float* const normalized[
   parameters.strategy = run.Strategy;
   parameters.reference = this->ReferenceModel == 1 ? infofusion::Model::B : infofusion::Model::A;
   parameters.threshold = this->AutomaticThreshold
-    ? this->GlobalMeasureOf(static_cast<int>(run.Measure), parameters.reference == infofusion::Model::A)
+    ? this->GlobalMeasureOf(
+        static_cast<int>(run.Measure), parameters.reference == infofusion::Model::A)
     : this->Threshold;
   run.ThresholdUsed = parameters.threshold;
   if (run.Strategy == infofusion::FusionStrategy::AUTO)
@@ -483,12 +526,18 @@ void vtkInformationFusion::DecideSource(Execution& run, float* const normalized[
     return;
   }
   const bool useNormalized = infofusion::isNormalized(run.Strategy);
-  infofusion::decideSource(parameters, useNormalized ? normalized[0] : run.RawA->GetPointer(0),
-    useNormalized ? normalized[1] : run.RawB->GetPointer(0), *run.ModelA, *run.ModelB, source);
+  infofusion::decideSource(parameters,
+    useNormalized ? normalized[0] : run.RawA->GetPointer(0),
+    useNormalized ? normalized[1] : run.RawB->GetPointer(0),
+    *run.ModelA,
+    *run.ModelB,
+    source);
 }
 
-bool vtkInformationFusion::ComposeOutput(
-  const Execution& run, const uint8_t* source, float* fused, uint8_t* redGreen)
+bool vtkInformationFusion::ComposeOutput(const Execution& run,
+  const uint8_t* source,
+  float* fused,
+  uint8_t* redGreen)
 {
   vtkFusionMeasureCache& cache = *this->Cache;
   // SPEC 11: background voxels show A normalized over A's (foreground) range, written by
@@ -509,7 +558,13 @@ bool vtkInformationFusion::ComposeOutput(
   switch (run.OutA->GetDataType())
   {
     vtkTemplateMacro(typed = ComposeWithB(static_cast<const VTK_TT*>(run.OutA->GetVoidPointer(0)),
-                       run.OutB, *run.ModelA, *run.ModelB, source, run.Count, fused, redGreen,
+                       run.OutB,
+                       *run.ModelA,
+                       *run.ModelB,
+                       source,
+                       run.Count,
+                       fused,
+                       redGreen,
                        foreground));
   }
   if (!typed)

@@ -47,9 +47,26 @@ public:
   /// The strategies, in the order of SPEC section 6, then those of SPEC section 11.
   enum Strategies
   {
-    MCE, NMCE, MMI, NMMI, MER, NMER, MEE, NMEE,
-    CEMTT, CELTT, MIMTT, MILTT, ERMTT, ERLTT, EEMTT, EELTT,
-    MI2, NMI2, MI3, NMI3,
+    MCE,
+    NMCE,
+    MMI,
+    NMMI,
+    MER,
+    NMER,
+    MEE,
+    NMEE,
+    CEMTT,
+    CELTT,
+    MIMTT,
+    MILTT,
+    ERMTT,
+    ERLTT,
+    EEMTT,
+    EELTT,
+    MI2,
+    NMI2,
+    MI3,
+    NMI3,
     AUTO
   };
 
@@ -147,7 +164,8 @@ private:
   struct Execution;
   /// which maps are computed and output (OutputMeasureMaps and the strategy);
   void ChooseMeasureMaps(Execution& run);
-  bool PrepareMeasures(vtkInformationVector** inputVector, vtkInformationVector* outputVector,
+  bool PrepareMeasures(vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector,
     Execution& run);
   /// the models and input arrays on the output piece;
   void PrepareOutputModels(Execution& run);
@@ -156,8 +174,10 @@ private:
   /// Source, by AUTO's rule (fitted when the joint histogram changed) or the strategy's;
   void DecideSource(Execution& run, float* const normalized[2], unsigned char* source);
   /// Fused and FusedRedGreen, the background (SPEC 11) included; false for non-numeric input;
-  bool ComposeOutput(
-    const Execution& run, const unsigned char* source, float* fused, unsigned char* redGreen);
+  bool ComposeOutput(const Execution& run,
+    const unsigned char* source,
+    float* fused,
+    unsigned char* redGreen);
   /// the output's point arrays and their cached ranges;
   void AssembleOutput(vtkImageData* output, const Execution& run);
   /// the field data (Strategy, AutoRule, ThresholdUsed, ...) and the unused-Threshold warning.
