@@ -456,9 +456,90 @@ inline void storeRedGreen(uint8_t* rgb, uint32_t word, bool last)
   }
 }
 
+/// What one chunk of composeTabulated saw: the table entries it used, and the Source
+/// values (0/1) as an AND and an OR.
+struct TableUse
+{
+  std::vector<uint8_t> entries;
+  uint8_t sourceAnd = 1, sourceOr = 0;
+};
+
+/// Marks a block's table entries and folds its Source values in (L1-hot: the block was
+/// just read).
+inline void markUse(const int32_t* index, const uint8_t* source, int64_t n, TableUse& use)
+{
+  uint8_t* __restrict entries = use.entries.data();
+  uint8_t all = use.sourceAnd, any = use.sourceOr;
+  for (int64_t k = 0; k < n; ++k)
+  {
+    entries[index[k]] = 1;
+  }
+  for (int64_t k = 0; k < n; ++k)
+  {
+    all &= source[k];
+    any |= source[k];
+  }
+  use.sourceAnd = all;
+  use.sourceOr = any;
+}
+
+/// The outputs' ranges from the entries the chunks used: each entry is one (Fused,
+/// FusedRedGreen) pair of values. Not found when no voxel has a Fused value.
+ComposedRanges rangesFromUse(const ValueTable& t, const std::vector<TableUse>& uses)
+{
+  ComposedRanges r;
+  uint8_t all = 1, any = 0;
+  for (const TableUse& use : uses)
+  {
+    all &= use.sourceAnd;
+    any |= use.sourceOr;
+  }
+  r.source[0] = all;
+  r.source[1] = any;
+  const double inf = std::numeric_limits<double>::infinity();
+  double fused[2] = { inf, -inf }, norm[2] = { inf, -inf };
+  double rgb[3][2] = { { inf, -inf }, { inf, -inf }, { inf, -inf } };
+  for (size_t e = 0; e < t.fused.size(); ++e)
+  {
+    bool used = false;
+    for (const TableUse& use : uses)
+    {
+      used = used || use.entries[e] != 0;
+    }
+    if (!used)
+    {
+      continue;
+    }
+    if (!std::isnan(t.fused[e]))
+    {
+      fused[0] = std::min(fused[0], static_cast<double>(t.fused[e]));
+      fused[1] = std::max(fused[1], static_cast<double>(t.fused[e]));
+    }
+    double squares = 0.0;
+    for (int c = 0; c < 3; ++c)
+    {
+      const double level = static_cast<double>((t.redGreen[e] >> (8 * c)) & 0xffu);
+      rgb[c][0] = std::min(rgb[c][0], level);
+      rgb[c][1] = std::max(rgb[c][1], level);
+      squares += level * level;
+    }
+    norm[0] = std::min(norm[0], std::sqrt(squares));
+    norm[1] = std::max(norm[1], std::sqrt(squares));
+  }
+  r.found = fused[0] <= fused[1];
+  std::copy(fused, fused + 2, r.fused);
+  std::copy(norm, norm + 2, r.redGreenNorm);
+  for (int c = 0; c < 3; ++c)
+  {
+    std::copy(rgb[c], rgb[c] + 2, r.redGreen[c]);
+  }
+  return r;
+}
+
 /// Both outputs from the table, a block of voxels at a time: first the table index of
 /// each voxel (a branch-free loop that vectorizes for 8- and 16-bit values, in int32),
 /// then one load of each output per voxel.
+
 template <bool kMasked, typename TA, typename TB>
 void composeTabulated(const TA* valuesA,
   const TB* valuesB,
@@ -469,7 +550,8 @@ void composeTabulated(const TA* valuesA,
   int64_t count,
   const ValueTable& t,
   float* fused,
-  uint8_t* redGreen)
+  uint8_t* redGreen,
+  std::vector<TableUse>* uses)
 {
   // int32 index arithmetic is exact when both types have at most 16 bits and |lo| <= 2^30.
   using Wide =
@@ -478,8 +560,9 @@ void composeTabulated(const TA* valuesA,
   parallelFor(
     0,
     count,
-    [&](int64_t begin, int64_t end, int)
+    [&](int64_t begin, int64_t end, int chunk)
     {
+      TableUse* use = uses ? &(*uses)[chunk] : nullptr;
       // Locals: the stores cannot alias them, so nothing is reloaded per voxel.
       const TA* __restrict xa = valuesA;
       const TB* __restrict xb = valuesB;
@@ -516,6 +599,10 @@ void composeTabulated(const TA* valuesA,
           ib = (ib > lastB ? lastB : ib) + offsetB;
           const Wide j = valid ? (fromB ? ib : ia) : invalid;
           index[k] = static_cast<int32_t>(j);
+        }
+        if (use)
+        {
+          markUse(index, s + first, n, *use);
         }
         const bool lastBlock = first + n == end;
         const int64_t stores = lastBlock ? n - 1 : n;
@@ -600,8 +687,13 @@ void composeFused(const TA* valuesA,
   int64_t count,
   float* fused,
   uint8_t* redGreen,
-  const uint8_t* foreground)
+  const uint8_t* foreground,
+  ComposedRanges* ranges)
 {
+  if (ranges)
+  {
+    *ranges = ComposedRanges();
+  }
   if (count < 0 || static_cast<size_t>(count) != a.bins.size() ||
     static_cast<size_t>(count) != b.bins.size())
   {
@@ -623,6 +715,16 @@ void composeFused(const TA* valuesA,
     constexpr bool narrow = sizeof(TA) <= 2 && sizeof(TB) <= 2;
     if (fused && redGreen && tableFits(a, b, count, narrow ? 1073741824.0 : 4294967296.0))
     {
+      const ValueTable table = makeTable(a, b);
+      std::vector<TableUse> uses;
+      if (ranges)
+      {
+        uses.resize(static_cast<size_t>(parallelChunkCount(count, kChunk)));
+        for (TableUse& use : uses)
+        {
+          use.entries.assign(table.fused.size(), 0);
+        }
+      }
       if (foreground)
       {
         composeTabulated<true>(valuesA,
@@ -632,9 +734,10 @@ void composeFused(const TA* valuesA,
           source,
           foreground,
           count,
-          makeTable(a, b),
+          table,
           fused,
-          redGreen);
+          redGreen,
+          ranges ? &uses : nullptr);
       }
       else
       {
@@ -645,9 +748,14 @@ void composeFused(const TA* valuesA,
           source,
           nullptr,
           count,
-          makeTable(a, b),
+          table,
           fused,
-          redGreen);
+          redGreen,
+          ranges ? &uses : nullptr);
+      }
+      if (ranges)
+      {
+        *ranges = rangesFromUse(table, uses);
       }
       return;
     }
@@ -674,7 +782,8 @@ void composeFused(const TA* valuesA,
     int64_t,                                                                                       \
     float*,                                                                                        \
     uint8_t*,                                                                                      \
-    const uint8_t*);
+    const uint8_t*,                                                                                \
+    ComposedRanges*);
 #define INFOFUSION_COMPOSE_A(TA)                                                                   \
   INFOFUSION_COMPOSE_B(TA, char)                                                                   \
   INFOFUSION_COMPOSE_B(TA, signed char)                                                            \

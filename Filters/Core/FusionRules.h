@@ -97,6 +97,18 @@ void decideSource(const FusionParameters& parameters,
 /// there a finite A is shown whatever its bin, normalized over A's (foreground) range and
 /// clamped to [0,1], as Source = A asks; a NaN or inf A stays NaN and black.
 /// Throws std::invalid_argument when count differs from the models' size.
+/// The ranges of what composeFused wrote, found on the way (no pass over the outputs of
+/// its own): `found` is false where the composition could not tell them (then measure).
+struct ComposedRanges
+{
+  bool found = false;
+  double fused[2] = { 0, 0 };           ///< over the voxels whose Fused is not NaN
+  double redGreen[3][2] = { { 0, 0 } }; ///< each component's
+  double redGreenNorm[2] = { 0, 0 };    ///< the 3-vectors' L2 norm
+  double source[2] = { 0, 0 };
+};
+
+/// `ranges` (optional): what the outputs hold, when both are written from integer inputs.
 template <typename TA, typename TB>
 void composeFused(const TA* valuesA,
   const TB* valuesB,
@@ -106,6 +118,7 @@ void composeFused(const TA* valuesA,
   int64_t count,
   float* fused,
   uint8_t* redGreen,
-  const uint8_t* foreground = nullptr);
+  const uint8_t* foreground = nullptr,
+  ComposedRanges* ranges = nullptr);
 
 } // namespace infofusion

@@ -40,9 +40,10 @@ void ComposeTyped(const TA* a,
   int64_t n,
   float* fused,
   uint8_t* redGreen,
-  const uint8_t* foreground)
+  const uint8_t* foreground,
+  infofusion::ComposedRanges* ranges)
 {
-  infofusion::composeFused(a, b, modelA, modelB, source, n, fused, redGreen, foreground);
+  infofusion::composeFused(a, b, modelA, modelB, source, n, fused, redGreen, foreground, ranges);
 }
 
 template <typename TA>
@@ -54,7 +55,8 @@ bool ComposeWithB(const TA* a,
   int64_t n,
   float* fused,
   uint8_t* redGreen,
-  const uint8_t* foreground)
+  const uint8_t* foreground,
+  infofusion::ComposedRanges* ranges)
 {
   switch (b->GetDataType())
   {
@@ -66,7 +68,8 @@ bool ComposeWithB(const TA* a,
       n,
       fused,
       redGreen,
-      foreground));
+      foreground,
+      ranges));
     default:
       return false;
   }
@@ -254,6 +257,8 @@ struct vtkInformationFusion::Execution
   bool Normalize = false;
   bool OutputRaw = false;
   bool OutputNormalized = false;
+  // Fused's, Source's and FusedRedGreen's ranges, as the composition found them.
+  infofusion::ComposedRanges Composed;
 };
 
 int vtkInformationFusion::RequestData(vtkInformation*,
@@ -534,7 +539,7 @@ void vtkInformationFusion::DecideSource(Execution& run, float* const normalized[
     source);
 }
 
-bool vtkInformationFusion::ComposeOutput(const Execution& run,
+bool vtkInformationFusion::ComposeOutput(Execution& run,
   const uint8_t* source,
   float* fused,
   uint8_t* redGreen)
@@ -555,6 +560,7 @@ bool vtkInformationFusion::ComposeOutput(const Execution& run,
     }
   }
   bool typed = false;
+  const bool rangeCache = vtkFusionOutput::RangeCachingEnabled();
   switch (run.OutA->GetDataType())
   {
     vtkTemplateMacro(typed = ComposeWithB(static_cast<const VTK_TT*>(run.OutA->GetVoidPointer(0)),
@@ -565,7 +571,8 @@ bool vtkInformationFusion::ComposeOutput(const Execution& run,
                        run.Count,
                        fused,
                        redGreen,
-                       foreground));
+                       foreground,
+                       rangeCache ? &run.Composed : nullptr));
   }
   if (!typed)
   {
@@ -595,9 +602,7 @@ void vtkInformationFusion::AssembleOutput(vtkImageData* output, const Execution&
   // Every output array carries its ranges, so that ParaView's data information costs no
   // pass: the arrays written here are measured; the measure maps and the inputs keep theirs
   // while unchanged (CacheMissingRanges).
-  vtkFusionOutput::CacheRanges(this->Fused);
-  vtkFusionOutput::CacheRanges(this->Source);
-  vtkFusionOutput::CacheRanges(this->FusedRedGreen);
+  this->CacheComposedRanges(run.Composed);
   vtkFloatArray* normalizedMaps[2] = { this->NormalizedA, this->NormalizedB };
   for (int m = 0; run.Normalize && m < 2; ++m)
   {
@@ -608,6 +613,30 @@ void vtkInformationFusion::AssembleOutput(vtkImageData* output, const Execution&
     }
   }
   vtkFusionOutput::CacheMissingRanges(pd);
+}
+
+void vtkInformationFusion::CacheComposedRanges(const infofusion::ComposedRanges& composed)
+{
+  if (!composed.found || !vtkFusionOutput::RangeCachingEnabled())
+  {
+    // Measured instead (or, with the cache off, left to VTK).
+    vtkFusionOutput::CacheRanges(this->Fused);
+    vtkFusionOutput::CacheRanges(this->Source);
+    vtkFusionOutput::CacheRanges(this->FusedRedGreen);
+    return;
+  }
+  // Fused holds no infinity (its values are in [0, 1], or NaN), Source and FusedRedGreen
+  // are integers: their finite ranges are their ranges.
+  vtkFusionOutput::SetCachedRanges(this->Fused, composed.fused, composed.fused);
+  vtkFusionOutput::SetCachedRanges(this->Source, composed.source, composed.source);
+  double rgb[6];
+  for (int c = 0; c < 3; ++c)
+  {
+    rgb[2 * c] = composed.redGreen[c][0];
+    rgb[2 * c + 1] = composed.redGreen[c][1];
+  }
+  vtkFusionOutput::SetCachedRanges(
+    this->FusedRedGreen, rgb, rgb, composed.redGreenNorm, composed.redGreenNorm);
 }
 
 void vtkInformationFusion::WriteFieldData(vtkFieldData* fd, const Execution& run)

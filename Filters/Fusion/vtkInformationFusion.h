@@ -34,6 +34,7 @@ class vtkImageData;
 namespace infofusion
 {
 struct AutoFusionRule;
+struct ComposedRanges;
 }
 class vtkUnsignedCharArray;
 
@@ -174,12 +175,15 @@ private:
   /// Source, by AUTO's rule (fitted when the joint histogram changed) or the strategy's;
   void DecideSource(Execution& run, float* const normalized[2], unsigned char* source);
   /// Fused and FusedRedGreen, the background (SPEC 11) included; false for non-numeric input;
-  bool ComposeOutput(const Execution& run,
+  bool ComposeOutput(Execution& run,
     const unsigned char* source,
     float* fused,
     unsigned char* redGreen);
   /// the output's point arrays and their cached ranges;
   void AssembleOutput(vtkImageData* output, const Execution& run);
+  /// Fused's, Source's and FusedRedGreen's ranges into their information, as the
+  /// composition found them (measured where it could not tell);
+  void CacheComposedRanges(const infofusion::ComposedRanges& composed);
   /// the field data (Strategy, AutoRule, ThresholdUsed, ...) and the unused-Threshold warning.
   void WriteFieldData(vtkFieldData* fieldData, const Execution& run);
 

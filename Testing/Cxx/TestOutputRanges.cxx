@@ -521,6 +521,53 @@ TEST(OutputRanges, FusionOfNonFiniteInputs)
   ExpectEveryPointArray(fusion->GetOutput(), "non-finite fusion, default maps", 5);
 }
 
+namespace
+{
+/// uint8: a bright ball on a zero background (so the automatic foreground leaves the
+/// background out), with a ramp inside.
+vtkSmartPointer<vtkImageData> ByteBallVolume(int n, const char* name)
+{
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(n, n, n);
+  image->SetSpacing(1.1, 0.9, 1.05);
+  image->SetOrigin(-0.5, 0.25, 0.0);
+  vtkNew<vtkUnsignedCharArray> values;
+  values->SetName(name);
+  values->SetNumberOfValues(static_cast<vtkIdType>(n) * n * n);
+  const double c = 0.5 * (n - 1);
+  for (vtkIdType i = 0; i < values->GetNumberOfValues(); ++i)
+  {
+    const double x = static_cast<double>(i % n) - c, y = static_cast<double>((i / n) % n) - c,
+                 z = static_cast<double>(i / (static_cast<vtkIdType>(n) * n)) - c;
+    const bool inside = x * x + y * y + z * z < 0.16 * n * n;
+    values->SetValue(i, inside ? static_cast<unsigned char>(60 + (i * 7) % 180) : 0);
+  }
+  image->GetPointData()->SetScalars(values);
+  return image;
+}
+} // namespace
+
+TEST(OutputRanges, FusionOfIntegerInputsRangesFromTheComposition)
+{
+  // Integer models take the composition's table path, which finds Fused's, Source's and
+  // FusedRedGreen's ranges itself: they must equal VTK's, with and without a background.
+  InputPair inputs(ByteBallVolume(26, "a"), ShortVolume(26, "b"));
+  for (const char* strategy : { "AUTO", "MCE", "NMER", "MILTT" })
+  {
+    for (int foreground :
+      { vtkTwoModelAlgorithm::ForegroundAutomatic, vtkTwoModelAlgorithm::ForegroundAll })
+    {
+      auto fusion = ConnectedTo<vtkInformationFusion>(inputs);
+      fusion->SetStrategyName(strategy);
+      fusion->SetForeground(foreground);
+      fusion->SetNumberOfThreads(2);
+      fusion->Update();
+      ExpectEveryPointArray(fusion->GetOutput(),
+        std::string("integer fusion ") + strategy + (foreground ? ", automatic" : ", all"), 5);
+    }
+  }
+}
+
 TEST(OutputRanges, MeasuresAndQuantization)
 {
   InputPair inputs(NonFiniteVolume(20, 0.0, "a"), ShortVolume(20, "b"));
