@@ -10,31 +10,16 @@
 namespace infofusion
 {
 
+// clang-format off: one line per family of SPEC 6 and 11
 enum class FusionStrategy
 {
-  MCE,
-  NMCE,
-  MMI,
-  NMMI,
-  MER,
-  NMER,
-  MEE,
-  NMEE,
-  CEMTT,
-  CELTT,
-  MIMTT,
-  MILTT,
-  ERMTT,
-  ERLTT,
-  EEMTT,
-  EELTT,
+  MCE, NMCE, MMI, NMMI, MER, NMER, MEE, NMEE,
+  CEMTT, CELTT, MIMTT, MILTT, ERMTT, ERLTT, EEMTT, EELTT,
   // SPEC 11: the specific informations I2 and I3 (A when I_A >= I_B), then AUTO.
-  MI2,
-  NMI2,
-  MI3,
-  NMI3,
+  MI2, NMI2, MI3, NMI3,
   AUTO
 };
+// clang-format on
 constexpr int kStrategyCount = 21;
 
 enum class Measure
@@ -109,16 +94,11 @@ struct ComposedRanges
 };
 
 /// `ranges` (optional): what the outputs hold, when both are written from integer inputs.
+// clang-format off
 template <typename TA, typename TB>
-void composeFused(const TA* valuesA,
-  const TB* valuesB,
-  const QuantizedModel& a,
-  const QuantizedModel& b,
-  const uint8_t* source,
-  int64_t count,
-  float* fused,
-  uint8_t* redGreen,
-  const uint8_t* foreground = nullptr,
-  ComposedRanges* ranges = nullptr);
+void composeFused(const TA* valuesA, const TB* valuesB, const QuantizedModel& a,
+  const QuantizedModel& b, const uint8_t* source, int64_t count, float* fused,
+  uint8_t* redGreen, const uint8_t* foreground = nullptr, ComposedRanges* ranges = nullptr);
+// clang-format on
 
 } // namespace infofusion

@@ -376,32 +376,22 @@ bool vtkInformationFusion::PrepareMeasures(vtkInformationVector** inputVector,
     vtkSmartPointer<vtkFloatArray> vtkFusionMeasureCache::*B;
     const char* Name;
   };
+  // clang-format off: one row per measure
   static const RawMaps maps[] = {
-    { infofusion::Measure::ConditionalEntropy,
-      &vtkFusionMeasureCache::ConditionalEntropyA,
-      &vtkFusionMeasureCache::ConditionalEntropyB,
-      "CE" },
-    { infofusion::Measure::MutualInformation,
-      &vtkFusionMeasureCache::MutualInformationA,
-      &vtkFusionMeasureCache::MutualInformationB,
-      "MI" },
-    { infofusion::Measure::EntropyRate,
-      &vtkFusionMeasureCache::EntropyRateA,
-      &vtkFusionMeasureCache::EntropyRateB,
-      "ER" },
-    { infofusion::Measure::ErasureEntropy,
-      &vtkFusionMeasureCache::ErasureEntropyA,
-      &vtkFusionMeasureCache::ErasureEntropyB,
-      "EE" },
-    { infofusion::Measure::SpecificInformation2,
-      &vtkFusionMeasureCache::SpecificInformation2A,
-      &vtkFusionMeasureCache::SpecificInformation2B,
-      "I2" },
-    { infofusion::Measure::SpecificInformation3,
-      &vtkFusionMeasureCache::SpecificInformation3A,
-      &vtkFusionMeasureCache::SpecificInformation3B,
-      "I3" },
+    { infofusion::Measure::ConditionalEntropy, &vtkFusionMeasureCache::ConditionalEntropyA,
+      &vtkFusionMeasureCache::ConditionalEntropyB, "CE" },
+    { infofusion::Measure::MutualInformation, &vtkFusionMeasureCache::MutualInformationA,
+      &vtkFusionMeasureCache::MutualInformationB, "MI" },
+    { infofusion::Measure::EntropyRate, &vtkFusionMeasureCache::EntropyRateA,
+      &vtkFusionMeasureCache::EntropyRateB, "ER" },
+    { infofusion::Measure::ErasureEntropy, &vtkFusionMeasureCache::ErasureEntropyA,
+      &vtkFusionMeasureCache::ErasureEntropyB, "EE" },
+    { infofusion::Measure::SpecificInformation2, &vtkFusionMeasureCache::SpecificInformation2A,
+      &vtkFusionMeasureCache::SpecificInformation2B, "I2" },
+    { infofusion::Measure::SpecificInformation3, &vtkFusionMeasureCache::SpecificInformation3A,
+      &vtkFusionMeasureCache::SpecificInformation3B, "I3" },
   };
+  // clang-format on
   for (const RawMaps& m : maps)
   {
     if (m.Measure == run.Measure)

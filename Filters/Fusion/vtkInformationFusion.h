@@ -46,30 +46,15 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /// The strategies, in the order of SPEC section 6, then those of SPEC section 11.
+  // clang-format off: one line per family of SPEC 6 and 11
   enum Strategies
   {
-    MCE,
-    NMCE,
-    MMI,
-    NMMI,
-    MER,
-    NMER,
-    MEE,
-    NMEE,
-    CEMTT,
-    CELTT,
-    MIMTT,
-    MILTT,
-    ERMTT,
-    ERLTT,
-    EEMTT,
-    EELTT,
-    MI2,
-    NMI2,
-    MI3,
-    NMI3,
+    MCE, NMCE, MMI, NMMI, MER, NMER, MEE, NMEE,
+    CEMTT, CELTT, MIMTT, MILTT, ERMTT, ERLTT, EEMTT, EELTT,
+    MI2, NMI2, MI3, NMI3,
     AUTO
   };
+  // clang-format on
 
   ///@{
   /// The fusion strategy (default AUTO, SPEC 11: no parameter). Out-of-range values are
