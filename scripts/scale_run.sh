@@ -16,4 +16,7 @@ INFOFUSION_NUM_THREADS=1 timeout 3000 mpiexec --allow-run-as-root --oversubscrib
   pvbatch --symmetric "$root/Benchmarks/scale_nmer.py" --plugin "$plugin" \
   --dimensions ${dims[*]} 2>&1 | tee "$log" | grep '^\[scale\]'
 echo "[scale] wall $(( $(date +%s) - start )) s for the whole mpiexec run"
-[ "$(grep -c 'Fused present' "$log")" -eq 2 ] || { echo "[scale] a rank did not finish"; exit 1; }
+# Count occurrences, not lines: the two ranks share one pipe, and their lines can interleave
+# into one (a CI run printed both ranks' reports on a single line).
+finished=$(grep -o 'Fused present' "$log" | wc -l)
+[ "$finished" -eq 2 ] || { echo "[scale] $finished of 2 ranks finished"; exit 1; }
