@@ -140,33 +140,50 @@ private:
   detail::RowRuns runs_;
 };
 
-/// Every block whose first voxel (lowest index) lies in the box, along x, y and z.
+/// Every block whose first voxel (lowest index) lies in the box, along x, y and z, looked
+/// for only where its three rows' spans overlap (elsewhere every block has kNoKey).
 void countBox(const uint16_t* bins,
   const GridShape& shape,
+  const detail::RowSpans& spans,
   const CountRegion& box,
   std::vector<TripleTable>& parts)
 {
   const int64_t nx = shape.nx, ny = shape.ny, nz = shape.nz;
   const int64_t plane = nx * ny;
-  const int64_t width = box.x1 - box.x0;
-  const int64_t widthX = std::min(box.x1, nx - 2) - box.x0; // blocks along x that fit
+  const int64_t endX = std::min(box.x1, nx - 2); // blocks along x that fit start before it
   RunCounter alongX(parts), alongY(parts), alongZ(parts);
+  // The blocks starting in [begin, end) of the box's row, where they may be valid.
+  auto count = [&](
+                 RunCounter& counter, const uint16_t* row, int64_t step, int64_t begin, int64_t end)
+  {
+    begin = std::max(begin, box.x0);
+    if (end > begin)
+    {
+      counter.row(row + begin, row + begin + step, row + begin + 2 * step, end - begin);
+    }
+  };
   for (int64_t z = box.z0; z < box.z1; ++z)
   {
     for (int64_t y = box.y0; y < box.y1; ++y)
     {
-      const uint16_t* row = bins + shape.index(box.x0, y, z);
-      if (widthX > 0)
+      const detail::Span s = spans.at(y, z);
+      if (s.empty())
       {
-        alongX.row(row, row + 1, row + 2, widthX);
+        continue; // every block starting in this row has an invalid voxel
       }
-      if (y + 2 < ny && width > 0)
+      const uint16_t* row = bins + shape.index(0, y, z);
+      count(alongX, row, 1, s.begin, std::min(endX, s.end - 2));
+      if (y + 2 < ny)
       {
-        alongY.row(row, row + nx, row + 2 * nx, width);
+        const detail::Span i =
+          detail::intersect(s, detail::intersect(spans.at(y + 1, z), spans.at(y + 2, z)));
+        count(alongY, row, nx, i.begin, std::min(box.x1, i.end));
       }
-      if (z + 2 < nz && width > 0)
+      if (z + 2 < nz)
       {
-        alongZ.row(row, row + plane, row + 2 * plane, width);
+        const detail::Span i =
+          detail::intersect(s, detail::intersect(spans.at(y, z + 1), spans.at(y, z + 2)));
+        count(alongZ, row, plane, i.begin, std::min(box.x1, i.end));
       }
     }
   }
@@ -422,8 +439,10 @@ void checkRegion(const CountRegion& region, const GridShape& shape)
 
 /// Stage 1: each thread counts the blocks starting in its box into its own partitioned
 /// table (one partition a box).
-std::vector<std::vector<TripleTable>> countBoxes(
-  const uint16_t* bins, const GridShape& shape, const std::vector<CountRegion>& boxes)
+std::vector<std::vector<TripleTable>> countBoxes(const uint16_t* bins,
+  const GridShape& shape,
+  const detail::RowSpans& spans,
+  const std::vector<CountRegion>& boxes)
 {
   const uint32_t partitions = static_cast<uint32_t>(boxes.size());
   std::vector<std::vector<TripleTable>> local(boxes.size());
@@ -439,7 +458,7 @@ std::vector<std::vector<TripleTable>> countBoxes(
         {
           local[c].emplace_back(8);
         }
-        countBox(bins, shape, boxes[c], local[c]);
+        countBox(bins, shape, spans, boxes[c], local[c]);
       }
     },
     1);
@@ -763,7 +782,11 @@ void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape,
   // 1 and 2: the blocks counted by box, then merged partition by partition.
   const std::vector<CountRegion> boxes = splitRegion(region, threadCount());
   t->partitions = static_cast<uint32_t>(boxes.size());
-  std::vector<std::vector<TripleTable>> local = countBoxes(model.bins.data(), shape, boxes);
+  std::vector<std::vector<TripleTable>> local;
+  {
+    const detail::RowSpans spans(model.bins.data(), shape);
+    local = countBoxes(model.bins.data(), shape, spans, boxes);
+  }
   std::vector<TripleTable> counts = mergeBoxes(local, t->partitions);
   if (isDistributed(reduction))
   {

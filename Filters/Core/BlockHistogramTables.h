@@ -31,6 +31,7 @@
 /// readings.)
 #include "BlockHistogram.h"
 #include "GridShape.h"
+#include "ParallelFor.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -638,6 +639,107 @@ inline std::vector<Box> splitBoxes(const GridShape& shape, int threads)
   }
   return boxes;
 }
+
+/// A half-open range [begin, end) of x in a row of voxels; empty when end <= begin.
+struct Span
+{
+  int64_t begin = 0;
+  int64_t end = 0;
+  bool empty() const { return end <= begin; }
+};
+
+inline Span intersect(const Span& a, const Span& b)
+{
+  const Span s{ std::max(a.begin, b.begin), std::min(a.end, b.end) };
+  return s.empty() ? Span{} : s;
+}
+
+/// The smallest span holding both (an empty span adds nothing).
+inline Span hull(const Span& a, const Span& b)
+{
+  if (a.empty())
+  {
+    return b;
+  }
+  if (b.empty())
+  {
+    return a;
+  }
+  return Span{ std::min(a.begin, b.begin), std::max(a.end, b.end) };
+}
+
+/// For every row of x voxels, the span from its first to its last voxel with a valid bin
+/// (<= kBinMask, the test RowRuns::split makes). A block with a voxel outside its rows'
+/// spans has kNoKey, so the count and map passes look only inside them: on a clinical
+/// volume most rows lie wholly in the background. The passes see the same runs of valid
+/// keys as over whole rows, so every table and map is the same, bit for bit.
+class RowSpans
+{
+public:
+  RowSpans(const uint16_t* bins, const GridShape& shape)
+    : nx_(shape.nx)
+    , ny_(shape.ny)
+    , nz_(shape.nz)
+    , spans_(static_cast<size_t>(shape.ny * shape.nz))
+  {
+    parallelFor(
+      0,
+      ny_ * nz_,
+      [&](int64_t b, int64_t e, int)
+      {
+        for (int64_t r = b; r < e; ++r)
+        {
+          spans_[static_cast<size_t>(r)] = spanOf(bins + r * nx_);
+        }
+      },
+      256);
+  }
+
+  /// The span of row (y, z); empty outside the grid.
+  Span at(int64_t y, int64_t z) const
+  {
+    if (y < 0 || z < 0 || y >= ny_ || z >= nz_)
+    {
+      return Span{};
+    }
+    return spans_[static_cast<size_t>(z * ny_ + y)];
+  }
+
+private:
+  Span spanOf(const uint16_t* row) const
+  {
+    const int64_t nx = nx_;
+    int64_t first = 0;
+#if defined(__SSE2__) && (defined(__GNUC__) || defined(__clang__))
+    // Eight voxels a step, until one has a valid bin (high nibble 0).
+    const __m128i highNibble = _mm_set1_epi16(static_cast<short>(0xF000));
+    const __m128i zero = _mm_setzero_si128();
+    for (; first + 8 <= nx; first += 8)
+    {
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + first));
+      const int valid = _mm_movemask_epi8(_mm_cmpeq_epi16(_mm_and_si128(v, highNibble), zero));
+      if (valid != 0)
+      {
+        first += __builtin_ctz(static_cast<unsigned>(valid)) / 2;
+        break;
+      }
+    }
+#endif
+    while (first < nx && row[first] > kBinMask)
+    {
+      ++first;
+    }
+    int64_t end = nx;
+    while (end > first && row[end - 1] > kBinMask)
+    {
+      --end;
+    }
+    return first < end ? Span{ first, end } : Span{};
+  }
+
+  int64_t nx_, ny_, nz_;
+  std::vector<Span> spans_;
+};
 
 } // namespace detail
 

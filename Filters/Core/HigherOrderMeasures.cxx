@@ -218,12 +218,21 @@ float erasureEntropyAt(const RowTerms& t, int64_t x)
 /// buffers: its EE term for the next plane (2 planes kept) and its ER end term for the one
 /// after (3 planes kept), NaN where no block fits. A box recomputes the 2 planes before
 /// its start.
+///
+/// Only the rows' spans of valid voxels are worked (detail::RowSpans): a voxel outside its
+/// row's span is invalid, so no block fits it (NaN), and a block with a voxel outside its
+/// rows' spans does not fit. Each buffer row is written over the hull of the spans of the
+/// rows that read it, so every value read is the one a whole-row pass would have left.
 template <bool OuterIsZ>
 class BoxMapper
 {
 public:
-  BoxMapper(const BlockHistogram::Tables& tables, const uint16_t* bins, const GridShape& shape)
+  BoxMapper(const BlockHistogram::Tables& tables,
+    const uint16_t* bins,
+    const GridShape& shape,
+    const detail::RowSpans& spans)
     : bins_(bins)
+    , spans_(spans)
     , nx_(shape.nx)
     , stepA_(OuterIsZ ? shape.nx * shape.ny : shape.nx)
     , stepB_(OuterIsZ ? shape.nx : shape.nx * shape.ny)
@@ -277,11 +286,8 @@ private:
     const int64_t nx = nx_;
     fillRing(b, a);
     const int64_t voxel0 = a * stepA_ + b * stepB_;
-    const uint16_t* row = bins_ + voxel0;
-    if (nx >= 3)
-    {
-      lookX_.row(row, row + 1, row + 2, nx - 2, xRow_.data() + 2);
-    }
+    const detail::Span span = spanOf(a, b);
+    fillX(bins_ + voxel0, span);
     RowTerms t;
     t.xb = xRow_.data();
     t.re = ringStart(b - 2);
@@ -292,7 +298,16 @@ private:
     t.pc = blocksAlongA_ ? pendingEE_.data() + modulo(a - 1, 2) * pendingPlane_ + b * nx
                          : noPending_.data();
     t.ps = lookUpA(a, b);
-    for (int64_t x = 0; x < nx; ++x)
+    constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
+    for (float* map : { erMap, eeMap })
+    {
+      if (map)
+      {
+        std::fill(map + voxel0, map + voxel0 + span.begin, kNaNf);
+        std::fill(map + voxel0 + span.end, map + voxel0 + nx, kNaNf);
+      }
+    }
+    for (int64_t x = span.begin; x < span.end; ++x)
     {
       if (erMap)
       {
@@ -309,7 +324,61 @@ private:
     }
   }
 
-  /// The A blocks starting at plane s, row b (none where they do not fit).
+  /// The valid span of row b of plane a (empty outside the grid).
+  detail::Span spanOf(int64_t a, int64_t b) const
+  {
+    return OuterIsZ ? spans_.at(b, a) : spans_.at(a, b);
+  }
+
+  /// The blocks of `row` starting at x - 2 into xRow_[x], for the x its voxels in `span`
+  /// read (xRow_[span.begin, span.end + 2)); those with a voxel outside the span do not fit.
+  void fillX(const uint16_t* row, const detail::Span& span)
+  {
+    if (span.empty())
+    {
+      return;
+    }
+    BlockTerms* xb = xRow_.data();
+    const int64_t blocks = span.end - 2 - span.begin; // starting in [begin, end - 2)
+    if (blocks > 0)
+    {
+      const int64_t x0 = span.begin;
+      lookX_.row(row + x0, row + x0 + 1, row + x0 + 2, blocks, xb + x0 + 2);
+      xb[x0] = xb[x0 + 1] = kNoBlock;
+      xb[span.end] = xb[span.end + 1] = kNoBlock;
+    }
+    else
+    {
+      std::fill(xb + span.begin, xb + span.end + 2, kNoBlock);
+    }
+  }
+
+  /// The blocks (p[x], p[x + step], p[x + 2 step]) of three rows with spans s0, s1, s2 into
+  /// out[x], over the hull of the spans (the voxels that may read them): looked up where
+  /// the three spans overlap, kNoBlock elsewhere.
+  void blocksOver(TermLookup& look,
+    const uint16_t* p,
+    int64_t step,
+    const detail::Span& s0,
+    const detail::Span& s1,
+    const detail::Span& s2,
+    BlockTerms* out)
+  {
+    const detail::Span h = detail::hull(s0, detail::hull(s1, s2));
+    const detail::Span i = detail::intersect(s0, detail::intersect(s1, s2));
+    if (i.empty())
+    {
+      std::fill(out + h.begin, out + h.end, kNoBlock);
+      return;
+    }
+    std::fill(out + h.begin, out + i.begin, kNoBlock);
+    look.row(
+      p + i.begin, p + i.begin + step, p + i.begin + 2 * step, i.end - i.begin, out + i.begin);
+    std::fill(out + i.end, out + h.end, kNoBlock);
+  }
+
+  /// The A blocks starting at plane s, row b (none where they do not fit), over the spans
+  /// of rows s to s + 2 (the rows they give terms to).
   const BlockTerms* lookUpA(int64_t s, int64_t b)
   {
     if (s < 0 || s + 2 >= nA_)
@@ -317,16 +386,18 @@ private:
       return none_.data();
     }
     const uint16_t* p = bins_ + s * stepA_ + b * stepB_;
-    lookA_.row(p, p + stepA_, p + 2 * stepA_, nx_, aRow_.data());
+    blocksOver(lookA_, p, stepA_, spanOf(s, b), spanOf(s + 1, b), spanOf(s + 2, b), aRow_.data());
     return aRow_.data();
   }
 
-  /// Keeps what the A blocks starting at plane s give later planes.
+  /// Keeps what the A blocks starting at plane s give later planes, over the spans of the
+  /// rows that read it (b of planes s + 1 and s + 2).
   void keepA(int64_t s, int64_t b, const BlockTerms* blocks)
   {
     double* ee = pendingEE_.data() + modulo(s, 2) * pendingPlane_ + b * nx_;
     double* er = pendingER_.data() + modulo(s, 3) * pendingPlane_ + b * nx_;
-    for (int64_t x = 0; x < nx_; ++x)
+    const detail::Span h = detail::hull(spanOf(s + 1, b), spanOf(s + 2, b));
+    for (int64_t x = h.begin; x < h.end; ++x)
     {
       const bool fits = blocks[x].w > 0.0;
       ee[x] = fits ? blocks[x].ee : kNaN;
@@ -339,18 +410,26 @@ private:
     return (s >= 0 && s + 2 < nB_) ? ringB_.data() + (s % 3) * nx_ : none_.data();
   }
 
-  /// The B blocks starting at row s of plane a, into the ring.
+  /// The B blocks starting at row s of plane a, into the ring, over the spans of rows s to
+  /// s + 2 (the rows that read them).
   void fillRing(int64_t s, int64_t a)
   {
     if (s >= 0 && s + 2 < nB_)
     {
       const uint16_t* p = bins_ + a * stepA_ + s * stepB_;
-      lookB_.row(p, p + stepB_, p + 2 * stepB_, nx_, ringB_.data() + (s % 3) * nx_);
+      blocksOver(lookB_,
+        p,
+        stepB_,
+        spanOf(a, s),
+        spanOf(a, s + 1),
+        spanOf(a, s + 2),
+        ringB_.data() + (s % 3) * nx_);
     }
   }
 
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   const uint16_t* bins_;
+  const detail::RowSpans& spans_;
   const int64_t nx_;
   const int64_t stepA_;
   const int64_t stepB_;
@@ -369,18 +448,20 @@ template <bool OuterIsZ>
 void mapBox(const BlockHistogram::Tables& tables,
   const uint16_t* bins,
   const GridShape& shape,
+  const detail::RowSpans& spans,
   int64_t a0,
   int64_t a1,
   float* erMap,
   float* eeMap)
 {
-  BoxMapper<OuterIsZ>(tables, bins, shape).map(a0, a1, erMap, eeMap);
+  BoxMapper<OuterIsZ>(tables, bins, shape, spans).map(a0, a1, erMap, eeMap);
 }
 
 /// One box of the thread split, mapped along its outer axis.
 void mapOneBox(const BlockHistogram::Tables& tables,
   const uint16_t* bins,
   const GridShape& shape,
+  const detail::RowSpans& spans,
   const Box& box,
   bool outerIsZ,
   float* erMap,
@@ -388,11 +469,11 @@ void mapOneBox(const BlockHistogram::Tables& tables,
 {
   if (outerIsZ)
   {
-    mapBox<true>(tables, bins, shape, box.z0, box.z1, erMap, eeMap);
+    mapBox<true>(tables, bins, shape, spans, box.z0, box.z1, erMap, eeMap);
   }
   else
   {
-    mapBox<false>(tables, bins, shape, box.y0, box.y1, erMap, eeMap);
+    mapBox<false>(tables, bins, shape, spans, box.y0, box.y1, erMap, eeMap);
   }
 }
 
@@ -406,6 +487,7 @@ void mapBoxes(const BlockHistogram::Tables& tables,
   // splitBoxes cuts along the longer of y and z: that is the outer axis of every box.
   const std::vector<Box> boxes = detail::splitBoxes(shape, threadCount());
   const bool outerIsZ = shape.nz >= shape.ny;
+  const detail::RowSpans spans(bins, shape);
   parallelFor(
     0,
     static_cast<int64_t>(boxes.size()),
@@ -413,7 +495,7 @@ void mapBoxes(const BlockHistogram::Tables& tables,
     {
       for (int64_t c = b; c < e; ++c)
       {
-        mapOneBox(tables, bins, shape, boxes[c], outerIsZ, erMap, eeMap);
+        mapOneBox(tables, bins, shape, spans, boxes[c], outerIsZ, erMap, eeMap);
       }
     },
     1);
