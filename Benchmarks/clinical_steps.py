@@ -220,7 +220,8 @@ def time_frames(view, representation, label, args):
     step(f"{label}: still frame after the drag", seconds, cpu_s=round(cpu, 3),
          huge_pages_mib=huge_pages_mib(), **mapper())
     if args.screenshots:
-        simple.SaveScreenshot(os.path.join(args.work, f"clinical_{label.split()[0]}.png"), view,
+        name = "".join(c if c.isalnum() else "_" for c in label).strip("_")
+        simple.SaveScreenshot(os.path.join(args.work, f"clinical_{name}.png"), view,
                               ImageResolution=[512, 512])
     return first
 
@@ -253,6 +254,16 @@ def render_steps(args, fusion, strategy):
         display.FusionInteractiveFrameRate = args.interactive_frame_rate
     if args.no_coarse_level:
         display.FusionInteractiveCoarseLevel = 0
+    if args.fusion_sample_distance is not None:
+        distance = args.fusion_sample_distance
+        if distance < 0:
+            # ParaView's Volume (vtkSmartVolumeMapper's GPU mapper, AutoAdjustSampleDistances
+            # on) samples at the smallest spacing: the same sampling, for a like-for-like frame.
+            info = fusion.GetDataInformation().DataInformation
+            b, e = info.GetBounds(), info.GetExtent()
+            distance = min((b[2 * i + 1] - b[2 * i]) / (e[2 * i + 1] - e[2 * i]) for i in range(3))
+        display.FusionSampleDistance = distance
+        step("Fusion Volume: FusionSampleDistance set", 0.0, sample_distance=round(distance, 5))
     array = display.ColorArrayName[1]
     step(f"Fusion Volume: Show ({strategy}, colours by '{array}')", show)
     _, reset = timed(view.ResetCamera)
@@ -260,6 +271,17 @@ def render_steps(args, fusion, strategy):
     camera = view.GetActiveCamera()
     position, focal, up = camera.GetPosition(), camera.GetFocalPoint(), camera.GetViewUp()
     first_total = show + reset + time_frames(view, display, "Fusion Volume", args)
+    if args.gpu_path:
+        # The same view and camera through VTK's GPU ray caster (on Mesa llvmpipe here).
+        display.FusionRenderPath = 1
+        camera.SetPosition(position)
+        camera.SetFocalPoint(focal)
+        camera.SetViewUp(up)
+        time_frames(view, display, "Fusion Volume (GPU path)", args)
+        display.UpdatePropertyInformation()
+        step("Fusion Volume (GPU path): the last frame went through the GPU path", 0.0,
+             used_gpu=display.GetPropertyValue("FusionLastUsedGPU"))
+        display.FusionRenderPath = 0
     simple.Hide(fusion, view)
     view.StillRender()
 
@@ -296,6 +318,13 @@ def main():
                              "FusionInteractiveImageSampleDistance); default: the property's")
     parser.add_argument("--no-coarse-level", action="store_true",
                         help="FusionInteractiveCoarseLevel off")
+    parser.add_argument("--fusion-sample-distance", type=float, default=None,
+                        help="Fusion Volume's FusionSampleDistance (default: the "
+                             "representation's, half the smallest spacing); negative: the "
+                             "smallest spacing, the sampling of ParaView's Volume")
+    parser.add_argument("--gpu-path", action="store_true",
+                        help="also time Fusion Volume's GPU path (FusionRenderPath 1) in the "
+                             "same view, after the CPU path's frames")
     parser.add_argument("--screenshots", action="store_true",
                         help="save each representation's last still frame into --work")
     parser.add_argument("--prepare-only", action="store_true",

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkFusionVolumeMapper.h"
 
+#include "vtkFusionVolumeGPUPath.h"
+
 #include "FusionRayCaster.h"
 #include "FusionVolume.h"
 #include "ModelClassification.h"
@@ -301,6 +303,10 @@ struct vtkFusionVolumeMapper::Internals
   render::ModelClassification ClassA, ClassB;
   std::vector<uint8_t> Image;
   vtkSmartPointer<vtkRayCastImageDisplayHelper> Display;
+  // The GPU path, made when first used; Generation counts rebuilds of Volume for it.
+  vtkSmartPointer<vtkFusionVolumeGPUPath> Gpu;
+  unsigned long Generation = 0;
+  bool WarnedNoGpu = false;
 };
 
 vtkStandardNewMacro(vtkFusionVolumeMapper);
@@ -330,6 +336,10 @@ void vtkFusionVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
   {
     this->Impl->Display->ReleaseGraphicsResources(window);
   }
+  if (this->Impl->Gpu)
+  {
+    this->Impl->Gpu->ReleaseGraphicsResources(window);
+  }
 }
 
 /// What one frame's stages hand on to the next.
@@ -345,6 +355,13 @@ struct vtkFusionVolumeMapper::Frame
   bool Interactive = false;
   bool Coarse = false; // the rays go through Internals::Coarse
   double Step = 1.0;   // image sample distance
+  bool Piece = false;  // a piece of a distributed image
+  bool Gpu = false;    // the GPU path renders this frame
+  // Where rays start, in index space: the volume or the cropped sub-volume.
+  double Box[6] = { 0, 0, 0, 0, 0, 0 };
+  // The classification tables and their value ranges (for the GPU path).
+  std::vector<float> Tables[2];
+  double TableRanges[2][2] = { { 0, 1 }, { 0, 1 } };
 };
 
 void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
@@ -359,9 +376,24 @@ void vtkFusionVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   try
   {
+    this->LastUsedGPU = false;
     if (!this->PerVolumeInitialization(frame) || !this->PerImageInitialization(ren, vol, frame))
     {
       return;
+    }
+    if (frame.Gpu && this->RenderOnGPU(ren, vol, frame))
+    {
+      this->LastUsedGPU = true;
+      this->LastInteractive = frame.Interactive;
+      this->LastImageSampleDistance = frame.Step;
+      this->LastUsedCoarseLevel = false;
+      return;
+    }
+    if (frame.Gpu && !this->Impl->WarnedNoGpu)
+    {
+      vtkWarningMacro("Fusion volume: this OpenGL context cannot run VTK's GPU ray caster; "
+                      "the CPU path renders instead.");
+      this->Impl->WarnedNoGpu = true;
     }
     this->RenderSubVolume(frame);
     this->LastInteractive = frame.Interactive;
@@ -474,6 +506,7 @@ bool vtkFusionVolumeMapper::PerVolumeInitialization(const Frame& frame)
     return true; // the copy is current
   }
   impl.Volume.reset(frame.Dims);
+  ++impl.Generation;
   impl.CoarseValid = false;
   impl.InteractiveStep = 0.0;
   for (int c = 0; c < 3; ++c)
@@ -517,17 +550,20 @@ bool vtkFusionVolumeMapper::PerImageInitialization(vtkRenderer* ren, vtkVolume* 
   vtkImageData* input = frame.Input;
   vtkVolumeProperty* property = frame.Property;
   // (The table is sampled before its range is read: argument order is unspecified.)
-  double lo, hi;
-  const std::vector<float> tableA = SampleTransferFunction(property, 0, this->ColorMode, lo, hi);
-  impl.ClassA.assign(tableA, lo, hi, impl.Volume.rangeA());
-  const std::vector<float> tableB = SampleTransferFunction(property, 1, this->ColorMode, lo, hi);
-  impl.ClassB.assign(tableB, lo, hi, impl.Volume.rangeB());
+  double* ranges = frame.TableRanges[0];
+  frame.Tables[0] = SampleTransferFunction(property, 0, this->ColorMode, ranges[0], ranges[1]);
+  impl.ClassA.assign(frame.Tables[0], ranges[0], ranges[1], impl.Volume.rangeA());
+  ranges = frame.TableRanges[1];
+  frame.Tables[1] = SampleTransferFunction(property, 1, this->ColorMode, ranges[0], ranges[1]);
+  impl.ClassB.assign(frame.Tables[1], ranges[0], ranges[1], impl.Volume.rangeB());
 
   // Index space (0 .. dims-1, or the whole image's for a piece) to world, then to NDC.
   int extent[6];
   input->GetExtent(extent);
   const int* whole = this->WholeExtent;
   const bool piece = InsideWhole(extent, whole) && !std::equal(extent, extent + 6, whole);
+  frame.Piece = piece;
+  frame.Gpu = this->RenderPath == GPU_PATH && !piece;
   // The first point of index space: the input's, or the whole image's.
   const int first[3] = { piece ? whole[0] : extent[0], piece ? whole[2] : extent[2],
     piece ? whole[4] : extent[4] };
@@ -584,7 +620,8 @@ bool vtkFusionVolumeMapper::PerImageInitialization(vtkRenderer* ren, vtkVolume* 
   settings.jitter = this->Jittering;
 
   // The box the rays may meet, in index space: the volume, or the cropped sub-volume.
-  double box[6], screenBox[6];
+  double* box = frame.Box;
+  double screenBox[6];
   SubVolumeBoxes(view, frame.Dims, piece, box, screenBox);
   if (this->Cropping &&
     !CropBoxes(this->CroppingRegionPlanes, this->CroppingRegionFlags, input, first, settings, box,
@@ -596,7 +633,7 @@ bool vtkFusionVolumeMapper::PerImageInitialization(vtkRenderer* ren, vtkVolume* 
   {
     return false;
   }
-  if (interactive && this->InteractiveCoarseLevel && !piece)
+  if (interactive && this->InteractiveCoarseLevel && !piece && !frame.Gpu)
   {
     this->UseCoarseLevel(frame);
   }
@@ -696,6 +733,55 @@ void vtkFusionVolumeMapper::DisplayRenderedImage(vtkRenderer* ren, vtkVolume* vo
     vol, ren, memorySize, viewport, memorySize, origin, ImageDepth(ren, vol), impl.Image.data());
 }
 
+bool vtkFusionVolumeMapper::RenderOnGPU(vtkRenderer* ren, vtkVolume* vol, const Frame& frame)
+{
+  Internals& impl = *this->Impl;
+  if (!impl.Gpu)
+  {
+    impl.Gpu = vtkSmartPointer<vtkFusionVolumeGPUPath>::New();
+  }
+  vtkFusionVolumeGPUPath::Table tables[2];
+  const render::FusionVolume::Range codes[2] = { impl.Volume.rangeA(), impl.Volume.rangeB() };
+  for (int m = 0; m < 2; ++m)
+  {
+    tables[m].rgba = &frame.Tables[m];
+    tables[m].lo = frame.TableRanges[m][0];
+    tables[m].hi = frame.TableRanges[m][1];
+    tables[m].codeLo = codes[m].lo;
+    tables[m].codeHi = codes[m].hi;
+  }
+  vtkFusionVolumeGPUPath::FrameSettings settings;
+  settings.settings = &frame.Settings;
+  settings.indexToWorld = frame.View.indexToWorld;
+  settings.imageSampleDistance = frame.Step;
+  std::copy(frame.Box, frame.Box + 6, settings.box.begin());
+  settings.rect = frame.View.rect;
+  // Frames of one ray a pixel go through an image drawn as the CPU path's (the same
+  // picture, within the baselines' tolerance); coarser ones straight to the screen.
+  const bool toImage = frame.Step == 1.0;
+  const bool drawn = impl.Gpu->Render(ren, vol, frame.Input, impl.Volume, impl.Generation,
+    tables[0], tables[1], settings, toImage ? &impl.Image : nullptr);
+  if (!drawn)
+  {
+    return false;
+  }
+  this->LastRayCastSeconds = impl.Gpu->GetLastRenderSeconds();
+  if (frame.Interactive)
+  {
+    // The adaptive image sample distance works from it as from the CPU path's rays (where
+    // the GPU works asynchronously this is the submission time only, and the distance stays
+    // at its minimum).
+    impl.LastInteractiveSeconds = this->LastRayCastSeconds;
+  }
+  this->LastRayCount = static_cast<vtkIdType>(frame.View.rect[2]) * frame.View.rect[3];
+  this->LastHitRayCount = this->LastRayCount;
+  if (toImage)
+  {
+    this->DisplayRenderedImage(ren, vol, frame);
+  }
+  return true;
+}
+
 void vtkFusionVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
@@ -703,6 +789,7 @@ void vtkFusionVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ArrayNameB: " << (this->ArrayNameB ? this->ArrayNameB : "(from field data)") << "\n";
   os << indent << "WeightArrayName: " << (this->WeightArrayName ? this->WeightArrayName : "(none)") << "\n";
   os << indent << "ColorMode: " << this->ColorMode << "\n";
+  os << indent << "RenderPath: " << (this->RenderPath == GPU_PATH ? "GPU" : "CPU") << "\n";
   os << indent << "SampleDistance: " << this->SampleDistance << "\n";
   os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
   os << indent << "InteractiveImageSampleDistance: " << this->InteractiveImageSampleDistance << "\n";

@@ -65,6 +65,23 @@ public:
   vtkSetClampMacro(ColorMode, int, TRANSFER_FUNCTIONS, GREY);
   vtkGetMacro(ColorMode, int);
 
+  /// Where the rays are cast. CPU (default): InfoFusion's ray caster, exact and identical
+  /// for any thread count; the images of the baselines. GPU: VTK's OpenGL GPU ray caster
+  /// with a shader that does the same mix (vtkFusionVolumeGPUPath), within the baselines'
+  /// tolerance of the CPU picture. Interactive frames take the longer steps and the adaptive
+  /// image sample distance (from the GPU mapper's time), but not the coarse level. A piece of
+  /// a distributed image stays on the CPU, and so does a context that cannot run the GPU
+  /// ray caster (with a warning, once).
+  enum RenderPaths
+  {
+    CPU_PATH = 0,
+    GPU_PATH = 1
+  };
+  vtkSetClampMacro(RenderPath, int, CPU_PATH, GPU_PATH);
+  vtkGetMacro(RenderPath, int);
+  /// Whether the last Render() went through the GPU path.
+  vtkGetMacro(LastUsedGPU, bool);
+
   ///@{
   /// Distance between ray samples in world units. 0 (default): half the smallest spacing.
   vtkSetClampMacro(SampleDistance, double, 0.0, VTK_DOUBLE_MAX);
@@ -181,6 +198,8 @@ protected:
   char* ArrayNameB = nullptr;
   char* WeightArrayName = nullptr;
   int ColorMode = TRANSFER_FUNCTIONS;
+  int RenderPath = CPU_PATH;
+  bool LastUsedGPU = false;
   double SampleDistance = 0.0;
   int ImageSampleDistance = 1;
   int InteractiveImageSampleDistance = 2;
@@ -222,6 +241,9 @@ private:
   bool PerImageInitialization(vtkRenderer* ren, vtkVolume* vol, Frame& frame);
   void RenderSubVolume(const Frame& frame);
   void DisplayRenderedImage(vtkRenderer* ren, vtkVolume* vol, const Frame& frame);
+  /// The GPU path's frame in place of the last two; false (nothing drawn) when this context
+  /// cannot run VTK's GPU ray caster.
+  bool RenderOnGPU(vtkRenderer* ren, vtkVolume* vol, const Frame& frame);
   /// The interactive image sample distance adapted to InteractiveFrameRate.
   double AdaptedImageSampleDistance();
   /// Builds the coarser level if needed and moves the frame's view into its index space.

@@ -67,6 +67,22 @@
           ScalarOpacityFunction (A) and ScalarOpacityFunctionB (B).</Documentation>
       </IntVectorProperty>
 
+      <IntVectorProperty name="FusionRenderPath" command="SetRenderPath"
+        number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="CPU"/>
+          <Entry value="1" text="GPU (OpenGL)"/>
+        </EnumerationDomain>
+        <Documentation>Where the rays are cast. CPU (default): InfoFusion's ray caster,
+          identical for any thread count, the pictures of the regression baselines. GPU
+          (OpenGL): VTK's GPU ray caster with a shader doing the same mix of the two
+          classified models, within the baselines' tolerance of the CPU picture; it keeps
+          a texture of 8 bytes a voxel on the graphics card, and interactive renders adapt
+          the image sample distance but do not use the coarse level. A piece of a
+          distributed image is always cast on the CPU, and so is every frame of a graphics
+          context that cannot run VTK's GPU ray caster (with a warning).</Documentation>
+      </IntVectorProperty>
+
       <ProxyProperty name="LookupTableB" command="SetLookupTableB">
         <ProxyGroupDomain name="groups">
           <Group name="transfer_functions"/>
@@ -195,6 +211,11 @@
         <Documentation>1 when the last render's rays went through the coarser
           level.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="FusionLastUsedGPU" command="GetLastUsedGPU"
+        information_only="1">
+        <Documentation>1 when the last render went through the GPU path (FusionRenderPath
+          GPU, a whole image and a context that runs VTK's GPU ray caster).</Documentation>
+      </IntVectorProperty>
     </FusionVolumeRepresentationProxy>
 
     <!-- Adds "Fusion Volume" to the representation types of image data. -->
@@ -225,6 +246,7 @@
           </PropertyGroup>
           <PropertyGroup label="Fusion Volume">
             <Property name="FusionColorMode"/>
+            <Property name="FusionRenderPath"/>
             <Property name="FusionArrayA"/>
             <Property name="FusionArrayB"/>
             <Property name="FusionWeightArray"/>
@@ -243,6 +265,7 @@
             <Property name="FusionLastRayCastSeconds"/>
             <Property name="FusionLastImageSampleDistance"/>
             <Property name="FusionLastUsedCoarseLevel"/>
+            <Property name="FusionLastUsedGPU"/>
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
                 property="Representation" value="Fusion Volume"/>

@@ -142,6 +142,17 @@ void vtkFusionVolumeRepresentation::SetColorMode(int mode)
 }
 
 //----------------------------------------------------------------------------
+void vtkFusionVolumeRepresentation::SetRenderPath(int path)
+{
+  if (path != vtkFusionVolumeMapper::CPU_PATH && path != vtkFusionVolumeMapper::GPU_PATH)
+  {
+    vtkErrorMacro("FusionRenderPath must be 0 (CPU) or 1 (GPU), not " << path);
+    return;
+  }
+  this->FusionMapper->SetRenderPath(path);
+}
+
+//----------------------------------------------------------------------------
 void vtkFusionVolumeRepresentation::SetColor(vtkColorTransferFunction* lut)
 {
   this->LookupTableA = lut;
@@ -231,6 +242,12 @@ double vtkFusionVolumeRepresentation::GetLastImageSampleDistance()
 int vtkFusionVolumeRepresentation::GetLastUsedCoarseLevel()
 {
   return this->FusionMapper->GetLastUsedCoarseLevel() ? 1 : 0;
+}
+
+//----------------------------------------------------------------------------
+int vtkFusionVolumeRepresentation::GetLastUsedGPU()
+{
+  return this->FusionMapper->GetLastUsedGPU() ? 1 : 0;
 }
 
 //----------------------------------------------------------------------------

@@ -69,6 +69,10 @@ public:
   /// vtkFusionVolumeMapper::ColorModes: 0 transfer functions, 1 red-green, 2 grey.
   void SetColorMode(int mode);
 
+  /// vtkFusionVolumeMapper::RenderPaths: 0 the CPU ray caster (default), 1 VTK's OpenGL GPU
+  /// ray caster with the same mix in a shader.
+  void SetRenderPath(int path);
+
   ///@{
   /// Model A's transfer functions (the LookupTable and ScalarOpacityFunction properties):
   /// kept here as well as in the volume property, so that they come back when a colour
@@ -105,6 +109,7 @@ public:
   double GetLastRayCastSeconds();
   double GetLastImageSampleDistance();
   int GetLastUsedCoarseLevel();
+  int GetLastUsedGPU();
   ///@}
 
 protected:

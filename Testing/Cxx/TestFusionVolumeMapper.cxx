@@ -501,3 +501,74 @@ TEST(FusionVolumeMapper, CameraInsideTheVolumeDrawsTheInside)
   EXPECT_GT(testing_images::CoveredFraction(front), 0.9);
   EXPECT_LT(testing_images::Compare(behind, front, 16).mean, 16.0);
 }
+
+namespace
+{
+/// The CPU and the GPU path's pictures of one scene, within the baselines' tolerance (at
+/// most 0.5 % of the pixels over 24 levels, a mean of at most 1 level).
+vtkSmartPointer<vtkImageData> ExpectGpuMatchesCpu(Scene& scene, const std::string& what)
+{
+  scene.mapper->SetRenderPath(vtkFusionVolumeMapper::CPU_PATH);
+  const auto cpu = scene.Shot();
+  EXPECT_FALSE(scene.mapper->GetLastUsedGPU());
+  scene.mapper->SetRenderPath(vtkFusionVolumeMapper::GPU_PATH);
+  const auto gpu = scene.Shot();
+  EXPECT_TRUE(scene.mapper->GetLastUsedGPU()) << what;
+  const auto d = testing_images::Compare(cpu, gpu, 24);
+  std::cout << "[GPU vs CPU path, " << what << "] mean " << d.mean << " max " << d.max << ", "
+            << d.fractionOver * 100 << "% of pixels over 24 levels; coverage "
+            << testing_images::CoveredFraction(gpu) << "\n";
+  EXPECT_TRUE(d.comparable);
+  EXPECT_GT(testing_images::CoveredFraction(gpu), 0.1) << what;
+  EXPECT_LE(d.mean, 1.0) << what;
+  EXPECT_LE(d.fractionOver, 0.005) << what;
+  if (d.mean > 1.0 || d.fractionOver > 0.005)
+  {
+    const std::string out =
+      testing_images::Environment("INFOFUSION_TEST_OUTPUT", INFOFUSION_TEST_OUTPUT_DEFAULT);
+    testing_images::WritePng(cpu, out + "/gpu_path_" + what + "_cpu.png");
+    testing_images::WritePng(gpu, out + "/gpu_path_" + what + "_gpu.png");
+  }
+  scene.mapper->SetRenderPath(vtkFusionVolumeMapper::CPU_PATH);
+  return gpu;
+}
+} // namespace
+
+TEST(FusionVolumeMapper, GpuPathMatchesTheCpuPath)
+{
+  auto fused = PhantomFusion();
+  Scene scene(fused);
+  const auto tf = ExpectGpuMatchesCpu(scene, "transfer_functions");
+  // Negative control: the comparison sees a wrong weight (B everywhere).
+  Scene onlyB(WithConstantWeight(fused, 1));
+  const auto wrong = testing_images::Compare(tf, onlyB.Shot(), 24);
+  std::cout << "[negative control, Source = 1 on the CPU] mean " << wrong.mean << ", "
+            << wrong.fractionOver * 100 << "% over 24\n";
+  EXPECT_GT(wrong.mean, 3.0);
+
+  scene.mapper->SetColorMode(vtkFusionVolumeMapper::RED_GREEN);
+  const auto redGreen = ExpectGpuMatchesCpu(scene, "red_green");
+  EXPECT_EQ(MaxOverPixels(redGreen, [](const unsigned char* rgb) { return int(rgb[2]); }), 0);
+  scene.mapper->SetColorMode(vtkFusionVolumeMapper::GREY);
+  ExpectGpuMatchesCpu(scene, "grey");
+  scene.mapper->SetColorMode(vtkFusionVolumeMapper::TRANSFER_FUNCTIONS);
+
+  double b[6];
+  fused->GetBounds(b);
+  scene.mapper->CroppingOn();
+  scene.mapper->SetCroppingRegionPlanes(b[0], 0.5 * (b[0] + b[1]), b[2], 0.5 * (b[2] + b[3]),
+    0.5 * (b[4] + b[5]), b[5]);
+  scene.mapper->SetCroppingRegionFlags(
+    0x7FFFFFF & ~(1 << (1 + 3 * 1 + 9 * 1)) & ~(1 << (0 + 3 * 0 + 9 * 2)));
+  ExpectGpuMatchesCpu(scene, "cropped");
+  scene.mapper->CroppingOff();
+
+  scene.property->ShadeOn(0);
+  scene.property->SetAmbient(0, 0.25);
+  scene.property->SetDiffuse(0, 0.75);
+  scene.property->SetSpecular(0, 0.3);
+  ExpectGpuMatchesCpu(scene, "shaded");
+  // On the regular lattice too (VTK's fixed-point mapper's sample positions).
+  scene.mapper->JitteringOff();
+  ExpectGpuMatchesCpu(scene, "shaded_unjittered");
+}

@@ -3,7 +3,8 @@ phantom rendered through ParaView's per-array transfer functions, compared with 
 baseline, plus checks that need no baseline: the picture is not empty, Red-Green has no
 blue and Grey no colour, switching the colour mode changes the picture, cropping removes
 pixels, B's colour map changes only the pixels where B shows, B's defaults show B, and
-ParaView's interactive renders reach the mapper's interactive settings."""
+ParaView's interactive renders reach the mapper's interactive settings; the GPU path gives
+the CPU path's picture within the baselines' tolerance."""
 import os
 
 import numpy as np
@@ -178,6 +179,31 @@ check.check(abs(interactive - still / 4) < 0.1 * still / 4,
 check.check(forced == interactive, "FusionForceInteractive casts as many rays as an interactive render")
 rep.FusionInteractiveFrameRate = 10
 
+# The GPU path (FusionRenderPath: VTK's GPU ray caster with the mix in a shader, on this
+# machine's Mesa llvmpipe) draws the committed CPU baseline within its tolerance, jittered
+# as the CPU path; back on the CPU path the picture is the CPU's again, to the byte.
+rep.FusionRenderPath = "GPU (OpenGL)"
+gpu_full = shot("fusion_gpu_path")
+rep.SMProxy.UpdatePropertyInformation()
+check.check(rep.GetPropertyValue("FusionLastUsedGPU") == 1, "the GPU path rendered the frame")
+check.check(foreground(gpu_full).mean() > 0.1, "the GPU path's picture is not empty")
+result = compare_with_baseline(os.path.join(args.output, "fusion_gpu_path.png"), BASELINE,
+                               args.output)
+print(f"GPU path vs the CPU baseline: {result}")
+check.check(result is not None and result.ok,
+            f"the GPU path's picture matches the CPU path's baseline {BASELINE}: {result}")
+rep.FusionColorMode = "Red-Green"
+gpu_red_green = shot("fusion_gpu_path_red_green")
+check.check(not compare(gpu_red_green, gpu_full).ok, "FusionColorMode reaches the GPU path")
+check.check(gpu_red_green[..., 2].max() <= 2, "the GPU path's Red-Green has no blue")
+rep.FusionColorMode = "Transfer Functions"
+rep.FusionRenderPath = "CPU"
+cpu_again = shot("fusion_cpu_path_again")
+rep.SMProxy.UpdatePropertyInformation()
+check.check(difference(cpu_again, full).max() == 0 and
+            rep.GetPropertyValue("FusionLastUsedGPU") == 0,
+            "back on the CPU path: the CPU's picture, to the byte")
+
 # Colouring by another array than A's classifies A with that array's transfer functions:
 # the representation says so.
 with MessageCapture() as messages:
@@ -226,6 +252,13 @@ if check.has_data(args, "the oriented stroke image", "stroke_T1.nii.gz", "stroke
     # enclosing the physical half box spans about (70 + 24) / 140 of x: two thirds, not a half.
     check.check(0.5 < kept < 0.8, f"the physical half box keeps about two thirds of the oriented image "
                 f"({100 * kept:.0f}%)")
+    # The GPU path on the oriented, cropped image: the same picture.
+    stroke_rep.FusionRenderPath = "GPU (OpenGL)"
+    stroke_gpu = shot("stroke_half_box_gpu")
+    stroke_versus = compare(stroke_gpu, stroke_half)
+    print(f"oriented, cropped image, GPU path vs CPU path: {stroke_versus}")
+    check.check(foreground(stroke_gpu).mean() > 0.03 and stroke_versus.ok,
+                f"the GPU path draws the oriented, cropped image as the CPU path: {stroke_versus}")
     simple.Delete(stroke_rep)
 
 # A volume without B or the weight: an error, no picture, no crash.
