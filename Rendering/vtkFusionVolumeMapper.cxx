@@ -789,7 +789,6 @@ void vtkFusionVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ArrayNameB: " << (this->ArrayNameB ? this->ArrayNameB : "(from field data)") << "\n";
   os << indent << "WeightArrayName: " << (this->WeightArrayName ? this->WeightArrayName : "(none)") << "\n";
   os << indent << "ColorMode: " << this->ColorMode << "\n";
-  os << indent << "RenderPath: " << (this->RenderPath == GPU_PATH ? "GPU" : "CPU") << "\n";
   os << indent << "SampleDistance: " << this->SampleDistance << "\n";
   os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
   os << indent << "InteractiveImageSampleDistance: " << this->InteractiveImageSampleDistance << "\n";
@@ -806,4 +805,6 @@ void vtkFusionVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
      << this->WholeExtent[5] << "\n";
   os << indent << "DataRangeA: " << this->DataRangeA[0] << " " << this->DataRangeA[1] << "\n";
   os << indent << "DataRangeB: " << this->DataRangeB[0] << " " << this->DataRangeB[1] << "\n";
+  os << indent << "RenderPath: " << (this->RenderPath == GPU_PATH ? "GPU" : "CPU")
+     << " (the last frame: " << (this->LastUsedGPU ? "GPU" : "CPU") << ")\n";
 }
