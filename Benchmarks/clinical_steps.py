@@ -229,6 +229,14 @@ def time_frames(view, representation, label, args):
 VIEWS = []
 
 
+def smallest_spacing(source):
+    """The smallest spacing of `source`'s image: the sample distance of ParaView's Volume
+    (vtkSmartVolumeMapper's GPU mapper with AutoAdjustSampleDistances on, still frames)."""
+    info = source.GetDataInformation().DataInformation
+    b, e = info.GetBounds(), info.GetExtent()
+    return min((b[2 * i + 1] - b[2 * i]) / (e[2 * i + 1] - e[2 * i]) for i in range(3))
+
+
 def render_view(args):
     view = simple.CreateRenderView()
     view.ViewSize = [512, 512]
@@ -257,11 +265,7 @@ def render_steps(args, fusion, strategy):
     if args.fusion_sample_distance is not None:
         distance = args.fusion_sample_distance
         if distance < 0:
-            # ParaView's Volume (vtkSmartVolumeMapper's GPU mapper, AutoAdjustSampleDistances
-            # on) samples at the smallest spacing: the same sampling, for a like-for-like frame.
-            info = fusion.GetDataInformation().DataInformation
-            b, e = info.GetBounds(), info.GetExtent()
-            distance = min((b[2 * i + 1] - b[2 * i]) / (e[2 * i + 1] - e[2 * i]) for i in range(3))
+            distance = smallest_spacing(fusion)
         display.FusionSampleDistance = distance
         step("Fusion Volume: FusionSampleDistance set", 0.0, sample_distance=round(distance, 5))
     array = display.ColorArrayName[1]
@@ -271,12 +275,24 @@ def render_steps(args, fusion, strategy):
     camera = view.GetActiveCamera()
     position, focal, up = camera.GetPosition(), camera.GetFocalPoint(), camera.GetViewUp()
     first_total = show + reset + time_frames(view, display, "Fusion Volume", args)
-    if args.gpu_path:
-        # The same view and camera through VTK's GPU ray caster (on Mesa llvmpipe here).
-        display.FusionRenderPath = 1
+
+    def same_camera():
         camera.SetPosition(position)
         camera.SetFocalPoint(focal)
         camera.SetViewUp(up)
+
+    if args.equal_sampling:
+        # The CPU path at the sampling of ParaView's Volume (the smallest spacing, half the
+        # samples of Fusion Volume's default), for a like-for-like frame time.
+        default_distance = display.FusionSampleDistance
+        display.FusionSampleDistance = smallest_spacing(fusion)
+        same_camera()
+        time_frames(view, display, "Fusion Volume (ParaView's sampling)", args)
+        display.FusionSampleDistance = default_distance
+    if args.gpu_path:
+        # The same view and camera through VTK's GPU ray caster (on Mesa llvmpipe here).
+        display.FusionRenderPath = 1
+        same_camera()
         time_frames(view, display, "Fusion Volume (GPU path)", args)
         display.UpdatePropertyInformation()
         step("Fusion Volume (GPU path): the last frame went through the GPU path", 0.0,
@@ -322,6 +338,9 @@ def main():
                         help="Fusion Volume's FusionSampleDistance (default: the "
                              "representation's, half the smallest spacing); negative: the "
                              "smallest spacing, the sampling of ParaView's Volume")
+    parser.add_argument("--equal-sampling", action="store_true",
+                        help="also time Fusion Volume at ParaView Volume's sampling (the "
+                             "smallest spacing) in the same view, after the default frames")
     parser.add_argument("--gpu-path", action="store_true",
                         help="also time Fusion Volume's GPU path (FusionRenderPath 1) in the "
                              "same view, after the CPU path's frames")
