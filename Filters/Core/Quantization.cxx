@@ -666,7 +666,16 @@ void quantizeInRange(
   out.binCount = bins;
   out.lo = static_cast<double>(nlo);
   out.hi = static_cast<double>(nhi);
-  out.bins.resize(static_cast<size_t>(count)); // keeps the storage when the size is unchanged
+  if (out.bins.size() != static_cast<size_t>(count))
+  {
+    // Keeps the storage when the size is unchanged. Else a fresh vector, not resize():
+    // resize() calls std::vector<uint16_t>::_M_default_append out of line, and ParaView's
+    // libvtkRemotingApplication exports an unoptimized copy of it, which the call binds to
+    // in pvpython (0.13 s of one thread a model at 78.6 M voxels); the constructor's zero
+    // fill is inlined here. The old storage goes first, so the peak holds one of them.
+    out.bins = std::vector<uint16_t>();
+    out.bins = std::vector<uint16_t>(static_cast<size_t>(count));
+  }
   uint16_t* dst = out.bins.data();
   if (count == 0)
   {

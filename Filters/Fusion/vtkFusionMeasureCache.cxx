@@ -202,7 +202,9 @@ infofusion::QuantizedModel vtkFusionMeasureCache::CropModel(
   out.hi = model.hi;
   const int64_t width = box[1] - box[0];
   const int64_t count = width * (box[3] - box[2]) * (box[5] - box[4]);
-  out.bins.resize(static_cast<size_t>(std::max<int64_t>(count, 0)));
+  // A fresh vector, not resize() (see quantizeInRange in Quantization.cxx: in pvpython the
+  // out-of-line resize binds to an unoptimized copy in a ParaView library).
+  out.bins = std::vector<uint16_t>(static_cast<size_t>(std::max<int64_t>(count, 0)));
   uint16_t* dst = out.bins.data();
   for (int64_t z = box[4]; count > 0 && z < box[5]; ++z)
   {
