@@ -189,9 +189,12 @@ void countBox(const uint16_t* bins,
   }
 }
 
-/// Splits a region along the longer of its y and z sides, as detail::splitBoxes splits
-/// the grid (the counts do not depend on the split).
-std::vector<CountRegion> splitRegion(const CountRegion& r, int threads)
+/// Splits a region along the longer of its y and z sides into boxes of about equal work
+/// (the rows' spans inside the region), as detail::splitBoxes splits the grid (the counts
+/// do not depend on the split).
+std::vector<CountRegion> splitRegion(const CountRegion& r,
+  int threads,
+  const detail::RowSpans& spans)
 {
   const int64_t ny = r.y1 - r.y0, nz = r.z1 - r.z0;
   const int64_t voxels = (r.x1 - r.x0) * ny * nz;
@@ -199,11 +202,27 @@ std::vector<CountRegion> splitRegion(const CountRegion& r, int threads)
   const bool alongZ = nz >= ny;
   const int64_t extent = alongZ ? nz : ny;
   chunks = std::max<int64_t>(1, std::min<int64_t>(chunks, extent / 2));
+  const detail::Span inRegion{ r.x0, r.x1 };
+  const std::vector<int64_t> cuts = chunks > 1
+    ? detail::balancedCuts(extent,
+        chunks,
+        [&](int64_t a)
+        {
+          int64_t w = 0;
+          for (int64_t b = 0; b < (alongZ ? ny : nz); ++b)
+          {
+            const detail::Span s =
+              alongZ ? spans.at(r.y0 + b, r.z0 + a) : spans.at(r.y0 + a, r.z0 + b);
+            w += detail::rowWork(detail::intersect(s, inRegion));
+          }
+          return w;
+        })
+    : std::vector<int64_t>{ 0, extent };
   std::vector<CountRegion> boxes;
   for (int64_t c = 0; c < chunks; ++c)
   {
-    const int64_t b = extent * c / chunks;
-    const int64_t e = extent * (c + 1) / chunks;
+    const int64_t b = cuts[c];
+    const int64_t e = cuts[c + 1];
     CountRegion box = r;
     if (alongZ)
     {
@@ -780,11 +799,11 @@ void BlockHistogram::build(const QuantizedModel& model, const GridShape& shape,
   t->validCount = model.validCount;
 
   // 1 and 2: the blocks counted by box, then merged partition by partition.
-  const std::vector<CountRegion> boxes = splitRegion(region, threadCount());
-  t->partitions = static_cast<uint32_t>(boxes.size());
   std::vector<std::vector<TripleTable>> local;
   {
     const detail::RowSpans spans(model.bins.data(), shape);
+    const std::vector<CountRegion> boxes = splitRegion(region, threadCount(), spans);
+    t->partitions = static_cast<uint32_t>(boxes.size());
     local = countBoxes(model.bins.data(), shape, spans, boxes);
   }
   std::vector<TripleTable> counts = mergeBoxes(local, t->partitions);

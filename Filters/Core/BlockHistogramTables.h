@@ -621,25 +621,6 @@ struct Box
   int64_t y0, y1, z0, z1;
 };
 
-/// Splits along the longer of y and z into at most `threads` boxes, none thinner than 2
-/// rows or planes, and none for volumes too small to be worth a thread.
-inline std::vector<Box> splitBoxes(const GridShape& shape, int threads)
-{
-  const int64_t voxels = shape.voxelCount();
-  int64_t chunks = std::min<int64_t>(std::max(threads, 1), std::max<int64_t>(1, voxels / 32768));
-  const bool alongZ = shape.nz >= shape.ny;
-  const int64_t extent = alongZ ? shape.nz : shape.ny;
-  chunks = std::max<int64_t>(1, std::min<int64_t>(chunks, extent / 2));
-  std::vector<Box> boxes;
-  for (int64_t c = 0; c < chunks; ++c)
-  {
-    const int64_t b = extent * c / chunks;
-    const int64_t e = extent * (c + 1) / chunks;
-    boxes.push_back(alongZ ? Box{ 0, shape.ny, b, e } : Box{ b, e, 0, shape.nz });
-  }
-  return boxes;
-}
-
 /// A half-open range [begin, end) of x in a row of voxels; empty when end <= begin.
 struct Span
 {
@@ -740,6 +721,90 @@ private:
   int64_t nx_, ny_, nz_;
   std::vector<Span> spans_;
 };
+
+/// The work a row of voxels costs the passes: its span's voxels, plus a fixed share for
+/// the row itself (its buffers and NaN fills).
+inline int64_t rowWork(const Span& s)
+{
+  return (s.empty() ? 0 : s.end - s.begin) + 16;
+}
+
+/// Cuts [0, extent) into `chunks` (>= 1, <= extent / 2 when chunks > 1) contiguous ranges
+/// of about equal work, plane a costing work(a) (>= 0), none thinner than 2 planes; cuts[c]
+/// is the first plane of range c, cuts[chunks] = extent. On a clinical volume the
+/// foreground is not centred, so cutting by planes left one thread 30 % more voxels.
+/// The split only changes which thread works what: no result depends on it.
+template <typename Work>
+std::vector<int64_t> balancedCuts(int64_t extent, int64_t chunks, Work&& work)
+{
+  std::vector<int64_t> prefix(static_cast<size_t>(extent) + 1, 0);
+  for (int64_t a = 0; a < extent; ++a)
+  {
+    prefix[a + 1] = prefix[a] + work(a);
+  }
+  std::vector<int64_t> cuts(static_cast<size_t>(chunks) + 1, extent);
+  cuts[0] = 0;
+  for (int64_t c = 1; c < chunks; ++c)
+  {
+    // The first plane at which the work before it reaches c / chunks of the whole.
+    const double target =
+      static_cast<double>(prefix[extent]) * static_cast<double>(c) / static_cast<double>(chunks);
+    int64_t a = std::lower_bound(prefix.begin(),
+                  prefix.end(),
+                  target,
+                  [](int64_t w, double t) { return static_cast<double>(w) < t; }) -
+      prefix.begin();
+    a = std::max(a, cuts[c - 1] + 2);
+    a = std::min(a, extent - 2 * (chunks - c));
+    cuts[c] = a;
+  }
+  return cuts;
+}
+
+/// Splits along the longer of y and z into at most `threads` boxes, none thinner than 2
+/// rows or planes, and none for volumes too small to be worth a thread; with `spans`, into
+/// boxes of about equal work (balancedCuts), else of equal thickness.
+inline std::vector<Box> splitBoxes(const GridShape& shape,
+  int threads,
+  const RowSpans* spans = nullptr)
+{
+  const int64_t voxels = shape.voxelCount();
+  int64_t chunks = std::min<int64_t>(std::max(threads, 1), std::max<int64_t>(1, voxels / 32768));
+  const bool alongZ = shape.nz >= shape.ny;
+  const int64_t extent = alongZ ? shape.nz : shape.ny;
+  chunks = std::max<int64_t>(1, std::min<int64_t>(chunks, extent / 2));
+  std::vector<int64_t> cuts(static_cast<size_t>(chunks) + 1);
+  if (spans && chunks > 1)
+  {
+    const int64_t across = alongZ ? shape.ny : shape.nz;
+    cuts = balancedCuts(extent,
+      chunks,
+      [&](int64_t a)
+      {
+        int64_t w = 0;
+        for (int64_t b = 0; b < across; ++b)
+        {
+          w += rowWork(alongZ ? spans->at(b, a) : spans->at(a, b));
+        }
+        return w;
+      });
+  }
+  else
+  {
+    for (int64_t c = 0; c <= chunks; ++c)
+    {
+      cuts[c] = extent * c / chunks;
+    }
+  }
+  std::vector<Box> boxes;
+  for (int64_t c = 0; c < chunks; ++c)
+  {
+    const int64_t b = cuts[c];
+    const int64_t e = cuts[c + 1];
+    boxes.push_back(alongZ ? Box{ 0, shape.ny, b, e } : Box{ b, e, 0, shape.nz });
+  }
+  return boxes;
+}
 
 } // namespace detail
 

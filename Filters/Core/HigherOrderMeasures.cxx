@@ -485,9 +485,9 @@ void mapBoxes(const BlockHistogram::Tables& tables,
   float* eeMap)
 {
   // splitBoxes cuts along the longer of y and z: that is the outer axis of every box.
-  const std::vector<Box> boxes = detail::splitBoxes(shape, threadCount());
-  const bool outerIsZ = shape.nz >= shape.ny;
   const detail::RowSpans spans(bins, shape);
+  const std::vector<Box> boxes = detail::splitBoxes(shape, threadCount(), &spans);
+  const bool outerIsZ = shape.nz >= shape.ny;
   parallelFor(
     0,
     static_cast<int64_t>(boxes.size()),
