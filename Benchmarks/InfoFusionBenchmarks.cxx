@@ -153,7 +153,8 @@ void writeRaw(const std::vector<int16_t>& v, const std::string& path)
   out.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * 2));
 }
 
-/// 0: thesis size (512x512x29), 1: 8x (1024x1024x58). Built once per process.
+/// 0: thesis size (512x512x29), 1: 8x (1024x1024x58), 2: clinical size (512x512x300, the
+/// issue 14 workload). Built once per process.
 const Workload& workload(int which)
 {
   static std::map<int, Workload> cache;
@@ -165,7 +166,9 @@ const Workload& workload(int which)
   static const Source t1 = loadSource("stroke_T1.nii.gz");
   static const Source flair = loadSource("stroke_FLAIR.nii.gz");
   Workload w;
-  w.shape = which == 0 ? GridShape{ 512, 512, 29 } : GridShape{ 1024, 1024, 58 };
+  w.shape = which == 0 ? GridShape{ 512, 512, 29 }
+    : which == 1       ? GridShape{ 1024, 1024, 58 }
+                       : GridShape{ 512, 512, 300 };
   GridGeometry g;
   std::vector<uint8_t> overlapB;
   resampleOnto(t1, w.shape, w.a, w.overlap, g);
@@ -915,6 +918,12 @@ INFOFUSION_BENCHMARK(BM_ChannelMaps)->Apply(channelArgs);
 INFOFUSION_BENCHMARK(BM_SpecificInformationMaps)->Apply(channelArgs);
 INFOFUSION_BENCHMARK(BM_HigherOrder)->Apply(higherOrderArgs);
 INFOFUSION_BENCHMARK(BM_FusionFirstExecution)->Apply(fusionArgs);
+// Clinical size (issue 14, item 5: NMER at most 6 s at 2 threads): one iteration, since
+// one takes seconds (and building the workload as long).
+INFOFUSION_BENCHMARK(BM_FusionFirstExecution)
+  ->ArgNames({ "size", "threads", "strategy" })
+  ->Args({ 2, 2, vtkInformationFusion::NMER })
+  ->Iterations(1);
 INFOFUSION_BENCHMARK(BM_FusionReExecution)->Apply(fusionArgs);
 INFOFUSION_BENCHMARK(BM_FusionDecisionOnly)->Apply(decisionArgs);
 INFOFUSION_BENCHMARK(BM_FusionFirstSwitchToAuto)
