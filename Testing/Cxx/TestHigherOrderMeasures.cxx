@@ -292,6 +292,66 @@ TEST(HigherOrderMeasures, ThreadBoxesMatchBruteForce)
   setThreadCount(0);
 }
 
+namespace
+{
+/// A foreground ball (with scattered holes) in an invalid background, plus isolated valid
+/// voxels in the background: most rows are all invalid or hold one span of valid voxels,
+/// some hold several, as in a real head after the foreground mask.
+std::vector<uint16_t> ballInInvalidBackground(const GridShape& s)
+{
+  std::mt19937 rng(7);
+  std::vector<uint16_t> bins(s.voxelCount());
+  for (int64_t z = 0; z < s.nz; ++z)
+  {
+    for (int64_t y = 0; y < s.ny; ++y)
+    {
+      for (int64_t x = 0; x < s.nx; ++x)
+      {
+        const double dx = (x - s.nx / 2.0) / (s.nx / 2.5);
+        const double dy = (y - s.ny / 2.2) / (s.ny / 2.5);
+        const double dz = (z - s.nz / 2.0) / (s.nz / 2.5);
+        const double r = dx * dx + dy * dy + dz * dz;
+        const auto b = static_cast<uint16_t>((int(r * 20) + int(rng() % 3)) % 12);
+        bool valid = r < 1.0 && rng() % 23 != 0;
+        valid = valid || rng() % 97 == 0;
+        bins[s.index(x, y, z)] = valid ? b : kInvalidBin;
+      }
+    }
+  }
+  return bins;
+}
+} // namespace
+
+// The count and map passes work only each row's spans of valid voxels, and the thread
+// boxes are cut by valid voxels: both must leave the maps, bit for bit, and the block count
+// as the brute force gives them, for any thread count and either outer axis.
+TEST(HigherOrderMeasures, ValidSpansInAnInvalidBackgroundMatchBruteForce)
+{
+  const GridShape shapes[] = { GridShape{ 40, 30, 50 }, GridShape{ 45, 60, 20 },
+    GridShape{ 7, 50, 40 }, GridShape{ 64, 33, 3 }, GridShape{ 5, 4, 70 },
+    GridShape{ 300, 200, 1 } };
+  for (const GridShape& s : shapes)
+  {
+    const std::vector<uint16_t> bins = ballInInvalidBackground(s);
+    const reference::HigherOrder ref = reference::computeHigherOrder(bins, s);
+    for (int threads : { 1, 2, 3 })
+    {
+      setThreadCount(threads);
+      const QuantizedModel model = makeModel(bins, 12);
+      BlockHistogram histogram;
+      histogram.build(model, s);
+      std::vector<float> er(bins.size(), -1.0f), ee(bins.size(), -1.0f);
+      computeHigherOrderMaps(model, s, histogram, er.data(), ee.data(), nullptr);
+      const std::string where = std::to_string(s.nx) + "x" + std::to_string(s.ny) + "x" +
+        std::to_string(s.nz) + " threads " + std::to_string(threads);
+      EXPECT_TRUE(reference::sameBits(er, ref.er)) << where;
+      EXPECT_TRUE(reference::sameBits(ee, ref.ee)) << where;
+      EXPECT_EQ(histogram.total(), ref.total) << where;
+    }
+  }
+  setThreadCount(0);
+}
+
 TEST(HigherOrderMeasures, GlobalsAreTheBlockAveragesOfTheMaps)
 {
   // Every ordered block ends at exactly one voxel and every block is centred on exactly
