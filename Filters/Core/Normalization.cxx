@@ -379,6 +379,50 @@ NormalizationSummary summarizeMap(const float* map,
   return summary;
 }
 
+namespace
+{
+/// Pass 3's arithmetic for one voxel: M^ = (M - min) / (max - min), 0 where max = min; then
+/// the collapse (max last); NaN where M is not finite. Branch-free, so that it vectorizes.
+struct NormalizedValue
+{
+  explicit NormalizedValue(const NormalizationSummary& summary)
+    : minimum(summary.minimum)
+    , inverse(
+        summary.maximum - summary.minimum > 0.0 ? 1.0 / (summary.maximum - summary.minimum) : 0.0)
+    , doLow(summary.lowCollapse)
+    , doHigh(summary.highCollapse)
+    , low(doLow ? static_cast<float>(summary.lowCut) : -std::numeric_limits<float>::infinity())
+    , high(doHigh ? static_cast<float>(summary.highCut) : std::numeric_limits<float>::infinity())
+  {
+  }
+  float operator()(float v) const
+  {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const float top = std::numeric_limits<float>::max();
+    float m = static_cast<float>((static_cast<double>(v) - minimum) * inverse);
+    m = m > 1.0f ? 1.0f : m;
+    m = (doLow && v <= low) ? 0.0f : m;
+    m = (doHigh && v >= high) ? 1.0f : m;
+    return std::fabs(v) <= top ? m : nan;
+  }
+  double minimum, inverse;
+  bool doLow, doHigh;
+  float low, high;
+};
+} // namespace
+
+bool normalizedRange(const NormalizationSummary& summary, double range[2])
+{
+  if (summary.finiteCount <= 0)
+  {
+    return false;
+  }
+  const NormalizedValue normalized(summary);
+  range[0] = normalized(static_cast<float>(summary.minimum));
+  range[1] = normalized(static_cast<float>(summary.maximum));
+  return true;
+}
+
 void applyNormalization(
   const float* map, int64_t count, const NormalizationSummary& summary, float* out)
 {
@@ -403,32 +447,16 @@ void applyNormalization(
       });
     return;
   }
-  const bool doLow = summary.lowCollapse;
-  const bool doHigh = summary.highCollapse;
-  const float lowCut = static_cast<float>(summary.lowCut);
-  const float highCut = static_cast<float>(summary.highCut);
-  // Pass 3: M^ = (M - min) / (max - min), 0 where max = min; then the collapse (max last).
-  const double minimum = summary.minimum;
-  const double range = summary.maximum - minimum;
-  const double inverse = range > 0.0 ? 1.0 / range : 0.0;
+  // Pass 3, the same arithmetic for every voxel.
   parallelFor(
     0,
     count,
     [&](int64_t begin, int64_t end, int)
     {
-      // Branch-free, so that it vectorizes; the same arithmetic for every voxel.
-      const float nan = std::numeric_limits<float>::quiet_NaN();
-      const float top = std::numeric_limits<float>::max();
-      const float low = doLow ? lowCut : -std::numeric_limits<float>::infinity();
-      const float high = doHigh ? highCut : std::numeric_limits<float>::infinity();
+      const NormalizedValue normalized(summary);
       for (int64_t i = begin; i < end; ++i)
       {
-        const float v = map[i];
-        float m = static_cast<float>((static_cast<double>(v) - minimum) * inverse);
-        m = m > 1.0f ? 1.0f : m;
-        m = (doLow && v <= low) ? 0.0f : m;
-        m = (doHigh && v >= high) ? 1.0f : m;
-        out[i] = std::fabs(v) <= top ? m : nan;
+        out[i] = normalized(map[i]);
       }
     },
     kChunk);

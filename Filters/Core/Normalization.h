@@ -70,4 +70,11 @@ NormalizationSummary summarizeMap(const float* map, int64_t count, double collap
 void applyNormalization(
   const float* map, int64_t count, const NormalizationSummary& summary, float* out);
 
+/// The range applyNormalization's output takes when `summary` is the map's own (not a
+/// distributed one's: a piece need not hold the global extremes): lo = the value it gives
+/// the minimum, hi = the value it gives the maximum, since the mapping does not decrease
+/// with M and every other voxel is NaN. False (range untouched) when the map has no finite
+/// value. Spares the output's range a pass over it (ParaView's data information).
+bool normalizedRange(const NormalizationSummary& summary, double range[2]);
+
 } // namespace infofusion

@@ -251,6 +251,9 @@ struct vtkInformationFusion::Execution
   // The normalized maps' ranges before this execution: a map that is not normalized again
   // keeps them (Reuse's Modified() drops them from its information).
   vtkFusionOutput::SavedRanges NormalizedRanges[2];
+  // A map normalized again in a serial run: its range, from the normalization's summary.
+  bool NormalizedRangeKnown[2] = { false, false };
+  double NormalizedRange[2][2] = { { 0.0, 0.0 }, { 0.0, 0.0 } };
   double ThresholdUsed = 0.0;
   // What this execution computes and outputs (OutputMeasureMaps): the normalized maps are
   // made when the decision reads them or they are output.
@@ -472,6 +475,7 @@ void vtkInformationFusion::NormalizeMaps(Execution& run, float* normalizedOut[2]
       const auto summary =
         infofusion::summarizeMap(raw, n, collapse[m][0], collapse[m][1], nullptr, &of);
       infofusion::applyNormalization(raw, n, summary, normalizedOut[m]);
+      run.NormalizedRangeKnown[m] = infofusion::normalizedRange(summary, run.NormalizedRange[m]);
     }
     else
     {
@@ -596,7 +600,15 @@ void vtkInformationFusion::AssembleOutput(vtkImageData* output, const Execution&
   vtkFloatArray* normalizedMaps[2] = { this->NormalizedA, this->NormalizedB };
   for (int m = 0; run.Normalize && m < 2; ++m)
   {
-    if (run.Renormalized[m] ||
+    if (run.Renormalized[m] && run.NormalizedRangeKnown[m] &&
+      vtkFusionOutput::RangeCachingEnabled())
+    {
+      // No pass: the normalization's summary gives the range, NaN aside, and the map holds
+      // no infinity, so range and finite range are the same.
+      const double* r = run.NormalizedRange[m];
+      vtkFusionOutput::SetCachedRanges(normalizedMaps[m], r, r, nullptr, nullptr);
+    }
+    else if (run.Renormalized[m] ||
       !vtkFusionOutput::RestoreRanges(normalizedMaps[m], run.NormalizedRanges[m]))
     {
       vtkFusionOutput::CacheRanges(normalizedMaps[m]);

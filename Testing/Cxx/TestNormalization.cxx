@@ -372,3 +372,67 @@ TEST(Normalization, KeptStatisticsGiveTheSameSummaryForAnyCollapseSequence)
   EXPECT_EQ(after.minimum, -5.0);
   EXPECT_EQ(after.lowCut, summarizeMap(changed.data(), n, 10, 0).lowCut);
 }
+
+// normalizedRange is the output's range without a pass over it: exactly the smallest and
+// largest finite value that applyNormalization writes, for constant maps, extreme and
+// nearly equal values, non-finite voxels and every kind of collapse; false for no finite
+// value.
+TEST(Normalization, NormalizedRangeIsTheOutputsRange)
+{
+  std::mt19937 rng(11);
+  std::vector<std::vector<float>> maps = { { 3.0f, 3.0f, 3.0f },
+    { -2.0f },
+    { 1.0f, 2.0f },
+    { kNaNf, 5.0f, kInff, 5.0f, -kInff },
+    { 1e-38f, 3e38f, -3e38f, 0.0f, -0.0f },
+    { 1.0f, std::nextafter(1.0f, 2.0f), 1.0f } };
+  for (int k = 0; k < 40; ++k)
+  {
+    const float offset = std::ldexp(1.0f, static_cast<int>(rng() % 120) - 60);
+    const float spread = std::ldexp(1.0f, static_cast<int>(rng() % 60) - 40);
+    std::vector<float> m(1 + rng() % 300);
+    for (float& v : m)
+    {
+      v = offset + spread * static_cast<float>(rng() % 1000) / 999.0f;
+      v = rng() % 17 == 0 ? kNaNf : (rng() % 29 == 0 ? -kInff : v);
+    }
+    maps.push_back(m);
+  }
+  const double collapses[][2] = {
+    { 0, 0 }, { 5, 0 }, { 0, 5 }, { 10, 20 }, { 50, 50 }, { 100, 0 }, { 0, 100 }
+  };
+  int checked = 0;
+  for (const std::vector<float>& m : maps)
+  {
+    for (const auto& c : collapses)
+    {
+      NormalizationSummary summary;
+      const std::vector<float> out = run(m, c[0], c[1], &summary);
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (float v : out)
+      {
+        if (std::isfinite(v))
+        {
+          lo = std::min(lo, double(v));
+          hi = std::max(hi, double(v));
+        }
+      }
+      double range[2] = { -5.0, -5.0 };
+      const bool known = normalizedRange(summary, range);
+      EXPECT_EQ(known, lo <= hi) << "map of " << m.size() << ", collapse " << c[0] << "/" << c[1];
+      if (known)
+      {
+        EXPECT_EQ(range[0], lo) << "map of " << m.size() << ", collapse " << c[0] << "/" << c[1];
+        EXPECT_EQ(range[1], hi) << "map of " << m.size() << ", collapse " << c[0] << "/" << c[1];
+        ++checked;
+      }
+      else
+      {
+        EXPECT_EQ(range[0], -5.0); // untouched
+      }
+    }
+  }
+  EXPECT_GT(checked, 250);
+  double range[2] = { -5.0, -5.0 };
+  EXPECT_FALSE(normalizedRange(summaryOf({ kNaNf, kInff }, 0.0, 0.0), range));
+}
