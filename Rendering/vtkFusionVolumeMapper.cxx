@@ -355,7 +355,6 @@ struct vtkFusionVolumeMapper::Frame
   bool Interactive = false;
   bool Coarse = false; // the rays go through Internals::Coarse
   double Step = 1.0;   // image sample distance
-  bool Piece = false;  // a piece of a distributed image
   bool Gpu = false;    // the GPU path renders this frame
   // Where rays start, in index space: the volume or the cropped sub-volume.
   double Box[6] = { 0, 0, 0, 0, 0, 0 };
@@ -562,7 +561,6 @@ bool vtkFusionVolumeMapper::PerImageInitialization(vtkRenderer* ren, vtkVolume* 
   input->GetExtent(extent);
   const int* whole = this->WholeExtent;
   const bool piece = InsideWhole(extent, whole) && !std::equal(extent, extent + 6, whole);
-  frame.Piece = piece;
   frame.Gpu = this->RenderPath == GPU_PATH && !piece;
   // The first point of index space: the input's, or the whole image's.
   const int first[3] = { piece ? whole[0] : extent[0], piece ? whole[2] : extent[2],
