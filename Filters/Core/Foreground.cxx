@@ -49,6 +49,21 @@ bool rowOnBoundary(const GridShape& shape, int64_t y, int64_t z)
 }
 } // namespace
 
+namespace
+{
+/// The median of the values and 1.4826 times their median absolute deviation (the
+/// vector is reordered and then holds the deviations).
+void medianAndSpread(std::vector<double>& values, double& median, double& spread)
+{
+  median = medianOf(values);
+  for (double& v : values)
+  {
+    v = std::fabs(v - median);
+  }
+  spread = 1.4826 * medianOf(values);
+}
+} // namespace
+
 BackgroundLevel backgroundLevelFromFaces(std::vector<double>& faceValues, double lo, double hi)
 {
   BackgroundLevel level;
@@ -57,15 +72,42 @@ BackgroundLevel backgroundLevelFromFaces(std::vector<double>& faceValues, double
   {
     return level;
   }
-  level.faceMedian = medianOf(faceValues);
-  for (double& v : faceValues)
+  const double middle = lo + (hi - lo) / 2.0;
+  // Padding: a quarter or more of the faces at the model's exact minimum (a CT's -2048
+  // outside its circular field of view, a resampled image's fill). The background then is
+  // what the faces hold above the padding (a CT's air), when that is a narrow noise band.
+  std::vector<double> aboveMinimum;
+  for (double v : faceValues)
   {
-    v = std::fabs(v - level.faceMedian);
+    if (v > lo)
+    {
+      aboveMinimum.push_back(v);
+    }
   }
-  level.faceSpread = 1.4826 * medianOf(faceValues);
+  const size_t atMinimum = faceValues.size() - aboveMinimum.size();
+  if (atMinimum > 0 && atMinimum * kPaddingFaceShare >= faceValues.size() &&
+    aboveMinimum.size() * kPaddedNoiseFaceShare >= faceValues.size())
+  {
+    double median = 0.0, spread = 0.0;
+    medianAndSpread(aboveMinimum, median, spread);
+    // The range that matters starts at the faces above the padding, not at the padding.
+    const double candidate = median + kBackgroundDeviations * spread;
+    if (candidate < median + (hi - median) / 2.0 &&
+      kBackgroundDeviations * spread <= (hi - median) * kPaddedNoiseRangeShare)
+    {
+      level.padding = true;
+      level.paddingValue = lo;
+      level.faceMedian = median;
+      level.faceSpread = spread;
+      level.level = candidate;
+      level.found = true;
+      return level;
+    }
+  }
+  medianAndSpread(faceValues, level.faceMedian, level.faceSpread);
   level.level = level.faceMedian + kBackgroundDeviations * level.faceSpread;
   // Faces brighter than the middle of the range are tissue, not background.
-  level.found = level.level < lo + (hi - lo) / 2.0;
+  level.found = level.level < middle;
   return level;
 }
 
@@ -542,7 +584,13 @@ std::string ForegroundResult::describe() const
   {
     const BackgroundLevel& l = *levels[m];
     s << (m ? "; " : "") << (m ? "B" : "A") << ": ";
-    if (l.found)
+    if (l.found && l.padding)
+    {
+      s << "background at or below " << l.level << " (padding " << l.paddingValue
+        << " on the faces; the faces above it: median " << l.faceMedian << ", spread "
+        << l.faceSpread << ")";
+    }
+    else if (l.found)
     {
       s << "background at or below " << l.level << " (faces: median " << l.faceMedian
         << ", spread " << l.faceSpread << ")";

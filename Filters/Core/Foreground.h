@@ -12,10 +12,20 @@
 ///
 /// over the faces' valid voxels (1.4826 * MAD is the standard deviation of Gaussian
 /// noise, robust to the head where it touches a face). Six deviations cover CT air noise
-/// and the Rician noise of MR air (a zero background gives level 0). The level is
-/// refused when it is not below the middle of the model's valid range, (lo + hi) / 2:
-/// then the faces are not background (a volume cropped to the tissue) and the model has
-/// no background. Enclosed air, such as the paranasal sinuses, is at the background
+/// and the Rician noise of MR air (a zero background gives level 0).
+///
+/// Padding: when a quarter or more of the face voxels hold the model's exact minimum (a
+/// CT's -2048 or -3024 outside its circular field of view, the type's minimum, a
+/// resampled image's fill) and a tenth or more lie above it, the level is read off the
+/// faces above the minimum instead (a CT's air inside its field of view), provided those
+/// form a narrow noise band: with m their median and s their spread, 6 s within a
+/// quarter of [m, hi] and the level m + 6 s below the middle of [m, hi] (a face cutting
+/// through tissue has a broad spread and keeps the first rule). The padding is below the
+/// level, so it is background too.
+///
+/// The level is refused when it is not below the middle of the model's valid range,
+/// (lo + hi) / 2: then the faces are not background (a volume cropped to the tissue) and
+/// the model has no background. Enclosed air, such as the paranasal sinuses, is at the background
 /// level but not connected to the boundary, so it stays foreground.
 ///
 /// A voxel that is not valid in a model (NaN, inf, or outside the overlap) counts as at
@@ -36,6 +46,13 @@ namespace infofusion
 /// as background (see the file comment).
 constexpr double kBackgroundDeviations = 6.0;
 
+/// Padding: the share of the faces at the exact minimum (at least 1 / kPaddingFaceShare),
+/// the share above it (at least 1 / kPaddedNoiseFaceShare), and the widest noise band
+/// (six deviations, as a share of the valid range) read off the faces above it.
+constexpr size_t kPaddingFaceShare = 4;
+constexpr size_t kPaddedNoiseFaceShare = 10;
+constexpr double kPaddedNoiseRangeShare = 0.25;
+
 struct BackgroundLevel
 {
   /// False when the model has no background: no valid face voxel, or a level that is not
@@ -47,6 +64,10 @@ struct BackgroundLevel
   /// 1.4826 * the median absolute deviation of the faces.
   double faceSpread = 0.0;
   int64_t faceCount = 0;
+  /// True when the faces hold padding at the model's minimum (paddingValue); faceMedian
+  /// and faceSpread are then those of the faces above it.
+  bool padding = false;
+  double paddingValue = 0.0;
 };
 
 /// The level from the faces' valid values (any order; the vector is reordered) and the

@@ -269,6 +269,95 @@ TEST(Foreground, FaceMedianAndSpreadAreRobust)
   EXPECT_FALSE(backgroundLevelFromFaces(none, 0.0, 1.0).found);
 }
 
+namespace
+{
+/// A real CT's geometry: -2048 padding outside a circular field of view (radius 18 in x
+/// and y, every z), air of -1000 HU with noise inside it, the head sphere of soft tissue
+/// and an enclosed air cavity; the MR is Rician everywhere (its own field of view).
+Pair makePaddedCtScene()
+{
+  Pair p = makeScene(kCtMrAir, ctAndMr(40.0, 0.7), true);
+  const double c = (kN - 1) / 2.0;
+  for (int64_t z = 0; z < kN; ++z)
+    for (int64_t y = 0; y < kN; ++y)
+      for (int64_t x = 0; x < kN; ++x)
+      {
+        if (std::hypot(x - c, y - c) > 18.0)
+        {
+          p.a[p.shape.index(x, y, z)] = -2048.0f;
+        }
+      }
+  return p;
+}
+} // namespace
+
+TEST(Foreground, CtPaddingOutsideTheFieldOfViewAndTheAirInsideAreBackground)
+{
+  const Pair p = makePaddedCtScene();
+  BackgroundLevel levels[2];
+  const std::vector<uint8_t> fg = foregroundOf(p, nullptr, levels);
+  ASSERT_TRUE(levels[0].found);
+  EXPECT_TRUE(levels[0].padding);
+  EXPECT_EQ(levels[0].paddingValue, -2048.0);
+  // The level comes from the air inside the field of view, not from the padding.
+  EXPECT_GT(levels[0].level, -1000.0 + 5 * 6.0);
+  EXPECT_LT(levels[0].level, -900.0);
+  EXPECT_FALSE(levels[1].padding);
+  const int64_t centre = p.shape.index(kN / 2, kN / 2, kN / 2);
+  EXPECT_EQ(fg[centre], 1) << "the enclosed cavity must stay foreground";
+  EXPECT_LE(mismatches(fg, p.truth), p.shape.voxelCount() / 1000);
+  expectTissueIsForeground(fg, p);
+}
+
+TEST(Foreground, PaddingRuleLeavesAZeroBackgroundWhenTissueTouchesTheFaces)
+{
+  // Skull-stripped data whose brain is cut by the grid: a quarter of the faces or more at
+  // zero, and tissue on the rest. The tissue's broad spread is not background noise.
+  Pair p;
+  p.shape = GridShape{ kN, kN, kN };
+  const int64_t n = p.shape.voxelCount();
+  std::mt19937_64 r(5);
+  for (int64_t v = 0; v < n; ++v)
+  {
+    const int64_t x = v % kN;
+    const bool tissue = x >= kN / 2 + 4; // 40 % of the grid, touching five faces
+    p.a.push_back(tissue ? static_cast<float>(50 + r() % 200) : 0.0f);
+    p.b.push_back(tissue ? static_cast<float>(20 + r() % 300) : 0.0f);
+    p.truth.push_back(tissue ? 1 : 0);
+  }
+  BackgroundLevel levels[2];
+  const std::vector<uint8_t> fg = foregroundOf(p, nullptr, levels);
+  ASSERT_TRUE(levels[0].found && levels[1].found);
+  EXPECT_FALSE(levels[0].padding);
+  EXPECT_EQ(levels[0].level, 0.0);
+  EXPECT_EQ(mismatches(fg, p.truth), 0);
+}
+
+TEST(Foreground, PaddingNeedsAQuarterOfTheFacesAtTheMinimum)
+{
+  // A tenth of the faces at -3024 and the rest air: the first rule, which sees the air.
+  std::vector<double> faces;
+  for (int i = 0; i < 100; ++i)
+  {
+    faces.push_back(i < 10 ? -3024.0 : -1000.0 + (i % 7));
+  }
+  BackgroundLevel l = backgroundLevelFromFaces(faces, -3024.0, 3071.0);
+  EXPECT_TRUE(l.found);
+  EXPECT_FALSE(l.padding);
+  EXPECT_LT(l.level, -950.0);
+  // Two thirds at -3024: the padding rule, with the same air.
+  faces.clear();
+  for (int i = 0; i < 99; ++i)
+  {
+    faces.push_back(i % 3 ? -3024.0 : -1000.0 + (i % 7));
+  }
+  l = backgroundLevelFromFaces(faces, -3024.0, 3071.0);
+  EXPECT_TRUE(l.found);
+  EXPECT_TRUE(l.padding);
+  EXPECT_GT(l.level, -1000.0);
+  EXPECT_LT(l.level, -950.0);
+}
+
 TEST(Foreground, SlabsHandOverWindingBackgroundForAnyThreadCount)
 {
   // A 72 x 64 x 64 grid (large enough for one slab per thread) of tissue walls at every
