@@ -68,6 +68,7 @@ BackgroundLevel backgroundLevelFromFaces(std::vector<double>& faceValues, double
 {
   BackgroundLevel level;
   level.faceCount = static_cast<int64_t>(faceValues.size());
+  level.minimum = lo;
   if (faceValues.empty() || !(lo <= hi))
   {
     return level;
@@ -576,6 +577,99 @@ BackgroundLevel markBackgroundLevel(
   return level;
 }
 
+
+template <typename T>
+void markAtBackgroundLevel(
+  const T* values, const uint8_t* overlap, int64_t count, const BackgroundLevel& level, uint8_t* anyLow)
+{
+  if (!level.found)
+  {
+    return;
+  }
+  const double t = level.level;
+  // The model's exact minimum is no reading of the background: a CT's padding, a
+  // resampled MR's fill beyond its field of view, a skull-stripped image's mask.
+  const double above = level.minimum;
+  parallelFor(0, count, [&](int64_t begin, int64_t end, int) {
+    for (int64_t v = begin; v < end; ++v)
+    {
+      const double value = static_cast<double>(values[v]);
+      // NaN compares false: an invalid voxel is not at a level.
+      anyLow[v] |= static_cast<uint8_t>((!overlap || overlap[v]) && value <= t && value > above);
+    }
+  }, 1 << 16);
+}
+
+namespace
+{
+/// One step of the rim: next = current, less the voxels with anyLow set next to the
+/// background (or to the grid's outside, on an axis of more than one voxel). Planes run
+/// in parallel; each voxel reads `current` only, so the split changes nothing.
+void peelOneStep(const uint8_t* anyLow, const GridShape& shape, const uint8_t* current, uint8_t* next)
+{
+  const int64_t nx = shape.nx, ny = shape.ny, nz = shape.nz, plane = nx * ny;
+  const bool bx = hasBoundary(nx), by = hasBoundary(ny), bz = hasBoundary(nz);
+  parallelFor(0, nz, [&](int64_t z0, int64_t z1, int) {
+    for (int64_t z = z0; z < z1; ++z)
+    {
+      for (int64_t y = 0; y < ny; ++y)
+      {
+        const int64_t row = z * plane + y * nx;
+        const bool edgeRow = (by && (y == 0 || y == ny - 1)) || (bz && (z == 0 || z == nz - 1));
+        for (int64_t x = 0; x < nx; ++x)
+        {
+          const int64_t v = row + x;
+          uint8_t keep = current[v];
+          if (keep && anyLow[v])
+          {
+            const bool outside = edgeRow || (bx && (x == 0 || x == nx - 1));
+            const bool touches = outside || (x > 0 && !current[v - 1]) ||
+              (x + 1 < nx && !current[v + 1]) || (y > 0 && !current[v - nx]) ||
+              (y + 1 < ny && !current[v + nx]) || (z > 0 && !current[v - plane]) ||
+              (z + 1 < nz && !current[v + plane]);
+            keep = static_cast<uint8_t>(!touches);
+          }
+          next[v] = keep;
+        }
+      }
+    }
+  }, 1);
+}
+} // namespace
+
+int64_t removeThinRim(const uint8_t* anyLow, const GridShape& shape, uint8_t* foreground)
+{
+  const int64_t n = shape.voxelCount();
+  std::vector<uint8_t> scratch(static_cast<size_t>(n));
+  uint8_t* from = foreground;
+  uint8_t* to = scratch.data();
+  for (int step = 0; step < kRimDepth; ++step)
+  {
+    peelOneStep(anyLow, shape, from, to);
+    std::swap(from, to);
+  }
+  if (from != foreground)
+  {
+    std::copy(from, from + n, foreground);
+  }
+  const int64_t minChunk = 1 << 16;
+  std::vector<int64_t> counts(static_cast<size_t>(parallelChunkCount(n, minChunk)), 0);
+  parallelFor(0, n, [&](int64_t b, int64_t e, int chunk) {
+    int64_t count = 0;
+    for (int64_t v = b; v < e; ++v)
+    {
+      count += foreground[v];
+    }
+    counts[static_cast<size_t>(chunk)] = count;
+  }, minChunk);
+  int64_t count = 0;
+  for (int64_t c : counts)
+  {
+    count += c;
+  }
+  return count;
+}
+
 std::string ForegroundResult::describe() const
 {
   std::ostringstream s;
@@ -614,7 +708,9 @@ std::string ForegroundResult::describe() const
   template void clearAboveBackgroundLevel<T>(                                                    \
     const T*, const uint8_t*, int64_t, const BackgroundLevel&, uint8_t*);                        \
   template BackgroundLevel markBackgroundLevel<T>(                                               \
-    const T*, const uint8_t*, const GridShape&, uint8_t*);
+    const T*, const uint8_t*, const GridShape&, uint8_t*);                                       \
+  template void markAtBackgroundLevel<T>(                                                        \
+    const T*, const uint8_t*, int64_t, const BackgroundLevel&, uint8_t*);
 INFOFUSION_INSTANTIATE_FOREGROUND(char)
 INFOFUSION_INSTANTIATE_FOREGROUND(signed char)
 INFOFUSION_INSTANTIATE_FOREGROUND(unsigned char)

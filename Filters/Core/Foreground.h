@@ -68,6 +68,8 @@ struct BackgroundLevel
   /// and faceSpread are then those of the faces above it.
   bool padding = false;
   double paddingValue = 0.0;
+  /// The model's valid minimum (the lo the level was found with).
+  double minimum = 0.0;
 };
 
 /// The level from the faces' valid values (any order; the vector is reordered) and the
@@ -93,6 +95,26 @@ void clearAboveBackgroundLevel(
 /// foreground[v] = 0 for the background, 1 elsewhere; returns the foreground count.
 /// `low` and `foreground` may be the same buffer (the fill then works in place).
 int64_t fillBackgroundFromBoundary(const uint8_t* low, const GridShape& shape, uint8_t* foreground);
+
+/// The rim's depth, in 6-connected steps from the background.
+constexpr int kRimDepth = 2;
+
+/// anyLow[v] becomes 1 where the model is valid, at or below its level and above its
+/// valid minimum (a 1 stays 1): the exact minimum is no reading of the background but a
+/// mask (a CT's padding, a resampled MR's fill beyond its field of view, a skull-stripped
+/// image's zeros). Nothing changes for a model with no background. Call it
+/// once per model on a mask filled with 0.
+template <typename T>
+void markAtBackgroundLevel(
+  const T* values, const uint8_t* overlap, int64_t count, const BackgroundLevel& level, uint8_t* anyLow);
+
+/// SPEC 11's rim: after the fill, the foreground voxels that one model reads as
+/// background (anyLow) are peeled off where they touch the background, kRimDepth
+/// steps deep: the CT's air that a coarser or slightly shifted MR still shows bright at
+/// the skin, the walls of a container and a table that only the CT sees (the MR is at its
+/// level there), and the noise specks in the air. Tissue both models show stays, and so
+/// does whatever is enclosed. Returns the new foreground count.
+int64_t removeThinRim(const uint8_t* anyLow, const GridShape& shape, uint8_t* foreground);
 
 struct ForegroundResult
 {

@@ -39,27 +39,29 @@ infofusion::BackgroundLevel LevelOf(const T* values, const uint8_t* overlap,
 template <typename T>
 infofusion::BackgroundLevel MarkTyped(const T* values, const uint8_t* overlap,
   const infofusion::GridShape& whole, const int64_t local[6], const int64_t owned[6],
-  vtkFusionDistribution* dist, uint8_t* low)
+  vtkFusionDistribution* dist, uint8_t* low, uint8_t* anyLow)
 {
   const int64_t count = (local[1] - local[0]) * (local[3] - local[2]) * (local[5] - local[4]);
   const infofusion::BackgroundLevel level = LevelOf(values, overlap, whole, local, owned, dist);
   infofusion::clearAboveBackgroundLevel(values, overlap, count, level, low);
+  infofusion::markAtBackgroundLevel(values, overlap, count, level, anyLow);
   return level;
 }
 
 bool Mark(vtkDataArray* array, const uint8_t* overlap, const infofusion::GridShape& whole,
   const int64_t local[6], const int64_t owned[6], vtkFusionDistribution* dist, uint8_t* low,
-  infofusion::BackgroundLevel& level)
+  uint8_t* anyLow, infofusion::BackgroundLevel& level)
 {
   if (!array) // a rank with an empty extent: it still takes part in the collectives
   {
-    level = MarkTyped(static_cast<const double*>(nullptr), overlap, whole, local, owned, dist, low);
+    level = MarkTyped(
+      static_cast<const double*>(nullptr), overlap, whole, local, owned, dist, low, anyLow);
     return true;
   }
   switch (array->GetDataType())
   {
     vtkTemplateMacro(level = MarkTyped(static_cast<const VTK_TT*>(array->GetVoidPointer(0)),
-                       overlap, whole, local, owned, dist, low));
+                       overlap, whole, local, owned, dist, low, anyLow));
     default:
       return false;
   }
@@ -200,22 +202,27 @@ bool vtkFusionForeground::Compute(vtkDataArray* a, vtkDataArray* b, const uint8_
   std::vector<uint8_t> distributedLow;
   std::vector<uint8_t>& low = dist ? distributedLow : this->Mask;
   low.assign(static_cast<size_t>(n), 1);
-  if (!Mark(a, overlap, whole, local, owned, dist, low.data(), this->Levels.levelA) ||
-    !Mark(b, overlap, whole, local, owned, dist, low.data(), this->Levels.levelB))
+  std::vector<uint8_t> anyLow(static_cast<size_t>(n), 0);
+  if (!Mark(a, overlap, whole, local, owned, dist, low.data(), anyLow.data(), this->Levels.levelA) ||
+    !Mark(b, overlap, whole, local, owned, dist, low.data(), anyLow.data(), this->Levels.levelB))
   {
     error = "The inputs' array types are not numeric.";
     return false;
   }
   if (!dist)
   {
-    this->Count = infofusion::fillBackgroundFromBoundary(low.data(), shape, this->Mask.data());
+    infofusion::fillBackgroundFromBoundary(low.data(), shape, this->Mask.data());
+    this->Count = infofusion::removeThinRim(anyLow.data(), shape, this->Mask.data());
   }
   else
   {
+    // The fill and the opening span ranks: both run on the gathered whole grid.
     this->Mask.assign(static_cast<size_t>(n), 1);
     const std::vector<uint8_t> wholeLow = GatherWholeMask(low, whole, local, owned, dist);
+    const std::vector<uint8_t> wholeAnyLow = GatherWholeMask(anyLow, whole, local, owned, dist);
     std::vector<uint8_t> wholeMask(wholeLow.size());
-    this->Count = infofusion::fillBackgroundFromBoundary(wholeLow.data(), whole, wholeMask.data());
+    infofusion::fillBackgroundFromBoundary(wholeLow.data(), whole, wholeMask.data());
+    this->Count = infofusion::removeThinRim(wholeAnyLow.data(), whole, wholeMask.data());
     CopyLocalBox(wholeMask, whole, local, this->Mask);
   }
   this->Levels.foregroundCount = this->Count;

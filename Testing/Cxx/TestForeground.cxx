@@ -62,10 +62,11 @@ Pair makeScene(Background background, Tissue tissue, bool cavity)
   return p;
 }
 
+/// The serial rule: the levels, the fill, then the rim (as vtkFusionForeground runs it).
 std::vector<uint8_t> foregroundOf(const Pair& p, const uint8_t* overlap = nullptr,
-  BackgroundLevel* levels = nullptr)
+  BackgroundLevel* levels = nullptr, bool rim = true)
 {
-  std::vector<uint8_t> low(p.a.size(), 1), fg(p.a.size());
+  std::vector<uint8_t> low(p.a.size(), 1), fg(p.a.size()), anyLow(p.a.size(), 0);
   const BackgroundLevel la = markBackgroundLevel(p.a.data(), overlap, p.shape, low.data());
   const BackgroundLevel lb = markBackgroundLevel(p.b.data(), overlap, p.shape, low.data());
   if (levels)
@@ -73,7 +74,13 @@ std::vector<uint8_t> foregroundOf(const Pair& p, const uint8_t* overlap = nullpt
     levels[0] = la;
     levels[1] = lb;
   }
+  markAtBackgroundLevel(p.a.data(), overlap, p.shape.voxelCount(), la, anyLow.data());
+  markAtBackgroundLevel(p.b.data(), overlap, p.shape.voxelCount(), lb, anyLow.data());
   fillBackgroundFromBoundary(low.data(), p.shape, fg.data());
+  if (rim)
+  {
+    removeThinRim(anyLow.data(), p.shape, fg.data());
+  }
   return fg;
 }
 
@@ -356,6 +363,121 @@ TEST(Foreground, PaddingNeedsAQuarterOfTheFacesAtTheMinimum)
   EXPECT_TRUE(l.padding);
   EXPECT_GT(l.level, -1000.0);
   EXPECT_LT(l.level, -950.0);
+}
+
+namespace
+{
+/// The padded CT scene with what a real scanner adds around the head: a table slab of 3
+/// voxels (y 33 to 35) that the CT shows (200 HU) and the MR does not (its air noise); a
+/// shell of one voxel around the head where the CT has air and the coarser MR still
+/// shows tissue; and an ear, a sheet 2 voxels thick (x 19 to 20) out of the head to
+/// y = 2, that both models show.
+Pair makeScannerScene()
+{
+  Pair p = makePaddedCtScene();
+  std::mt19937_64 r(11);
+  const auto air = kCtMrAir;
+  for (int64_t z = 0; z < kN; ++z)
+    for (int64_t y = 0; y < kN; ++y)
+      for (int64_t x = 0; x < kN; ++x)
+      {
+        const int64_t v = p.shape.index(x, y, z);
+        const double rr = radius(x, y, z);
+        const bool ear = x >= 19 && x <= 20 && y >= 2 && y < kN / 2 && rr > 14.0 && z >= 17 && z <= 22;
+        if (p.a[v] == -2048.0f)
+        {
+          continue;
+        }
+        if (ear)
+        {
+          ctAndMr(40.0, 0.7)(r, p.a[v], p.b[v]);
+          p.truth[v] = 1;
+        }
+        else if (y >= 33 && y <= 35 && rr > 14.0)
+        {
+          float unused = 0.0f;
+          air(r, unused, p.b[v]);
+          p.a[v] = 200.0f;
+        }
+        else if (rr > 14.0 && rr <= 15.0)
+        {
+          float unused = 0.0f;
+          ctAndMr(0.0, 0.6)(r, unused, p.b[v]);
+        }
+      }
+  return p;
+}
+} // namespace
+
+TEST(Foreground, RimPeelsTheTableAndTheAirShellButNotTheEarOrTheCavity)
+{
+  const Pair p = makeScannerScene();
+  const std::vector<uint8_t> without = foregroundOf(p, nullptr, nullptr, false);
+  const std::vector<uint8_t> fg = foregroundOf(p);
+  int64_t table = 0, tableLeft = 0, shell = 0, shellLeft = 0;
+  for (int64_t z = 0; z < kN; ++z)
+    for (int64_t y = 0; y < kN; ++y)
+      for (int64_t x = 0; x < kN; ++x)
+      {
+        const int64_t v = p.shape.index(x, y, z);
+        const double rr = radius(x, y, z);
+        if (p.a[v] == 200.0f)
+        {
+          table += without[v];
+          // What may be left of the table is where it touches the head (the peel reaches
+          // that part from below only).
+          tableLeft += fg[v] && rr > 14.0 + kRimDepth + 0.5;
+        }
+        else if (rr > 14.0 && rr <= 15.0 && !p.truth[v] && p.a[v] != -2048.0f)
+        {
+          shell += without[v];
+          shellLeft += fg[v];
+        }
+      }
+  // The fill alone keeps them (the other model is above its level), the rim does not.
+  EXPECT_GT(table, 1000);
+  EXPECT_GT(shell, 1000);
+  // A table voxel whose MR noise happens to be above the MR's level is read as tissue
+  // by both models and stays (a speck, 1 of the table's 2480 here).
+  EXPECT_LE(tableLeft, table / 500);
+  EXPECT_LE(shellLeft, shell / 100);
+  expectTissueIsForeground(fg, p); // the head, the ear
+  EXPECT_EQ(fg[p.shape.index(kN / 2, kN / 2, kN / 2)], 1) << "the enclosed cavity";
+}
+
+TEST(Foreground, RimIsTheSameForAnyThreadCount)
+{
+  const Pair p = makeScannerScene();
+  setThreadCount(1);
+  const std::vector<uint8_t> one = foregroundOf(p);
+  setThreadCount(3);
+  const std::vector<uint8_t> three = foregroundOf(p);
+  setThreadCount(0);
+  EXPECT_EQ(mismatches(one, three), 0);
+}
+
+TEST(Foreground, RimIgnoresPaddingAndInvalidVoxels)
+{
+  // B is a resampled MR: exactly 0 (its fill) beyond x = 10, where A's tissue goes on to
+  // the grid's edge. Neither the fill nor a NaN is a reading of the background, so the
+  // tissue there keeps its surface.
+  Pair p = makeScene(kCtMrAir, ctAndMr(40.0, 0.7), false);
+  for (int64_t v = 0; v < p.shape.voxelCount(); ++v)
+  {
+    const int64_t x = v % kN;
+    if (x > 10)
+    {
+      p.b[v] = 0.0f;
+    }
+    if (x == 5)
+    {
+      p.b[v] = std::numeric_limits<float>::quiet_NaN();
+    }
+  }
+  BackgroundLevel levels[2];
+  const std::vector<uint8_t> fg = foregroundOf(p, nullptr, levels);
+  ASSERT_TRUE(levels[1].padding);
+  expectTissueIsForeground(fg, p);
 }
 
 TEST(Foreground, SlabsHandOverWindingBackgroundForAnyThreadCount)
