@@ -365,8 +365,9 @@ AutoFusionRule fitAutoRule(const JointHistogram& joint, int classes, int iterati
     rule.classes.push_back(k);
   }
   // Each (merged) cell's most likely class, then every fine cell from its merged cell.
-  std::vector<uint8_t> coarseShows(
-    static_cast<size_t>(cells.coarseBinsB) * ((joint.binsA + cells.factorA - 1) / cells.factorA), 0);
+  const size_t coarseCells =
+    static_cast<size_t>(cells.coarseBinsB) * ((joint.binsA + cells.factorA - 1) / cells.factorA);
+  std::vector<uint8_t> coarseShows(coarseCells, 0), coarseClass(coarseCells, 0);
   std::vector<double> r(static_cast<size_t>(m.size()));
   double fromB = 0.0;
   const Precomputed pre(m);
@@ -375,23 +376,28 @@ AutoFusionRule fitAutoRule(const JointHistogram& joint, int classes, int iterati
     responsibilities(m, pre, cells.i[c], cells.j[c], r.data());
     const int best = static_cast<int>(std::max_element(r.begin(), r.end()) - r.begin());
     coarseShows[static_cast<size_t>(cells.index[c])] = rule.classes[best].shows;
+    coarseClass[static_cast<size_t>(cells.index[c])] = static_cast<uint8_t>(best);
     fromB += rule.classes[best].shows ? cells.weight[c] : 0.0;
   }
   rule.cellShows.assign(static_cast<size_t>(joint.binsA) * joint.binsB, 0);
+  rule.cellClass.assign(rule.cellShows.size(), 0);
   for (int i = 0; i < joint.binsA; ++i)
   {
     for (int j = 0; j < joint.binsB; ++j)
     {
-      rule.cellShows[static_cast<size_t>(i) * joint.binsB + j] =
-        coarseShows[static_cast<size_t>(i / cells.factorA) * cells.coarseBinsB + j / cells.factorB];
+      const size_t coarse =
+        static_cast<size_t>(i / cells.factorA) * cells.coarseBinsB + j / cells.factorB;
+      rule.cellShows[static_cast<size_t>(i) * joint.binsB + j] = coarseShows[coarse];
+      rule.cellClass[static_cast<size_t>(i) * joint.binsB + j] = coarseClass[coarse];
     }
   }
   rule.shareFromB = fromB;
   return rule;
 }
 
-void decideAutoSource(
-  const AutoFusionRule& rule, const QuantizedModel& a, const QuantizedModel& b, uint8_t* source)
+namespace
+{
+void checkRuleModels(const AutoFusionRule& rule, const QuantizedModel& a, const QuantizedModel& b)
 {
   if (a.bins.size() != b.bins.size())
   {
@@ -401,6 +407,31 @@ void decideAutoSource(
   {
     throw std::invalid_argument("AUTO: the models' bin counts differ from the rule's");
   }
+}
+} // namespace
+
+void decideAutoClass(
+  const AutoFusionRule& rule, const QuantizedModel& a, const QuantizedModel& b, uint8_t* label)
+{
+  checkRuleModels(rule, a, b);
+  const uint16_t* binsA = a.bins.data();
+  const uint16_t* binsB = b.bins.data();
+  const uint8_t* table = rule.cellClass.data();
+  const int64_t stride = rule.binsB;
+  parallelFor(0, static_cast<int64_t>(a.bins.size()), [&](int64_t begin, int64_t end, int) {
+    for (int64_t v = begin; v < end; ++v)
+    {
+      label[v] = binsA[v] != kInvalidBin && binsB[v] != kInvalidBin
+        ? static_cast<uint8_t>(table[binsA[v] * stride + binsB[v]] + 1)
+        : kNoAutoClass;
+    }
+  });
+}
+
+void decideAutoSource(
+  const AutoFusionRule& rule, const QuantizedModel& a, const QuantizedModel& b, uint8_t* source)
+{
+  checkRuleModels(rule, a, b);
   const int64_t n = static_cast<int64_t>(a.bins.size());
   const uint16_t* binsA = a.bins.data();
   const uint16_t* binsB = b.bins.data();

@@ -71,6 +71,8 @@ struct AutoFusionRule
   /// Per joint cell (i * binsB + j): 0 = A, 1 = B. Cells with no voxel show A (or their
   /// merged cell's model).
   std::vector<uint8_t> cellShows;
+  /// Per joint cell: the index of its class (of highest responsibility), as cellShows.
+  std::vector<uint8_t> cellClass;
   /// EM steps made (at most kAutoIterations).
   int iterations = 0;
   /// The share of the histogram's voxels shown from B.
@@ -78,6 +80,10 @@ struct AutoFusionRule
   /// A readable statement of the rule and its classes (field data AutoRule).
   std::string describe() const;
 };
+
+/// The class label a voxel's segmentation output takes (vtkInformationFusion's Class
+/// array): 0 for no class (valid in fewer than both models), c + 1 for class c.
+constexpr uint8_t kNoAutoClass = 0;
 
 /// Fits the rule. Fewer distinct cells than classes reduce the class count. Throws
 /// std::invalid_argument for an empty histogram.
@@ -88,5 +94,11 @@ AutoFusionRule fitAutoRule(const JointHistogram& joint, int classes = kAutoClass
 /// std::invalid_argument when the models' sizes or bin counts differ from the rule's.
 void decideAutoSource(
   const AutoFusionRule& rule, const QuantizedModel& a, const QuantizedModel& b, uint8_t* source);
+
+/// Class per voxel from the rule: kNoAutoClass where a voxel is not valid in both models
+/// (the background included, which quantizes to kInvalidBin), else its cell's class + 1.
+/// Throws as decideAutoSource.
+void decideAutoClass(
+  const AutoFusionRule& rule, const QuantizedModel& a, const QuantizedModel& b, uint8_t* label);
 
 } // namespace infofusion

@@ -603,30 +603,26 @@ void markAtBackgroundLevel(
 namespace
 {
 /// One step of the rim: next = current, less the voxels with anyLow set next to the
-/// background (or to the grid's outside, on an axis of more than one voxel). Planes run
-/// in parallel; each voxel reads `current` only, so the split changes nothing.
+/// background (6-connectivity; the grid's outside is not background). Planes run in
+/// parallel; each voxel reads `current` only, so the split changes nothing.
 void peelOneStep(const uint8_t* anyLow, const GridShape& shape, const uint8_t* current, uint8_t* next)
 {
   const int64_t nx = shape.nx, ny = shape.ny, nz = shape.nz, plane = nx * ny;
-  const bool bx = hasBoundary(nx), by = hasBoundary(ny), bz = hasBoundary(nz);
   parallelFor(0, nz, [&](int64_t z0, int64_t z1, int) {
     for (int64_t z = z0; z < z1; ++z)
     {
       for (int64_t y = 0; y < ny; ++y)
       {
         const int64_t row = z * plane + y * nx;
-        const bool edgeRow = (by && (y == 0 || y == ny - 1)) || (bz && (z == 0 || z == nz - 1));
         for (int64_t x = 0; x < nx; ++x)
         {
           const int64_t v = row + x;
           uint8_t keep = current[v];
           if (keep && anyLow[v])
           {
-            const bool outside = edgeRow || (bx && (x == 0 || x == nx - 1));
-            const bool touches = outside || (x > 0 && !current[v - 1]) ||
-              (x + 1 < nx && !current[v + 1]) || (y > 0 && !current[v - nx]) ||
-              (y + 1 < ny && !current[v + nx]) || (z > 0 && !current[v - plane]) ||
-              (z + 1 < nz && !current[v + plane]);
+            const bool touches = (x > 0 && !current[v - 1]) || (x + 1 < nx && !current[v + 1]) ||
+              (y > 0 && !current[v - nx]) || (y + 1 < ny && !current[v + nx]) ||
+              (z > 0 && !current[v - plane]) || (z + 1 < nz && !current[v + plane]);
             keep = static_cast<uint8_t>(!touches);
           }
           next[v] = keep;

@@ -113,7 +113,8 @@ void markAtBackgroundLevel(
 /// steps deep: the CT's air that a coarser or slightly shifted MR still shows bright at
 /// the skin, the walls of a container and a table that only the CT sees (the MR is at its
 /// level there), and the noise specks in the air. Tissue both models show stays, and so
-/// does whatever is enclosed. Returns the new foreground count.
+/// does whatever is enclosed. With no background (a model without one) nothing is
+/// peeled. Returns the new foreground count.
 int64_t removeThinRim(const uint8_t* anyLow, const GridShape& shape, uint8_t* foreground);
 
 struct ForegroundResult

@@ -26,41 +26,74 @@ def boundary_mask(shape):
     return mask
 
 
+PADDING_FACE_SHARE = 4        # a quarter or more of the faces at the exact minimum
+PADDED_NOISE_FACE_SHARE = 10  # and a tenth or more above it
+PADDED_NOISE_RANGE_SHARE = 0.25
+RIM_DEPTH = 2
+
+
+def _median_spread(faces):
+    median = float(np.median(faces))
+    return median, 1.4826 * float(np.median(np.abs(faces - median)))
+
+
 def background_level(values, valid):
-    """(found, level) of one model, from its valid boundary voxels and valid range."""
+    """(found, level, minimum) of one model, from its valid boundary voxels and valid
+    range; with padding (a quarter of the faces at the exact minimum), the level of the
+    faces above it when they are a narrow noise band."""
     faces = values[boundary_mask(values.shape) & valid].astype(np.float64)
     if faces.size == 0 or not valid.any():
-        return False, 0.0
-    median = float(np.median(faces))
-    spread = 1.4826 * float(np.median(np.abs(faces - median)))
-    level = median + DEVIATIONS * spread
+        return False, 0.0, 0.0
     lo, hi = float(values[valid].min()), float(values[valid].max())
-    return level < lo + (hi - lo) / 2.0, level
+    above = faces[faces > lo]
+    at_minimum = faces.size - above.size
+    if at_minimum > 0 and at_minimum * PADDING_FACE_SHARE >= faces.size and \
+            above.size * PADDED_NOISE_FACE_SHARE >= faces.size:
+        median, spread = _median_spread(above)
+        level = median + DEVIATIONS * spread
+        if level < median + (hi - median) / 2.0 and \
+                DEVIATIONS * spread <= (hi - median) * PADDED_NOISE_RANGE_SHARE:
+            return True, level, lo
+    median, spread = _median_spread(faces)
+    level = median + DEVIATIONS * spread
+    return level < lo + (hi - lo) / 2.0, level, lo
+
+
+def _neighbour_of(mask):
+    """True where a 6-neighbour inside the grid is True."""
+    out = np.zeros(mask.shape, bool)
+    for axis in range(3):
+        if mask.shape[axis] > 1:
+            out[tuple(slice(1, None) if k == axis else slice(None) for k in range(3))] |= \
+                mask[tuple(slice(None, -1) if k == axis else slice(None) for k in range(3))]
+            out[tuple(slice(None, -1) if k == axis else slice(None) for k in range(3))] |= \
+                mask[tuple(slice(1, None) if k == axis else slice(None) for k in range(3))]
+    return out
 
 
 def foreground(a, b, overlap=None):
-    """1 for foreground, 0 for background (uint8), shaped like a."""
+    """1 for foreground, 0 for background (uint8), shaped like a: the fill of the voxels
+    low in both models from the boundary, then the rim (RIM_DEPTH steps into the voxels
+    one model reads as background, above its exact minimum)."""
     overlap = np.ones(a.shape, bool) if overlap is None else overlap.astype(bool)
     low = np.ones(a.shape, bool)
+    any_low = np.zeros(a.shape, bool)
     for values in (a, b):
         valid = overlap & np.isfinite(values)
-        found, level = background_level(values, valid)
+        found, level, minimum = background_level(values, valid)
         if not found:
             return np.ones(a.shape, np.uint8)
-        low &= ~(valid & (values.astype(np.float64) > level))
+        v = values.astype(np.float64)
+        low &= ~(valid & (v > level))
+        any_low |= valid & (v <= level) & (v > minimum)
     background = low & boundary_mask(a.shape)
     while True:
-        grown = background.copy()
-        for axis in range(3):
-            if a.shape[axis] > 1:
-                grown[tuple(slice(1, None) if k == axis else slice(None) for k in range(3))] |= \
-                    background[tuple(slice(None, -1) if k == axis else slice(None) for k in range(3))]
-                grown[tuple(slice(None, -1) if k == axis else slice(None) for k in range(3))] |= \
-                    background[tuple(slice(1, None) if k == axis else slice(None) for k in range(3))]
-        grown &= low
+        grown = (background | _neighbour_of(background)) & low
         if (grown == background).all():
             break
         background = grown
+    for _ in range(RIM_DEPTH):
+        background = background | (_neighbour_of(background) & any_low)
     return (~background).astype(np.uint8)
 
 
