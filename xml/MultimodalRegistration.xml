@@ -6,14 +6,18 @@
         long_help="Registers a moving volume onto a fixed one (rigid or affine, Mattes mutual information) and resamples it onto the fixed grid."
         short_help="Rigid or affine mutual-information registration.">
         ITK's v4 registration framework (Mattes mutual information, regular-step gradient
-        descent with physical-shift parameter scales) over a pyramid of levels, started
-        from the images' geometric centres or centres of mass. Both images are placed in
-        physical space by their origin, spacing and direction. The output is the moving
+        descent with physical-shift parameter scales) over a pyramid of levels chosen from
+        the fixed image's spacing and size, started from the images' geometric centres or
+        centres of mass (or a given transform), after an orientation search that tries the
+        24 axis-aligned turns of the moving image (a feet-first CT against a head-first MR).
+        Both images are placed in physical space by their origin, spacing and direction. The output is the moving
         image resampled onto the fixed image's grid (linear interpolation; outside the
         moving image, its minimum), so Information Fusion and Information Measures take it
         without resampling. Field data: Transform (16 numbers, a row-major 4x4 matrix that
         maps fixed physical points to moving physical points) and MetricValue (the final
-        metric, the negative mutual information). The result is reproducible: the samples
+        metric, the negative mutual information), OrientationSearch (what the search did,
+        with OrientationSearchSeconds and OrientationSearchTurn) and RegistrationWarning
+        (why the result is doubtful, empty when it is not). The result is reproducible: the samples
         come from a fixed seed and the thread count does not change it.
       </Documentation>
       <InputProperty name="FixedImage" port_index="0" command="SetInputConnection">
@@ -76,16 +80,48 @@
           <Entry value="0" text="Geometry"/>
           <Entry value="1" text="Moments"/>
           <Entry value="2" text="None"/>
+          <Entry value="3" text="Transform"/>
         </EnumerationDomain>
         <Documentation>The starting transform (itk::CenteredTransformInitializer):
           Geometry aligns the centres of the two images' physical extents; Moments (default)
           aligns their intensity centres of mass; None starts from the physical placement as
-          it is (the images must then overlap).</Documentation>
+          it is (the images must then overlap); Transform starts from Initial Transform
+          (and skips the orientation search).</Documentation>
       </IntVectorProperty>
-      <IntVectorProperty name="Levels" command="SetLevels" number_of_elements="1" default_values="3">
-        <IntRangeDomain name="range" min="1" max="6"/>
-        <Documentation>Pyramid levels, coarse to fine. With 3 (default) the images are
-          shrunk by 4, 2 and 1 and smoothed with Gaussian sigmas of 2, 1 and 0 voxels.</Documentation>
+      <DoubleVectorProperty name="InitialTransform" label="Initial Transform"
+        command="SetInitialTransform" number_of_elements="16" argument_is_array="1"
+        default_values="1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1">
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+            property="Initialization" value="3"/>
+        </Hints>
+        <Documentation>The start of Initialization Transform, for a user who knows it: a
+          row-major 4x4 matrix mapping fixed physical points to moving physical points (the
+          convention of the output's Transform field data, so a previous result can be
+          given back). The last row must be 0 0 0 1; for Rigid the 3x3 part must be a
+          rotation.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="OrientationSearch" label="Orientation Search"
+        command="SetOrientationSearch" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>On (default): before the pyramid, at its coarsest level, the start
+          and the 24 axis-aligned turns of the moving image (about the centres of each
+          image's voxels above an Otsu threshold) are each optimised briefly; a turn
+          replaces the start only when its metric is better by 5 % of the start's. It
+          recovers a patient position mislabelled in a header (e.g. feet-first against
+          head-first: a 180 degree turn). Its result and cost are in the field data
+          (OrientationSearch, OrientationSearchSeconds). Skipped for Initialization
+          Transform.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Levels" command="SetLevels" number_of_elements="1" default_values="0">
+        <IntRangeDomain name="range" min="0" max="6"/>
+        <Documentation>Pyramid levels, coarse to fine. 0 (default, automatic): from the
+          fixed image's spacing and size, the finest level at the smallest spacing times
+          the largest whole factor within 1.5 mm, each coarser level twice as coarse up to
+          the first at 4 mm or more (16 voxels or more along every axis), shrink factors
+          per axis, Gaussian sigmas of half a level voxel in mm (field data Pyramid). 1 to
+          6: shrink factors 2^(Levels-1) ... 2, 1 along every axis, sigmas of half the
+          factor in voxels (e.g. 3: 4, 2, 1 and 2, 1, 0).</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Iterations" command="SetIterations" number_of_elements="1" default_values="200">
         <IntRangeDomain name="range" min="1" max="100000"/>
@@ -98,10 +134,11 @@
         <Documentation>Histogram bins of the Mattes mutual information (default 50).</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="SamplingPercentage" label="Sampling Percentage"
-        command="SetSamplingPercentage" number_of_elements="1" default_values="10">
-        <DoubleRangeDomain name="range" min="0.01" max="100"/>
+        command="SetSamplingPercentage" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="100"/>
         <Documentation>Percent of the fixed image's voxels the metric samples at each level,
-          in (0, 100] (default 10). Fewer is faster and noisier.</Documentation>
+          in (0, 100]; fewer is faster and noisier. 0 (default, automatic): 50000 samples per
+          level, or every voxel of a smaller level.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="SamplingStrategy" label="Sampling Strategy"
         command="SetSamplingStrategy" number_of_elements="1" default_values="1"
@@ -141,6 +178,8 @@
       <PropertyGroup label="Transform">
         <Property name="TransformType"/>
         <Property name="Initialization"/>
+        <Property name="InitialTransform"/>
+        <Property name="OrientationSearch"/>
       </PropertyGroup>
       <PropertyGroup label="Optimization">
         <Property name="Levels"/>

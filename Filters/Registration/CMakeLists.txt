@@ -1,7 +1,10 @@
 # Register: Mattes mutual-information registration through ITK's v4 framework. ITK stays
-# in the .cxx file; the pipeline plumbing (vtkFusionOutput) is InfoFusion::Fusion's.
+# in the .cxx files and the private RegistrationSolver.h (never wrapped); the pipeline
+# plumbing (vtkFusionOutput) is InfoFusion::Fusion's.
 vtk_module_add_module(InfoFusion::Registration
-  CLASSES vtkMultimodalRegistration)
+  CLASSES vtkMultimodalRegistration
+  SOURCES RegistrationSolver.cxx
+  PRIVATE_HEADERS RegistrationSolver.h)
 
 vtk_module_link(InfoFusion::Registration
   PRIVATE ${ITK_LIBRARIES})

@@ -19,19 +19,11 @@
 #include "vtkPointData.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 
-// ITK stays in this file: ParaView's client-server wrapping parses the header.
-#include <itkAffineTransform.h>
-#include <itkCenteredTransformInitializer.h>
-#include <itkCommand.h>
-#include <itkEuler3DTransform.h>
+#include "RegistrationSolver.h"
+
+// ITK stays in the .cxx files: ParaView's client-server wrapping parses the header.
 #include <itkImage.h>
-#include <itkImageRegistrationMethodv4.h>
-#include <itkLinearInterpolateImageFunction.h>
-#include <itkMattesMutualInformationImageToImageMetricv4.h>
 #include <itkMultiThreaderBase.h>
-#include <itkRegistrationParameterScalesFromPhysicalShift.h>
-#include <itkRegularStepGradientDescentOptimizerv4.h>
-#include <itkResampleImageFilter.h>
 
 #include <algorithm>
 #include <cmath>
@@ -46,39 +38,7 @@ vtkStandardNewMacro(vtkMultimodalRegistration);
 
 namespace
 {
-using ImageType = itk::Image<float, 3>;
-using OptimizerType = itk::RegularStepGradientDescentOptimizerv4<double>;
-
-// ITK 5.2's Mattes metric adds each thread's joint-PDF derivatives into one shared sum
-// under a mutex, in the order the threads happen to take it; floating-point addition is
-// not associative, so the last digits vary from run to run. One work unit makes the
-// sum sequential (Deterministic on). The histogram itself is reduced in work-unit order.
-constexpr itk::ThreadIdType kDeterministicWorkUnits = 1;
-// Each level stops when the step has shrunk to this fraction of its first step.
-constexpr double kMinimumStepFraction = 1.0 / 256.0;
-
-/// Mattes MI whose work-unit count is fixed (the threaders are protected in ITK).
-class FixedWorkUnitMattesMetric
-  : public itk::MattesMutualInformationImageToImageMetricv4<ImageType, ImageType>
-{
-public:
-  ITK_DISALLOW_COPY_AND_MOVE(FixedWorkUnitMattesMetric);
-  using Self = FixedWorkUnitMattesMetric;
-  using Superclass = itk::MattesMutualInformationImageToImageMetricv4<ImageType, ImageType>;
-  using Pointer = itk::SmartPointer<Self>;
-  itkNewMacro(Self);
-  itkTypeMacro(FixedWorkUnitMattesMetric, MattesMutualInformationImageToImageMetricv4);
-
-  void FixWorkUnits(itk::ThreadIdType units)
-  {
-    this->m_DenseGetValueAndDerivativeThreader->SetNumberOfWorkUnits(units);
-    this->m_SparseGetValueAndDerivativeThreader->SetNumberOfWorkUnits(units);
-  }
-
-protected:
-  FixedWorkUnitMattesMetric() = default;
-  ~FixedWorkUnitMattesMetric() override = default;
-};
+using RegistrationSolver::ImageType;
 
 /// Sets ITK's default thread count for a scope (filters read it when they are made).
 class ItkThreadScope
@@ -295,347 +255,6 @@ ImageType::Pointer ToItkImage(vtkImageData* image,
   return itkImage;
 }
 
-/// Progress per iteration, a per-level step size, and the abort check.
-class RegistrationObserver : public itk::Command
-{
-public:
-  using Self = RegistrationObserver;
-  using Pointer = itk::SmartPointer<Self>;
-  itkNewMacro(Self);
-
-  vtkAlgorithm* Filter = nullptr;
-  OptimizerType* Optimizer = nullptr;
-  int Levels = 1;
-  int IterationsPerLevel = 1;
-  double BaseStep = 1.0; // mm, at full resolution
-  int Level = -1;
-  bool Aborted = false;
-  std::string IterationsDone;
-
-  void Execute(itk::Object* caller, const itk::EventObject& event) override
-  {
-    this->Execute(static_cast<const itk::Object*>(caller), event);
-  }
-
-  void Execute(const itk::Object*, const itk::EventObject& event) override
-  {
-    if (itk::MultiResolutionIterationEvent().CheckEvent(&event))
-    {
-      this->NoteLevelEnd();
-      ++this->Level;
-      // The shrink factor of this level: coarse levels take coarse steps.
-      const double shrink = std::ldexp(1.0, this->Levels - 1 - this->Level);
-      this->Optimizer->SetMaximumStepSizeInPhysicalUnits(this->BaseStep * shrink);
-      this->Optimizer->SetMinimumStepLength(0.0);
-      this->FirstIteration = true;
-      if (this->Aborted || this->Filter->GetAbortExecute())
-      {
-        this->Aborted = true;
-        this->Optimizer->SetNumberOfIterations(0);
-      }
-      return;
-    }
-    if (!itk::IterationEvent().CheckEvent(&event))
-    {
-      return;
-    }
-    if (this->FirstIteration)
-    {
-      // The learning rate was estimated on this level's first step (DoEstimateLearningRateOnce).
-      this->Optimizer->SetMinimumStepLength(
-        this->Optimizer->GetLearningRate() * kMinimumStepFraction);
-      this->FirstIteration = false;
-    }
-    const double iteration = static_cast<double>(this->Optimizer->GetCurrentIteration() + 1);
-    const double fraction =
-      (std::max(this->Level, 0) + std::min(1.0, iteration / this->IterationsPerLevel)) /
-      this->Levels;
-    this->Filter->UpdateProgress(std::min(0.95, 0.95 * fraction));
-    if (this->Filter->GetAbortExecute())
-    {
-      this->Aborted = true;
-      this->Optimizer->StopOptimization();
-    }
-  }
-
-  void NoteLevelEnd()
-  {
-    if (this->Level >= 0)
-    {
-      this->IterationsDone += (this->IterationsDone.empty() ? "" : " ") +
-        std::to_string(this->Optimizer->GetCurrentIteration());
-    }
-  }
-
-protected:
-  RegistrationObserver() = default;
-
-private:
-  bool FirstIteration = true;
-};
-
-/// One execution's settings, each set from the filter's property in RequestData (the
-/// defaults are the filter's own, in vtkMultimodalRegistration.h).
-struct Settings
-{
-  int initialization;
-  int levels;
-  int iterations;
-  int bins;
-  double samplingFraction; ///< SamplingPercentage / 100
-  int samplingStrategy;
-  int seed;
-  bool deterministic;
-  vtkAlgorithm* filter; ///< for progress and abort
-};
-
-struct Result
-{
-  double matrix[16];
-  double metricValue = 0.0;
-  bool aborted = false;
-  std::string iterationsPerLevel;
-  std::string stopCondition;
-};
-
-/// Whether a fixed voxel of row (index[1], index[2]), every other one along x, maps inside
-/// the moving image's extent.
-template <typename TransformT>
-bool RowOverlaps(const ImageType* fixed,
-  const ImageType* moving,
-  const TransformT* transform,
-  ImageType::IndexType index)
-{
-  const auto size = fixed->GetLargestPossibleRegion().GetSize();
-  const auto movingRegion = moving->GetLargestPossibleRegion();
-  for (index[0] = 0; index[0] < static_cast<itk::IndexValueType>(size[0]); index[0] += 2)
-  {
-    ImageType::PointType point;
-    fixed->TransformIndexToPhysicalPoint(index, point);
-    itk::ContinuousIndex<double, 3> continuous;
-    moving->TransformPhysicalPointToContinuousIndex(transform->TransformPoint(point), continuous);
-    if (movingRegion.IsInside(continuous))
-    {
-      return true;
-    }
-  }
-  return false;
-}
-
-/// Fixed voxels (on a coarse lattice) that map inside the moving image's extent.
-template <typename TransformT>
-bool Overlaps(const ImageType* fixed, const ImageType* moving, const TransformT* transform)
-{
-  const auto size = fixed->GetLargestPossibleRegion().GetSize();
-  ImageType::IndexType index;
-  index[0] = 0;
-  for (index[2] = 0; index[2] < static_cast<itk::IndexValueType>(size[2]); index[2] += 2)
-  {
-    for (index[1] = 0; index[1] < static_cast<itk::IndexValueType>(size[1]); index[1] += 2)
-    {
-      if (RowOverlaps(fixed, moving, transform, index))
-      {
-        return true;
-      }
-    }
-  }
-  return false;
-}
-
-/// The starting transform: centred by moments or geometry, or the identity about the
-/// fixed image's centre (Initialization None). Throws when the images then do not overlap.
-template <typename TransformT>
-typename TransformT::Pointer InitialTransform(
-  const ImageType* fixed, const ImageType* moving, const Settings& settings)
-{
-  auto transform = TransformT::New();
-  transform->SetIdentity();
-  if (settings.initialization != vtkMultimodalRegistration::None)
-  {
-    using InitializerType = itk::CenteredTransformInitializer<TransformT, ImageType, ImageType>;
-    auto initializer = InitializerType::New();
-    initializer->SetTransform(transform);
-    initializer->SetFixedImage(fixed);
-    initializer->SetMovingImage(moving);
-    if (settings.initialization == vtkMultimodalRegistration::Moments)
-    {
-      initializer->MomentsOn();
-    }
-    else
-    {
-      initializer->GeometryOn();
-    }
-    initializer->InitializeTransform();
-  }
-  else
-  {
-    // Rotate about the fixed image's centre, as the initializers do.
-    const auto size = fixed->GetLargestPossibleRegion().GetSize();
-    itk::ContinuousIndex<double, 3> middle;
-    for (unsigned i = 0; i < 3; ++i)
-    {
-      middle[i] = 0.5 * (static_cast<double>(size[i]) - 1.0);
-    }
-    typename TransformT::InputPointType centre;
-    fixed->TransformContinuousIndexToPhysicalPoint(middle, centre);
-    transform->SetCenter(centre);
-  }
-  if (!Overlaps(fixed, moving, transform.GetPointer()))
-  {
-    itkGenericExceptionMacro(
-      "the images do not overlap after initialization: no voxel of the fixed image maps "
-      "inside the moving image (check their origins, directions and spacings, or use "
-      "Initialization 'Geometry' or 'Moments')");
-  }
-  return transform;
-}
-
-/// The pyramid: level l shrinks by 2^(levels - 1 - l), smooths by half that (in voxels),
-/// and samples settings.samplingFraction of the voxels, regularly or at random.
-template <typename RegistrationType>
-void SetLevels(RegistrationType* registration, const Settings& settings)
-{
-  const auto levels = static_cast<unsigned>(settings.levels);
-  typename RegistrationType::ShrinkFactorsArrayType shrink(levels);
-  typename RegistrationType::SmoothingSigmasArrayType sigmas(levels);
-  typename RegistrationType::MetricSamplingPercentageArrayType sampling(levels);
-  for (unsigned level = 0; level < levels; ++level)
-  {
-    const unsigned factor = 1u << (levels - 1 - level);
-    shrink[level] = factor;
-    sigmas[level] = factor > 1 ? 0.5 * factor : 0.0;
-    sampling[level] = settings.samplingFraction;
-  }
-  registration->SetNumberOfLevels(levels);
-  registration->SetShrinkFactorsPerLevel(shrink);
-  registration->SetSmoothingSigmasPerLevel(sigmas);
-  registration->SetSmoothingSigmasAreSpecifiedInPhysicalUnits(false);
-  registration->SetMetricSamplingStrategy(
-    settings.samplingStrategy == vtkMultimodalRegistration::Regular
-      ? RegistrationType::MetricSamplingStrategyEnum::REGULAR
-      : RegistrationType::MetricSamplingStrategyEnum::RANDOM);
-  registration->SetMetricSamplingPercentagePerLevel(sampling);
-  registration->MetricSamplingReinitializeSeed(settings.seed);
-}
-
-/// The solved transform as a row-major 4x4 matrix.
-template <typename TransformT>
-void CopyMatrix(const TransformT* solved, double out[16])
-{
-  const auto matrix = solved->GetMatrix();
-  const auto offset = solved->GetOffset();
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      out[4 * r + c] = matrix(r, c);
-    }
-    out[4 * r + 3] = offset[r];
-  }
-  out[12] = out[13] = out[14] = 0.0;
-  out[15] = 1.0;
-}
-
-template <typename TransformT>
-void RunRegistration(const ImageType* fixed,
-  const ImageType* moving,
-  float /*outside*/,
-  const Settings& settings,
-  Result& result)
-{
-  typename TransformT::Pointer transform = InitialTransform<TransformT>(fixed, moving, settings);
-
-  auto metric = FixedWorkUnitMattesMetric::New();
-  metric->SetNumberOfHistogramBins(static_cast<itk::SizeValueType>(settings.bins));
-  metric->SetUseMovingImageGradientFilter(false);
-  metric->SetUseFixedImageGradientFilter(false);
-  if (settings.deterministic)
-  {
-    metric->FixWorkUnits(kDeterministicWorkUnits);
-  }
-
-  auto scales = itk::RegistrationParameterScalesFromPhysicalShift<FixedWorkUnitMattesMetric>::New();
-  scales->SetMetric(metric);
-
-  auto optimizer = OptimizerType::New();
-  optimizer->SetNumberOfIterations(static_cast<itk::SizeValueType>(settings.iterations));
-  optimizer->SetRelaxationFactor(0.5);
-  optimizer->SetGradientMagnitudeTolerance(1e-8);
-  optimizer->SetScalesEstimator(scales);
-  optimizer->SetDoEstimateScales(true);
-  optimizer->SetDoEstimateLearningRateOnce(true);
-  optimizer->SetDoEstimateLearningRateAtEachIteration(false);
-  optimizer->SetReturnBestParametersAndValue(true);
-
-  using RegistrationType = itk::ImageRegistrationMethodv4<ImageType, ImageType, TransformT>;
-  auto registration = RegistrationType::New();
-  registration->SetFixedImage(fixed);
-  registration->SetMovingImage(moving);
-  registration->SetMetric(metric);
-  registration->SetOptimizer(optimizer);
-  registration->SetInitialTransform(transform);
-  registration->InPlaceOn();
-  SetLevels(registration.GetPointer(), settings);
-
-  const auto spacing = fixed->GetSpacing();
-  auto observer = RegistrationObserver::New();
-  observer->Filter = settings.filter;
-  observer->Optimizer = optimizer;
-  observer->Levels = settings.levels;
-  observer->IterationsPerLevel = settings.iterations;
-  observer->BaseStep = std::min({ spacing[0], spacing[1], spacing[2] });
-  optimizer->AddObserver(itk::IterationEvent(), observer);
-  registration->AddObserver(itk::MultiResolutionIterationEvent(), observer);
-
-  registration->Update();
-  observer->NoteLevelEnd();
-  result.aborted = observer->Aborted;
-  result.iterationsPerLevel = observer->IterationsDone;
-  result.stopCondition = optimizer->GetStopConditionDescription();
-  result.metricValue = optimizer->GetValue();
-
-  CopyMatrix(registration->GetTransformOutput()->Get(), result.matrix);
-}
-
-/// The moving image resampled onto `fixed`'s grid through the affine map of `matrix`
-/// (row-major 4x4, fixed to moving), only over `region` of the fixed grid. The transform
-/// is rebuilt from its matrix and offset, which is what MatrixOffsetTransformBase's
-/// TransformPoint uses for Euler3D and affine transforms alike, and ITK's linear
-/// resampler interpolates along whole scan lines of the largest region, so a voxel does
-/// not depend on the region it is resampled in.
-ImageType::Pointer Resample(const ImageType* fixed,
-  const ImageType* moving,
-  float outside,
-  const double matrix[16],
-  const ImageType::RegionType& region)
-{
-  using AffineType = itk::AffineTransform<double, 3>;
-  auto transform = AffineType::New();
-  AffineType::MatrixType m;
-  AffineType::OutputVectorType offset;
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      m(r, c) = matrix[4 * r + c];
-    }
-    offset[r] = matrix[4 * r + 3];
-  }
-  transform->SetMatrix(m);
-  transform->SetOffset(offset);
-
-  using ResampleType = itk::ResampleImageFilter<ImageType, ImageType>;
-  auto resample = ResampleType::New();
-  resample->SetInput(moving);
-  resample->SetTransform(transform);
-  resample->SetInterpolator(itk::LinearInterpolateImageFunction<ImageType, double>::New());
-  resample->SetOutputParametersFromImage(fixed);
-  resample->SetDefaultPixelValue(outside);
-  resample->GetOutput()->SetRequestedRegion(region);
-  resample->Update();
-  return resample->GetOutput();
-}
-
 /// The names and images of one registration's inputs.
 struct Inputs
 {
@@ -685,7 +304,7 @@ std::string ResampleExtent(const Inputs& in, int threadCount, const double matri
     region.SetSize(axis, static_cast<itk::SizeValueType>(extent[2 * axis + 1] - extent[2 * axis] + 1));
   }
   ImageType::Pointer resampled =
-    Resample(fixed, moving, static_cast<float>(movingMin), matrix, region);
+    RegistrationSolver::Resample(fixed, moving, static_cast<float>(movingMin), matrix, region);
   const vtkIdType n = static_cast<vtkIdType>(region.GetNumberOfPixels());
   if (resampled->GetBufferedRegion() != region)
   {
@@ -732,11 +351,7 @@ struct vtkMultimodalRegistration::Solution
 {
   bool ok = false;
   std::string error; // the message when not ok
-  double matrix[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
-  double metricValue = 0.0;
-  bool aborted = false;
-  std::string iterationsPerLevel;
-  std::string stopCondition;
+  RegistrationSolver::Result result;
   // What it was solved from (on every rank, with its own inputs): reused while all of
   // these are unchanged.
   vtkMTimeType filterTime = 0, fixedTime = 0, movingTime = 0;
@@ -747,39 +362,78 @@ struct vtkMultimodalRegistration::Solution
 namespace
 {
 /// Rank 0's solution to every rank, in one stream (doubles travel bit for bit).
-void BroadcastSolution(vtkMultiProcessController* controller,
-  bool& ok,
-  double matrix[16],
-  double& metricValue,
-  bool& aborted,
-  std::string* strings[3])
+void BroadcastSolution(vtkMultiProcessController* controller, bool& ok, std::string& error,
+  RegistrationSolver::Result& result)
 {
+  double* numbers[] = { &result.metricValue, &result.startMetricValue, &result.searchSeconds,
+    &result.searchTurnDegrees };
+  std::string* strings[] = { &error, &result.iterationsPerLevel, &result.stopCondition,
+    &result.pyramid, &result.search, &result.searchCandidates, &result.warning };
   vtkMultiProcessStream stream;
-  if (controller->GetLocalProcessId() == 0)
+  const bool root = controller->GetLocalProcessId() == 0;
+  if (root)
   {
-    stream << ok << aborted << metricValue;
-    for (int i = 0; i < 16; ++i)
+    stream << ok << result.aborted;
+    for (double value : result.matrix)
     {
-      stream << matrix[i];
+      stream << value;
     }
-    for (int i = 0; i < 3; ++i)
+    for (double* value : numbers)
     {
-      stream << *strings[i];
+      stream << *value;
+    }
+    for (std::string* text : strings)
+    {
+      stream << *text;
     }
   }
   controller->Broadcast(stream, 0);
-  if (controller->GetLocalProcessId() != 0)
+  if (!root)
   {
-    stream >> ok >> aborted >> metricValue;
-    for (int i = 0; i < 16; ++i)
+    stream >> ok >> result.aborted;
+    for (double& value : result.matrix)
     {
-      stream >> matrix[i];
+      stream >> value;
     }
-    for (int i = 0; i < 3; ++i)
+    for (double* value : numbers)
     {
-      stream >> *strings[i];
+      stream >> *value;
+    }
+    for (std::string* text : strings)
+    {
+      stream >> *text;
     }
   }
+}
+} // namespace
+
+namespace
+{
+/// The solution's field data on the output (docs/registration.md lists them).
+void AddFieldData(vtkFieldData* fieldData, const RegistrationSolver::Result& result,
+  int transformType, int initialization)
+{
+  vtkNew<vtkDoubleArray> transform;
+  transform->SetName("Transform");
+  transform->SetNumberOfComponents(16);
+  transform->SetNumberOfTuples(1);
+  transform->SetTypedTuple(0, result.matrix);
+  fieldData->AddArray(transform);
+  vtkFusionOutput::SetFieldValue(fieldData, "MetricValue", result.metricValue);
+  vtkFusionOutput::SetFieldValue(fieldData, "InitialMetricValue", result.startMetricValue);
+  vtkFusionOutput::SetFieldString(
+    fieldData, "TransformType", transformType == vtkMultimodalRegistration::Affine ? "Affine" : "Rigid");
+  const char* initializations[4] = { "Geometry", "Moments", "None", "Transform" };
+  vtkFusionOutput::SetFieldString(fieldData, "Initialization", initializations[initialization]);
+  vtkFusionOutput::SetFieldString(fieldData, "Pyramid", result.pyramid.c_str());
+  vtkFusionOutput::SetFieldString(fieldData, "IterationsPerLevel", result.iterationsPerLevel.c_str());
+  vtkFusionOutput::SetFieldString(fieldData, "StopCondition", result.stopCondition.c_str());
+  vtkFusionOutput::SetFieldString(fieldData, "OrientationSearch", result.search.c_str());
+  vtkFusionOutput::SetFieldString(
+    fieldData, "OrientationSearchCandidates", result.searchCandidates.c_str());
+  vtkFusionOutput::SetFieldValue(fieldData, "OrientationSearchSeconds", result.searchSeconds);
+  vtkFusionOutput::SetFieldValue(fieldData, "OrientationSearchTurn", result.searchTurnDegrees);
+  vtkFusionOutput::SetFieldString(fieldData, "RegistrationWarning", result.warning.c_str());
 }
 } // namespace
 
@@ -869,7 +523,7 @@ void vtkMultimodalRegistration::UpdateSolution(vtkImageData* fixedImage,
   // whether to reuse: a rank whose new extent needs no execution (an empty piece) does
   // not leave rank 0 waiting for it in a broadcast.
   Solution& solution = *this->LastSolution;
-  const bool reuse = solution.ok && !solution.aborted && fixedImage && movingImage &&
+  const bool reuse = solution.ok && !solution.result.aborted && fixedImage && movingImage &&
     fixedArray && movingArray && solution.filterTime == this->GetMTime() &&
     solution.fixedTime == fixedImage->GetMTime() &&
     solution.movingTime == movingImage->GetMTime() && solution.fixedArray == fixedArray &&
@@ -885,10 +539,7 @@ void vtkMultimodalRegistration::UpdateSolution(vtkImageData* fixedImage,
   }
   if (distributed)
   {
-    std::string* strings[3] = { &solution.error, &solution.iterationsPerLevel,
-      &solution.stopCondition };
-    BroadcastSolution(
-      controller, solution.ok, solution.matrix, solution.metricValue, solution.aborted, strings);
+    BroadcastSolution(controller, solution.ok, solution.error, solution.result);
   }
   if (solution.ok && fixedImage && movingImage)
   {
@@ -949,12 +600,17 @@ int vtkMultimodalRegistration::RequestData(vtkInformation*,
     }
     return 0;
   }
-  if (solution.aborted && solver)
+  const RegistrationSolver::Result& result = solution.result;
+  if (result.aborted && solver)
   {
     vtkWarningMacro(<< "Registration aborted; the output holds the transform reached so far.");
   }
-  std::copy(solution.matrix, solution.matrix + 16, this->TransformMatrix);
-  this->FinalMetricValue = solution.metricValue;
+  if (!result.warning.empty() && solver)
+  {
+    vtkWarningMacro(<< "Doubtful registration: " << result.warning);
+  }
+  std::copy(result.matrix, result.matrix + 16, this->TransformMatrix);
+  this->FinalMetricValue = result.metricValue;
 
   int whole[6], extent[6];
   fixedImage->GetExtent(whole);
@@ -967,7 +623,7 @@ int vtkMultimodalRegistration::RequestData(vtkInformation*,
   {
     try
     {
-      error = ResampleExtent(in, this->NumberOfThreads, solution.matrix, whole, extent, values);
+      error = ResampleExtent(in, this->NumberOfThreads, result.matrix, whole, extent, values);
     }
     catch (const itk::ExceptionObject& e)
     {
@@ -1000,25 +656,32 @@ int vtkMultimodalRegistration::RequestData(vtkInformation*,
     vtkFusionOutput::CacheRanges(values);
   }
 
-  vtkFieldData* fieldData = output->GetFieldData();
-  vtkNew<vtkDoubleArray> transform;
-  transform->SetName("Transform");
-  transform->SetNumberOfComponents(16);
-  transform->SetNumberOfTuples(1);
-  transform->SetTypedTuple(0, solution.matrix);
-  fieldData->AddArray(transform);
-  vtkFusionOutput::SetFieldValue(fieldData, "MetricValue", solution.metricValue);
-  vtkFusionOutput::SetFieldString(
-    fieldData, "TransformType", this->TransformType == Affine ? "Affine" : "Rigid");
-  const char* initializations[3] = { "Geometry", "Moments", "None" };
-  vtkFusionOutput::SetFieldString(
-    fieldData, "Initialization", initializations[this->Initialization]);
-  vtkFusionOutput::SetFieldString(
-    fieldData, "IterationsPerLevel", solution.iterationsPerLevel.c_str());
-  vtkFusionOutput::SetFieldString(fieldData, "StopCondition", solution.stopCondition.c_str());
+  AddFieldData(output->GetFieldData(), result, this->TransformType, this->Initialization);
   this->UpdateProgress(1.0);
   return 1;
 }
+
+namespace
+{
+/// The filter's properties as the solver's settings.
+RegistrationSolver::Settings SettingsOf(vtkMultimodalRegistration* self)
+{
+  RegistrationSolver::Settings settings{};
+  settings.transformType = self->GetTransformType();
+  settings.initialization = self->GetInitialization();
+  settings.levels = self->GetLevels();
+  settings.iterations = self->GetIterations();
+  settings.bins = self->GetMetricBins();
+  settings.samplingFraction = self->GetSamplingPercentage() / 100.0;
+  settings.samplingStrategy = self->GetSamplingStrategy();
+  settings.seed = self->GetRandomSeed();
+  settings.deterministic = self->GetDeterministic() != 0;
+  settings.orientationSearch = self->GetOrientationSearch() != 0;
+  self->GetInitialTransform(settings.initialTransform);
+  settings.filter = self;
+  return settings;
+}
+} // namespace
 
 void vtkMultimodalRegistration::Solve(vtkImageData* fixedImage,
   vtkImageData* movingImage,
@@ -1028,11 +691,11 @@ void vtkMultimodalRegistration::Solve(vtkImageData* fixedImage,
   Solution& solution = *this->LastSolution;
   solution = Solution();
   auto fail = [&solution](const std::string& message) { solution.error = message; };
-  if (!(this->SamplingPercentage > 0.0 && this->SamplingPercentage <= 100.0))
+  if (!(this->SamplingPercentage >= 0.0 && this->SamplingPercentage <= 100.0))
   {
     std::ostringstream message;
     message << "SamplingPercentage = " << this->SamplingPercentage
-            << " is outside (0, 100] percent.";
+            << " is outside (0, 100] percent (0: automatic).";
     return fail(message.str());
   }
   for (const std::string& problem :
@@ -1045,7 +708,7 @@ void vtkMultimodalRegistration::Solve(vtkImageData* fixedImage,
     }
   }
 
-  Result result;
+  RegistrationSolver::Result result;
   try
   {
     ItkThreadScope threads(this->NumberOfThreads);
@@ -1071,27 +734,7 @@ void vtkMultimodalRegistration::Solve(vtkImageData* fixedImage,
       return fail(message.str());
     }
 
-    Settings settings{};
-    settings.initialization = this->Initialization;
-    settings.levels = this->Levels;
-    settings.iterations = this->Iterations;
-    settings.bins = this->MetricBins;
-    settings.samplingFraction = this->SamplingPercentage / 100.0;
-    settings.samplingStrategy = this->SamplingStrategy;
-    settings.seed = this->RandomSeed;
-    settings.deterministic = this->Deterministic != 0;
-    settings.filter = this;
-    this->UpdateProgress(0.0);
-    if (this->TransformType == Affine)
-    {
-      RunRegistration<itk::AffineTransform<double, 3>>(
-        fixed, moving, static_cast<float>(movingMin), settings, result);
-    }
-    else
-    {
-      RunRegistration<itk::Euler3DTransform<double>>(
-        fixed, moving, static_cast<float>(movingMin), settings, result);
-    }
+    RegistrationSolver::Solve(fixed, moving, SettingsOf(this), result);
   }
   catch (const itk::ExceptionObject& e)
   {
@@ -1115,11 +758,7 @@ void vtkMultimodalRegistration::Solve(vtkImageData* fixedImage,
     }
   }
   solution.ok = true;
-  std::copy(result.matrix, result.matrix + 16, solution.matrix);
-  solution.metricValue = result.metricValue;
-  solution.aborted = result.aborted;
-  solution.iterationsPerLevel = result.iterationsPerLevel;
-  solution.stopCondition = result.stopCondition;
+  solution.result = result;
 }
 
 void vtkMultimodalRegistration::PrintSelf(ostream& os, vtkIndent indent)
@@ -1136,6 +775,13 @@ void vtkMultimodalRegistration::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "RandomSeed: " << this->RandomSeed << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "Deterministic: " << this->Deterministic << "\n";
+  os << indent << "OrientationSearch: " << this->OrientationSearch << "\n";
+  os << indent << "InitialTransform:";
+  for (double value : this->InitialTransform)
+  {
+    os << " " << value;
+  }
+  os << "\n";
   const char* fixedName = this->GetFixedArrayName();
   const char* movingName = this->GetMovingArrayName();
   os << indent << "FixedArrayName: " << (fixedName ? fixedName : "(none)") << "\n";

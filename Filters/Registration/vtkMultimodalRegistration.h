@@ -7,14 +7,22 @@
  * space by their origin, spacing and direction (the plugin's reader keeps ITK's LPS
  * space). ITK 5.2's v4 framework (ImageRegistrationMethodv4, Mattes mutual information,
  * regular-step gradient descent with physical-shift parameter scales) runs over a
- * pyramid of Levels (shrink factors ..., 4, 2, 1), starting from a transform that aligns
- * the images' geometric centres or centres of mass.
+ * pyramid whose levels and samples follow the fixed image's size and spacing (Levels 0,
+ * SamplingPercentage 0: the defaults) or are given, starting from a transform that
+ * aligns the images' geometric centres or centres of mass, or a given one
+ * (InitialTransform). Before the pyramid, the orientation search (OrientationSearch, on
+ * by default) tries the 24 axis-aligned turns of the moving image at the coarsest level
+ * and keeps one only when its metric is clearly better: it recovers a mislabelled
+ * patient position (feet-first against head-first). The ITK side is RegistrationSolver.
  *
  * Output: the moving image resampled onto the fixed grid (linear interpolation; outside
  * the moving image, its minimum), so the fusion filters need no resampling. Field data:
  * Transform (16 doubles, row-major 4x4, mapping fixed physical points to moving physical
- * points), MetricValue (the final Mattes metric, negative MI), TransformType,
- * Initialization and IterationsPerLevel.
+ * points), MetricValue (the final Mattes metric, negative MI), InitialMetricValue,
+ * TransformType, Initialization, Pyramid, IterationsPerLevel, StopCondition,
+ * OrientationSearch (what it did), OrientationSearchSeconds, OrientationSearchTurn
+ * (degrees) and RegistrationWarning (why the result is doubtful, empty when it is not;
+ * also a vtkWarningMacro).
  *
  * The samples come from a fixed seed and, with Deterministic on (default), the metric
  * runs as one work unit: the result does not depend on NumberOfThreads and is the same
@@ -57,7 +65,8 @@ public:
   {
     Geometry = 0, ///< align the centres of the two images' physical extents
     Moments = 1,  ///< align the centres of mass (intensity moments)
-    None = 2      ///< identity: the physical placement as it is
+    None = 2,     ///< identity: the physical placement as it is
+    Transform = 3 ///< InitialTransform (the orientation search is skipped)
   };
 
   enum SamplingStrategies
@@ -73,15 +82,18 @@ public:
   ///@}
 
   ///@{
-  /// Geometry, Moments (default) or None.
-  vtkSetClampMacro(Initialization, int, Geometry, None);
+  /// Geometry, Moments (default), None or Transform (InitialTransform).
+  vtkSetClampMacro(Initialization, int, Geometry, Transform);
   vtkGetMacro(Initialization, int);
   ///@}
 
   ///@{
-  /// Pyramid levels, 1 to 6 (default 3: shrink factors 4, 2, 1 with Gaussian smoothing
-  /// sigmas 2, 1, 0 voxels).
-  vtkSetClampMacro(Levels, int, 1, 6);
+  /// Pyramid levels: 0 (default) chooses them from the fixed image's spacing and size
+  /// (the finest level at the smallest spacing times the largest whole factor within
+  /// 1.5 mm, each coarser one twice as coarse, up to the first at 4 mm or more, per-axis
+  /// shrink factors, Gaussian sigmas of half a level voxel in mm); 1 to 6 gives shrink
+  /// factors 2^(Levels-1) ... 2, 1 along every axis with sigmas of half the factor in voxels.
+  vtkSetClampMacro(Levels, int, 0, 6);
   vtkGetMacro(Levels, int);
   ///@}
 
@@ -98,8 +110,9 @@ public:
   ///@}
 
   ///@{
-  /// Percent of the fixed voxels sampled by the metric at each level, (0, 100]
-  /// (default 10). Values outside are refused at execution.
+  /// Percent of the fixed voxels sampled by the metric at each level, (0, 100]; 0
+  /// (default) samples 50000 voxels per level (every voxel of a smaller level). Values
+  /// outside [0, 100] are refused at execution.
   vtkSetMacro(SamplingPercentage, double);
   vtkGetMacro(SamplingPercentage, double);
   ///@}
@@ -135,6 +148,26 @@ public:
   ///@}
 
   ///@{
+  /// On (default): at the coarsest level, the start and the 24 axis-aligned turns of the
+  /// moving image about the images' robust centres (the centre of the voxels above an
+  /// Otsu threshold, the minimum left out) are each optimised briefly, and a turn replaces
+  /// the start only when its metric is better by 5 % of the start's. Skipped when
+  /// Initialization is Transform.
+  vtkSetMacro(OrientationSearch, vtkTypeBool);
+  vtkGetMacro(OrientationSearch, vtkTypeBool);
+  vtkBooleanMacro(OrientationSearch, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /// The starting transform of Initialization Transform: a row-major 4x4 matrix mapping
+  /// fixed physical points to moving ones (the convention of the output's Transform),
+  /// default the identity. Its last row must be 0 0 0 1; for Rigid its 3x3 part must be a
+  /// rotation (within 1e-3).
+  vtkSetVectorMacro(InitialTransform, double, 16);
+  vtkGetVectorMacro(InitialTransform, double, 16);
+  ///@}
+
+  ///@{
   /// The point array of each input, by name; nullptr or empty (default) takes the
   /// active point scalars (else the first point array). The FixedArray and MovingArray
   /// properties' face of VTK's input-array information: index 0 is the fixed image's
@@ -167,14 +200,16 @@ protected:
 
   int TransformType = Rigid;
   int Initialization = Moments;
-  int Levels = 3;
+  int Levels = 0;
   int Iterations = 200;
   int MetricBins = 50;
-  double SamplingPercentage = 10.0;
+  double SamplingPercentage = 0.0;
   int SamplingStrategy = Random;
   int RandomSeed = 121212;
   int NumberOfThreads = 0;
   vtkTypeBool Deterministic = true;
+  vtkTypeBool OrientationSearch = true;
+  double InitialTransform[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
 
   double TransformMatrix[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
   double FinalMetricValue = 0.0;

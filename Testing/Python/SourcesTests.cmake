@@ -39,9 +39,9 @@ if (INFOFUSION_MPIEXEC AND INFOFUSION_PVBATCH)
   # A refused registration under MPI: rank 0 says why, rank 1 that rank 0 failed; no hang.
   infofusion_add_pvpython_test(SourcesMpiRegistrationBadInput2 test_sources_mpi.py TIMEOUT 360
     ${_mpi} --ranks 2 --source registration --file "${INFOFUSION_DATA_DIR}/spm_avg152T1.nii.gz"
-    --moving "${INFOFUSION_DATA_DIR}/spm_PET.nii.gz" --sampling 0 --timeout 120
+    --moving "${INFOFUSION_DATA_DIR}/spm_PET.nii.gz" --sampling -1 --timeout 120
     # (no square bracket in these: CMake would not split the list there)
-    --expect-error "SamplingPercentage = 0 is outside (0, 100"
-    --expect-error "Registration failed on rank 0: SamplingPercentage = 0 is outside (0, 100")
+    --expect-error "SamplingPercentage = -1 is outside (0, 100"
+    --expect-error "Registration failed on rank 0: SamplingPercentage = -1 is outside (0, 100")
   set_tests_properties(Python.SourcesMpiRegistrationBadInput2 PROPERTIES PROCESSORS 2)
 endif ()

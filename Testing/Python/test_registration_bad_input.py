@@ -45,7 +45,28 @@ vector = image_source(rng.normal(size=(int(np.prod(dims)), 3)), dims, name="vec"
 expect_error(check, lambda: R(FixedImage=fixed, MovingImage=vector, **fast), "components",
              "3-component moving image")
 expect_error(check, lambda: R(FixedImage=fixed, MovingImage=moving, Levels=1, Iterations=5,
-                       SamplingPercentage=0.0), "SamplingPercentage", "SamplingPercentage = 0")
+                       SamplingPercentage=-1.0), "SamplingPercentage = -1 is outside",
+             "SamplingPercentage = -1")
+# Initialization 'Transform': InitialTransform must be affine, invertible, and rigid for Rigid.
+shift = [1, 0, 0, 1.5, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]
+scaled = [1.2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]
+mirrored = [-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]
+expect_error(check, lambda: R(FixedImage=fixed, MovingImage=moving, Initialization="Transform",
+                              InitialTransform=scaled, **fast),
+             "InitialTransform is not a rotation and a translation (its 3x3 part is scaled or sheared)",
+             "a scaled InitialTransform for Rigid")
+expect_error(check, lambda: R(FixedImage=fixed, MovingImage=moving, Initialization="Transform",
+                              InitialTransform=mirrored, **fast), "part is a reflection",
+             "a mirroring InitialTransform for Rigid")
+expect_error(check, lambda: R(FixedImage=fixed, MovingImage=moving, Initialization="Transform",
+                              InitialTransform=shift[:12] + [0, 0, 1, 1], **fast), "last row is not 0 0 0 1",
+             "an InitialTransform whose last row is not 0 0 0 1")
+expect_error(check, lambda: R(FixedImage=fixed, MovingImage=moving, Initialization="Transform",
+                              TransformType="Affine", InitialTransform=[0.0] * 15 + [1.0], **fast),
+             "InitialTransform is singular", "a singular InitialTransform")
+expect_error(check, lambda: R(FixedImage=fixed, MovingImage=moving, Initialization="Transform",
+                              InitialTransform=[1, 0, 0, 1000, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], **fast),
+             "do not overlap", "an InitialTransform that maps the fixed image off the moving one")
 expect_error(check, lambda: R(FixedImage=fixed), "connections", "moving image missing")
 
 # And the good pair still registers after all that.
@@ -55,4 +76,19 @@ check.check(output.GetNumberOfPoints() == int(np.prod(dims)), "the good pair giv
 transform = np.array(output.GetFieldData().GetArray("Transform").GetTuple(0)).reshape(4, 4)
 print("good pair transform:", np.round(transform, 3).tolist())
 check.check(abs(transform[0, 3] - 1.5) < 0.5, f"the 1.5 voxel shift along x was not found: {transform[0, 3]}")
+# The same pair from the known start: Rigid recovers the shift; Affine, stopped after one
+# iteration, is still within a step (1 mm) of the start it was given (an affine fit of a
+# round blob is free to trade scale for shift, so its optimum is not what this pair tests).
+for kind, properties in (("Rigid", dict(Levels=2, Iterations=20)), ("Affine", dict(Levels=1, Iterations=1))):
+    given = fetch_image(R(FixedImage=fixed, MovingImage=moving, Initialization="Transform", TransformType=kind,
+                          InitialTransform=shift, SamplingPercentage=50.0, **properties))
+    matrix = np.array(given.GetFieldData().GetArray("Transform").GetTuple(0)).reshape(4, 4)
+    print(f"good pair from InitialTransform ({kind}):", np.round(matrix, 3).tolist())
+    check.check(given.GetFieldData().GetAbstractArray("OrientationSearch").GetValue(0).startswith("skipped"),
+                f"{kind} from InitialTransform: the orientation search was not skipped")
+    check.check(abs(matrix[0, 3] - 1.5) < (0.5 if kind == "Rigid" else 1.0),
+                f"{kind} from InitialTransform: shift {matrix[0, 3]}")
+accepted = fetch_image(R(FixedImage=fixed, MovingImage=moving, Initialization="Transform", TransformType="Affine",
+                         InitialTransform=scaled, Levels=1, Iterations=5, SamplingPercentage=50.0))
+check.check(accepted.GetNumberOfPoints() == int(np.prod(dims)), "Affine refused a scaled InitialTransform")
 check.close()

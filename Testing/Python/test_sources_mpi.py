@@ -27,7 +27,7 @@ def extra(parser):
     parser.add_argument("--moving", default="", help="for --source registration")
     parser.add_argument("--timeout", type=int, default=300)
     parser.add_argument("--sampling", type=float, default=10.0,
-                        help="registration's SamplingPercentage (0: a refused input)")
+                        help="registration's SamplingPercentage (-1: a refused input)")
     parser.add_argument("--expect-error", action="append", default=[],
                         help="the run must print this (and finish); nothing is compared")
 
@@ -108,7 +108,7 @@ elif args.source == "reader":
 else:
     serial = MultimodalRegistration(FixedImage=simple.OpenDataFile(path),  # noqa: F821
                                     MovingImage=simple.OpenDataFile(args.moving),
-                                    Levels=2, Iterations=30)
+                                    Levels=2, Iterations=30, SamplingPercentage=args.sampling)
     serial_ports = {"image": 0}
 alg = serial.GetClientSideObject()
 
@@ -155,9 +155,11 @@ for name, port in serial_ports.items():
             compare_to_crop(check, f"{name}: rank {rank}'s piece", r.GetOutput(), whole_arrays,
                             whole, expected)
             # The field data (the registration's transform, metric, ...) of every rank is
-            # the serial run's.
+            # the serial run's, but for the orientation search's wall-clock cost.
             for f in range(whole_image.GetFieldData().GetNumberOfArrays()):
                 ref = whole_image.GetFieldData().GetAbstractArray(f)
+                if ref.GetName() == "OrientationSearchSeconds":
+                    continue
                 got = r.GetOutput().GetFieldData().GetAbstractArray(ref.GetName())
                 same = got is not None and got.GetNumberOfValues() == ref.GetNumberOfValues() and all(
                     got.GetVariantValue(v) == ref.GetVariantValue(v)
