@@ -117,9 +117,11 @@
         <IntRangeDomain name="range" min="0" max="6"/>
         <Documentation>Pyramid levels, coarse to fine. 0 (default, automatic): from the
           fixed image's spacing and size, the finest level at the smallest spacing times
-          the largest whole factor within 1.5 mm, each coarser level twice as coarse up to
-          the first at 4 mm or more (16 voxels or more along every axis), shrink factors
-          per axis, Gaussian sigmas of half a level voxel in mm (field data Pyramid). 1 to
+          the largest whole factor within 1.6 mm, each coarser level twice as coarse up to
+          the first at 4 mm or more (3 levels at least, 16 voxels or more along every
+          axis), both images block-averaged to the finest level first when it is coarser
+          than the fixed image, shrink factors per axis, Gaussian sigmas of half a level
+          voxel in mm (field data Pyramid). 1 to
           6: shrink factors 2^(Levels-1) ... 2, 1 along every axis, sigmas of half the
           factor in voxels (e.g. 3: 4, 2, 1 and 2, 1, 0).</Documentation>
       </IntVectorProperty>

@@ -53,7 +53,7 @@ constexpr double kMinimumStepFraction = 1.0 / 256.0;
 // spacing when that is coarser); each coarser level doubles it, up to the first level at
 // or above kCoarsestSpacing (kMinimumLevels at least), with kMinimumCoarseVoxels or more
 // along every axis.
-constexpr double kFinestSpacing = 1.5;   // mm
+constexpr double kFinestSpacing = 1.6;   // mm
 constexpr double kCoarsestSpacing = 4.0; // mm
 constexpr unsigned kMinimumLevels = 3;
 constexpr itk::SizeValueType kMinimumCoarseVoxels = 16;
@@ -1038,11 +1038,27 @@ std::string Doubts(const RunOutcome& run, int iterations, std::size_t levels)
 }
 } // namespace
 
-void Solve(const ImageType* fixed, const ImageType* moving, const Settings& settings, Result& result)
+void Solve(const ImageType* fullFixed, const ImageType* fullMoving, const Settings& settings,
+  Result& result)
 {
-  const Pyramid pyramid =
+  ImageType::ConstPointer fixed = fullFixed, moving = fullMoving;
+  Pyramid pyramid =
     settings.levels > 0 ? ExplicitPyramid(fixed, settings) : AutomaticPyramid(fixed, settings);
-  result.pyramid = Describe(pyramid, fixed);
+  std::ostringstream averaged;
+  const Level& finest = pyramid.levels.back();
+  if (settings.levels == 0 && (finest.shrink[0] > 1 || finest.shrink[1] > 1 || finest.shrink[2] > 1))
+  {
+    // The automatic finest level is coarser than the fixed image (a fine CT): both images
+    // are averaged over blocks of its voxel size first, so that the time and the memory go
+    // with the levels, not with the scan (every level would smooth the whole scan).
+    averaged << "both images block-averaged to " << std::setprecision(3) << finest.step
+             << " mm first (fixed " << finest.shrink[0] << " " << finest.shrink[1] << " "
+             << finest.shrink[2] << "); ";
+    fixed = Coarse(fullFixed, finest.step);
+    moving = Coarse(fullMoving, finest.step);
+    pyramid = AutomaticPyramid(fixed, settings);
+  }
+  result.pyramid = averaged.str() + Describe(pyramid, fixed);
   const Start initial = InitialStart(fixed, moving, settings);
   Start start = initial;
   settings.filter->UpdateProgress(0.0);

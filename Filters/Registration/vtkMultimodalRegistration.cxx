@@ -178,11 +178,9 @@ void CopyValues(const T* values, vtkIdType n, float* out, double& minimum, doubl
   }
 }
 
-ImageType::Pointer ToItkImage(vtkImageData* image,
-  vtkDataArray* array,
-  double& minimum,
-  double& maximum,
-  std::string& error)
+/// An itk::Image with `image`'s grid in physical space, its buffer not allocated; nullptr
+/// (and `error`) for a grid that cannot be placed.
+ImageType::Pointer ItkGeometry(vtkImageData* image, std::string& error)
 {
   int extent[6];
   image->GetExtent(extent);
@@ -233,6 +231,20 @@ ImageType::Pointer ToItkImage(vtkImageData* image,
   itkImage->SetSpacing(itkSpacing);
   itkImage->SetOrigin(itkOrigin);
   itkImage->SetDirection(itkDirection);
+  return itkImage;
+}
+
+ImageType::Pointer ToItkImage(vtkImageData* image,
+  vtkDataArray* array,
+  double& minimum,
+  double& maximum,
+  std::string& error)
+{
+  ImageType::Pointer itkImage = ItkGeometry(image, error);
+  if (!itkImage)
+  {
+    return nullptr;
+  }
   itkImage->Allocate();
   const vtkIdType n = array->GetNumberOfTuples();
   switch (array->GetDataType())
@@ -283,10 +295,9 @@ std::string ResampleExtent(const Inputs& in, int threadCount, const double matri
     }
   }
   std::string error;
-  double fixedMin = 0.0, fixedMax = 0.0, movingMin = 0.0, movingMax = 0.0;
-  // Only the fixed image's grid is used: a one-voxel copy of its geometry would do, but
-  // ToItkImage also checks it.
-  ImageType::Pointer fixed = ToItkImage(in.fixedImage, in.fixedArray, fixedMin, fixedMax, error);
+  double movingMin = 0.0, movingMax = 0.0;
+  // Only the fixed image's grid is used (its values are not copied).
+  ImageType::Pointer fixed = ItkGeometry(in.fixedImage, error);
   if (!fixed)
   {
     return "The fixed image " + error;

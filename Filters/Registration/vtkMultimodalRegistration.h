@@ -90,7 +90,8 @@ public:
   ///@{
   /// Pyramid levels: 0 (default) chooses them from the fixed image's spacing and size
   /// (the finest level at the smallest spacing times the largest whole factor within
-  /// 1.5 mm, each coarser one twice as coarse, up to the first at 4 mm or more, per-axis
+  /// 1.6 mm, each coarser one twice as coarse, up to the first at 4 mm or more (3 levels at
+  /// least), both images block-averaged to the finest level first when it is coarser, per-axis
   /// shrink factors, Gaussian sigmas of half a level voxel in mm); 1 to 6 gives shrink
   /// factors 2^(Levels-1) ... 2, 1 along every axis with sigmas of half the factor in voxels.
   vtkSetClampMacro(Levels, int, 0, 6);

@@ -1,6 +1,7 @@
 """Reproducibility: the same inputs give the same transform, to the last printed digit
 (17 significant digits), on two runs and with 1 and 2 threads, for both transform types.
-Also: progress is reported per iteration, and an abort stops the run early."""
+Also: progress is reported per iteration, the orientation search's included, and an abort stops
+the run early, in the pyramid and in the search."""
 import time
 
 import numpy as np
@@ -77,6 +78,27 @@ with MessageCapture() as capture:
 print(f"aborted run: {len(progress)} progress events, {aborted_seconds:.1f} s; "
       f"messages: {capture.output.strip()[:200]!r}")
 check.check(len(progress) < steps, "the abort did not shorten the run")
+
+# The orientation search reports progress too (it takes the first 30 %), and an abort
+# there keeps the initialization's transform, with the warning.
+search_share = 0.3 * 0.95
+check.check(any(0.0 < p < search_share for p in progress), "no progress during the orientation search")
+progress.clear()
+abort_at[0] = 0.05
+algorithm.SetAbortExecute(0)  # still set by the abort above
+registration.RandomSeed = 8
+with MessageCapture() as capture:
+    registration.UpdatePipeline()
+from infofusion_testing import fetch_image  # noqa: E402
+
+output = fetch_image(registration)
+stop = output.GetFieldData().GetAbstractArray("StopCondition").GetValue(0)
+inside = [p for p in progress if 0.0 < p < 1.0]  # the filter's own, not the 0 and 1 around it
+print(f"aborted in the search: {len(progress)} progress events, the last before 1 at "
+      f"{max(inside, default=0):.3f}; stop {stop!r}")
+check.check(inside and max(inside) < search_share, "the abort in the search did not stop it there")
+check.check(stop == "aborted during the orientation search", f"StopCondition after an abort in the search: {stop!r}")
+check.check("Registration aborted" in capture.output, "no warning after an abort in the search")
 algorithm.RemoveObserver(tag)
 algorithm.SetAbortExecute(0)
 check.close()
