@@ -138,6 +138,18 @@
           All makes AUTO compute the four channel maps and normalize two (about 0.5 s and
           24 bytes a voxel at 512x512x300 on two cores).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="OutputSegmentation" label="Output Segmentation"
+        command="SetOutputSegmentation" number_of_elements="1" default_values="0"
+        panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Off (default): no segmentation array. On: the output also carries
+          Foreground (unsigned char: 1 for the voxels every statistic counted, 0 for the
+          background that Foreground 'Automatic' found; every voxel 1 with 'All') and,
+          under AUTO, Class (unsigned char: c + 1 for the voxels of AUTO's class c, the
+          classes in the order field data AutoRule lists them; 0 for the background and
+          for voxels valid in one model only). Threshold or colour by them for the next
+          step, a segmentation or a mask. One byte a voxel each.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="Bins" command="SetBins" number_of_elements="1" default_values="256">
         <IntRangeDomain name="range" min="2" max="4096"/>
         <Documentation>Intensity bins per model (2 to 4096; default 256). Each model is
@@ -214,6 +226,7 @@
         <Property name="Strategy"/>
         <Property name="Foreground"/>
         <Property name="OutputMeasureMaps"/>
+        <Property name="OutputSegmentation"/>
         <Property name="Bins"/>
         <Property name="ReferenceModel"/>
         <Property name="AutomaticThreshold"/>

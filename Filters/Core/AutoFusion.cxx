@@ -4,6 +4,7 @@
 #include "ParallelFor.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -298,6 +299,239 @@ void emStep(const Cells& cells, Mixture& m, EmScratch& s)
   m.varianceB = std::max(kAutoMinimumVariance, vb / totalMass);
 }
 
+/// EM steps from `m` until no mean moves by kAutoMeanTolerance bins and no share by
+/// kAutoShareTolerance, or `iterations` steps; returns the steps made.
+int emToConvergence(const Cells& cells, Mixture& m, EmScratch& scratch, int iterations)
+{
+  int steps = 0;
+  while (steps < iterations)
+  {
+    const Mixture before = m;
+    emStep(cells, m, scratch);
+    ++steps;
+    double moved = 0.0, shifted = 0.0;
+    for (int c = 0; c < m.size(); ++c)
+    {
+      moved = std::max({ moved, std::fabs(m.meanA[c] - before.meanA[c]),
+        std::fabs(m.meanB[c] - before.meanB[c]) });
+      shifted = std::max(shifted, std::fabs(m.share[c] - before.share[c]));
+    }
+    if (moved < kAutoMeanTolerance && shifted < kAutoShareTolerance)
+    {
+      break;
+    }
+  }
+  return steps;
+}
+
+/// The mixture's log-likelihood of the (merged) histogram, per voxel, in nats: the
+/// shared covariance's normalization included, since it differs between mixtures.
+double logLikelihood(const Cells& cells, const Mixture& m)
+{
+  const Precomputed pre(m);
+  double sum = 0.0;
+  for (size_t x = 0; x < cells.weight.size(); ++x)
+  {
+    double top = -std::numeric_limits<double>::infinity();
+    std::vector<double> terms(static_cast<size_t>(m.size()));
+    for (int c = 0; c < m.size(); ++c)
+    {
+      const double di = cells.i[x] - m.meanA[c], dj = cells.j[x] - m.meanB[c];
+      terms[c] = m.share[c] > 0.0
+        ? pre.logShare[c] - (di * di * pre.halfInverseA + dj * dj * pre.halfInverseB)
+        : -std::numeric_limits<double>::infinity();
+      top = std::max(top, terms[c]);
+    }
+    double e = 0.0;
+    for (double t : terms)
+    {
+      e += std::exp(t - top);
+    }
+    sum += cells.weight[x] * (top + std::log(e));
+  }
+  return sum - 0.5 * std::log(m.varianceA * m.varianceB);
+}
+
+/// Each class's variance of each model around its mean (responsibility-weighted, not the
+/// shared one) over that model's variance over the whole histogram.
+std::vector<std::array<double, 2>> withinClassShares(const Cells& cells, const Mixture& m)
+{
+  const size_t n = cells.weight.size();
+  double meanI = 0.0, meanJ = 0.0, varI = 0.0, varJ = 0.0;
+  for (size_t x = 0; x < n; ++x)
+  {
+    meanI += cells.weight[x] * cells.i[x];
+    meanJ += cells.weight[x] * cells.j[x];
+  }
+  for (size_t x = 0; x < n; ++x)
+  {
+    varI += cells.weight[x] * (cells.i[x] - meanI) * (cells.i[x] - meanI);
+    varJ += cells.weight[x] * (cells.j[x] - meanJ) * (cells.j[x] - meanJ);
+  }
+  const int k = m.size();
+  std::vector<double> mass(k, 0.0), sumI(k, 0.0), sumJ(k, 0.0), r(k);
+  const Precomputed pre(m);
+  for (size_t x = 0; x < n; ++x)
+  {
+    responsibilities(m, pre, cells.i[x], cells.j[x], r.data());
+    for (int c = 0; c < k; ++c)
+    {
+      const double wr = cells.weight[x] * r[c];
+      const double di = cells.i[x] - m.meanA[c], dj = cells.j[x] - m.meanB[c];
+      mass[c] += wr;
+      sumI[c] += wr * di * di;
+      sumJ[c] += wr * dj * dj;
+    }
+  }
+  std::vector<std::array<double, 2>> shares(static_cast<size_t>(k), { 0.0, 0.0 });
+  for (int c = 0; c < k; ++c)
+  {
+    if (mass[c] > 0.0)
+    {
+      shares[c][0] = varI > 0.0 ? sumI[c] / mass[c] / varI : 0.0;
+      shares[c][1] = varJ > 0.0 ? sumJ[c] / mass[c] / varJ : 0.0;
+    }
+  }
+  return shares;
+}
+
+/// The classes of share 0 removed (in order).
+void dropEmptyClasses(Mixture& m)
+{
+  Mixture kept = m;
+  kept.share.clear();
+  kept.meanA.clear();
+  kept.meanB.clear();
+  for (int c = 0; c < m.size(); ++c)
+  {
+    if (m.share[c] > 0.0)
+    {
+      kept.share.push_back(m.share[c]);
+      kept.meanA.push_back(m.meanA[c]);
+      kept.meanB.push_back(m.meanB[c]);
+    }
+  }
+  m = kept;
+}
+
+/// Squared distance in units of the shared deviations.
+double mahalanobis2(const Mixture& m, double i, double j, int c)
+{
+  const double di = i - m.meanA[c], dj = j - m.meanB[c];
+  return di * di / m.varianceA + dj * dj / m.varianceB;
+}
+
+/// The two classes whose means lie closest, when within kAutoDuplicateDistance shared
+/// deviations (keep < freed); false otherwise.
+bool closestPair(const Mixture& m, int& keep, int& freed)
+{
+  keep = freed = -1;
+  double closest = kAutoDuplicateDistance * kAutoDuplicateDistance;
+  for (int c = 0; c < m.size(); ++c)
+  {
+    for (int q = c + 1; q < m.size(); ++q)
+    {
+      const double d = m.share[c] > 0.0 && m.share[q] > 0.0
+        ? mahalanobis2(m, m.meanA[q], m.meanB[q], c)
+        : std::numeric_limits<double>::infinity();
+      if (d < closest)
+      {
+        closest = d;
+        keep = c;
+        freed = q;
+      }
+    }
+  }
+  return keep >= 0;
+}
+
+/// Class `freed` merged into `keep` (share-weighted means); `freed` is left with share 0.
+void mergeInto(Mixture& m, int keep, int freed)
+{
+  const double total = m.share[keep] + m.share[freed];
+  if (total > 0.0)
+  {
+    m.meanA[keep] = (m.share[keep] * m.meanA[keep] + m.share[freed] * m.meanA[freed]) / total;
+    m.meanB[keep] = (m.share[keep] * m.meanB[keep] + m.share[freed] * m.meanB[freed]) / total;
+  }
+  m.share[keep] = total;
+  m.share[freed] = 0.0;
+}
+
+/// The cells to restart a freed class at, among the cells whose nearest live class is
+/// the merged one `keep` (the freed class splits that cluster, as SMEM's split does): the
+/// kAutoReseedCandidates cells of largest weight x d^2 (d the Mahalanobis distance to
+/// `keep`: where it explains the most voxels worst), in that order (first on ties).
+std::vector<size_t> reseedCandidates(const Cells& cells, const Mixture& m, int keep)
+{
+  const size_t n = cells.weight.size();
+  std::vector<double> near2(n, 0.0);
+  for (size_t x = 0; x < n; ++x)
+  {
+    const double own = mahalanobis2(m, cells.i[x], cells.j[x], keep);
+    bool nearest = true;
+    for (int c = 0; c < m.size() && nearest; ++c)
+    {
+      nearest = c == keep || !(m.share[c] > 0.0) || mahalanobis2(m, cells.i[x], cells.j[x], c) >= own;
+    }
+    near2[x] = nearest ? own : 0.0;
+  }
+  std::vector<size_t> order(n);
+  for (size_t x = 0; x < n; ++x)
+  {
+    order[x] = x;
+  }
+  auto score = [&](size_t x) { return cells.weight[x] * near2[x]; };
+  const size_t top = std::min<size_t>(n, static_cast<size_t>(kAutoReseedCandidates));
+  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(top), order.end(),
+    [&](size_t p, size_t q) { return score(p) > score(q) || (score(p) == score(q) && p < q); });
+  std::vector<size_t> picks;
+  for (size_t t = 0; t < top && score(order[t]) > 0.0; ++t)
+  {
+    picks.push_back(order[t]);
+  }
+  return picks;
+}
+
+/// One round of merge and restart: the closest pair merged, the freed class restarted at
+/// each candidate cell with that cell's weight as its share, EM to convergence from each;
+/// `m` becomes the candidate of highest log-likelihood if it beats `m`'s. False when
+/// nothing changed (no close pair, no candidate, no gain, or no EM step left).
+bool reseedRound(const Cells& cells, Mixture& m, EmScratch& scratch, int& stepsLeft)
+{
+  int keep = -1, freed = -1;
+  if (!closestPair(m, keep, freed))
+  {
+    return false;
+  }
+  Mixture merged = m;
+  mergeInto(merged, keep, freed);
+  const double total = merged.share[keep];
+  double best = logLikelihood(cells, m);
+  bool improved = false;
+  for (size_t x : reseedCandidates(cells, merged, keep))
+  {
+    if (stepsLeft <= 0)
+    {
+      break;
+    }
+    Mixture candidate = merged;
+    candidate.meanA[freed] = cells.i[x];
+    candidate.meanB[freed] = cells.j[x];
+    candidate.share[freed] = std::min(cells.weight[x], 0.5 * total);
+    candidate.share[keep] = total - candidate.share[freed];
+    stepsLeft -= emToConvergence(cells, candidate, scratch, stepsLeft);
+    const double likelihood = logLikelihood(cells, candidate);
+    if (likelihood > best)
+    {
+      best = likelihood;
+      m = candidate;
+      improved = true;
+    }
+  }
+  return improved;
+}
+
 double confusion(const Mixture& m, int c, bool modelB)
 {
   const std::vector<double>& mean = modelB ? m.meanB : m.meanA;
@@ -329,24 +563,23 @@ AutoFusionRule fitAutoRule(const JointHistogram& joint, int classes, int iterati
   const Cells cells = nonEmptyCells(joint);
   Mixture m = farthestPointStart(cells, classes);
   EmScratch scratch;
-  int steps = 0;
-  while (steps < iterations)
+  int steps = emToConvergence(cells, m, scratch, iterations);
+  // Two classes on one cluster waste a class a small tissue (a CT's bone) needed: merge
+  // them, restart the freed class where the mixture explains the data worst, and keep the
+  // result when it explains the histogram better.
+  int stepsLeft = iterations - steps;
+  for (int round = 0; round < kAutoReseedRounds && reseedRound(cells, m, scratch, stepsLeft);
+       ++round)
   {
-    const Mixture before = m;
-    emStep(cells, m, scratch);
-    ++steps;
-    double moved = 0.0, shifted = 0.0;
-    for (int c = 0; c < m.size(); ++c)
-    {
-      moved = std::max({ moved, std::fabs(m.meanA[c] - before.meanA[c]),
-        std::fabs(m.meanB[c] - before.meanB[c]) });
-      shifted = std::max(shifted, std::fabs(m.share[c] - before.share[c]));
-    }
-    if (moved < kAutoMeanTolerance && shifted < kAutoShareTolerance)
-    {
-      break;
-    }
   }
+  steps = iterations - stepsLeft;
+  // What is still one cluster is one class.
+  for (int keep = -1, freed = -1; closestPair(m, keep, freed);)
+  {
+    mergeInto(m, keep, freed);
+  }
+  dropEmptyClasses(m);
+  const std::vector<std::array<double, 2>> within = withinClassShares(cells, m);
   AutoFusionRule rule;
   rule.iterations = steps;
   rule.binsA = joint.binsA;
@@ -362,6 +595,16 @@ AutoFusionRule fitAutoRule(const JointHistogram& joint, int classes, int iterati
     k.confusionA = confusion(m, c, false);
     k.confusionB = confusion(m, c, true);
     k.shows = k.confusionB < k.confusionA ? 1 : 0;
+    k.withinA = within[static_cast<size_t>(c)][0];
+    k.withinB = within[static_cast<size_t>(c)][1];
+    if (k.share >= kAutoDominantShare &&
+      std::fabs(k.confusionA - k.confusionB) <= kAutoTie * std::max(k.confusionA, k.confusionB))
+    {
+      // The class that is most of the foreground (the body) and overlaps the rest about
+      // as little in either model: the model whose values vary more inside it, against
+      // that model's variation over the whole foreground, shows what lies inside.
+      k.shows = k.withinB > k.withinA ? 1 : 0;
+    }
     rule.classes.push_back(k);
   }
   // Each (merged) cell's most likely class, then every fine cell from its merged cell.
@@ -377,7 +620,7 @@ AutoFusionRule fitAutoRule(const JointHistogram& joint, int classes, int iterati
     const int best = static_cast<int>(std::max_element(r.begin(), r.end()) - r.begin());
     coarseShows[static_cast<size_t>(cells.index[c])] = rule.classes[best].shows;
     coarseClass[static_cast<size_t>(cells.index[c])] = static_cast<uint8_t>(best);
-    fromB += rule.classes[best].shows ? cells.weight[c] : 0.0;
+    fromB += coarseShows[static_cast<size_t>(cells.index[c])] ? cells.weight[c] : 0.0;
   }
   rule.cellShows.assign(static_cast<size_t>(joint.binsA) * joint.binsB, 0);
   rule.cellClass.assign(rule.cellShows.size(), 0);

@@ -10,14 +10,29 @@
 ///    fullest cell, then each time the cell maximising count x squared distance to the
 ///    chosen).
 ///    A class whose responsibility for a cell is below e^-60 of the best class's takes
-///    none of it. Sharing the covariance keeps the partial-volume voxels between two tissues from
-///    forming broad classes of their own that would swallow small tissues.
+///    none of it. Sharing the covariance keeps the partial-volume voxels between two
+///    tissues from forming broad classes of their own that would swallow small tissues.
+///    EM can leave two classes on one cluster (a CT/MR pair's body, most of the voxels
+///    in a few bins of the CT), wasting a class a small tissue needs (the bone). So after
+///    convergence the two classes closest together, when within kAutoDuplicateDistance
+///    shared deviations, are merged (SMEM's merge, Ueda et al. 2000) and the freed class
+///    restarts, in turn, at each of the kAutoReseedCandidates cells of the merged class's
+///    territory (the cells nearest to it) with the largest count x squared Mahalanobis
+///    distance to it; EM runs from each, and the restart of highest log-likelihood is
+///    kept when it beats the fit before the merge (kAutoReseedRounds rounds, and
+///    kAutoIterations EM steps in all). Classes still within kAutoDuplicateDistance of
+///    each other are then merged for good: one cluster, one class.
 /// 2. Which model shows each class. For class c and model M, the confusion of c in M
 ///    alone is the Bhattacharyya overlap of c's 1-D profile with every other class,
 ///    weighted by the classes' shares: sum_{c' != c} pi_c' exp(-(mu_c - mu_c')^2 / (8 var_M)).
 ///    The class shows the model in which it is less confused (ties: A): where a tissue
 ///    stands apart in one model and merges with its neighbours in the other, the model
 ///    where it stands apart carries the specific information about it.
+///    The exception is the class that holds kAutoDominantShare or more of the foreground
+///    (the body of a CT/MR pair) when its two confusions lie within a factor of two
+///    (kAutoTie): it stands apart about as well in either model, so the decision goes to
+///    what each model shows inside it, the class's own variance of the model over the
+///    model's variance over the whole foreground (withinA, withinB; more wins, ties A).
 ///    A model of more than kAutoFitBins bins is fitted on its bins merged in groups of
 ///    ceil(bins / kAutoFitBins) (the merged cell at the centre of its bins, in the model's
 ///    own bin units), which bounds the cost to kAutoFitBins^2 cells; every fine cell then
@@ -50,6 +65,16 @@ constexpr int kAutoFitBins = 64;
 /// Floor of the shared variance, in squared bins (a guard for a histogram with all
 /// voxels in one bin per model; a bin's own quantization variance is 1/12).
 constexpr double kAutoMinimumVariance = 0.25;
+/// Two classes whose means lie within this many shared deviations of each other are one
+/// cluster; at most kAutoReseedRounds merges and restarts follow the first convergence.
+constexpr double kAutoDuplicateDistance = 1.0;
+constexpr int kAutoReseedRounds = 1;
+/// Cells tried for each restart, by each of two scores (see fitAutoRule).
+constexpr int kAutoReseedCandidates = 8;
+/// A class of at least kAutoDominantShare of the foreground whose confusions lie within
+/// kAutoTie of the larger (a factor of 2) shows the model that varies more inside it.
+constexpr double kAutoDominantShare = 0.5;
+constexpr double kAutoTie = 0.5;
 
 struct AutoClass
 {
@@ -58,6 +83,9 @@ struct AutoClass
   double meanB = 0.0; ///< in B's bins
   double confusionA = 0.0;
   double confusionB = 0.0;
+  /// The class's own variance of A (of B) over A's (B's) variance over the foreground.
+  double withinA = 0.0;
+  double withinB = 0.0;
   uint8_t shows = 0; ///< 0 = A, 1 = B
 };
 

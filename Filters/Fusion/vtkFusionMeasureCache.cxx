@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkFusionMeasureCache.h"
 
+#include "ParallelFor.h"
+
 #include "BlockHistogram.h"
 #include "JointHistogram.h"
 #include "vtkFusionDistribution.h"
@@ -88,6 +90,38 @@ bool QuantizeArrayWithRange(vtkDataArray* array, const uint8_t* overlap, int bin
       return false;
   }
   return true;
+}
+
+template <typename T>
+void ClearPaddingTyped(const T* values, double padding, int64_t count, uint8_t* valid)
+{
+  infofusion::parallelFor(0, count, [&](int64_t b, int64_t e, int) {
+    for (int64_t v = b; v < e; ++v)
+    {
+      valid[v] = static_cast<uint8_t>(valid[v] && static_cast<double>(values[v]) != padding);
+    }
+  }, 1 << 16);
+}
+
+/// The valid mask of one model: `base` (or every voxel when empty) less the voxels at the
+/// model's padding value (SPEC 11: padding is no reading, so the voxel counts as valid in
+/// the other model only). Empty when the model has no padding: `base` serves as it is.
+std::vector<uint8_t> ValidWithoutPadding(vtkDataArray* array, const std::vector<uint8_t>& base,
+  const infofusion::BackgroundLevel& level)
+{
+  std::vector<uint8_t> valid;
+  if (!array || !level.found || !level.padding)
+  {
+    return valid;
+  }
+  const int64_t count = array->GetNumberOfTuples();
+  valid = base.empty() ? std::vector<uint8_t>(static_cast<size_t>(count), 1) : base;
+  switch (array->GetDataType())
+  {
+    vtkTemplateMacro(ClearPaddingTyped(
+      static_cast<const VTK_TT*>(array->GetVoidPointer(0)), level.paddingValue, count, valid.data()));
+  }
+  return valid;
 }
 
 /// A float map the size of the grid, reused when it already has that size (first
@@ -358,18 +392,29 @@ bool vtkFusionMeasureCache::FindForeground(
 bool vtkFusionMeasureCache::QuantizeModels(vtkFusionInputs& inputs, int bins, std::string& error)
 {
   const uint8_t* overlap = this->CachedValid.empty() ? nullptr : this->CachedValid.data();
+  // A model's padding (found by the automatic foreground on every rank alike) is not
+  // valid in that model.
+  std::vector<uint8_t> paddedA, paddedB;
+  if (this->ForegroundIsAutomatic)
+  {
+    paddedA = ValidWithoutPadding(inputs.ArrayA, this->CachedValid, this->Foreground.Levels.levelA);
+    paddedB =
+      ValidWithoutPadding(this->CachedBOnGridA, this->CachedValid, this->Foreground.Levels.levelB);
+  }
+  const uint8_t* validA = paddedA.empty() ? overlap : paddedA.data();
+  const uint8_t* validB = paddedB.empty() ? overlap : paddedB.data();
   try
   {
     infofusion::checkBinCount(bins);
     if (!this->Distribution)
     {
-      return QuantizeArray(inputs.ArrayA, overlap, bins, this->ModelA, "A", error) &&
-        QuantizeArray(this->CachedBOnGridA, overlap, bins, this->ModelB, "B", error);
+      return QuantizeArray(inputs.ArrayA, validA, bins, this->ModelA, "A", error) &&
+        QuantizeArray(this->CachedBOnGridA, validB, bins, this->ModelB, "B", error);
     }
     // Distributed: every rank bins over the global range of the valid voxels.
     double lo[2], hi[2];
-    const bool typed = ArrayRange(inputs.ArrayA, overlap, lo[0], hi[0]) &&
-      ArrayRange(this->CachedBOnGridA, overlap, lo[1], hi[1]);
+    const bool typed = ArrayRange(inputs.ArrayA, validA, lo[0], hi[0]) &&
+      ArrayRange(this->CachedBOnGridA, validB, lo[1], hi[1]);
     if (!this->Distribution->Agree(typed))
     {
       error = "The inputs' array types are not numeric (on this or another MPI rank).";
@@ -388,9 +433,9 @@ bool vtkFusionMeasureCache::QuantizeModels(vtkFusionInputs& inputs, int bins, st
       }
     }
     return QuantizeArrayWithRange(
-             inputs.ArrayA, overlap, bins, lo[0], hi[0], this->ModelA, "A", error) &&
+             inputs.ArrayA, validA, bins, lo[0], hi[0], this->ModelA, "A", error) &&
       QuantizeArrayWithRange(
-        this->CachedBOnGridA, overlap, bins, lo[1], hi[1], this->ModelB, "B", error);
+        this->CachedBOnGridA, validB, bins, lo[1], hi[1], this->ModelB, "B", error);
   }
   catch (const std::exception& e)
   {

@@ -319,6 +319,10 @@ int vtkInformationFusion::RequestData(vtkInformation*,
     return 0;
   }
   this->AssembleOutput(output, run);
+  if (this->OutputSegmentation)
+  {
+    this->WriteSegmentation(output, run);
+  }
   this->WriteFieldData(output->GetFieldData(), run);
   this->UpdateProgress(1.0);
   return 1;
@@ -617,6 +621,41 @@ void vtkInformationFusion::AssembleOutput(vtkImageData* output, const Execution&
   vtkFusionOutput::CacheMissingRanges(pd);
 }
 
+void vtkInformationFusion::WriteSegmentation(vtkImageData* output, const Execution& run)
+{
+  vtkFusionMeasureCache& cache = *this->Cache;
+  const vtkIdType n = run.Count;
+  uint8_t* foreground = Reuse(this->ForegroundLabel, "Foreground", 1, n)->GetPointer(0);
+  if (cache.ForegroundIsAutomatic)
+  {
+    const std::vector<uint8_t>& mask = cache.ForegroundMask();
+    if (run.Cropped)
+    {
+      const std::vector<uint8_t> cropped = CropMask(mask, cache.Shape, run.OutputBox);
+      std::copy(cropped.begin(), cropped.end(), foreground);
+    }
+    else
+    {
+      // The uncropped output covers the cache's grid, voxel for voxel.
+      std::copy(mask.begin(), mask.begin() + std::min<vtkIdType>(n, mask.size()), foreground);
+    }
+  }
+  else
+  {
+    std::fill(foreground, foreground + n, uint8_t(1));
+  }
+  vtkPointData* pd = output->GetPointData();
+  pd->AddArray(this->ForegroundLabel);
+  vtkFusionOutput::CacheRanges(this->ForegroundLabel);
+  if (run.Strategy == infofusion::FusionStrategy::AUTO && this->AutoRule)
+  {
+    uint8_t* label = Reuse(this->ClassLabel, "Class", 1, n)->GetPointer(0);
+    infofusion::decideAutoClass(*this->AutoRule, *run.ModelA, *run.ModelB, label);
+    pd->AddArray(this->ClassLabel);
+    vtkFusionOutput::CacheRanges(this->ClassLabel);
+  }
+}
+
 void vtkInformationFusion::CacheComposedRanges(const infofusion::ComposedRanges& composed)
 {
   if (!composed.found || !vtkFusionOutput::RangeCachingEnabled())
@@ -676,6 +715,7 @@ void vtkInformationFusion::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ReferenceModel: " << (this->ReferenceModel == 1 ? "B" : "A") << "\n";
   os << indent << "Threshold: " << this->Threshold << "\n";
   os << indent << "AutomaticThreshold: " << this->AutomaticThreshold << "\n";
+  os << indent << "OutputSegmentation: " << this->OutputSegmentation << "\n";
   os << indent << "CollapseMinA: " << this->CollapseMinA << " CollapseMaxA: " << this->CollapseMaxA
      << "\n";
   os << indent << "CollapseMinB: " << this->CollapseMinB << " CollapseMaxB: " << this->CollapseMaxB

@@ -83,6 +83,18 @@ public:
   ///@}
 
   ///@{
+  /// Off (default) or on: the output also carries the segmentation behind the fusion, for
+  /// the user's next step (SPEC 11): `Foreground` (unsigned char, 1 for the voxels the
+  /// statistics counted, 0 for the background; every voxel 1 with Foreground 'All') and,
+  /// under AUTO, `Class` (unsigned char, c + 1 for the voxels of AUTO's class c in the
+  /// order of field data AutoRule, 0 for the background and voxels valid in one model
+  /// only). One byte a voxel each.
+  vtkSetMacro(OutputSegmentation, vtkTypeBool);
+  vtkGetMacro(OutputSegmentation, vtkTypeBool);
+  vtkBooleanMacro(OutputSegmentation, vtkTypeBool);
+  ///@}
+
+  ///@{
   /// The reference model R of the asymmetric strategies: 0 = A (default), 1 = B.
   vtkSetMacro(ReferenceModel, int);
   vtkGetMacro(ReferenceModel, int);
@@ -138,6 +150,7 @@ protected:
   double CollapseMinB = 0.0;
   double CollapseMaxB = 0.0;
   int OutputMeasureMaps = MeasureMapsUsed;
+  vtkTypeBool OutputSegmentation = false;
 
 private:
   vtkInformationFusion(const vtkInformationFusion&) = delete;
@@ -164,6 +177,8 @@ private:
     const unsigned char* source,
     float* fused,
     unsigned char* redGreen);
+  /// Foreground and Class (OutputSegmentation);
+  void WriteSegmentation(vtkImageData* output, const Execution& run);
   /// the output's point arrays and their cached ranges;
   void AssembleOutput(vtkImageData* output, const Execution& run);
   /// Fused's, Source's and FusedRedGreen's ranges into their information, as the
@@ -181,6 +196,8 @@ private:
   vtkSmartPointer<vtkFloatArray> Fused;
   vtkSmartPointer<vtkUnsignedCharArray> Source;
   vtkSmartPointer<vtkUnsignedCharArray> FusedRedGreen;
+  vtkSmartPointer<vtkUnsignedCharArray> ForegroundLabel;
+  vtkSmartPointer<vtkUnsignedCharArray> ClassLabel;
   vtkSmartPointer<vtkFloatArray> NormalizedA;
   vtkSmartPointer<vtkFloatArray> NormalizedB;
   // What NormalizedA/B were made from (raw map, its time, the collapse values): a change

@@ -129,3 +129,97 @@ TEST(AutoFusion, VoxelsValidInOneModelTakeThatModel)
   wrong.binCount = 5;
   EXPECT_THROW(decideAutoSource(rule, wrong, b, source), std::invalid_argument);
 }
+
+TEST(AutoFusion, ClassLabelsAreTheCellsClassesPlusOne)
+{
+  const AutoFusionRule rule = fitAutoRule(histogramOfCells(4, { { 0, 3, 10 }, { 3, 0, 10 } }));
+  ASSERT_EQ(rule.cellClass.size(), rule.cellShows.size());
+  QuantizedModel a, b;
+  a.binCount = b.binCount = 4;
+  a.bins = { 0, kInvalidBin, 3, kInvalidBin };
+  b.bins = { 3, 2, 0, kInvalidBin };
+  uint8_t label[4];
+  decideAutoClass(rule, a, b, label);
+  EXPECT_EQ(label[0], rule.cellClass[0 * 4 + 3] + 1);
+  EXPECT_EQ(label[2], rule.cellClass[3 * 4 + 0] + 1);
+  EXPECT_NE(label[0], label[2]); // two cells far apart: two classes
+  EXPECT_EQ(label[1], kNoAutoClass); // valid in one model only
+  EXPECT_EQ(label[3], kNoAutoClass);
+  for (size_t cell : { size_t(0 * 4 + 3), size_t(3 * 4 + 0) })
+  {
+    // A cell with voxels shows its class's model.
+    EXPECT_EQ(rule.cellShows[cell], rule.classes[rule.cellClass[cell]].shows);
+  }
+}
+
+namespace
+{
+/// A CT/MR pair's body: most of the foreground in a few bins of A (the CT's soft tissue)
+/// and spread over B (the MR shows what lies inside), with bone (A apart, B dark), a
+/// partial-volume rim of air and fat (B bright).
+JointHistogram bodyLike()
+{
+  JointHistogram h = emptyHistogram(128);
+  addBlob(h, 60, 60, 1.5, 400000); // the body: narrow in A; its spread in B comes next
+  addBlob(h, 61, 45, 1.5, 150000);
+  addBlob(h, 59, 75, 1.5, 150000);
+  addBlob(h, 110, 12, 3, 20000); // bone
+  addBlob(h, 20, 40, 3, 15000);  // air at the skin
+  addBlob(h, 64, 115, 2, 15000); // fat
+  return h;
+}
+} // namespace
+
+TEST(AutoFusion, TheBodyShowsTheModelThatVariesInsideIt)
+{
+  const AutoFusionRule rule = fitAutoRule(bodyLike(), 4);
+  const AutoClass* body = nullptr;
+  for (const AutoClass& c : rule.classes)
+  {
+    if (c.share >= kAutoDominantShare)
+    {
+      body = &c;
+    }
+  }
+  ASSERT_NE(body, nullptr) << rule.describe();
+  // The body stands apart about as well in either model; B varies inside it, A does not.
+  EXPECT_LE(std::fabs(body->confusionA - body->confusionB),
+    kAutoTie * std::max(body->confusionA, body->confusionB)) << rule.describe();
+  EXPECT_GT(body->withinB, body->withinA);
+  EXPECT_EQ(body->shows, 1) << rule.describe();
+  EXPECT_LT(body->confusionA, body->confusionB) << "the confusions alone would pick A";
+  for (const AutoClass& c : rule.classes)
+  {
+    if (c.meanA > 90) // the bone stands apart in A
+    {
+      EXPECT_EQ(c.shows, 0) << rule.describe();
+    }
+  }
+}
+
+TEST(AutoFusion, TwoClassesOnOneClusterAreMerged)
+{
+  // One round blob and a small far one, fitted with 5 classes: whatever EM does with the
+  // spare classes, no two classes of the rule lie within kAutoDuplicateDistance shared
+  // deviations of each other.
+  JointHistogram h = emptyHistogram(64);
+  addBlob(h, 20, 20, 3, 100000);
+  addBlob(h, 50, 50, 2, 5000);
+  const AutoFusionRule rule = fitAutoRule(h, 5);
+  for (size_t c = 0; c < rule.classes.size(); ++c)
+  {
+    for (size_t q = c + 1; q < rule.classes.size(); ++q)
+    {
+      const double da = rule.classes[c].meanA - rule.classes[q].meanA;
+      const double db = rule.classes[c].meanB - rule.classes[q].meanB;
+      EXPECT_GE(da * da / rule.varianceA + db * db / rule.varianceB,
+        kAutoDuplicateDistance * kAutoDuplicateDistance) << rule.describe();
+    }
+  }
+  double total = 0.0;
+  for (const AutoClass& c : rule.classes)
+  {
+    total += c.share;
+  }
+  EXPECT_NEAR(total, 1.0, 1e-12);
+}

@@ -11,6 +11,11 @@ MEAN_TOLERANCE = 1e-3
 SHARE_TOLERANCE = 1e-6
 MIN_VARIANCE = 0.25
 FIT_BINS = 64
+DUPLICATE_DISTANCE = 1.0  # shared deviations: two classes on one cluster
+RESEED_ROUNDS = 1
+RESEED_CANDIDATES = 8
+DOMINANT_SHARE = 0.5
+TIE = 0.5
 
 
 def boundary_mask(shape):
@@ -107,6 +112,89 @@ def _responsibilities(i, j, share, mean_a, mean_b, var_a, var_b):
     return r / r.sum(1, keepdims=True)
 
 
+def _em(i, j, weight, share, mean_a, mean_b, var_a, var_b, iterations):
+    """EM steps to convergence (at most `iterations`); returns the mixture and the steps."""
+    steps = 0
+    while steps < iterations:
+        before = (mean_a.copy(), mean_b.copy(), share.copy())
+        steps += 1
+        r = _responsibilities(i, j, share, mean_a, mean_b, var_a, var_b)
+        wr = r * weight[:, None]
+        mass = wr.sum(0)
+        share = mass / mass.sum()
+        live = mass > 0
+        mean_a = np.where(live, (wr * i[:, None]).sum(0) / np.where(live, mass, 1), mean_a)
+        mean_b = np.where(live, (wr * j[:, None]).sum(0) / np.where(live, mass, 1), mean_b)
+        var_a = max(MIN_VARIANCE, float((wr * (i[:, None] - mean_a[None]) ** 2).sum() / mass.sum()))
+        var_b = max(MIN_VARIANCE, float((wr * (j[:, None] - mean_b[None]) ** 2).sum() / mass.sum()))
+        moved = max(np.abs(mean_a - before[0]).max(), np.abs(mean_b - before[1]).max())
+        if moved < MEAN_TOLERANCE and np.abs(share - before[2]).max() < SHARE_TOLERANCE:
+            break
+    return (share, mean_a, mean_b, var_a, var_b), steps
+
+
+def _log_likelihood(i, j, weight, m):
+    share, mean_a, mean_b, var_a, var_b = m
+    alive = share > 0
+    t = np.full((i.size, share.size), -np.inf)
+    t[:, alive] = np.log(share[alive])[None] - ((i[:, None] - mean_a[None, alive]) ** 2 / (2 * var_a)
+                                                + (j[:, None] - mean_b[None, alive]) ** 2 / (2 * var_b))
+    top = t.max(1)
+    return float((weight * (top + np.log(np.exp(t - top[:, None]).sum(1)))).sum()) - 0.5 * np.log(var_a * var_b)
+
+
+def _closest_pair(m):
+    share, mean_a, mean_b, var_a, var_b = m
+    best, pair = DUPLICATE_DISTANCE ** 2, None
+    for c in range(share.size):
+        for q in range(c + 1, share.size):
+            if share[c] > 0 and share[q] > 0:
+                d = (mean_a[q] - mean_a[c]) ** 2 / var_a + (mean_b[q] - mean_b[c]) ** 2 / var_b
+                if d < best:
+                    best, pair = d, (c, q)
+    return pair
+
+
+def _merge(m, keep, freed):
+    share, mean_a, mean_b, var_a, var_b = (m[0].copy(), m[1].copy(), m[2].copy(), m[3], m[4])
+    total = share[keep] + share[freed]
+    if total > 0:
+        mean_a[keep] = (share[keep] * mean_a[keep] + share[freed] * mean_a[freed]) / total
+        mean_b[keep] = (share[keep] * mean_b[keep] + share[freed] * mean_b[freed]) / total
+    share[keep], share[freed] = total, 0.0
+    return share, mean_a, mean_b, var_a, var_b
+
+
+def _reseed_round(i, j, weight, m, steps_left):
+    """SMEM's merge and restart (AutoFusion.h): (mixture, steps left, improved)."""
+    pair = _closest_pair(m)
+    if pair is None:
+        return m, steps_left, False
+    keep, freed = pair
+    merged = _merge(m, keep, freed)
+    share, mean_a, mean_b, var_a, var_b = merged
+    alive = share > 0
+    d2 = (i[:, None] - mean_a[None]) ** 2 / var_a + (j[:, None] - mean_b[None]) ** 2 / var_b
+    own = d2[:, keep]
+    nearest = np.all(~alive[None] | (d2 >= own[:, None]), axis=1)
+    score = weight * np.where(nearest, own, 0.0)
+    order = sorted(range(i.size), key=lambda x: (-score[x], x))[:RESEED_CANDIDATES]
+    best, result, improved = _log_likelihood(i, j, weight, m), m, False
+    for x in (x for x in order if score[x] > 0):
+        if steps_left <= 0:
+            break
+        s2, a2, b2 = share.copy(), mean_a.copy(), mean_b.copy()
+        a2[freed], b2[freed] = i[x], j[x]
+        s2[freed] = min(weight[x], 0.5 * share[keep])
+        s2[keep] = share[keep] - s2[freed]
+        candidate, steps = _em(i, j, weight, s2, a2, b2, var_a, var_b, steps_left)
+        steps_left -= steps
+        likelihood = _log_likelihood(i, j, weight, candidate)
+        if likelihood > best:
+            best, result, improved = likelihood, candidate, True
+    return result, steps_left, improved
+
+
 def fit_auto_rule(joint, classes=CLASSES, iterations=ITERATIONS):
     """joint: (binsA, binsB) integer counts. Returns a dict of the rule."""
     bins_a, bins_b = joint.shape
@@ -130,37 +218,52 @@ def fit_auto_rule(joint, classes=CLASSES, iterations=ITERATIONS):
             break
         pick = int(np.argmax(score))
     k = len(mean_a)
-    mean_a, mean_b = np.array(mean_a), np.array(mean_b)
-    share = np.full(k, 1.0 / k)
-    var_a = var_b = 4.0
-    steps = 0
-    while steps < iterations:
-        before = (mean_a.copy(), mean_b.copy(), share.copy())
-        steps += 1
-        r = _responsibilities(i, j, share, mean_a, mean_b, var_a, var_b)
-        wr = r * weight[:, None]
-        mass = wr.sum(0)
-        share = mass / mass.sum()
-        live = mass > 0
-        mean_a = np.where(live, (wr * i[:, None]).sum(0) / np.where(live, mass, 1), mean_a)
-        mean_b = np.where(live, (wr * j[:, None]).sum(0) / np.where(live, mass, 1), mean_b)
-        var_a = max(MIN_VARIANCE, float((wr * (i[:, None] - mean_a[None]) ** 2).sum() / mass.sum()))
-        var_b = max(MIN_VARIANCE, float((wr * (j[:, None] - mean_b[None]) ** 2).sum() / mass.sum()))
-        moved = max(np.abs(mean_a - before[0]).max(), np.abs(mean_b - before[1]).max())
-        if moved < MEAN_TOLERANCE and np.abs(share - before[2]).max() < SHARE_TOLERANCE:
+    m, steps = _em(i, j, weight, np.full(k, 1.0 / k), np.array(mean_a), np.array(mean_b), 4.0, 4.0,
+                   iterations)
+    steps_left = iterations - steps
+    for _ in range(RESEED_ROUNDS):
+        m, steps_left, improved = _reseed_round(i, j, weight, m, steps_left)
+        if not improved:
             break
+    steps = iterations - steps_left
+    while _closest_pair(m) is not None:
+        m = _merge(m, *_closest_pair(m))
+    live = m[0] > 0
+    share, mean_a, mean_b, var_a, var_b = m[0][live], m[1][live], m[2][live], m[3], m[4]
+    k = share.size
+    r = _responsibilities(i, j, share, mean_a, mean_b, var_a, var_b)
+    wr = r * weight[:, None]
+    total_var_a = float((weight * (i - (weight * i).sum()) ** 2).sum())
+    total_var_b = float((weight * (j - (weight * j).sum()) ** 2).sum())
+    mass = wr.sum(0)
+    within = np.zeros((k, 2))
+    within[:, 0] = (wr * (i[:, None] - mean_a[None]) ** 2).sum(0) / np.where(mass > 0, mass, 1) / total_var_a
+    within[:, 1] = (wr * (j[:, None] - mean_b[None]) ** 2).sum(0) / np.where(mass > 0, mass, 1) / total_var_b
     confusion = np.zeros((k, 2))
     for c in range(k):
         others = np.arange(k) != c
         confusion[c, 0] = np.sum(share[others] * np.exp(-(mean_a[c] - mean_a[others]) ** 2 / (8 * var_a)))
         confusion[c, 1] = np.sum(share[others] * np.exp(-(mean_b[c] - mean_b[others]) ** 2 / (8 * var_b)))
     shows = (confusion[:, 1] < confusion[:, 0]).astype(np.uint8)
-    r = _responsibilities(i, j, share, mean_a, mean_b, var_a, var_b)
+    for c in range(k):
+        if share[c] >= DOMINANT_SHARE and abs(confusion[c, 0] - confusion[c, 1]) <= TIE * confusion[c].max():
+            shows[c] = 1 if within[c, 1] > within[c, 0] else 0
     coarse_table = np.zeros(coarse.shape, np.uint8)
     coarse_table[I, J] = shows[np.argmax(r, 1)]
-    table = coarse_table[np.arange(bins_a)[:, None] // fa, np.arange(bins_b)[None, :] // fb]
+    coarse_class = np.zeros(coarse.shape, np.uint8)
+    coarse_class[I, J] = np.argmax(r, 1)
+    fine = (np.arange(bins_a)[:, None] // fa, np.arange(bins_b)[None, :] // fb)
     return {"iterations": steps, "share": share, "mean_a": mean_a, "mean_b": mean_b, "var_a": var_a, "var_b": var_b,
-            "confusion": confusion, "shows": shows, "table": table}
+            "confusion": confusion, "shows": shows, "table": coarse_table[fine], "classes": coarse_class[fine],
+            "within": within}
+
+
+def auto_class(bins_a, bins_b, rule, invalid=0xFFFF):
+    """The Class output (uint8): the cell's class + 1 where both models are valid, else 0."""
+    both = (bins_a != invalid) & (bins_b != invalid)
+    label = np.zeros(bins_a.shape, np.uint8)
+    label[both] = rule["classes"][bins_a[both], bins_b[both]] + 1
+    return label
 
 
 def auto_source(bins_a, bins_b, rule, invalid=0xFFFF):

@@ -1,8 +1,9 @@
 """SPEC 11's foreground and the AUTO strategy against their numpy re-implementation
 (infofusion_auto.py, written from Filters/Core/Foreground.h and Filters/Core/AutoFusion.h).
 
-On the default MultimodalHeadPhantom (A = CT, port 0; B = MR-T1, port 1) and on the stroke
-pair (A = T1, B = FLAIR):
+On the default MultimodalHeadPhantom (A = CT, port 0; B = MR-T1, port 1), on the phantom
+with twice the noise (where AUTO's merge and restart runs), and on the stroke pair (A = T1,
+B = FLAIR):
   (a) the filter's foreground (a voxel valid in both models is foreground exactly where its
       MI_A is finite) equals infofusion_auto.foreground(A, B), ForegroundFraction is its
       mean, background voxels have Source = A and Fused = A normalized over A's foreground
@@ -11,6 +12,7 @@ pair (A = T1, B = FLAIR):
       foreground voxels, the joint histogram, fit_auto_rule, auto_source) voxel for voxel,
       and the AutoRule string's figures agree with numpy's to the 4 significant digits it
       prints (the share from B is also compared, to 1e-6, as the filter's Source gives it);
+      with OutputSegmentation, Class equals numpy's class + 1 and Foreground numpy's mask;
   (c) Source, Fused and AutoRule are bit-identical for NumberOfThreads 1, 2 and 3;
   (d) Foreground = 'All' gives ForegroundFraction = OverlapFraction, and the thesis's
       results: MI_A, MI_B and MMI's Source as numpy computes them over every voxel, and AUTO
@@ -70,15 +72,18 @@ def filter_foreground(image):
     return np.isfinite(point_array(image, "MI_A")), both
 
 
-def numpy_auto(a, b, valid, bins=BINS):
-    """(Source, rule, share from B) of AUTO in numpy; `valid` restricts both models."""
+def numpy_auto(a, b, valid, bins=BINS, with_class=False):
+    """(Source, rule, share from B[, Class]) of AUTO in numpy; `valid` restricts both models."""
     qa = rules.quantize(a, bins, valid & np.isfinite(a))
     qb = rules.quantize(b, bins, valid & np.isfinite(b))
     both = (qa >= 0) & (qb >= 0)
     joint = np.bincount(qa[both] * bins + qb[both], minlength=bins * bins).reshape(bins, bins)
     rule = auto.fit_auto_rule(joint)
-    source = auto.auto_source(np.where(qa >= 0, qa, INVALID), np.where(qb >= 0, qb, INVALID), rule)
+    bins_a, bins_b = np.where(qa >= 0, qa, INVALID), np.where(qb >= 0, qb, INVALID)
+    source = auto.auto_source(bins_a, bins_b, rule)
     share_b = float(np.mean(source[both]))
+    if with_class:
+        return source, rule, share_b, auto.auto_class(bins_a, bins_b, rule)
     return source, rule, share_b
 
 
@@ -165,14 +170,22 @@ def check_pair(label, a_port, b_port):
                             f"clamped (max err {err:.2e})")
     simple.Delete(fusion)
 
-    # (b) AUTO against numpy.
+    # (b) AUTO against numpy, with the segmentation outputs.
     fusion = InformationFusion(InputA=a_port, InputB=b_port)  # noqa: F821
     check.check(fusion.Strategy == "AUTO", f"{label}: the default strategy is AUTO ({fusion.Strategy})")
+    fusion.OutputSegmentation = 1
     out = fetch_image(fusion)
     source = point_array(out, "Source")
-    want_source, rule, share_b = numpy_auto(a, b, want_fg)
+    want_source, rule, share_b, want_class = numpy_auto(a, b, want_fg, with_class=True)
     differ = int(np.count_nonzero(want_source != source))
     check.check(differ == 0, f"{label}: AUTO's Source equals numpy's ({differ} voxels differ)")
+    got_class = point_array(out, "Class")
+    differ = int(np.count_nonzero(want_class != got_class))
+    check.check(differ == 0, f"{label}: the Class array equals numpy's class + 1 where both models are "
+                             f"valid, 0 elsewhere ({differ} voxels differ; classes 1..{int(got_class.max())})")
+    got_mask = point_array(out, "Foreground")
+    differ = int(np.count_nonzero(got_mask.astype(bool) != want_fg))
+    check.check(differ == 0, f"{label}: the Foreground array equals numpy's foreground ({differ} differ)")
     valid_fg = want_fg & np.isfinite(a) & np.isfinite(b)
     got_share = float(np.mean(source[valid_fg] == 1))
     check.check(abs(got_share - share_b) < 1e-6,
@@ -245,6 +258,9 @@ def check_pair(label, a_port, b_port):
 
 phantom = MultimodalHeadPhantom()  # noqa: F821
 check_pair("phantom CT/MR", simple.OutputPort(phantom, 0), simple.OutputPort(phantom, 1))
+# Twice the noise: EM leaves two classes on the parenchyma, so the merge and restart runs.
+noisy = MultimodalHeadPhantom(CTNoise=12.0, MRNoise=0.04)  # noqa: F821
+check_pair("phantom CT/MR, twice the noise", simple.OutputPort(noisy, 0), simple.OutputPort(noisy, 1))
 
 if check.has_data(args, "the stroke pair", "stroke_T1.nii.gz", "stroke_FLAIR.nii.gz"):
     check_pair("stroke T1/FLAIR", simple.OpenDataFile(os.path.join(args.data, "stroke_T1.nii.gz")),
