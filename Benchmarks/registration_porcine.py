@@ -8,7 +8,8 @@ Prints the seconds of each read and of the registration (MultimodalRegistration 
 defaults: CT fixed, MR moving), the process's peak resident memory (ru_maxrss) after each,
 the metric, the orientation search's result and cost, the pyramid, any RegistrationWarning,
 and the mean and largest distance of the result to the careful reference fit
-(Testing/Data/Registration/porcine_reference.json) over the CT voxels above -500 HU. The
+(Testing/Data/Registration/porcine_reference.json) over the CT voxels above -500 HU (on a
+lattice of about 2 M voxels). The
 last line is the JSON of it all. --ct and --mr may name DICOM series folders (the
 full-resolution MRI-DIR series); the reference then still applies (same physical space).
 
@@ -25,7 +26,7 @@ import sys
 import time
 
 import numpy as np
-from paraview import servermanager, simple
+from paraview import simple
 from vtkmodules.util import numpy_support
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -51,11 +52,13 @@ def timed(label, function, record):
 
 
 def distance_points(image):
-    """Physical points (N x 3) of the fixed image's voxels above -500 (every 7th)."""
+    """Physical points (N x 3) of the fixed image's voxels above -500 HU, on a lattice of
+    every s-th voxel along each axis (s: about 2 M lattice voxels at most)."""
     values = numpy_support.vtk_to_numpy(image.GetPointData().GetScalars())
     nx, ny, nz = image.GetDimensions()
-    k, j, i = np.nonzero(values.reshape(nz, ny, nx) > -500)
-    index = np.stack([i, j, k], axis=1)[::7].astype(float)
+    s = max(1, int(np.ceil((nx * ny * nz / 2.0e6) ** (1.0 / 3.0))))
+    k, j, i = np.nonzero(values.reshape(nz, ny, nx)[::s, ::s, ::s] > -500)
+    index = np.stack([i, j, k], axis=1).astype(float) * s
     m = image.GetDirectionMatrix()
     direction = np.array([[m.GetElement(r, c) for c in range(3)] for r in range(3)])
     extent = image.GetExtent()
@@ -111,9 +114,12 @@ def main():
         properties = dict(REFERENCE_SETTINGS, InitialTransform=list(reference_start().ravel()))
     registration = MultimodalRegistration(FixedImage=ct, MovingImage=mr, **properties)  # noqa: F821
     timed("register", registration.UpdatePipeline, record)
-    output = servermanager.Fetch(registration)
+    # The pipeline's own outputs (a builtin session), not copies: the peak memory stays the
+    # registration's.
+    output = registration.GetClientSideObject().GetOutputDataObject(0)
     transform = np.array(output.GetFieldData().GetArray("Transform").GetTuple(0)).reshape(4, 4)
-    mean, largest = distance(transform, reference, distance_points(servermanager.Fetch(ct)))
+    mean, largest = distance(transform, reference,
+                             distance_points(ct.GetClientSideObject().GetOutputDataObject(0)))
     for name in ("MetricValue", "InitialMetricValue", "OrientationSearch", "OrientationSearchSeconds",
                  "OrientationSearchTurn", "Pyramid", "IterationsPerLevel", "RegistrationWarning"):
         record[name] = field(output, name)

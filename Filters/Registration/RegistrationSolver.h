@@ -55,8 +55,13 @@ struct Result
 /// for what cannot be registered (no overlap after initialization, a bad InitialTransform).
 void Solve(const ImageType* fixed, const ImageType* moving, const Settings& settings, Result& result);
 
-/// The moving image resampled onto `fixed`'s grid through `matrix` (row-major 4x4, fixed to
-/// moving) over `region` of that grid; linear interpolation, `outside` beyond the moving image.
+/// The moving image resampled onto `fixed`'s grid (only its geometry is read) through
+/// `matrix` (row-major 4x4, fixed to moving) over `region` of that grid; linear
+/// interpolation, `outside` beyond the moving image. The transform is rebuilt from the
+/// matrix and offset, which is what MatrixOffsetTransformBase's TransformPoint uses for
+/// Euler3D and affine transforms alike, and ITK's linear resampler interpolates along
+/// whole scan lines of the largest region, so a voxel does not depend on the region it is
+/// resampled in (an MPI piece equals the same voxels of the whole output).
 ImageType::Pointer Resample(const ImageType* fixed,
   const ImageType* moving,
   float outside,
