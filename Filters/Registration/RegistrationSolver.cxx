@@ -951,8 +951,15 @@ void Report(const SearchCandidates& c, std::size_t best, SearchOutcome& outcome)
   }
   else
   {
-    report << "kept the start (metric " << c.metrics[0] << "; the best turn, " << turn << ", "
-           << c.metrics[best] << ")";
+    // The evidence: the best candidate of another orientation (the 0 degree turn is the
+    // start's, about other centres).
+    std::size_t other = 2;
+    for (std::size_t k = 3; k < c.starts.size(); ++k)
+    {
+      other = c.metrics[k] < c.metrics[other] ? k : other;
+    }
+    report << "kept the start (metric " << c.metrics[0] << "; the best other orientation, "
+           << TurnText(c.turns[other - 1], degrees) << ", " << c.metrics[other] << ")";
   }
   // (Its cost is OrientationSearchSeconds: this text is the same on every run.)
   report << "; " << c.starts.size() << " candidates at " << c.level.levels[0].step << " mm";
