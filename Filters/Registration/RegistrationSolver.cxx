@@ -379,6 +379,7 @@ struct Progress
 {
   double start;
   double span;
+  std::string label; ///< the progress text (ParaView shows it beside the bar)
 };
 
 /// Progress per iteration, the per-level step sizes, the abort check, and each level's
@@ -413,6 +414,13 @@ public:
       ++this->Level;
       // Coarse levels take coarse steps.
       this->Optimizer->SetMaximumStepSizeInPhysicalUnits(this->Steps[this->Level]);
+      std::string text = this->Share.label;
+      if (this->Steps.size() > 1)
+      {
+        text += ", level " + std::to_string(this->Level + 1) + " of " +
+          std::to_string(this->Steps.size());
+      }
+      this->Filter->SetProgressText(text.c_str());
       this->Optimizer->SetMinimumStepLength(0.0);
       this->FirstIteration = true;
       if (this->Aborted || this->Filter->GetAbortExecute())
@@ -917,7 +925,11 @@ bool Optimise(SearchCandidates& c, const std::vector<std::size_t>& which, int it
     try
     {
       const RunOutcome run = Register<EulerType>(c.fixed, c.moving, c.starts[k], c.level, settings,
-        iterations, Progress{ share.start + n * each, each }, nullptr);
+        iterations,
+        Progress{ share.start + n * each, each,
+          share.label + ", candidate " + std::to_string(k + 1) + " of " +
+            std::to_string(c.starts.size()) },
+        nullptr);
       c.metrics[k] = run.metric;
       c.iterations[k] = (c.iterations[k] == "-" ? "" : c.iterations[k] + "+") + run.iterationsPerLevel;
       c.starts[k].map = run.map;
@@ -997,7 +1009,8 @@ SearchOutcome Search(const ImageType* fixed,
   const double second = kSearchIterations * (1.0 + kSearchRefined);
   const Progress firstShare{ share.start, share.span * first / (first + second) };
   SearchOutcome outcome;
-  outcome.aborted = !Optimise(c, all, kSearchFirstIterations, settings, firstShare);
+  outcome.aborted = !Optimise(c, all, kSearchFirstIterations, settings,
+    Progress{ firstShare.start, firstShare.span, share.label + ", first round" });
   std::vector<std::size_t> ranked(all.begin() + 1, all.end());
   std::stable_sort(ranked.begin(), ranked.end(),
     [&c](std::size_t a, std::size_t b) { return c.metrics[a] < c.metrics[b]; });
@@ -1005,7 +1018,8 @@ SearchOutcome Search(const ImageType* fixed,
   refined.insert(refined.end(), ranked.begin(), ranked.begin() + kSearchRefined);
   outcome.aborted = outcome.aborted ||
     !Optimise(c, refined, kSearchIterations, settings,
-      Progress{ firstShare.start + firstShare.span, share.span - firstShare.span });
+      Progress{ firstShare.start + firstShare.span, share.span - firstShare.span,
+        share.label + ", second round" });
   std::size_t best = refined[1];
   for (std::size_t k : refined)
   {
@@ -1069,7 +1083,7 @@ void Solve(const ImageType* fullFixed, const ImageType* fullMoving, const Settin
   const Start initial = InitialStart(fixed, moving, settings);
   Start start = initial;
   settings.filter->UpdateProgress(0.0);
-  Progress share{ 0.0, kRegistrationProgress };
+  Progress share{ 0.0, kRegistrationProgress, "Registration" };
   if (!settings.orientationSearch)
   {
     result.search = "off";
@@ -1081,7 +1095,8 @@ void Solve(const ImageType* fullFixed, const ImageType* fullMoving, const Settin
   else
   {
     const SearchOutcome search =
-      Search(fixed, moving, initial, pyramid, settings, Progress{ 0.0, kSearchShare * share.span });
+      Search(fixed, moving, initial, pyramid, settings,
+        Progress{ 0.0, kSearchShare * share.span, "Registration: orientation search" });
     result.search = search.report;
     result.searchCandidates = search.candidates;
     result.searchSeconds = search.seconds;
@@ -1094,7 +1109,7 @@ void Solve(const ImageType* fullFixed, const ImageType* fullMoving, const Settin
       return;
     }
     start = search.start;
-    share = Progress{ kSearchShare * share.span, (1.0 - kSearchShare) * share.span };
+    share = Progress{ kSearchShare * share.span, (1.0 - kSearchShare) * share.span, share.label };
   }
   const RunOutcome run = RegisterAs(settings.transformType, fixed, moving, start, pyramid,
     settings, settings.iterations, share, &initial.map);

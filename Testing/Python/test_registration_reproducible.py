@@ -54,9 +54,13 @@ progress = []
 abort_at = [None]
 
 
+texts = set()
+
+
 def on_progress(caller, event):
     value = caller.GetProgress()
     progress.append(value)
+    texts.add(caller.GetProgressText() or "")
     if abort_at[0] is not None and value > abort_at[0]:
         caller.SetAbortExecute(1)
 
@@ -67,6 +71,11 @@ steps = len(progress)
 print(f"progress events in a full run: {steps}")
 check.check(steps > 3 * 5, f"only {steps} progress events (expected one per iteration)")
 check.check(all(b >= a for a, b in zip(progress, progress[1:])), "progress is not monotonic")
+# The progress text names the stage (ParaView shows it beside the bar).
+print(f"{len(texts)} progress texts, e.g. {sorted(texts)[:2]} ... {sorted(texts)[-1:]}")
+for text in ("Registration: orientation search, first round, candidate 25 of 25",
+             "Registration: orientation search, second round", "Registration, level 3 of 3"):
+    check.check(any(t.startswith(text) for t in texts), f"no progress text {text!r}")
 
 progress.clear()
 abort_at[0] = 0.3
