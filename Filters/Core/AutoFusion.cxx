@@ -613,10 +613,15 @@ AutoFusionRule fitAutoRule(const JointHistogram& joint, int classes, int iterati
   std::vector<uint8_t> coarseShows(coarseCells, 0), coarseClass(coarseCells, 0);
   std::vector<double> r(static_cast<size_t>(m.size()));
   double fromB = 0.0;
-  const Precomputed pre(m);
+  // Each cell takes the class whose Gaussian fits it best, the shares left out: a class's
+  // size is no evidence at a cell, and with it the body (most of the voxels) would take
+  // the edge of every small tissue next to it (the CT's cancellous bone).
+  Mixture equal = m;
+  std::fill(equal.share.begin(), equal.share.end(), 1.0 / m.size());
+  const Precomputed pre(equal);
   for (size_t c = 0; c < cells.weight.size(); ++c)
   {
-    responsibilities(m, pre, cells.i[c], cells.j[c], r.data());
+    responsibilities(equal, pre, cells.i[c], cells.j[c], r.data());
     const int best = static_cast<int>(std::max_element(r.begin(), r.end()) - r.begin());
     coarseShows[static_cast<size_t>(cells.index[c])] = rule.classes[best].shows;
     coarseClass[static_cast<size_t>(cells.index[c])] = static_cast<uint8_t>(best);

@@ -38,8 +38,10 @@
 ///    own bin units), which bounds the cost to kAutoFitBins^2 cells; every fine cell then
 ///    takes its merged cell's decision. (At 256 bins, fitting on all of them gives the
 ///    same decisions on the phantoms and real pairs of the tests, 4 to 10 times slower.)
-/// 3. Each joint cell takes the class of highest responsibility, and each voxel the
-///    model of its cell's class. A voxel valid in one model only takes that model;
+/// 3. Each joint cell takes the class whose Gaussian fits it best (the responsibilities
+///    with equal shares: a class's size is no evidence at a cell, and with it the body
+///    would take the edge of every small tissue beside it), and each voxel the model of
+///    its cell's class. A voxel valid in one model only takes that model;
 ///    valid in neither, A (as every strategy).
 ///
 /// Everything is computed serially from the integer histogram in a fixed order, so the

@@ -1,6 +1,7 @@
 """A labelled contact sheet of the default output (AUTO, no property set) on the real-data
 table's pairs (infofusion_pairs.py): stroke T1/FLAIR, avg152T1/PET, avg152T1/SPECT (SPECT
-x-mirrored, resampled onto A) and the default phantom (CT/MR-T1).
+x-mirrored, resampled onto A), the porcine CT/T2 (the T2 registered onto the CT with the
+registration's defaults) and the default phantom (CT/MR-T1).
 
 For each pair: the middle axial slice of FusedRedGreen (A red, B green) and the 3D render
 ('Fusion Volume' in Red-Green, where the plugin has it; else ParaView's 'Volume' of Fused),
@@ -47,7 +48,8 @@ render_path = os.path.join(args.output, "render.png")
 phantom = MultimodalHeadPhantom()  # noqa: F821
 cells = []
 for label, file_a, file_b in PAIRS:
-    a, b = open_pair(simple, args.data, file_a, file_b, phantom)
+    a, b = open_pair(simple, args.data, file_a, file_b, phantom, label,
+                               MultimodalRegistration)  # noqa: F821
     # No property set but the maps (AUTO reads none; MI_A is shown beside it).
     fusion = InformationFusion(InputA=a, InputB=b, OutputMeasureMaps="All")  # noqa: F821
     image = fetch_image(fusion)

@@ -248,6 +248,8 @@ def fit_auto_rule(joint, classes=CLASSES, iterations=ITERATIONS):
     for c in range(k):
         if share[c] >= DOMINANT_SHARE and abs(confusion[c, 0] - confusion[c, 1]) <= TIE * confusion[c].max():
             shows[c] = 1 if within[c, 1] > within[c, 0] else 0
+    # Each cell's class: the best fit with equal shares (a small tissue keeps its edge).
+    r = _responsibilities(i, j, np.full(k, 1.0 / k), mean_a, mean_b, var_a, var_b)
     coarse_table = np.zeros(coarse.shape, np.uint8)
     coarse_table[I, J] = shows[np.argmax(r, 1)]
     coarse_class = np.zeros(coarse.shape, np.uint8)
