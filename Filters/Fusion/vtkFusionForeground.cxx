@@ -217,11 +217,13 @@ bool vtkFusionForeground::Compute(vtkDataArray* a, vtkDataArray* b, const uint8_
   else
   {
     // The fill and the opening span ranks: both run on the gathered whole grid.
+    // One whole-grid mask at a time besides the result (the scale run's grids are large).
     this->Mask.assign(static_cast<size_t>(n), 1);
-    const std::vector<uint8_t> wholeLow = GatherWholeMask(low, whole, local, owned, dist);
+    std::vector<uint8_t> wholeMask = GatherWholeMask(low, whole, local, owned, dist);
+    infofusion::fillBackgroundFromBoundary(wholeMask.data(), whole, wholeMask.data());
+    std::vector<uint8_t>().swap(distributedLow);
     const std::vector<uint8_t> wholeAnyLow = GatherWholeMask(anyLow, whole, local, owned, dist);
-    std::vector<uint8_t> wholeMask(wholeLow.size());
-    infofusion::fillBackgroundFromBoundary(wholeLow.data(), whole, wholeMask.data());
+    std::vector<uint8_t>().swap(anyLow);
     this->Count = infofusion::removeThinRim(wholeAnyLow.data(), whole, wholeMask.data());
     CopyLocalBox(wholeMask, whole, local, this->Mask);
   }
