@@ -38,6 +38,7 @@ infofusion_add_core_test(TestHigherOrderRealData ITK)
 infofusion_add_core_test(TestHeadPhantom LIBRARIES InfoFusion::SourcesCore)
 # Rendering/Core
 infofusion_add_core_test(TestFusionRayCaster LIBRARIES InfoFusion::RenderingCore)
+infofusion_add_core_test(TestViewpointVisibility LIBRARIES InfoFusion::RenderingCore)
 
 include("${CMAKE_CURRENT_SOURCE_DIR}/ReaderFixtures.cmake")
 

@@ -112,13 +112,23 @@ TEST(AutoFusion, EmptyHistogramIsRefused)
   EXPECT_THROW(fitAutoRule(emptyHistogram(4)), std::invalid_argument);
 }
 
+namespace
+{
+/// Four voxels of two 4-bin models: both valid in cell (0, 3), B only, both valid in cell
+/// (3, 0), neither.
+void fourVoxels(QuantizedModel& a, QuantizedModel& b)
+{
+  a.binCount = b.binCount = 4;
+  a.bins = { 0, kInvalidBin, 3, kInvalidBin };
+  b.bins = { 3, 2, 0, kInvalidBin };
+}
+} // namespace
+
 TEST(AutoFusion, VoxelsValidInOneModelTakeThatModel)
 {
   const AutoFusionRule rule = fitAutoRule(histogramOfCells(4, { { 0, 3, 10 }, { 3, 0, 10 } }));
   QuantizedModel a, b;
-  a.binCount = b.binCount = 4;
-  a.bins = { 0, kInvalidBin, 3, kInvalidBin };
-  b.bins = { 3, 2, 0, kInvalidBin };
+  fourVoxels(a, b);
   uint8_t source[4];
   decideAutoSource(rule, a, b, source);
   EXPECT_EQ(source[1], 1); // only B valid
@@ -135,9 +145,7 @@ TEST(AutoFusion, ClassLabelsAreTheCellsClassesPlusOne)
   const AutoFusionRule rule = fitAutoRule(histogramOfCells(4, { { 0, 3, 10 }, { 3, 0, 10 } }));
   ASSERT_EQ(rule.cellClass.size(), rule.cellShows.size());
   QuantizedModel a, b;
-  a.binCount = b.binCount = 4;
-  a.bins = { 0, kInvalidBin, 3, kInvalidBin };
-  b.bins = { 3, 2, 0, kInvalidBin };
+  fourVoxels(a, b);
   uint8_t label[4];
   decideAutoClass(rule, a, b, label);
   EXPECT_EQ(label[0], rule.cellClass[0 * 4 + 3] + 1);

@@ -254,16 +254,6 @@ TEST(Foreground, ATwoDimensionalImageFillsFromItsEdges)
   EXPECT_EQ(mismatches(foregroundOf(p), p.truth), 0);
 }
 
-TEST(Foreground, SameForAnyThreadCount)
-{
-  const Pair p = makeScene(kCtMrAir, ctAndMr(40.0, 0.7), true);
-  setThreadCount(1);
-  const std::vector<uint8_t> one = foregroundOf(p);
-  setThreadCount(3);
-  const std::vector<uint8_t> three = foregroundOf(p);
-  setThreadCount(0);
-  EXPECT_EQ(mismatches(one, three), 0);
-}
 
 TEST(Foreground, FaceMedianAndSpreadAreRobust)
 {
@@ -445,15 +435,18 @@ TEST(Foreground, RimPeelsTheTableAndTheAirShellButNotTheEarOrTheCavity)
   EXPECT_EQ(fg[p.shape.index(kN / 2, kN / 2, kN / 2)], 1) << "the enclosed cavity";
 }
 
-TEST(Foreground, RimIsTheSameForAnyThreadCount)
+TEST(Foreground, SameForAnyThreadCount)
 {
-  const Pair p = makeScannerScene();
-  setThreadCount(1);
-  const std::vector<uint8_t> one = foregroundOf(p);
-  setThreadCount(3);
-  const std::vector<uint8_t> three = foregroundOf(p);
-  setThreadCount(0);
-  EXPECT_EQ(mismatches(one, three), 0);
+  // The fill and the level (the cavity scene), and the padding and the rim (the scanner's).
+  for (const Pair& p : { makeScene(kCtMrAir, ctAndMr(40.0, 0.7), true), makeScannerScene() })
+  {
+    setThreadCount(1);
+    const std::vector<uint8_t> one = foregroundOf(p);
+    setThreadCount(3);
+    const std::vector<uint8_t> three = foregroundOf(p);
+    setThreadCount(0);
+    EXPECT_EQ(mismatches(one, three), 0);
+  }
 }
 
 TEST(Foreground, RimIgnoresPaddingAndInvalidVoxels)
