@@ -695,6 +695,11 @@ std::string ForegroundResult::describe() const
         << ", are not darker than the middle of the range)";
     }
   }
+  if (this->filledCount >= 0)
+  {
+    s << "; the rim (" << kRimDepth << " steps) took " << this->filledCount - this->foregroundCount
+      << " of the fill's " << this->filledCount << " foreground voxels";
+  }
   return s.str();
 }
 

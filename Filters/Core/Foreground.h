@@ -122,6 +122,8 @@ struct ForegroundResult
   /// 1 for foreground, 0 for background, one per voxel.
   std::vector<uint8_t> foreground;
   int64_t foregroundCount = 0;
+  /// The foreground after the fill, before the rim (-1: not recorded).
+  int64_t filledCount = -1;
   BackgroundLevel levelA;
   BackgroundLevel levelB;
   /// A line for field data and logs: each model's level, or why it has none.

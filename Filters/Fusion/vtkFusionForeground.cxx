@@ -211,16 +211,18 @@ bool vtkFusionForeground::Compute(vtkDataArray* a, vtkDataArray* b, const uint8_
   }
   if (!dist)
   {
-    infofusion::fillBackgroundFromBoundary(low.data(), shape, this->Mask.data());
+    this->Levels.filledCount =
+      infofusion::fillBackgroundFromBoundary(low.data(), shape, this->Mask.data());
     this->Count = infofusion::removeThinRim(anyLow.data(), shape, this->Mask.data());
   }
   else
   {
-    // The fill and the opening span ranks: both run on the gathered whole grid.
+    // The fill and the rim span ranks: both run on the gathered whole grid.
     // One whole-grid mask at a time besides the result (the scale run's grids are large).
     this->Mask.assign(static_cast<size_t>(n), 1);
     std::vector<uint8_t> wholeMask = GatherWholeMask(low, whole, local, owned, dist);
-    infofusion::fillBackgroundFromBoundary(wholeMask.data(), whole, wholeMask.data());
+    this->Levels.filledCount =
+      infofusion::fillBackgroundFromBoundary(wholeMask.data(), whole, wholeMask.data());
     std::vector<uint8_t>().swap(distributedLow);
     const std::vector<uint8_t> wholeAnyLow = GatherWholeMask(anyLow, whole, local, owned, dist);
     std::vector<uint8_t>().swap(anyLow);
