@@ -5,7 +5,8 @@ add_library(InfoFusionRenderingCore STATIC
   FusionVolume.cxx
   ModelClassification.cxx
   FusionRayCaster.cxx
-  ViewpointVisibility.cxx)
+  ViewpointVisibility.cxx
+  AutomaticTransferFunctions.cxx)
 add_library(InfoFusion::RenderingCore ALIAS InfoFusionRenderingCore)
 target_include_directories(InfoFusionRenderingCore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 # ParallelFor (the one thread count, shared with the filters) comes from InfoFusion::Common.

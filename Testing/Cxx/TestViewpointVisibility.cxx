@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// SPEC 13's viewpoint-class channel and the opacity fit (Rendering/Core/ViewpointVisibility.h).
+// SPEC 13's viewpoint-class channel, the opacity fit (Rendering/Core/ViewpointVisibility.h)
+// and the transfer functions built on them (AutomaticTransferFunctions.h).
+#include "AutomaticTransferFunctions.h"
 #include "ParallelFor.h"
 #include "ViewpointVisibility.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -114,4 +117,95 @@ TEST(ViewpointVisibility, BadInputsAreRefused)
   EXPECT_THROW(classVisibility(v, { 0.5, 0.5 }, views), std::invalid_argument);
   v.label.pop_back();
   EXPECT_THROW(classVisibility(v, { 0.5, 0.5 }, views), std::invalid_argument);
+}
+
+namespace
+{
+/// Three classes on a 48^3 grid of 1.5 mm: a body (label 1, shown from B) around a bone
+/// core (label 2, from A) with a small lesion (label 3, from B) inside the body.
+struct ThreeClasses
+{
+  GridShape shape{ 48, 48, 48 };
+  std::vector<uint8_t> label;
+  std::vector<float> a, b;
+  ThreeClasses()
+  {
+    for (int64_t z = 0; z < 48; ++z)
+      for (int64_t y = 0; y < 48; ++y)
+        for (int64_t x = 0; x < 48; ++x)
+        {
+          const double r = std::sqrt((x - 23.5) * (x - 23.5) + (y - 23.5) * (y - 23.5) + (z - 23.5) * (z - 23.5));
+          const double rl = std::sqrt((x - 30.0) * (x - 30.0) + (y - 23.5) * (y - 23.5) + (z - 23.5) * (z - 23.5));
+          const uint8_t l = r <= 6 ? 2 : rl <= 3 ? 3 : r <= 20 ? 1 : 0;
+          const double wobble = static_cast<double>((x * 7 + y * 13 + z * 5) % 11) / 10.0; // 0 .. 1
+          label.push_back(l);
+          a.push_back(static_cast<float>(l == 2 ? 1000 + 50 * wobble : l ? 40 + 4 * wobble : -1000));
+          b.push_back(static_cast<float>(l == 3 ? 0.9 : l == 2 ? 0.1 : l ? 0.5 + 0.05 * wobble : 0.0));
+        }
+  }
+};
+} // namespace
+
+TEST(AutomaticTransferFunctions, EveryClassAPlateauInItsModelAndAHueOfItsOwn)
+{
+  const ThreeClasses s;
+  const std::vector<uint8_t> shows = { 1, 0, 1 };
+  const AutomaticTransferFunctions tf = computeAutomaticTransferFunctions(
+    s.shape, { 1.5, 1.5, 1.5 }, s.label.data(), s.a.data(), s.b.data(), shows, 24);
+  ASSERT_EQ(tf.classes.size(), 3u);
+  EXPECT_EQ(tf.coarse.nx, 24);
+  const ClassTransferFunction& body = tf.classes[0];
+  const ClassTransferFunction& bone = tf.classes[1];
+  const ClassTransferFunction& lesion = tf.classes[2];
+  EXPECT_EQ(body.model, 1);
+  EXPECT_EQ(bone.model, 0);
+  EXPECT_GE(body.lo, 0.5 - 1e-6);
+  EXPECT_LE(body.hi, 0.55 + 1e-6);
+  EXPECT_GE(bone.lo, 1000.0 - 1e-3);
+  EXPECT_LE(bone.hi, 1050.0 + 1e-3);
+  EXPECT_FLOAT_EQ(static_cast<float>(lesion.lo), 0.9f);
+  // A uniform target: every class near a third of the visibility.
+  for (const ClassTransferFunction& c : tf.classes)
+  {
+    EXPECT_NEAR(c.q, 1.0 / 3.0, 1e-12);
+    EXPECT_GT(c.p, 0.2) << "class " << c.label;
+    EXPECT_GE(c.opacity, kMinimumClassOpacity);
+    EXPECT_LE(c.opacity, kMaximumClassOpacity);
+    for (int k = 0; k < 3; ++k)
+    {
+      EXPECT_LT(c.dark[k], c.light[k]); // lighter with the intensity
+    }
+  }
+  EXPECT_LT(tf.kl, 0.05);
+  // The body in front is the most transparent.
+  EXPECT_LT(body.opacity, bone.opacity);
+  EXPECT_NE(classHue(1), classHue(2));
+  EXPECT_NE(classHue(2), classHue(3));
+  EXPECT_EQ(classHue(1), classHue(11)); // the palette repeats
+}
+
+TEST(AutomaticTransferFunctions, SameForAnyThreadCountAndRefusesBadLabels)
+{
+  ThreeClasses s;
+  const std::vector<uint8_t> shows = { 1, 0, 1 };
+  setThreadCount(1);
+  const AutomaticTransferFunctions one = computeAutomaticTransferFunctions(
+    s.shape, { 1, 1, 1 }, s.label.data(), s.a.data(), s.b.data(), shows, 24);
+  setThreadCount(3);
+  const AutomaticTransferFunctions three = computeAutomaticTransferFunctions(
+    s.shape, { 1, 1, 1 }, s.label.data(), s.a.data(), s.b.data(), shows, 24);
+  setThreadCount(0);
+  ASSERT_EQ(one.classes.size(), three.classes.size());
+  for (size_t c = 0; c < one.classes.size(); ++c)
+  {
+    EXPECT_EQ(one.classes[c].opacity, three.classes[c].opacity); // bit for bit
+    EXPECT_EQ(one.classes[c].p, three.classes[c].p);
+  }
+  EXPECT_THROW(computeAutomaticTransferFunctions(s.shape, { 1, 1, 1 }, s.label.data(), s.a.data(),
+                 s.b.data(), { 1, 0 }, 24),
+    std::invalid_argument); // label 3 above two classes
+  std::fill(s.label.begin(), s.label.end(), uint8_t(0));
+  EXPECT_THROW(computeAutomaticTransferFunctions(s.shape, { 1, 1, 1 }, s.label.data(), s.a.data(),
+                 s.b.data(), shows, 24),
+    std::invalid_argument); // nothing labelled
 }
