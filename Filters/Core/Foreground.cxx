@@ -602,51 +602,56 @@ void markAtBackgroundLevel(
 
 namespace
 {
-/// One step of the rim: next = current, less the voxels with anyLow set next to the
-/// background (6-connectivity; the grid's outside is not background). Planes run in
-/// parallel; each voxel reads `current` only, so the split changes nothing.
-void peelOneStep(const uint8_t* anyLow, const GridShape& shape, const uint8_t* current, uint8_t* next)
+/// One step of the rim, in place: the foreground voxels with anyLow set next to the
+/// background (6-connectivity; the grid's outside is not background) are marked 2, then
+/// cleared. A voxel marked in this step still counts as foreground for its neighbours, so
+/// the step reads the mask as it was before it, whatever the order. The even planes run in
+/// parallel, then the odd ones: no thread writes a plane another one reads.
+void peelOneStep(const uint8_t* anyLow, const GridShape& shape, uint8_t* mask)
 {
   const int64_t nx = shape.nx, ny = shape.ny, nz = shape.nz, plane = nx * ny;
-  parallelFor(0, nz, [&](int64_t z0, int64_t z1, int) {
-    for (int64_t z = z0; z < z1; ++z)
+  auto peelPlane = [&](int64_t z) {
+    for (int64_t y = 0; y < ny; ++y)
     {
-      for (int64_t y = 0; y < ny; ++y)
+      const int64_t row = z * plane + y * nx;
+      for (int64_t x = 0; x < nx; ++x)
       {
-        const int64_t row = z * plane + y * nx;
-        for (int64_t x = 0; x < nx; ++x)
+        const int64_t v = row + x;
+        if (mask[v] && anyLow[v])
         {
-          const int64_t v = row + x;
-          uint8_t keep = current[v];
-          if (keep && anyLow[v])
-          {
-            const bool touches = (x > 0 && !current[v - 1]) || (x + 1 < nx && !current[v + 1]) ||
-              (y > 0 && !current[v - nx]) || (y + 1 < ny && !current[v + nx]) ||
-              (z > 0 && !current[v - plane]) || (z + 1 < nz && !current[v + plane]);
-            keep = static_cast<uint8_t>(!touches);
-          }
-          next[v] = keep;
+          const bool touches = (x > 0 && !mask[v - 1]) || (x + 1 < nx && !mask[v + 1]) ||
+            (y > 0 && !mask[v - nx]) || (y + 1 < ny && !mask[v + nx]) ||
+            (z > 0 && !mask[v - plane]) || (z + 1 < nz && !mask[v + plane]);
+          mask[v] = touches ? 2 : 1;
         }
       }
     }
-  }, 1);
+  };
+  for (int64_t parity = 0; parity < 2; ++parity)
+  {
+    parallelFor(0, (nz - parity + 1) / 2, [&](int64_t k0, int64_t k1, int) {
+      for (int64_t k = k0; k < k1; ++k)
+      {
+        peelPlane(2 * k + parity);
+      }
+    }, 1);
+  }
+  const int64_t n = shape.voxelCount();
+  parallelFor(0, n, [&](int64_t b, int64_t e, int) {
+    for (int64_t v = b; v < e; ++v)
+    {
+      mask[v] = static_cast<uint8_t>(mask[v] == 1);
+    }
+  }, 1 << 16);
 }
 } // namespace
 
 int64_t removeThinRim(const uint8_t* anyLow, const GridShape& shape, uint8_t* foreground)
 {
   const int64_t n = shape.voxelCount();
-  std::vector<uint8_t> scratch(static_cast<size_t>(n));
-  uint8_t* from = foreground;
-  uint8_t* to = scratch.data();
   for (int step = 0; step < kRimDepth; ++step)
   {
-    peelOneStep(anyLow, shape, from, to);
-    std::swap(from, to);
-  }
-  if (from != foreground)
-  {
-    std::copy(from, from + n, foreground);
+    peelOneStep(anyLow, shape, foreground);
   }
   const int64_t minChunk = 1 << 16;
   std::vector<int64_t> counts(static_cast<size_t>(parallelChunkCount(n, minChunk)), 0);
