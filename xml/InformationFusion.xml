@@ -97,10 +97,14 @@
           how informative the other model's intensities that x predicts are), NMI3. Each
           of I1 = MI, I2 and I3 averages to I(A;B) over the voxels. AUTO (the default) needs no
           parameter: it finds six tissue classes in the foreground joint histogram (a
-          Gaussian mixture with one shared noise covariance, fitted by EM) and shows each
-          class from the model in which it stands apart from the other classes (the smaller
-          Bhattacharyya overlap); the rule and its classes are in the output's field data
-          (AutoRule). Threshold, Reference Model and the collapses do not affect it.</Documentation>
+          Gaussian mixture with one shared noise covariance, fitted by EM, two classes on one
+          cluster merged and restarted) and shows each class from the model in which it
+          stands apart from the other classes (the smaller Bhattacharyya overlap); a class
+          that is most of the foreground and stands apart about as well in both shows the
+          model that varies more inside it. The rule and its classes are in the output's
+          field data (AutoRule); when it takes more than 98% of the foreground from one model
+          the filter warns (field data FusionWarning). Threshold, Reference Model and the
+          collapses do not affect it.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Foreground" command="SetForeground" number_of_elements="1"
         default_values="1">

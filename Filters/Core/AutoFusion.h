@@ -77,6 +77,9 @@ constexpr int kAutoReseedCandidates = 8;
 /// kAutoTie of the larger (a factor of 2) shows the model that varies more inside it.
 constexpr double kAutoDominantShare = 0.5;
 constexpr double kAutoTie = 0.5;
+/// A rule that takes more than this share of the foreground from one model is doubtful
+/// (vtkInformationFusion warns, and says so in field data FusionWarning).
+constexpr double kAutoOneModelShare = 0.98;
 
 struct AutoClass
 {

@@ -691,6 +691,19 @@ void vtkInformationFusion::WriteFieldData(vtkFieldData* fd, const Execution& run
   if (run.Strategy == infofusion::FusionStrategy::AUTO && this->AutoRule)
   {
     vtkFusionOutput::SetFieldString(fd, "AutoRule", this->AutoRule->describe().c_str());
+    // The rule is global (the joint histogram's), so every MPI rank says the same.
+    fd->RemoveArray("FusionWarning");
+    const double fromB = this->AutoRule->shareFromB;
+    if (fromB < 1.0 - infofusion::kAutoOneModelShare || fromB > infofusion::kAutoOneModelShare)
+    {
+      const std::string warning = "AUTO took " +
+        std::to_string(static_cast<int>(std::lround(100.0 * std::max(fromB, 1.0 - fromB)))) +
+        "% of the foreground from model " + (fromB > 0.5 ? "B" : "A") +
+        ": its classes hardly tell the models apart. Check that B is registered onto A and "
+        "what the foreground holds (field data ForegroundRule), or pick a strategy.";
+      vtkFusionOutput::SetFieldString(fd, "FusionWarning", warning.c_str());
+      vtkWarningMacro(<< warning);
+    }
   }
   if (!infofusion::isAsymmetric(run.Strategy))
   {

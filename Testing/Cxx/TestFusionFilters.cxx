@@ -144,6 +144,27 @@ TEST(FusionFilter, RefusesBadParametersAtExecution)
   }
 }
 
+TEST(FusionFilter, AutoWarnsWhenOneModelTakesNearlyEverything)
+{
+  // B is A itself: no class stands apart in either model, every tie goes to A.
+  auto a = two_model_inputs::SmoothVolume(12, 0.0, "a");
+  auto b = two_model_inputs::SmoothVolume(12, 0.0, "b");
+  two_model_inputs::InputPair same(a, b);
+  auto fusion = ConnectedTo<vtkInformationFusion>(same);
+  Messages messages;
+  fusion->Update();
+  EXPECT_NE(messages.text().find("AUTO took 100% of the foreground from model A"), std::string::npos)
+    << messages.text();
+  EXPECT_NE(fusion->GetOutput()->GetFieldData()->GetAbstractArray("FusionWarning"), nullptr);
+  // Two models that differ: no warning.
+  SmoothPair inputs(12);
+  auto fine = ConnectedTo<vtkInformationFusion>(inputs);
+  Messages quiet;
+  fine->Update();
+  EXPECT_EQ(quiet.text().find("AUTO took"), std::string::npos) << quiet.text();
+  EXPECT_EQ(fine->GetOutput()->GetFieldData()->GetAbstractArray("FusionWarning"), nullptr);
+}
+
 TEST(MeasuresFilter, NamedArrayMustExist)
 {
   SmoothPair inputs(8);
