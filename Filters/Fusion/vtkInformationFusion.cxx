@@ -688,11 +688,11 @@ void vtkInformationFusion::WriteFieldData(vtkFieldData* fd, const Execution& run
     vtkFusionOutput::SetFieldValue(fd, "MeasureCacheHit", 0);
   }
   vtkFusionOutput::SetFieldString(fd, "Strategy", this->GetStrategyName());
+  fd->RemoveArray("FusionWarning"); // none left from an earlier execution
   if (run.Strategy == infofusion::FusionStrategy::AUTO && this->AutoRule)
   {
     vtkFusionOutput::SetFieldString(fd, "AutoRule", this->AutoRule->describe().c_str());
     // The rule is global (the joint histogram's), so every MPI rank says the same.
-    fd->RemoveArray("FusionWarning");
     const double fromB = this->AutoRule->shareFromB;
     if (fromB < 1.0 - infofusion::kAutoOneModelShare || fromB > infofusion::kAutoOneModelShare)
     {
