@@ -194,26 +194,30 @@
         <DoubleRangeDomain name="range" min="0" max="100"/>
         <Documentation>Percent of A's voxels, lowest measure first, whose normalized measure
           is replaced by 0 (ties collapse together). Acts on the NM* strategies and the
-          colour-coded map.</Documentation>
+          colour-coded map. CollapseMinA + CollapseMaxA must not exceed 100 (an error at
+          execution).</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="CollapseMaxA" label="Collapse Max A" command="SetCollapseMaxA"
         number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0" max="100"/>
         <Documentation>Percent of A's voxels, highest measure first, whose normalized
-          measure is replaced by 1. Applied after Collapse Min A, so it wins where they
-          overlap.</Documentation>
+          measure is replaced by 1. Applied after Collapse Min A, so it wins on ties where they
+          meet. CollapseMinA + CollapseMaxA must not exceed 100 (an error at
+          execution).</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="CollapseMinB" label="Collapse Min B" command="SetCollapseMinB"
         number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0" max="100"/>
         <Documentation>Percent of B's voxels, lowest measure first, whose normalized measure
-          is replaced by 0.</Documentation>
+          is replaced by 0. CollapseMinB + CollapseMaxB must not exceed 100 (an error at
+          execution).</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="CollapseMaxB" label="Collapse Max B" command="SetCollapseMaxB"
         number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0" max="100"/>
         <Documentation>Percent of B's voxels, highest measure first, whose normalized
-          measure is replaced by 1.</Documentation>
+          measure is replaced by 1. CollapseMinB + CollapseMaxB must not exceed 100 (an error at
+          execution).</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="NumberOfThreads" command="SetNumberOfThreads"
         number_of_elements="1" default_values="0" panel_visibility="advanced">

@@ -12,6 +12,7 @@
 #include "vtkImageData.h"
 
 #include <algorithm>
+#include <stdexcept>
 #include <exception>
 #include <limits>
 
@@ -33,14 +34,24 @@ bool QuantizeArray(vtkDataArray* array, const uint8_t* overlap, int bins,
   infofusion::QuantizedModel& out, const char* which, std::string& error)
 {
   const int64_t count = array->GetNumberOfTuples();
-  switch (array->GetDataType())
+  try
   {
-    vtkTemplateMacro(
-      QuantizeTyped(static_cast<const VTK_TT*>(array->GetVoidPointer(0)), overlap, count, bins, out));
-    default:
-      error = std::string("Input ") + which + "'s array type " + array->GetDataTypeAsString() +
-        " is not numeric.";
-      return false;
+    switch (array->GetDataType())
+    {
+      vtkTemplateMacro(QuantizeTyped(
+        static_cast<const VTK_TT*>(array->GetVoidPointer(0)), overlap, count, bins, out));
+      default:
+        error = std::string("Input ") + which + "'s array type " + array->GetDataTypeAsString() +
+          " is not numeric.";
+        return false;
+    }
+  }
+  catch (const std::invalid_argument& e)
+  {
+    // The core does not know which model it quantized: name it.
+    error = std::string("Input ") + which + " ('" + (array->GetName() ? array->GetName() : "") +
+      "'): " + e.what();
+    return false;
   }
   return true;
 }

@@ -218,6 +218,19 @@ bool vtkInformationFusion::CheckParameters()
       return false;
     }
   }
+  const double pairs[2][2] = { { this->CollapseMinA, this->CollapseMaxA },
+    { this->CollapseMinB, this->CollapseMaxB } };
+  for (int m = 0; m < 2; ++m)
+  {
+    if (pairs[m][0] + pairs[m][1] > 100.0)
+    {
+      const char* model = m ? "B" : "A";
+      vtkErrorMacro(<< "CollapseMin" << model << " + CollapseMax" << model << " = "
+                    << pairs[m][0] + pairs[m][1] << " percent: the voxels collapsed to 0 and to "
+                    << "1 would overlap (together at most 100).");
+      return false;
+    }
+  }
   if (!std::isfinite(this->Threshold))
   {
     vtkErrorMacro(<< "Threshold must be a finite number of bits.");

@@ -131,6 +131,10 @@ TEST(FusionFilter, RefusesBadParametersAtExecution)
     { "ReferenceModel", [](vtkInformationFusion* f) { f->SetReferenceModel(2); } },
     { "CollapseMaxB", [](vtkInformationFusion* f) { f->SetCollapseMaxB(101); } },
     { "CollapseMinA", [](vtkInformationFusion* f) { f->SetCollapseMinA(-1); } },
+    { "CollapseMinB + CollapseMaxB = 120 percent", [](vtkInformationFusion* f) {
+       f->SetCollapseMinB(60);
+       f->SetCollapseMaxB(60);
+     } },
     { "Threshold", [](vtkInformationFusion* f) { f->SetThreshold(std::nan("")); } },
   };
   for (const Case& c : cases)

@@ -29,7 +29,8 @@ for filter_name in ("InformationFusion", "InformationMeasures"):
     empty = image_source(None, (0, 0, 0))
     expect_error(check, lambda: make(InputA=good_a, InputB=empty), "empty image", f"{filter_name}, empty B")
     nan = image_source(np.full(dims[::-1], np.nan, dtype=np.float32), dims, name="nan")
-    expect_error(check, lambda: make(InputA=nan, InputB=good_b), "no valid voxel", f"{filter_name}, all-NaN A")
+    expect_error(check, lambda: make(InputA=nan, InputB=good_b), "Input A ('nan'): InfoFusion: the model has no valid voxel",
+                 f"{filter_name}, all-NaN A (the message names the model)")
     far = image_source(rng.normal(size=dims[::-1]).astype(np.float32), dims, origin=(1000, 0, 0), name="far")
     expect_error(check, lambda: make(InputA=good_a, InputB=far), "do not overlap", f"{filter_name}, non-overlapping grids")
     constant = image_source(np.full(dims[::-1], 3.0, dtype=np.float32), dims, name="constant")
