@@ -188,31 +188,37 @@
       </IntVectorProperty>
 
       <IdTypeVectorProperty name="FusionLastRayCount" command="GetLastRayCount"
-        information_only="1">
+        information_only="1"
+        panel_visibility="information">
         <Documentation>Rays the last render cast (the screen pixels the volume covers,
           divided by the image sample distance squared).</Documentation>
       </IdTypeVectorProperty>
       <IdTypeVectorProperty name="FusionLastHitRayCount" command="GetLastHitRayCount"
-        information_only="1">
+        information_only="1"
+        panel_visibility="information">
         <Documentation>Of the last render's rays, those that met this process's (cropped)
           data: in distributed rendering, this rank's piece.</Documentation>
       </IdTypeVectorProperty>
       <DoubleVectorProperty name="FusionLastRayCastSeconds" command="GetLastRayCastSeconds"
-        information_only="1">
+        information_only="1"
+        panel_visibility="information">
         <Documentation>Seconds the last render spent casting rays.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="FusionLastImageSampleDistance"
-        command="GetLastImageSampleDistance" information_only="1">
+        command="GetLastImageSampleDistance" information_only="1"
+        panel_visibility="information">
         <Documentation>The image sample distance (pixels a ray) of the last
           render.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="FusionLastUsedCoarseLevel" command="GetLastUsedCoarseLevel"
-        information_only="1">
+        information_only="1"
+        panel_visibility="information">
         <Documentation>1 when the last render's rays went through the coarser
           level.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="FusionLastUsedGPU" command="GetLastUsedGPU"
-        information_only="1">
+        information_only="1"
+        panel_visibility="information">
         <Documentation>1 when the last render went through the GPU path (FusionRenderPath
           GPU, a whole image and a context that runs VTK's GPU ray caster).</Documentation>
       </IntVectorProperty>

@@ -156,6 +156,20 @@ check.check(compare(swapped, full).fraction > 0.05, "FusionArrayA/FusionArrayB c
 check.check(difference(unswapped, full).max() <= 1, "empty FusionArrayA/FusionArrayB read the field data again")
 rep.SMProxy.UpdatePropertyInformation()
 check.check(rep.GetPropertyValue("FusionLastRayCastSeconds") > 0.0, "the last ray-cast time is reported")
+# The read-only figures are Python attributes too (issue 22), hidden from the GUI's panel.
+try:
+    rep.SMProxy.UpdatePropertyInformation()
+    seconds, count = rep.FusionLastRayCastSeconds, rep.FusionLastRayCount
+    check.check(seconds == rep.GetPropertyValue("FusionLastRayCastSeconds") and seconds > 0.0 and count > 0,
+                f"rep.FusionLastRayCastSeconds ({seconds}) and rep.FusionLastRayCount ({count}) read from Python")
+    check.check(all(hasattr(rep, name) for name in ("FusionLastHitRayCount", "FusionLastImageSampleDistance",
+                                                   "FusionLastUsedCoarseLevel", "FusionLastUsedGPU")),
+                "every FusionLast* figure is a Python attribute")
+except AttributeError as error:
+    check.check(False, f"the FusionLast* figures are Python attributes ({error})")
+for name in ("FusionLastRayCount", "FusionLastRayCastSeconds"):
+    visibility = rep.SMProxy.GetProperty(name).GetPanelVisibility()
+    check.check(visibility not in ("default", "advanced"), f"{name} is not a widget of the panel ({visibility})")
 
 # Interactive renders: ParaView's InteractiveRender (desired update rate 5) and
 # FusionForceInteractive both cast one ray per 2 x 2 pixels (FusionInteractiveImageSampleDistance)
